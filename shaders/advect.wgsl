@@ -1,0 +1,46 @@
+//! include params stats
+// Symplectic Euler, position half: x += dt v; then this workgroup's share of the step statistics.
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> vel: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> rho: array<f32>;
+@group(0) @binding(3) var<storage, read> ids: array<u32>;
+@group(0) @binding(4) var<storage, read_write> pos: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read_write> partials: array<Stats>;
+
+fn finite(x: f32) -> bool {
+    return abs(x) <= 3.0e38;
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn main(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(local_invocation_id) lid: vec3<u32>,
+    @builtin(workgroup_id) wid: vec3<u32>,
+) {
+    let i = gid.x;
+    var s = stats_empty();
+    if (i < params.n_fluid) {
+        let v = vel[i].xyz;
+        let x = pos[i].xyz + params.dt * v;
+        pos[i] = vec4<f32>(x, pos[i].w);
+        let id = ids[i];
+        let v2 = dot(v, v);
+        s.kinetic_energy = 0.5 * params.mass * v2;
+        s.volume = params.mass / rho[i];
+        s.speed2_max = v2;
+        s.speed_max_id = id;
+        s.compression_max = rho[i] / params.rest_density - 1.0;
+        s.compression_max_id = id;
+        let inside = all(x >= params.domain_min.xyz) && all(x <= params.domain_max.xyz);
+        let ok = finite(v2) && finite(x.x + x.y + x.z) && finite(rho[i]) && inside;
+        if (!ok) {
+            s.bad = 1u;
+            s.bad_id = id;
+        }
+    }
+    wg_stats[lid.x] = s;
+    stats_reduce_workgroup(lid.x, WG_SIZE);
+    if (lid.x == 0u) {
+        partials[wid.x] = wg_stats[0];
+    }
+}

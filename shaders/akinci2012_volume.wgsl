@@ -1,0 +1,34 @@
+//! include params kernel grid
+// Boundary particle volume (Akinci et al. 2012, "Versatile rigid-fluid coupling for
+// incompressible SPH", ACM TOG 31(4), eq. 4): V_b = 1 / sum_k W(x_b - x_k) over all boundary
+// particles k (b included). psi_b = rho0 V_b. Runs once at setup, on the sorted boundary;
+// writes xyz unchanged and w = V_b.
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> bpos_in: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> bcell_start: array<u32>;
+@group(0) @binding(3) var<storage, read_write> bpos: array<vec4<f32>>;
+
+@compute @workgroup_size(WG_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let b = gid.x;
+    if (b >= params.n_boundary) {
+        return;
+    }
+    let kr = kernel_for(params.h, params.dim);
+    let xb = bpos_in[b].xyz;
+    let c = cell_coord(xb);
+    let span = row_span(c);
+    let zr = rows_z(c);
+    let yr = rows_y(c);
+    var sum = 0.0;
+    for (var z = zr.x; z <= zr.y; z++) {
+        for (var y = yr.x; y <= yr.y; y++) {
+            let first = cell_index(vec3<i32>(span.x, y, z));
+            let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
+            for (var k = bcell_start[first]; k < bcell_start[last]; k++) {
+                sum += kernel_w(kr, length(xb - bpos_in[k].xyz));
+            }
+        }
+    }
+    bpos[b] = vec4<f32>(xb, 1.0 / sum);
+}

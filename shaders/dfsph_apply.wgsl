@@ -1,0 +1,18 @@
+//! include params kernel neighbours dfsph_pressure_accel
+// DFSPH, end of either solver: v_i += dt a_i with the pressure acceleration of the final kappa.
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> kappa: array<f32>;
+@group(0) @binding(3) var<storage, read> bpos: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
+@group(0) @binding(6) var<storage, read_write> vel: array<vec4<f32>>;
+
+@compute @workgroup_size(WG_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    vel[i] = vec4<f32>(vel[i].xyz + params.dt * pressure_accel(i), 0.0);
+}

@@ -1,0 +1,66 @@
+//! include params kernel neighbours dfsph dfsph_divergence
+// DFSPH, per step: density, the factor alpha_i and the source of the divergence-free solver
+// (Bender & Koschier 2017, "Divergence-free SPH for incompressible and viscous fluids",
+// IEEE TVCG 23(3), doi 10.1109/TVCG.2016.2578335; eqs. 9 and 11; Alg. 2 lines 1-4).
+// rho_i   = m (W(0) + sum_j W_ij) + rho0 sum_b V_b W_ib           (Akinci 2012 boundary term)
+// S_i     = sum_j |V_j grad W_ij|^2 + |sum_j V_j grad W_ij + sum_b V_b grad W_ib|^2
+// alpha_i = 1 / S_i if S_i > 1e-5, else 0
+// source  = -D_i (divergence solver); warm start kappa_v = 1/2 min(kappa_prev dt_prev, cap) / dt
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<uniform> solver: SolverParams;
+@group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> vel: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> bpos: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
+@group(0) @binding(7) var<storage, read_write> rho: array<f32>;
+@group(0) @binding(8) var<storage, read_write> alpha: array<f32>;
+@group(0) @binding(9) var<storage, read_write> source: array<f32>;
+@group(0) @binding(10) var<storage, read_write> kappa: array<f32>;
+@group(0) @binding(11) var<storage, read_write> control: SolverControl;
+
+@compute @workgroup_size(WG_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i == 0u) {
+        control = SolverControl(0u, 0u, 0.0, 0u);
+    }
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let kr = kernel_for(params.h, params.dim);
+    let xi = pos[i].xyz;
+    let packed = nbr_count[i];
+    var w_fluid = kernel_w(kr, 0.0);
+    var grad_sum = vec3<f32>(0.0);
+    var grad_sq = 0.0;
+    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
+        let j = nbrs[nbr_fluid_slot(i, k)];
+        let x = xi - pos[j].xyz;
+        let r = length(x);
+        w_fluid += kernel_w(kr, r);
+        let g = params.volume * kernel_grad(kr, x, r);
+        grad_sum += g;
+        grad_sq += dot(g, g);
+    }
+    var w_boundary = 0.0;
+    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
+        let b = bpos[nbrs[nbr_boundary_slot(i, k)]];
+        let x = xi - b.xyz;
+        let r = length(x);
+        w_boundary += b.w * kernel_w(kr, r);
+        grad_sum += b.w * kernel_grad(kr, x, r);
+    }
+    rho[i] = params.mass * w_fluid + params.rest_density * w_boundary;
+    let s = grad_sq + dot(grad_sum, grad_sum);
+    alpha[i] = select(0.0, 1.0 / s, s > 1.0e-5);
+
+    let d = velocity_divergence(i);
+    source[i] = -d;
+    let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
+    if (enough && d > 0.0) {
+        kappa[i] = 0.5 * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
+    } else {
+        kappa[i] = 0.0;
+    }
+}

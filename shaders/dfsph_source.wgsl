@@ -1,0 +1,33 @@
+//! include params kernel neighbours dfsph dfsph_divergence
+// DFSPH constant-density solver, initialisation (Bender & Koschier 2017, Alg. 3 lines 1-3):
+// predicted density rho*_i / rho0 = rho_i / rho0 + dt D_i(v*), source = 1 - rho*_i / rho0;
+// warm start kappa = 1/2 min(kappa_prev dt_prev^2, cap) / dt^2 where rho* > rho0, else 0.
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<uniform> solver: SolverParams;
+@group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> vel: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> bpos: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
+@group(0) @binding(7) var<storage, read> rho: array<f32>;
+@group(0) @binding(8) var<storage, read_write> source: array<f32>;
+@group(0) @binding(9) var<storage, read_write> kappa: array<f32>;
+@group(0) @binding(10) var<storage, read_write> control: SolverControl;
+
+@compute @workgroup_size(WG_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i == 0u) {
+        control = SolverControl(0u, 0u, 0.0, 0u);
+    }
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let predicted = rho[i] / params.rest_density + params.dt * velocity_divergence(i);
+    source[i] = 1.0 - predicted;
+    if (predicted > 1.0) {
+        kappa[i] = 0.5 * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
+    } else {
+        kappa[i] = 0.0;
+    }
+}

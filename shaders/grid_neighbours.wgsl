@@ -1,0 +1,64 @@
+//! include params kernel grid neighbours
+// Neighbour grid, step 4: the neighbour list of every (sorted) fluid particle, built once per
+// step and read by every later pair loop. Loops over the 3^d cells around the particle as
+// 3^(d-1) contiguous rows of the fluid grid, then of the static boundary grid.
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(3) var<storage, read> bpos: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> bcell_start: array<u32>;
+@group(0) @binding(5) var<storage, read_write> nbrs: array<u32>;
+@group(0) @binding(6) var<storage, read_write> nbr_count: array<u32>;
+// [0]: largest neighbour count seen, [1]: a particle (sorted index) whose list overflowed
+@group(0) @binding(7) var<storage, read_write> status: array<atomic<u32>>;
+
+@compute @workgroup_size(WG_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let xi = pos[i].xyz;
+    let h2 = params.h * params.h;
+    let c = cell_coord(xi);
+    let span = row_span(c);
+    let zr = rows_z(c);
+    let yr = rows_y(c);
+    let cap = params.nbr_cap;
+    var nf = 0u;  // neighbours found
+    var nb = 0u;
+    var wf = 0u;  // neighbours stored (fewer than found only when the row overflows)
+    var wb = 0u;
+    for (var z = zr.x; z <= zr.y; z++) {
+        for (var y = yr.x; y <= yr.y; y++) {
+            let first = cell_index(vec3<i32>(span.x, y, z));
+            let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
+            for (var j = cell_start[first]; j < cell_start[last]; j++) {
+                let d = xi - pos[j].xyz;
+                if (j != i && dot(d, d) < h2) {
+                    if (wf + wb < cap) {
+                        nbrs[i * cap + wf] = j;
+                        wf++;
+                    }
+                    nf++;
+                }
+            }
+            for (var b = bcell_start[first]; b < bcell_start[last]; b++) {
+                let d = xi - bpos[b].xyz;
+                if (dot(d, d) < h2) {
+                    if (wf + wb < cap) {
+                        nbrs[i * cap + cap - 1u - wb] = b;
+                        wb++;
+                    }
+                    nb++;
+                }
+            }
+        }
+    }
+    let total = nf + nb;
+    atomicMax(&status[0], total);
+    if (total > cap) {
+        atomicMax(&status[1], i);
+    }
+    nbr_count[i] = wf | (wb << 16u);
+}

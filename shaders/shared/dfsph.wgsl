@@ -1,0 +1,49 @@
+// Parameters and control block of one DFSPH solver (divergence-free or constant-density).
+// Keep in sync with src/sim/pressure/dfsph.rs (`SolverParams`, `SolverControl`).
+struct SolverParams {
+    min_iterations: u32,
+    max_iterations: u32,
+    // divergence solver: particles with fewer neighbours (fluid + boundary) get no source term
+    neighbour_threshold: u32,
+    // 0: divergence-free solver (error scaled by dt), 1: constant-density solver
+    mode: u32,
+    // stop once the average error (a fraction of rho0) is below this
+    max_error: f32,
+    // cap of the warm-start value kappa_prev * dt_prev^c (c = 1 or 2)
+    warm_start_cap: f32,
+    _pad0: f32,
+    _pad1: f32,
+}
+
+struct SolverControl {
+    iterations: u32,
+    done: u32,
+    error: f32,
+    _pad: u32,
+}
+
+// dt for the divergence solver, dt^2 for the density solver: the power of dt that turns the
+// operator A kappa into the unit of the source term.
+fn solver_scale() -> f32 {
+    if (solver.mode == 0u) {
+        return params.dt;
+    }
+    return params.dt * params.dt;
+}
+
+fn solver_prev_scale() -> f32 {
+    if (solver.mode == 0u) {
+        return params.dt_prev;
+    }
+    return params.dt_prev * params.dt_prev;
+}
+
+// Solver passes stop doing work once the GPU-side convergence check has set `done`.
+var<workgroup> wg_done: u32;
+
+fn solver_is_done(local: u32) -> bool {
+    if (local == 0u) {
+        wg_done = control.done;
+    }
+    return workgroupUniformLoad(&wg_done) != 0u;
+}

@@ -1,0 +1,36 @@
+// Simulation parameters shared by every stage.
+// Keep in sync with src/sim/params.rs (`SimParams`); a test checks the size.
+struct SimParams {
+    n_fluid: u32,
+    n_boundary: u32,
+    dim: u32,
+    nbr_cap: u32,           // neighbour-list slots per fluid particle
+    grid_min: vec4<f32>,    // xyz: lower corner of the neighbour grid (m)
+    grid_dims: vec4<u32>,   // xyz: cells per axis, w: total cells
+    cell_size: f32,         // m, >= support radius
+    h: f32,                 // support radius (m)
+    radius: f32,            // particle radius R (m)
+    rest_density: f32,      // rho0 (kg/m^3)
+    mass: f32,              // fluid particle mass (kg)
+    volume: f32,            // fluid rest volume m / rho0 (m^3)
+    dt: f32,                // this step (s)
+    dt_prev: f32,           // previous step (s), scales the warm start
+    viscosity: f32,         // kinematic viscosity nu (m^2/s)
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
+    gravity: vec4<f32>,     // m/s^2
+    domain_min: vec4<f32>,  // m
+    domain_max: vec4<f32>,  // m
+}
+
+// Threads per workgroup of every per-particle pass; keep in sync with src/gpu/mod.rs (WORKGROUP_SIZE).
+const WG_SIZE: u32 = 128u;
+
+// Count passed to passes that run over another array than the fluid (grid passes, scans).
+struct Count {
+    n: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}

@@ -1,0 +1,123 @@
+//! `smelt bench`: the reference 3D dam break (scenes/bench/dam_break_3d.toml) at several
+//! particle radii, with the figures of the speed goal: ms per step, solver iterations, ms per
+//! solver iteration, neighbour-pass particle updates per second, GPU memory per particle.
+
+use crate::error::Error;
+use crate::gpu::GpuContext;
+use crate::run::{run, RunOptions};
+use crate::scene;
+use crate::sim::MemoryEstimate;
+use std::path::Path;
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BenchRow {
+    pub radius: f64,
+    pub particles: u32,
+    pub boundary_particles: u32,
+    pub steps: u64,
+    pub ms_per_step: f64,
+    pub pressure_iterations: f64,
+    pub divergence_iterations: f64,
+    pub ms_per_solver_iteration: Option<f64>,
+    pub neighbour_updates_per_s: f64,
+    pub bytes_per_particle: u64,
+    pub stage_ms_per_step: std::collections::BTreeMap<String, f64>,
+}
+
+/// Runs the scene once per radius up to `until` seconds of simulated time.
+pub fn dam_break(
+    ctx: &GpuContext,
+    scene_file: &Path,
+    radii: &[f64],
+    until: Option<f64>,
+    out: &Path,
+) -> Result<Vec<BenchRow>, Error> {
+    let mut rows = Vec::new();
+    for &r in radii {
+        let setup = scene::load(scene_file, &[format!("particle_radius={r}")])?;
+        let dir = out.join(format!("r{r}"));
+        let opts = RunOptions {
+            out: dir,
+            until,
+            quiet: true,
+            overrides: vec![format!("particle_radius={r}")],
+            ..Default::default()
+        };
+        let s = run(ctx, &setup, &opts)?;
+        let steps = s.steps.max(1) as f64;
+        let ms_per_step = s.wall_s * 1e3 / steps;
+        let solver_ms: f64 = ["dfsph.density", "dfsph.divergence"]
+            .iter()
+            .filter_map(|k| s.stage_ms.get(*k))
+            .sum();
+        let iterations = (s.mean_pressure_iterations + s.mean_divergence_iterations) * steps;
+        // neighbour passes per step: list build, factor, 2 per iteration, 2 applies, density source, viscosity
+        let passes = 5.0 + 2.0 * (s.mean_pressure_iterations + s.mean_divergence_iterations) + 1.0;
+        let cells: u32 = setup.grid_dims.iter().product();
+        let mem = MemoryEstimate::new(
+            s.fluid_particles as u64,
+            s.boundary_particles as u64,
+            cells as u64,
+            setup.scene.neighbours.capacity,
+        );
+        rows.push(BenchRow {
+            radius: r,
+            particles: s.fluid_particles,
+            boundary_particles: s.boundary_particles,
+            steps: s.steps,
+            ms_per_step,
+            pressure_iterations: s.mean_pressure_iterations,
+            divergence_iterations: s.mean_divergence_iterations,
+            ms_per_solver_iteration: (solver_ms > 0.0).then(|| solver_ms / iterations.max(1.0)),
+            neighbour_updates_per_s: s.fluid_particles as f64 * passes / (ms_per_step * 1e-3),
+            bytes_per_particle: mem.fluid_bytes_per_particle,
+            stage_ms_per_step: s
+                .stage_ms
+                .iter()
+                .map(|(k, v)| (k.clone(), v / steps))
+                .collect(),
+        });
+    }
+    Ok(rows)
+}
+
+/// The rows as a markdown table.
+pub fn table(rows: &[BenchRow], adapter: &str) -> String {
+    let mut t = format!("adapter: {adapter}\n\n");
+    t.push_str("| R (m) | fluid | boundary | steps | ms/step | ms/step/1k | pressure it. | divergence it. | ms/solver it. | nbr updates/s | B/particle |\n");
+    t.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        t.push_str(&format!(
+            "| {} | {} | {} | {} | {:.1} | {:.2} | {:.2} | {:.2} | {} | {:.2e} | {} |\n",
+            r.radius,
+            r.particles,
+            r.boundary_particles,
+            r.steps,
+            r.ms_per_step,
+            r.ms_per_step / (r.particles as f64 / 1000.0),
+            r.pressure_iterations,
+            r.divergence_iterations,
+            r.ms_per_solver_iteration
+                .map_or("n/a".into(), |v| format!("{v:.2}")),
+            r.neighbour_updates_per_s,
+            r.bytes_per_particle
+        ));
+    }
+    if let Some(first) = rows.first() {
+        t.push_str("\nGPU ms per step by stage (timestamp queries):\n\n| R (m) |");
+        for k in first.stage_ms_per_step.keys() {
+            t.push_str(&format!(" {k} |"));
+        }
+        t.push_str("\n|---|");
+        t.push_str(&"---|".repeat(first.stage_ms_per_step.len()));
+        t.push('\n');
+        for r in rows {
+            t.push_str(&format!("| {} |", r.radius));
+            for v in r.stage_ms_per_step.values() {
+                t.push_str(&format!(" {v:.2} |"));
+            }
+            t.push('\n');
+        }
+    }
+    t
+}

@@ -1,0 +1,93 @@
+//! Error types, one enum per layer. `anyhow` is used only in `main.rs` and the tests.
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// A scene file (or a `--set` override) that cannot be run as written.
+#[derive(Debug, Error)]
+pub enum SceneError {
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    /// TOML syntax, an unknown key or a wrong type; `message` names the key and line.
+    #[error("{file}: {message}")]
+    Parse { file: PathBuf, message: String },
+    /// A value that parses but is not usable.
+    #[error("{file}: key `{key}`: {reason}")]
+    Invalid {
+        file: PathBuf,
+        key: String,
+        reason: String,
+    },
+    #[error("--set {assignment}: {reason}")]
+    Override { assignment: String, reason: String },
+}
+
+/// Adapter, device or resource problems.
+#[derive(Debug, Error)]
+pub enum GpuError {
+    #[error("no graphics adapter found{hint}")]
+    NoAdapter { hint: String },
+    #[error("cannot open device on {adapter}: {reason}")]
+    Device { adapter: String, reason: String },
+    #[error(
+        "{what} needs {needed} but the adapter {adapter} allows {limit} ({limit_name}); {hint}"
+    )]
+    Limit {
+        what: String,
+        needed: u64,
+        limit: u64,
+        limit_name: &'static str,
+        adapter: String,
+        hint: String,
+    },
+    #[error("reading results back from the GPU failed: {0}")]
+    Readback(String),
+    #[error("shader {0}: {1}")]
+    Shader(String, String),
+}
+
+/// A run that stopped because the simulation became invalid.
+#[derive(Debug, Error)]
+pub enum SimError {
+    #[error("unstable at step {step} (t = {time:.6} s): {diagnosis}")]
+    Unstable {
+        step: u64,
+        time: f64,
+        diagnosis: String,
+    },
+}
+
+/// Files the run writes.
+#[derive(Debug, Error)]
+pub enum OutputError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {reason}")]
+    Checkpoint { path: PathBuf, reason: String },
+}
+
+impl OutputError {
+    pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> OutputError {
+        let path = path.into();
+        move |source| OutputError::Io { path, source }
+    }
+}
+
+/// Any error of the library, for callers that handle them alike.
+#[derive(Debug, Error)]
+pub enum Error {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}

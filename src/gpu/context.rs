@@ -1,0 +1,159 @@
+//! Adapter choice with a software fallback, and the device opened with the adapter's own limits.
+
+use crate::error::GpuError;
+
+/// Which adapter to run on (`--adapter`, or the environment variable `SMELT_ADAPTER`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Default)]
+pub enum AdapterChoice {
+    /// A real GPU if there is one, else the software adapter (with a notice).
+    #[default]
+    Auto,
+    /// A real GPU only.
+    Gpu,
+    /// The software adapter only (Mesa lavapipe / llvmpipe).
+    Software,
+}
+
+impl AdapterChoice {
+    /// `auto` unless `SMELT_ADAPTER` says otherwise.
+    pub fn from_env() -> Result<AdapterChoice, GpuError> {
+        match std::env::var("SMELT_ADAPTER").ok().as_deref() {
+            None | Some("") | Some("auto") => Ok(AdapterChoice::Auto),
+            Some("gpu") => Ok(AdapterChoice::Gpu),
+            Some("software") => Ok(AdapterChoice::Software),
+            Some(other) => Err(GpuError::NoAdapter {
+                hint: format!(": SMELT_ADAPTER={other} is not one of auto, gpu, software"),
+            }),
+        }
+    }
+}
+
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    pub limits: wgpu::Limits,
+    /// Timestamp queries are available: per-stage GPU times.
+    pub timestamps: bool,
+}
+
+const INSTALL_HINT: &str = "; install a Vulkan driver for your GPU, or the software adapter \
+     (Debian/Ubuntu: apt-get install mesa-vulkan-drivers)";
+
+fn instance() -> wgpu::Instance {
+    wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+}
+
+/// All adapters wgpu can see, with their limits.
+pub fn list_adapters() -> Vec<wgpu::Adapter> {
+    pollster::block_on(instance().enumerate_adapters(wgpu::Backends::all()))
+}
+
+fn is_software(info: &wgpu::AdapterInfo) -> bool {
+    info.device_type == wgpu::DeviceType::Cpu
+}
+
+/// Lower is better: discrete, integrated, virtual, other, software; Vulkan before the rest.
+fn rank(info: &wgpu::AdapterInfo) -> (u32, u32) {
+    let kind = match info.device_type {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Other => 3,
+        wgpu::DeviceType::Cpu => 4,
+    };
+    let backend = if info.backend == wgpu::Backend::Vulkan {
+        0
+    } else {
+        1
+    };
+    (kind, backend)
+}
+
+impl GpuContext {
+    pub fn new(choice: AdapterChoice) -> Result<GpuContext, GpuError> {
+        let mut adapters: Vec<wgpu::Adapter> = list_adapters()
+            .into_iter()
+            .filter(|a| match choice {
+                AdapterChoice::Auto => true,
+                AdapterChoice::Gpu => !is_software(&a.get_info()),
+                AdapterChoice::Software => is_software(&a.get_info()),
+            })
+            .collect();
+        adapters.sort_by_key(|a| rank(&a.get_info()));
+        let Some(adapter) = adapters.into_iter().next() else {
+            let what = match choice {
+                AdapterChoice::Auto => "",
+                AdapterChoice::Gpu => " (asked for a GPU)",
+                AdapterChoice::Software => " (asked for the software adapter)",
+            };
+            return Err(GpuError::NoAdapter {
+                hint: format!("{what}{INSTALL_HINT}"),
+            });
+        };
+        let info = adapter.get_info();
+        if choice == AdapterChoice::Auto && is_software(&info) {
+            eprintln!(
+                "smelt: no GPU found, running on the software adapter {} (slower)",
+                info.name
+            );
+        }
+        let limits = adapter.limits();
+        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let features = if timestamps {
+            wgpu::Features::TIMESTAMP_QUERY
+        } else {
+            wgpu::Features::empty()
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("smelt"),
+            required_features: features,
+            required_limits: limits.clone(),
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::Device {
+            adapter: info.name.clone(),
+            reason: e.to_string(),
+        })?;
+        Ok(GpuContext {
+            device,
+            queue,
+            info,
+            limits,
+            timestamps,
+        })
+    }
+
+    /// "name (backend, type)", for logs and run.json.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({:?}, {:?})",
+            self.info.name, self.info.backend, self.info.device_type
+        )
+    }
+
+    /// Fails with a message naming the limit when a buffer of `bytes` does not fit.
+    pub fn check_storage(&self, what: &str, bytes: u64, hint: &str) -> Result<(), GpuError> {
+        let limit =
+            (self.limits.max_storage_buffer_binding_size as u64).min(self.limits.max_buffer_size);
+        if bytes > limit {
+            return Err(GpuError::Limit {
+                what: what.into(),
+                needed: bytes,
+                limit,
+                limit_name: "max_storage_buffer_binding_size",
+                adapter: self.info.name.clone(),
+                hint: hint.into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Blocks until all submitted work is done.
+    pub fn wait(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Readback(e.to_string()))
+    }
+}

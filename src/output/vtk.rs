@@ -1,0 +1,128 @@
+//! Particle frames for ParaView: VTK XML PolyData (.vtp, raw appended little-endian data) with
+//! one vertex per particle, and a .pvd collection that carries the simulated times.
+
+use super::write_atomic;
+use crate::error::OutputError;
+use crate::sim::FrameData;
+use std::path::Path;
+
+/// Writes one frame with the point fields id, velocity (m/s), density (kg/m^3), pressure (Pa).
+pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
+    let n = frame.pos.len();
+    let mut appended: Vec<u8> = Vec::new();
+    let mut arrays = Vec::new();
+    let mut push = |name: &str, ty: &str, comps: usize, data: &[u8], point: bool| {
+        let offset = appended.len();
+        appended.extend_from_slice(&(data.len() as u32).to_le_bytes());
+        appended.extend_from_slice(data);
+        arrays.push((name.to_string(), ty.to_string(), comps, offset, point));
+    };
+    push(
+        "points",
+        "Float32",
+        3,
+        bytemuck::cast_slice(&frame.pos),
+        false,
+    );
+    let conn: Vec<i32> = (0..n as i32).collect();
+    let offs: Vec<i32> = (1..=n as i32).collect();
+    push(
+        "connectivity",
+        "Int32",
+        1,
+        bytemuck::cast_slice(&conn),
+        false,
+    );
+    push("offsets", "Int32", 1, bytemuck::cast_slice(&offs), false);
+    push("id", "UInt32", 1, bytemuck::cast_slice(&frame.ids), true);
+    push(
+        "velocity",
+        "Float32",
+        3,
+        bytemuck::cast_slice(&frame.vel),
+        true,
+    );
+    push(
+        "density",
+        "Float32",
+        1,
+        bytemuck::cast_slice(&frame.rho),
+        true,
+    );
+    push(
+        "pressure",
+        "Float32",
+        1,
+        bytemuck::cast_slice(&frame.pressure),
+        true,
+    );
+    let array = |a: &(String, String, usize, usize, bool)| {
+        format!(
+            "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{}\"/>\n",
+            a.1, a.0, a.2, a.3
+        )
+    };
+    let mut xml = String::new();
+    xml.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n");
+    xml.push_str(&format!("  <PolyData>\n    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"));
+    xml.push_str("      <PointData>\n");
+    for a in arrays.iter().filter(|a| a.4) {
+        xml.push_str(&array(a));
+    }
+    xml.push_str("      </PointData>\n      <Points>\n");
+    xml.push_str(&array(&arrays[0]));
+    xml.push_str("      </Points>\n      <Verts>\n");
+    xml.push_str(&array(&arrays[1]));
+    xml.push_str(&array(&arrays[2]));
+    xml.push_str(
+        "      </Verts>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n_",
+    );
+    let mut bytes = xml.into_bytes();
+    bytes.extend_from_slice(&appended);
+    bytes.extend_from_slice(b"\n  </AppendedData>\n</VTKFile>\n");
+    write_atomic(path, &bytes)
+}
+
+/// The collection file listing every frame with its time (s).
+pub fn write_collection(path: &Path, frames: &[(f64, String)]) -> Result<(), OutputError> {
+    let mut xml = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n",
+    );
+    for (t, file) in frames {
+        xml.push_str(&format!(
+            "    <DataSet timestep=\"{t}\" part=\"0\" file=\"{file}\"/>\n"
+        ));
+    }
+    xml.push_str("  </Collection>\n</VTKFile>\n");
+    write_atomic(path, xml.as_bytes())
+}
+
+/// Reads back the points and one scalar point field of a frame written by `write_frame`
+/// (used by tests and tools; only understands this writer's layout).
+pub fn read_frame(path: &Path, field: &str) -> Result<(Vec<[f32; 3]>, Vec<f32>), String> {
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let start = bytes
+        .windows(2)
+        .position(|w| w == b"\n_")
+        .ok_or("no appended data")?
+        + 2;
+    let header = String::from_utf8_lossy(&bytes[..start]);
+    let offset_of = |name: &str| -> Result<usize, String> {
+        let tag = format!("Name=\"{name}\"");
+        let at = header.find(&tag).ok_or(format!("no array {name}"))?;
+        let rest = &header[at..];
+        let o = rest.find("offset=\"").ok_or("no offset")? + 8;
+        let end = rest[o..].find('"').ok_or("bad offset")?;
+        rest[o..o + end]
+            .parse()
+            .map_err(|_| "bad offset".to_string())
+    };
+    let array = |name: &str| -> Result<Vec<f32>, String> {
+        let o = start + offset_of(name)?;
+        let len = u32::from_le_bytes(bytes[o..o + 4].try_into().unwrap()) as usize;
+        Ok(bytemuck::pod_collect_to_vec(&bytes[o + 4..o + 4 + len]))
+    };
+    let pts = array("points")?;
+    let points = pts.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    Ok((points, array(field)?))
+}

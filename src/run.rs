@@ -1,0 +1,376 @@
+//! The run loop shared by `smelt run`, the benchmarks and the tests: steps, stats.csv rows,
+//! probes and frames at output times, checkpoints, resume, and the final run.json.
+
+use crate::error::{Error, OutputError};
+use crate::gpu::GpuContext;
+use crate::output::{
+    checkpoint,
+    csv::{num, CsvFile},
+    probes, vtk, write_atomic,
+};
+use crate::scene::Setup;
+use crate::sim::stats::StepReport;
+use crate::sim::{MemoryEstimate, Simulation};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    pub out: PathBuf,
+    /// End time instead of the scene's (s).
+    pub until: Option<f64>,
+    pub resume: bool,
+    /// No progress output.
+    pub quiet: bool,
+    /// The `--set` assignments, recorded in run.json.
+    pub overrides: Vec<String>,
+}
+
+/// What a finished (or stopped) run reports.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RunSummary {
+    pub status: String,
+    pub diagnosis: Option<String>,
+    pub steps: u64,
+    pub time: f64,
+    pub wall_s: f64,
+    pub fluid_particles: u32,
+    pub boundary_particles: u32,
+    pub mean_pressure_iterations: f64,
+    pub mean_divergence_iterations: f64,
+    pub stage_ms: std::collections::BTreeMap<String, f64>,
+}
+
+pub const STATS_HEADER: &[&str] = &[
+    "step",
+    "time_s",
+    "dt_s",
+    "particles",
+    "kinetic_energy_J",
+    "density_error_avg_percent",
+    "density_error_max_percent",
+    "divergence_error_percent",
+    "pressure_iterations",
+    "divergence_iterations",
+    "volume_m3",
+    "v_max_m_s",
+    "wall_ms",
+];
+
+fn stats_row(r: &StepReport) -> Vec<String> {
+    vec![
+        r.step.to_string(),
+        num(r.time),
+        num(r.dt),
+        r.particles.to_string(),
+        num(r.kinetic_energy),
+        num(100.0 * r.density_error),
+        num(100.0 * r.density_error_max),
+        num(100.0 * r.divergence_error),
+        r.pressure_iterations.to_string(),
+        r.divergence_iterations.to_string(),
+        num(r.volume),
+        num(r.v_max),
+        format!("{:.3}", r.wall_ms),
+    ]
+}
+
+/// FNV-1a of the resolved scene without its end time: what a checkpoint must match.
+pub fn fingerprint(setup: &Setup) -> String {
+    let mut scene = setup.scene.clone();
+    scene.end_time = 0.0;
+    let text = serde_json::to_string(&scene).expect("scene serialises");
+    let mut h: u64 = 0xcbf29ce484222325;
+    for b in text.bytes() {
+        h = (h ^ b as u64).wrapping_mul(0x100000001b3);
+    }
+    format!("{h:016x}")
+}
+
+struct Outputs {
+    stats: CsvFile,
+    probes: CsvFile,
+    frames: Vec<(f64, String)>,
+    next_output: u64,
+}
+
+pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSummary, Error> {
+    let out = &opts.out;
+    let frames_dir = out.join("frames");
+    std::fs::create_dir_all(&frames_dir).map_err(OutputError::io(&frames_dir))?;
+    let mut sim = Simulation::new(ctx, setup)?;
+    let end = opts.until.unwrap_or(setup.scene.end_time);
+    let interval = setup.scene.output.interval;
+    let frame_every = setup.scene.output.frame_every as u64;
+    let probe_header: Vec<String> = std::iter::once("time_s".to_string())
+        .chain(setup.scene.probes.iter().map(|p| p.name().to_string()))
+        .collect();
+    let stats_header: Vec<String> = STATS_HEADER.iter().map(|s| s.to_string()).collect();
+    let ck_path = out.join("checkpoint.bin");
+    let mut wall_before = 0.0;
+    let mut o = if opts.resume {
+        let (header, state) = checkpoint::read(&ck_path)?;
+        if header.fingerprint != fingerprint(setup) || header.particles != sim.fluid.n {
+            return Err(OutputError::Checkpoint {
+                path: ck_path,
+                reason: "was written for a different scene (or different --set values); run without --resume".into(),
+            }
+            .into());
+        }
+        sim.restore_state(&state, header.step, header.time, header.dt, header.dt_prev);
+        sim.timer.totals_ms = header.stage_ms.clone();
+        wall_before = header.wall_s;
+        Outputs {
+            stats: CsvFile::open(
+                &out.join("stats.csv"),
+                &stats_header,
+                Some(header.stats_rows),
+            )?,
+            probes: CsvFile::open(
+                &out.join("probes.csv"),
+                &probe_header,
+                Some(header.probe_rows),
+            )?,
+            frames: header.frames,
+            next_output: header.next_output,
+        }
+    } else {
+        let mut o = Outputs {
+            stats: CsvFile::open(&out.join("stats.csv"), &stats_header, None)?,
+            probes: CsvFile::open(&out.join("probes.csv"), &probe_header, None)?,
+            frames: Vec::new(),
+            next_output: 0,
+        };
+        sim.prepare()?;
+        output_time(&mut sim, setup, &mut o, &frames_dir, frame_every)?;
+        o
+    };
+    let started = Instant::now();
+    let progress = Progress::new(opts.quiet);
+    let (mut iters_p, mut iters_v, mut steps_run) = (0u64, 0u64, 0u64);
+    let mut failure = None;
+    while sim.time < end - 1e-12 {
+        let report = match sim.step() {
+            Ok(r) => r,
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        };
+        steps_run += 1;
+        iters_p += report.pressure_iterations as u64;
+        iters_v += report.divergence_iterations as u64;
+        o.stats.row(&stats_row(&report))?;
+        if sim.time >= o.next_output as f64 * interval - 1e-12 {
+            output_time(&mut sim, setup, &mut o, &frames_dir, frame_every)?;
+        }
+        if sim.step % setup.scene.output.checkpoint_every == 0 {
+            write_checkpoint(
+                &mut sim,
+                setup,
+                &mut o,
+                &ck_path,
+                wall_before + started.elapsed().as_secs_f64(),
+            )?;
+        }
+        progress.update(&report, end, steps_run, started);
+    }
+    progress.finish();
+    let wall = wall_before + started.elapsed().as_secs_f64();
+    let (status, diagnosis) = match &failure {
+        None => {
+            if o.frames.last().is_none_or(|(t, _)| *t < sim.time - 1e-12)
+                && frame_every > 0
+                && o.probes.rows > 0
+            {
+                // the end time falls between output times: write the final state too
+                output_time(&mut sim, setup, &mut o, &frames_dir, frame_every)?;
+            }
+            write_checkpoint(&mut sim, setup, &mut o, &ck_path, wall)?;
+            ("completed".to_string(), None)
+        }
+        Some(e) => {
+            // keep the last good state: the start of the failed step
+            let frame = sim.read_frame(true)?;
+            vtk::write_frame(&frames_dir.join("last_good.vtp"), &frame)?;
+            o.stats.flush()?;
+            o.probes.flush()?;
+            ("unstable".to_string(), Some(e.to_string()))
+        }
+    };
+    let n = steps_run.max(1) as f64;
+    let summary = RunSummary {
+        status,
+        diagnosis,
+        steps: sim.step,
+        time: sim.time,
+        wall_s: wall,
+        fluid_particles: sim.fluid.n,
+        boundary_particles: sim.boundary.n,
+        mean_pressure_iterations: iters_p as f64 / n,
+        mean_divergence_iterations: iters_v as f64 / n,
+        stage_ms: sim.timer.totals_ms.clone(),
+    };
+    write_run_json(ctx, setup, opts, &summary, &out.join("run.json"))?;
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(summary),
+    }
+}
+
+fn output_time(
+    sim: &mut Simulation,
+    setup: &Setup,
+    o: &mut Outputs,
+    frames_dir: &Path,
+    frame_every: u64,
+) -> Result<(), Error> {
+    let frame = sim.read_frame(false)?;
+    let values = probes::evaluate(setup, &frame);
+    let row: Vec<String> = std::iter::once(num(frame.time))
+        .chain(values.into_iter().map(num))
+        .collect();
+    o.probes.row(&row)?;
+    if frame_every > 0 && o.next_output % frame_every == 0 {
+        let name = format!("frame_{:05}.vtp", o.frames.len());
+        vtk::write_frame(&frames_dir.join(&name), &frame)?;
+        o.frames.push((frame.time, name));
+        vtk::write_collection(&frames_dir.join("frames.pvd"), &o.frames)?;
+    }
+    o.stats.flush()?;
+    o.probes.flush()?;
+    o.next_output += 1;
+    // skip output times a long step jumped over
+    let interval = setup.scene.output.interval;
+    while (o.next_output as f64) * interval < frame.time - 1e-12 {
+        o.next_output += 1;
+    }
+    Ok(())
+}
+
+fn write_checkpoint(
+    sim: &mut Simulation,
+    setup: &Setup,
+    o: &mut Outputs,
+    path: &Path,
+    wall_s: f64,
+) -> Result<(), Error> {
+    o.stats.flush()?;
+    o.probes.flush()?;
+    let state = sim.save_state()?;
+    let header = checkpoint::Header {
+        fingerprint: fingerprint(setup),
+        particles: sim.fluid.n,
+        step: sim.step,
+        time: sim.time,
+        dt: sim.dt,
+        dt_prev: sim.dt_prev,
+        stats_rows: o.stats.rows,
+        probe_rows: o.probes.rows,
+        next_output: o.next_output,
+        frames: o.frames.clone(),
+        stage_ms: sim.timer.totals_ms.clone(),
+        wall_s,
+    };
+    checkpoint::write(path, &header, &state)?;
+    Ok(())
+}
+
+fn write_run_json(
+    ctx: &GpuContext,
+    setup: &Setup,
+    opts: &RunOptions,
+    s: &RunSummary,
+    path: &Path,
+) -> Result<(), Error> {
+    let cells: u32 = setup.grid_dims.iter().product();
+    let memory = MemoryEstimate::new(
+        s.fluid_particles as u64,
+        s.boundary_particles as u64,
+        cells as u64,
+        setup.scene.neighbours.capacity,
+    );
+    let per_step: std::collections::BTreeMap<&String, f64> = s
+        .stage_ms
+        .iter()
+        .map(|(k, v)| (k, v / s.steps.max(1) as f64))
+        .collect();
+    let json = serde_json::json!({
+        "scene_file": setup.file,
+        "adapter": {
+            "name": ctx.info.name,
+            "backend": format!("{:?}", ctx.info.backend),
+            "device_type": format!("{:?}", ctx.info.device_type),
+            "driver": ctx.info.driver,
+            "driver_info": ctx.info.driver_info,
+            "timestamps": ctx.timestamps,
+        },
+        "overrides": opts.overrides,
+        "resumed": opts.resume,
+        "summary": s,
+        "stage_ms_per_step": per_step,
+        "memory": memory,
+        "derived": {
+            "support_radius_m": setup.h,
+            "particle_mass_kg": setup.mass,
+            "rest_density_kg_m3": setup.rest_density,
+            "grid_cells": setup.grid_dims,
+        },
+        "scene": setup.scene,
+    });
+    write_atomic(
+        path,
+        serde_json::to_string_pretty(&json)
+            .expect("json")
+            .as_bytes(),
+    )?;
+    Ok(())
+}
+
+/// Progress on stderr: a line redrawn in place on a terminal, a plain line every 10 s otherwise.
+struct Progress {
+    quiet: bool,
+    tty: bool,
+    last: std::cell::Cell<Instant>,
+}
+
+impl Progress {
+    fn new(quiet: bool) -> Progress {
+        Progress {
+            quiet,
+            tty: std::io::stderr().is_terminal(),
+            last: std::cell::Cell::new(Instant::now()),
+        }
+    }
+
+    fn update(&self, r: &StepReport, end: f64, steps: u64, started: Instant) {
+        let every = if self.tty { 0.2 } else { 10.0 };
+        if self.quiet || self.last.get().elapsed().as_secs_f64() < every {
+            return;
+        }
+        self.last.set(Instant::now());
+        let elapsed = started.elapsed().as_secs_f64();
+        let rate = steps as f64 / elapsed.max(1e-9);
+        let eta = if r.time > 0.0 {
+            elapsed / (r.time.min(end)) * (end - r.time).max(0.0)
+        } else {
+            0.0
+        };
+        let line = format!(
+            "t {:.4}/{:.4} s  step {}  dt {:.2e} s  iter {}+{}  {:.1} steps/s  ETA {:.0} s",
+            r.time, end, r.step, r.dt, r.divergence_iterations, r.pressure_iterations, rate, eta
+        );
+        if self.tty {
+            eprint!("\r{line}   ");
+        } else {
+            eprintln!("{line}");
+        }
+    }
+
+    fn finish(&self) {
+        if self.tty && !self.quiet {
+            eprintln!();
+        }
+    }
+}

@@ -1,0 +1,537 @@
+//! Scenes: the TOML schema, loading with `--set` overrides, validation with errors that name
+//! file, key and reason, and the resolved setup (particles sampled, derived quantities).
+
+pub mod sampling;
+pub mod schema;
+
+use crate::error::SceneError;
+use glam::DVec3;
+pub use schema::*;
+use std::path::{Path, PathBuf};
+
+/// A fluid body's particles: ids `start..end` (ids are the initial particle order).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BodyRange {
+    pub name: String,
+    pub start: u32,
+    pub end: u32,
+}
+
+/// A scene with everything derived that the simulation needs.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    pub file: PathBuf,
+    pub scene: Scene,
+    pub dim: u32,
+    pub radius: f64,
+    /// Support radius h = 4R (m).
+    pub h: f64,
+    /// Rest density rho0 of the fluid (kg/m^3).
+    pub rest_density: f64,
+    /// Fluid particle mass rho0 (2R)^d (kg).
+    pub mass: f64,
+    /// Kinematic viscosity mu / rho0 (m^2/s).
+    pub kinematic_viscosity: f64,
+    pub gravity: DVec3,
+    pub domain_min: DVec3,
+    pub domain_max: DVec3,
+    pub fluid_positions: Vec<DVec3>,
+    pub fluid_velocities: Vec<DVec3>,
+    pub bodies: Vec<BodyRange>,
+    pub boundary_positions: Vec<DVec3>,
+    /// Neighbour grid: cells of size h over the domain.
+    pub grid_dims: [u32; 3],
+}
+
+/// The built-in water: rho0 = 1000 kg/m^3, mu = 1.0e-3 Pa s.
+pub fn water() -> Material {
+    Material {
+        density: 1000.0,
+        viscosity: 1.0e-3,
+    }
+}
+
+/// Reads a scene file, applies `--set KEY=VALUE` overrides in order and validates the result.
+pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
+    let text = std::fs::read_to_string(file).map_err(|source| SceneError::Read {
+        file: file.to_path_buf(),
+        source,
+    })?;
+    let mut scene: Scene = toml::from_str(&text).map_err(|e| SceneError::Parse {
+        file: file.to_path_buf(),
+        message: one_line(&e.to_string()),
+    })?;
+    if !overrides.is_empty() {
+        let mut table: toml::Table = toml::from_str(&text).expect("parsed above");
+        for assignment in overrides {
+            apply_override(&mut table, assignment)?;
+            scene =
+                toml::Value::Table(table.clone())
+                    .try_into()
+                    .map_err(|e: toml::de::Error| SceneError::Override {
+                        assignment: assignment.clone(),
+                        reason: one_line(e.message()),
+                    })?;
+        }
+    }
+    if scene.name.is_empty() {
+        scene.name = file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+    }
+    resolve(file, scene)
+}
+
+/// toml's messages span several lines (source excerpt with a caret); keep them readable in one.
+fn one_line(msg: &str) -> String {
+    msg.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && *l != "|")
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Sets the value at a dotted path (`time.cfl_factor`, `fluid.0.velocity`); the value is TOML
+/// (`0.016`, `[1, 0, 0]`, `"water"`), a bare word counts as a string.
+fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), SceneError> {
+    let err = |reason: String| SceneError::Override {
+        assignment: assignment.into(),
+        reason,
+    };
+    let (key, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| err("expected KEY=VALUE".into()))?;
+    let (key, raw) = (key.trim(), raw.trim());
+    let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+        Ok(mut t) => t.remove("v").expect("key v"),
+        Err(_) => toml::Value::String(raw.to_string()),
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(err(format!("`{key}` is not a dotted key path")));
+    }
+    let mut root = toml::Value::Table(std::mem::take(table));
+    let result = set_path(&mut root, &parts, value).map_err(err);
+    if let toml::Value::Table(t) = root {
+        *table = t;
+    }
+    result
+}
+
+/// Walks tables by key and lists by index (`fluid.0`), creating missing tables.
+fn set_path(node: &mut toml::Value, parts: &[&str], value: toml::Value) -> Result<(), String> {
+    let Some((first, rest)) = parts.split_first() else {
+        *node = value;
+        return Ok(());
+    };
+    match node {
+        toml::Value::Table(t) => {
+            let child = t
+                .entry(first.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            set_path(child, rest, value)
+        }
+        toml::Value::Array(items) => {
+            let len = items.len();
+            let index: usize = first
+                .parse()
+                .map_err(|_| format!("a list must be indexed by number, not `{first}`"))?;
+            let child = items
+                .get_mut(index)
+                .ok_or_else(|| format!("the list has {len} entries, no index {index}"))?;
+            set_path(child, rest, value)
+        }
+        _ => Err(format!("cannot descend into a value at `{first}`")),
+    }
+}
+
+struct Check<'a> {
+    file: &'a Path,
+}
+
+impl Check<'_> {
+    fn fail<T>(&self, key: impl Into<String>, reason: impl Into<String>) -> Result<T, SceneError> {
+        Err(SceneError::Invalid {
+            file: self.file.to_path_buf(),
+            key: key.into(),
+            reason: reason.into(),
+        })
+    }
+
+    fn positive(&self, key: &str, v: f64) -> Result<(), SceneError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            self.fail(key, format!("must be a positive number (got {v})"))
+        }
+    }
+
+    fn vector(&self, key: &str, v: &[f64], dim: u32) -> Result<DVec3, SceneError> {
+        if v.len() != dim as usize {
+            return self.fail(
+                key,
+                format!("needs {dim} components in a {dim}D scene (got {})", v.len()),
+            );
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return self.fail(key, "components must be finite numbers");
+        }
+        Ok(sampling::vec(v))
+    }
+
+    fn inside(
+        &self,
+        key: &str,
+        lo: DVec3,
+        hi: DVec3,
+        dmin: DVec3,
+        dmax: DVec3,
+        dim: u32,
+    ) -> Result<(), SceneError> {
+        let n = dim as usize;
+        let out = (0..n).any(|a| lo[a] < dmin[a] - 1e-9 || hi[a] > dmax[a] + 1e-9);
+        if out {
+            let f = |v: DVec3| format!("{:?}", &v.to_array()[..n]);
+            return self.fail(
+                key,
+                format!(
+                    "body spans {} .. {}, outside the domain {} .. {}",
+                    f(lo),
+                    f(hi),
+                    f(dmin),
+                    f(dmax)
+                ),
+            );
+        }
+        Ok(())
+    }
+}
+
+fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
+    let c = Check { file };
+    let dim = scene.dimension;
+    if dim != 2 && dim != 3 {
+        return c.fail("dimension", format!("must be 2 or 3 (got {dim})"));
+    }
+    c.positive("particle_radius", scene.particle_radius)?;
+    if !(scene.end_time.is_finite() && scene.end_time >= 0.0) {
+        return c.fail(
+            "end_time",
+            format!(
+                "must be a non-negative number of seconds (got {})",
+                scene.end_time
+            ),
+        );
+    }
+    let radius = scene.particle_radius;
+    let h = 4.0 * radius;
+    let gravity = match &scene.gravity {
+        Some(g) => c.vector("gravity", g, dim)?,
+        None => DVec3::new(0.0, -9.81, 0.0),
+    };
+    let dmin = c.vector("domain.min", &scene.domain.min, dim)?;
+    let dmax = c.vector("domain.max", &scene.domain.max, dim)?;
+    for a in 0..dim as usize {
+        if dmax[a] - dmin[a] < 2.0 * h {
+            return c.fail(
+                "domain.max",
+                "must exceed domain.min by at least two support radii (8R) on every axis",
+            );
+        }
+    }
+    scene.materials.entry("water".into()).or_insert_with(water);
+    for (name, m) in &scene.materials {
+        c.positive(&format!("materials.{name}.density"), m.density)?;
+        if !(m.viscosity.is_finite() && m.viscosity >= 0.0) {
+            return c.fail(
+                format!("materials.{name}.viscosity"),
+                format!("must be >= 0 Pa s (got {})", m.viscosity),
+            );
+        }
+    }
+    if scene.fluids.is_empty() {
+        return c.fail("fluid", "the scene has no [[fluid]] body");
+    }
+    let mut fluid_positions = Vec::new();
+    let mut fluid_velocities = Vec::new();
+    let mut bodies = Vec::new();
+    let mut material: Option<(String, Material)> = None;
+    for (i, body) in scene.fluids.iter_mut().enumerate() {
+        let key = format!("fluid[{i}]");
+        if body.name.is_empty() {
+            body.name = format!("fluid{i}");
+        }
+        let Some(m) = scene.materials.get(&body.material) else {
+            return c.fail(
+                format!("{key}.material"),
+                format!("no material named `{}`", body.material),
+            );
+        };
+        match &material {
+            Some((first, fm)) if fm.density != m.density || fm.viscosity != m.viscosity => {
+                return c.fail(
+                    format!("{key}.material"),
+                    format!("all fluid bodies must share one material in this version (`{first}` and `{}`)", body.material),
+                );
+            }
+            None => material = Some((body.material.clone(), m.clone())),
+            _ => {}
+        }
+        let (lo, hi) = fluid_bounds(&c, &key, &body.shape, dim)?;
+        c.inside(&format!("{key}.shape"), lo, hi, dmin, dmax, dim)?;
+        let v = match &body.velocity {
+            Some(v) => c.vector(&format!("{key}.velocity"), v, dim)?,
+            None => DVec3::ZERO,
+        };
+        let pts = sampling::sample_fluid(&body.shape, dim, radius);
+        if pts.is_empty() {
+            return c.fail(
+                format!("{key}.shape"),
+                format!("holds no particle at particle_radius = {radius} m"),
+            );
+        }
+        let start = fluid_positions.len() as u32;
+        fluid_velocities.extend(std::iter::repeat(v).take(pts.len()));
+        fluid_positions.extend(pts);
+        bodies.push(BodyRange {
+            name: body.name.clone(),
+            start,
+            end: fluid_positions.len() as u32,
+        });
+    }
+    let (_, material) = material.expect("at least one fluid");
+    let mut boundary_positions = Vec::new();
+    for (i, body) in scene.boundaries.iter_mut().enumerate() {
+        let key = format!("boundary[{i}]");
+        if body.name.is_empty() {
+            body.name = format!("boundary{i}");
+        }
+        let spacing = body.spacing.unwrap_or(2.0 * radius);
+        c.positive(&format!("{key}.spacing"), spacing)?;
+        if spacing > h {
+            return c.fail(
+                format!("{key}.spacing"),
+                format!("{spacing} m leaves gaps wider than the support radius {h} m"),
+            );
+        }
+        let offset = body.offset.unwrap_or(1.2 * radius);
+        if !(offset.is_finite() && (0.0..h).contains(&offset)) {
+            return c.fail(
+                format!("{key}.offset"),
+                format!("must be >= 0 and below the support radius {h} m (got {offset})"),
+            );
+        }
+        boundary_bounds(&c, &key, &body.shape, dim)?;
+        let pts = sampling::sample_boundary(&body.shape, dim, spacing, offset);
+        let (lo, hi) = pts
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(a, b), p| {
+                (a.min(*p), b.max(*p))
+            });
+        c.inside(&format!("{key}.shape"), lo, hi, dmin, dmax, dim)?;
+        boundary_positions.extend(pts);
+    }
+    let p = &scene.pressure;
+    c.positive("pressure.density_error_percent", p.density_error_percent)?;
+    c.positive(
+        "pressure.divergence_error_percent",
+        p.divergence_error_percent,
+    )?;
+    if p.max_iterations == 0 || p.min_iterations > p.max_iterations {
+        return c.fail(
+            "pressure.max_iterations",
+            "must be at least 1 and at least min_iterations",
+        );
+    }
+    if p.divergence_max_iterations == 0 {
+        return c.fail("pressure.divergence_max_iterations", "must be at least 1");
+    }
+    let t = &scene.time;
+    c.positive("time.cfl_factor", t.cfl_factor)?;
+    c.positive("time.dt_min", t.dt_min)?;
+    c.positive("time.dt_max", t.dt_max)?;
+    c.positive("time.dt_initial", t.dt_initial)?;
+    if t.dt_min > t.dt_max {
+        return c.fail(
+            "time.dt_min",
+            format!("{} s is above time.dt_max = {} s", t.dt_min, t.dt_max),
+        );
+    }
+    let cap = scene.neighbours.capacity;
+    if !(8..=4096).contains(&cap) {
+        return c.fail(
+            "neighbours.capacity",
+            format!("must be between 8 and 4096 (got {cap})"),
+        );
+    }
+    c.positive("output.interval", scene.output.interval)?;
+    if scene.output.checkpoint_every == 0 {
+        return c.fail("output.checkpoint_every", "must be at least 1 step");
+    }
+    let mut names = std::collections::HashSet::new();
+    for (i, probe) in scene.probes.iter().enumerate() {
+        let key = format!("probe[{i}]");
+        let name = probe.name();
+        if name.is_empty() || name == "time" || name.contains([',', '"', '\n']) {
+            return c.fail(
+                format!("{key}.name"),
+                format!("`{name}` is not a usable column name"),
+            );
+        }
+        if !names.insert(name.to_string()) {
+            return c.fail(
+                format!("{key}.name"),
+                format!("`{name}` is used by another probe"),
+            );
+        }
+        let body = match probe {
+            Probe::Extent { body, axis, .. } => {
+                if dim == 2 && *axis == Axis::Z {
+                    return c.fail(format!("{key}.axis"), "a 2D scene has no z axis");
+                }
+                body
+            }
+            Probe::Total { body, .. } => body,
+            Probe::Field { point, .. } => {
+                c.vector(&format!("{key}.point"), point, dim)?;
+                &None
+            }
+        };
+        if let Some(b) = body {
+            if !bodies.iter().any(|r| &r.name == b) {
+                return c.fail(format!("{key}.body"), format!("no fluid body named `{b}`"));
+            }
+        }
+    }
+    let cells = |a: usize| (((dmax[a] - dmin[a]) / h).ceil() as u32).max(1);
+    let grid_dims = [cells(0), cells(1), if dim == 3 { cells(2) } else { 1 }];
+    Ok(Setup {
+        file: file.to_path_buf(),
+        dim,
+        radius,
+        h,
+        rest_density: material.density,
+        mass: material.density * (2.0 * radius).powi(dim as i32),
+        kinematic_viscosity: material.viscosity / material.density,
+        gravity,
+        domain_min: dmin,
+        domain_max: dmax,
+        fluid_positions,
+        fluid_velocities,
+        bodies,
+        boundary_positions,
+        grid_dims,
+        scene,
+    })
+}
+
+fn fluid_bounds(
+    c: &Check,
+    key: &str,
+    shape: &FluidShape,
+    dim: u32,
+) -> Result<(DVec3, DVec3), SceneError> {
+    match shape {
+        FluidShape::Box { min, max } => {
+            let lo = c.vector(&format!("{key}.shape.min"), min, dim)?;
+            let hi = c.vector(&format!("{key}.shape.max"), max, dim)?;
+            if (0..dim as usize).any(|a| hi[a] <= lo[a]) {
+                return c.fail(
+                    format!("{key}.shape.max"),
+                    "must be above shape.min on every axis",
+                );
+            }
+            Ok((lo, hi))
+        }
+        FluidShape::Sphere { center, radius } => {
+            let p = c.vector(&format!("{key}.shape.center"), center, dim)?;
+            c.positive(&format!("{key}.shape.radius"), *radius)?;
+            let r = DVec3::new(*radius, *radius, if dim == 3 { *radius } else { 0.0 });
+            Ok((p - r, p + r))
+        }
+        FluidShape::Cylinder { base, axis, radius } => {
+            cylinder_bounds(c, key, base, axis, *radius, dim)
+        }
+    }
+}
+
+fn boundary_bounds(
+    c: &Check,
+    key: &str,
+    shape: &BoundaryShape,
+    dim: u32,
+) -> Result<(DVec3, DVec3), SceneError> {
+    match shape {
+        BoundaryShape::Box { min, max, .. } => fluid_bounds(
+            c,
+            key,
+            &FluidShape::Box {
+                min: min.clone(),
+                max: max.clone(),
+            },
+            dim,
+        ),
+        BoundaryShape::Sphere { center, radius, .. } => fluid_bounds(
+            c,
+            key,
+            &FluidShape::Sphere {
+                center: center.clone(),
+                radius: *radius,
+            },
+            dim,
+        ),
+        BoundaryShape::Plane {
+            point,
+            normal,
+            size,
+        } => {
+            let p = c.vector(&format!("{key}.shape.point"), point, dim)?;
+            let n = c.vector(&format!("{key}.shape.normal"), normal, dim)?;
+            if n.length() < 1e-12 {
+                return c.fail(format!("{key}.shape.normal"), "must not be zero");
+            }
+            if size.len() != dim as usize - 1 {
+                return c.fail(
+                    format!("{key}.shape.size"),
+                    format!("needs {} value(s) in a {dim}D scene", dim - 1),
+                );
+            }
+            for s in size {
+                c.positive(&format!("{key}.shape.size"), *s)?;
+            }
+            let half = size.iter().cloned().fold(0.0, f64::max) * 0.5;
+            let e = DVec3::new(half, half, if dim == 3 { half } else { 0.0 });
+            Ok((p - e, p + e))
+        }
+        BoundaryShape::Cylinder {
+            base, axis, radius, ..
+        } => {
+            if dim == 2 {
+                return c.fail(
+                    format!("{key}.shape"),
+                    "a cylinder wall needs a 3D scene; use two planes in 2D",
+                );
+            }
+            cylinder_bounds(c, key, base, axis, *radius, dim)
+        }
+    }
+}
+
+fn cylinder_bounds(
+    c: &Check,
+    key: &str,
+    base: &[f64],
+    axis: &[f64],
+    radius: f64,
+    dim: u32,
+) -> Result<(DVec3, DVec3), SceneError> {
+    let b = c.vector(&format!("{key}.shape.base"), base, dim)?;
+    let a = c.vector(&format!("{key}.shape.axis"), axis, dim)?;
+    if a.length() < 1e-12 {
+        return c.fail(format!("{key}.shape.axis"), "must not be zero");
+    }
+    c.positive(&format!("{key}.shape.radius"), radius)?;
+    let r = DVec3::new(radius, radius, if dim == 3 { radius } else { 0.0 });
+    Ok((b.min(b + a) - r, b.max(b + a) + r))
+}

@@ -1,0 +1,372 @@
+//! The scene file format (TOML). Every field states its SI unit and default; unknown keys are
+//! rejected with their name and line. Vectors are written with as many components as the
+//! scene's dimension (`[x, y]` in 2D, `[x, y, z]` in 3D).
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A whole scene: one case or paper figure.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Case name, written to run.json. Default: the file name without extension.
+    #[serde(default)]
+    pub name: String,
+    /// Free text: what the case shows and where its reference comes from. Default: empty.
+    #[serde(default)]
+    pub description: String,
+    /// Spatial dimension, 2 or 3. Required.
+    pub dimension: u32,
+    /// Particle radius R (m). Fluid particles sit on a lattice of spacing 2R; the support
+    /// radius is h = 4R. Required.
+    pub particle_radius: f64,
+    /// Simulated time at which the run ends (s). Required.
+    pub end_time: f64,
+    /// Gravitational acceleration (m/s^2). Default: 9.81 m/s^2 along -y.
+    #[serde(default)]
+    pub gravity: Option<Vec<f64>>,
+    /// The simulated region; a particle that leaves it stops the run. Required.
+    pub domain: Domain,
+    /// Named materials, referenced by bodies. `water` is always defined
+    /// (density 1000 kg/m^3, viscosity 1.0e-3 Pa s) unless the scene redefines it.
+    #[serde(default)]
+    pub materials: BTreeMap<String, Material>,
+    /// Fluid bodies, filled with particles at spacing 2R. At least one.
+    #[serde(default, rename = "fluid")]
+    pub fluids: Vec<FluidBody>,
+    /// Static rigid walls, sampled with Akinci 2012 boundary particles.
+    #[serde(default, rename = "boundary")]
+    pub boundaries: Vec<BoundaryBody>,
+    /// Pressure solver settings (DFSPH).
+    #[serde(default)]
+    pub pressure: Pressure,
+    /// Viscosity model. Default: none.
+    #[serde(default)]
+    pub viscosity: Viscosity,
+    /// Time step control.
+    #[serde(default)]
+    pub time: TimeStep,
+    /// Neighbour search settings.
+    #[serde(default)]
+    pub neighbours: Neighbours,
+    /// What the run writes and how often.
+    #[serde(default)]
+    pub output: Output,
+    /// Named measurements written to probes.csv at every output time.
+    #[serde(default, rename = "probe")]
+    pub probes: Vec<Probe>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower corner (m). Required.
+    pub min: Vec<f64>,
+    /// Upper corner (m). Required.
+    pub max: Vec<f64>,
+}
+
+/// A material. Constant properties in this version; tables over temperature come with heat.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Rest density rho0 (kg/m^3). Required.
+    pub density: f64,
+    /// Dynamic viscosity mu (Pa s). Default: 0.
+    #[serde(default)]
+    pub viscosity: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBody {
+    /// Body name, used by probes. Default: `fluid<index>`.
+    #[serde(default)]
+    pub name: String,
+    /// The region filled with fluid. Required.
+    pub shape: FluidShape,
+    /// Material name. Default: `water`.
+    #[serde(default = "default_material")]
+    pub material: String,
+    /// Initial velocity (m/s). Default: zero.
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+}
+
+fn default_material() -> String {
+    "water".into()
+}
+
+/// Regions a fluid body fills. In 2D, a sphere is a disc and a cylinder its axial section.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FluidShape {
+    /// Axis-aligned box from `min` to `max` (m).
+    Box { min: Vec<f64>, max: Vec<f64> },
+    /// Ball of `radius` (m) around `center` (m).
+    Sphere { center: Vec<f64>, radius: f64 },
+    /// Cylinder from `base` (m) along `axis` (m, its length is the height), of `radius` (m).
+    Cylinder {
+        base: Vec<f64>,
+        axis: Vec<f64>,
+        radius: f64,
+    },
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundaryBody {
+    /// Body name. Default: `boundary<index>`.
+    #[serde(default)]
+    pub name: String,
+    /// The wall surface. Required.
+    pub shape: BoundaryShape,
+    /// Distance between boundary particles on the surface (m). Default: 2R.
+    #[serde(default)]
+    pub spacing: Option<f64>,
+    /// How far behind the wall surface (away from the fluid) the particle layer sits (m).
+    /// Default: 1.2 R, calibrated so that a resting fluid lattice whose first particles are R
+    /// in front of the wall has rest density there (within 1.5 % in 2D and 3D).
+    #[serde(default)]
+    pub offset: Option<f64>,
+}
+
+/// Wall surfaces, sampled with one layer of boundary particles.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum BoundaryShape {
+    /// The faces of an axis-aligned box from `min` to `max` (m). `inside = true` (default): a
+    /// tank, the fluid is inside; false: an obstacle. `open_top = true` leaves out the face at
+    /// max y (default false).
+    Box {
+        min: Vec<f64>,
+        max: Vec<f64>,
+        #[serde(default = "yes")]
+        inside: bool,
+        #[serde(default)]
+        open_top: bool,
+    },
+    /// A rectangle (a segment in 2D) centred at `point` (m) with normal `normal` pointing
+    /// towards the fluid, of side lengths `size` (m; one value in 2D, two in 3D).
+    Plane {
+        point: Vec<f64>,
+        normal: Vec<f64>,
+        size: Vec<f64>,
+    },
+    /// Sphere surface (a circle in 2D) of `radius` (m) around `center` (m); `inside = false`
+    /// (default): an obstacle, true: a spherical container.
+    Sphere {
+        center: Vec<f64>,
+        radius: f64,
+        #[serde(default)]
+        inside: bool,
+    },
+    /// Cylinder mantle from `base` along `axis` (m) of `radius` (m); `caps` closes both ends
+    /// (default false); `inside = true` (default): a pipe or crucible, false: a rod. 3D only.
+    Cylinder {
+        base: Vec<f64>,
+        axis: Vec<f64>,
+        radius: f64,
+        #[serde(default)]
+        caps: bool,
+        #[serde(default = "yes")]
+        inside: bool,
+    },
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// DFSPH (Bender & Koschier 2017) settings. Errors are averages over the fluid, in percent.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Pressure {
+    /// Constant-density solver: stop below this average density error (% of rho0). Default 0.05.
+    pub density_error_percent: f64,
+    /// Divergence-free solver: stop below this average error of dt D rho / Dt (% of rho0). Default 0.1.
+    pub divergence_error_percent: f64,
+    /// Constant-density solver: at least this many iterations. Default 2.
+    pub min_iterations: u32,
+    /// Constant-density solver: at most this many iterations. Default 100.
+    pub max_iterations: u32,
+    /// Run the divergence-free solver. Default true.
+    pub divergence_solver: bool,
+    /// Divergence-free solver: at most this many iterations (at least 1 runs). Default 100.
+    pub divergence_max_iterations: u32,
+}
+
+impl Default for Pressure {
+    fn default() -> Self {
+        Pressure {
+            density_error_percent: 0.05,
+            divergence_error_percent: 0.1,
+            min_iterations: 2,
+            max_iterations: 100,
+            divergence_solver: true,
+            divergence_max_iterations: 100,
+        }
+    }
+}
+
+/// Viscosity model; its coefficient is the material's dynamic viscosity.
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Viscosity {
+    /// `none` (default) or `monaghan2005` (explicit SPH Laplacian).
+    pub method: ViscosityMethod,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscosityMethod {
+    #[default]
+    None,
+    Monaghan2005,
+}
+
+/// CFL time step: dt = clamp(cfl_factor * 0.4 * 2R / v_max, dt_min, dt_max).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimeStep {
+    /// Multiplies the CFL bound 0.4 * 2R / v_max. Default 0.5.
+    pub cfl_factor: f64,
+    /// Smallest time step (s); a step that needs less stops the run as unstable. Default 1e-5.
+    pub dt_min: f64,
+    /// Largest time step (s). Default 5e-3.
+    pub dt_max: f64,
+    /// First time step (s). Default 1e-3 (clamped to [dt_min, dt_max]).
+    pub dt_initial: f64,
+}
+
+impl Default for TimeStep {
+    fn default() -> Self {
+        TimeStep {
+            cfl_factor: 0.5,
+            dt_min: 1e-5,
+            dt_max: 5e-3,
+            dt_initial: 1e-3,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Neighbours {
+    /// Neighbour-list slots per fluid particle (fluid + boundary neighbours). Default 64.
+    pub capacity: u32,
+}
+
+impl Default for Neighbours {
+    fn default() -> Self {
+        Neighbours { capacity: 64 }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Simulated time between output times (s): a probes.csv row each, a frame every
+    /// `frame_every`-th. Default 0.02.
+    pub interval: f64,
+    /// Write a VTK frame every this many output times; 0 writes none. Default 1.
+    pub frame_every: u32,
+    /// Write a checkpoint every this many steps (and always at the end). Default 500.
+    pub checkpoint_every: u64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            interval: 0.02,
+            frame_every: 1,
+            checkpoint_every: 500,
+        }
+    }
+}
+
+/// A named measurement, one column of probes.csv.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Probe {
+    /// The largest (`end = "max"`, default) or smallest coordinate along `axis` (x, y or z) of
+    /// the particles of fluid body `body` (default: all fluid) (m). The dam-break front.
+    Extent {
+        name: String,
+        #[serde(default)]
+        body: Option<String>,
+        axis: Axis,
+        #[serde(default)]
+        end: End,
+    },
+    /// A field interpolated at `point` (m) with the SPH kernel (Shepard-normalised):
+    /// pressure (Pa), density (kg/m^3), speed (m/s) or velocity_x/y/z (m/s); NaN where no
+    /// particle is within h.
+    Field {
+        name: String,
+        field: ProbeField,
+        point: Vec<f64>,
+    },
+    /// A sum over the particles of `body` (default: all fluid): volume (m^3, sum of m/rho)
+    /// or kinetic_energy (J).
+    Total {
+        name: String,
+        #[serde(default)]
+        body: Option<String>,
+        quantity: Quantity,
+    },
+}
+
+impl Probe {
+    pub fn name(&self) -> &str {
+        match self {
+            Probe::Extent { name, .. } | Probe::Field { name, .. } | Probe::Total { name, .. } => {
+                name
+            }
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum End {
+    #[default]
+    Max,
+    Min,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ProbeField {
+    Pressure,
+    Density,
+    Speed,
+    VelocityX,
+    VelocityY,
+    VelocityZ,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    Volume,
+    KineticEnergy,
+}

@@ -1,0 +1,2 @@
+//! Rigid boundaries.
+pub mod akinci2012;

@@ -1,0 +1,12 @@
+//! The simulation: particle state, neighbour grid, and the step schedule built from the scene.
+
+pub mod boundary;
+pub mod grid;
+pub mod params;
+pub mod pressure;
+pub mod state;
+pub mod stats;
+pub mod step;
+pub mod viscosity;
+
+pub use step::{FrameData, MemoryEstimate, Simulation};

@@ -1,0 +1,46 @@
+//! Host mirrors of the WGSL structs in shaders/shared/params.wgsl.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Keep in sync with `SimParams` in shaders/shared/params.wgsl (a test checks the size).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct SimParams {
+    pub n_fluid: u32,
+    pub n_boundary: u32,
+    pub dim: u32,
+    pub nbr_cap: u32,
+    pub grid_min: [f32; 4],
+    pub grid_dims: [u32; 4],
+    pub cell_size: f32,
+    pub h: f32,
+    pub radius: f32,
+    pub rest_density: f32,
+    pub mass: f32,
+    pub volume: f32,
+    pub dt: f32,
+    pub dt_prev: f32,
+    pub viscosity: f32,
+    pub _pad: [f32; 3],
+    pub gravity: [f32; 4],
+    pub domain_min: [f32; 4],
+    pub domain_max: [f32; 4],
+}
+
+/// Keep in sync with `Count` in shaders/shared/params.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Count {
+    pub n: u32,
+    pub _pad: [u32; 3],
+}
+
+impl Count {
+    pub fn new(n: u32) -> Count {
+        Count { n, _pad: [0; 3] }
+    }
+}
+
+pub(crate) fn vec4(v: glam::DVec3, w: f32) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, w]
+}

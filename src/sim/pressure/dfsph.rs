@@ -1,0 +1,321 @@
+//! Divergence-free SPH (DFSPH): Bender & Koschier, "Divergence-free SPH for incompressible and
+//! viscous fluids", IEEE TVCG 23(3), 2017, doi 10.1109/TVCG.2016.2578335 (Alg. 2 and 3), in the
+//! kappa form of SPlisHSPlasH 2.16 (../shared/REFERENCE-SPLISHSPLASH.md section 3).
+//!
+//! Both solvers are Jacobi iterations that stay on the GPU: per iteration one pass computes the
+//! pressure acceleration from kappa (dfsph_pressure_accel.wgsl), one updates kappa and each
+//! workgroup's error share (dfsph_jacobi.wgsl), and a one-workgroup pass sums the error and
+//! decides convergence (dfsph_check.wgsl). Passes after convergence return at once, so the host
+//! records a chunk of iterations and reads back one 16-byte control block per chunk.
+//! CPU reference: src/cpu/dfsph.rs.
+
+use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
+use crate::sim::grid::NeighbourLists;
+use crate::sim::state::FluidState;
+use bytemuck::{Pod, Zeroable};
+
+/// Keep in sync with `SolverParams` in shaders/shared/dfsph.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct SolverParams {
+    pub min_iterations: u32,
+    pub max_iterations: u32,
+    pub neighbour_threshold: u32,
+    pub mode: u32,
+    pub max_error: f32,
+    pub warm_start_cap: f32,
+    pub _pad: [f32; 2],
+}
+
+/// Keep in sync with `SolverControl` in shaders/shared/dfsph.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct SolverControl {
+    pub iterations: u32,
+    pub done: u32,
+    /// Average error of the last iteration, a fraction of rho0.
+    pub error: f32,
+    pub _pad: u32,
+}
+
+/// Which of the two solvers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Solver {
+    Divergence,
+    Density,
+}
+
+/// Bind groups of one solver (its own kappa buffer and control block).
+struct SolverBindings {
+    accel: wgpu::BindGroup,
+    jacobi: wgpu::BindGroup,
+    check: wgpu::BindGroup,
+    apply: wgpu::BindGroup,
+    control: wgpu::Buffer,
+    params: wgpu::Buffer,
+    max_iterations: u32,
+}
+
+pub struct Dfsph {
+    factor: wgpu::ComputePipeline,
+    source: wgpu::ComputePipeline,
+    accel: wgpu::ComputePipeline,
+    jacobi: wgpu::ComputePipeline,
+    check: wgpu::ComputePipeline,
+    apply: wgpu::ComputePipeline,
+    factor_bg: wgpu::BindGroup,
+    source_bg: wgpu::BindGroup,
+    divergence: SolverBindings,
+    density: SolverBindings,
+    n: u32,
+    _partials: wgpu::Buffer,
+}
+
+/// Settings of both solvers, from the scene.
+pub struct DfsphSettings {
+    pub divergence: SolverParams,
+    pub density: SolverParams,
+}
+
+impl DfsphSettings {
+    pub fn from_scene(p: &crate::scene::Pressure, dim: u32) -> DfsphSettings {
+        DfsphSettings {
+            divergence: SolverParams {
+                min_iterations: 1,
+                max_iterations: p.divergence_max_iterations,
+                neighbour_threshold: if dim == 3 { 20 } else { 7 },
+                mode: 0,
+                max_error: (p.divergence_error_percent / 100.0) as f32,
+                // a disabled divergence solver keeps kappa_v at zero
+                warm_start_cap: if p.divergence_solver { 0.5 } else { 0.0 },
+                _pad: [0.0; 2],
+            },
+            density: SolverParams {
+                min_iterations: p.min_iterations,
+                max_iterations: p.max_iterations,
+                neighbour_threshold: 0,
+                mode: 1,
+                max_error: (p.density_error_percent / 100.0) as f32,
+                warm_start_cap: 2.5e-4,
+                _pad: [0.0; 2],
+            },
+        }
+    }
+}
+
+impl Dfsph {
+    pub fn new(
+        ctx: &GpuContext,
+        params: &wgpu::Buffer,
+        fluid: &FluidState,
+        lists: &NeighbourLists,
+        bpos: &wgpu::Buffer,
+        settings: &DfsphSettings,
+    ) -> Dfsph {
+        let factor = shaders::pipeline(ctx, "dfsph_factor", "main");
+        let source = shaders::pipeline(ctx, "dfsph_source", "main");
+        let accel = shaders::pipeline(ctx, "dfsph_pressure_accel", "main");
+        let jacobi = shaders::pipeline(ctx, "dfsph_jacobi", "main");
+        let check = shaders::pipeline(ctx, "dfsph_check", "main");
+        let apply = shaders::pipeline(ctx, "dfsph_apply", "main");
+        let partials = buffers::storage_zeroed(ctx, "dfsph.partials", groups(fluid.n) as u64 * 4);
+        let solver = |which: &str, sp: &SolverParams, kappa: &wgpu::Buffer| {
+            let uniform = buffers::uniform(ctx, &format!("dfsph.{which}.params"), sp);
+            let control = buffers::storage(
+                ctx,
+                &format!("dfsph.{which}.control"),
+                &[SolverControl::default()],
+            );
+            SolverBindings {
+                accel: buffers::bind(
+                    ctx,
+                    &accel,
+                    "dfsph_pressure_accel",
+                    &[
+                        (0, params),
+                        (2, &fluid.pos.main),
+                        (3, kappa),
+                        (4, bpos),
+                        (5, &lists.nbrs),
+                        (6, &lists.nbr_count),
+                        (7, &control),
+                        (8, &fluid.accel),
+                    ],
+                ),
+                jacobi: buffers::bind(
+                    ctx,
+                    &jacobi,
+                    "dfsph_jacobi",
+                    &[
+                        (0, params),
+                        (1, &uniform),
+                        (2, &fluid.pos.main),
+                        (3, &fluid.accel),
+                        (4, bpos),
+                        (5, &lists.nbrs),
+                        (6, &lists.nbr_count),
+                        (7, &control),
+                        (8, &fluid.source),
+                        (9, &fluid.alpha),
+                        (10, kappa),
+                        (11, &partials),
+                    ],
+                ),
+                check: buffers::bind(
+                    ctx,
+                    &check,
+                    "dfsph_check",
+                    &[(0, params), (1, &uniform), (2, &partials), (3, &control)],
+                ),
+                apply: buffers::bind(
+                    ctx,
+                    &apply,
+                    "dfsph_apply",
+                    &[
+                        (0, params),
+                        (1, &fluid.pos.main),
+                        (2, kappa),
+                        (3, bpos),
+                        (4, &lists.nbrs),
+                        (5, &lists.nbr_count),
+                        (6, &fluid.vel.main),
+                    ],
+                ),
+                control,
+                params: uniform,
+                max_iterations: sp.max_iterations,
+            }
+        };
+        let divergence = solver("divergence", &settings.divergence, &fluid.kappa_v.main);
+        let density = solver("density", &settings.density, &fluid.kappa.main);
+        let factor_bg = buffers::bind(
+            ctx,
+            &factor,
+            "dfsph_factor",
+            &[
+                (0, params),
+                (1, &divergence.params),
+                (2, &fluid.pos.main),
+                (3, &fluid.vel.main),
+                (4, bpos),
+                (5, &lists.nbrs),
+                (6, &lists.nbr_count),
+                (7, &fluid.rho),
+                (8, &fluid.alpha),
+                (9, &fluid.source),
+                (10, &fluid.kappa_v.main),
+                (11, &divergence.control),
+            ],
+        );
+        let source_bg = buffers::bind(
+            ctx,
+            &source,
+            "dfsph_source",
+            &[
+                (0, params),
+                (1, &density.params),
+                (2, &fluid.pos.main),
+                (3, &fluid.vel.main),
+                (4, bpos),
+                (5, &lists.nbrs),
+                (6, &lists.nbr_count),
+                (7, &fluid.rho),
+                (8, &fluid.source),
+                (9, &fluid.kappa.main),
+                (10, &density.control),
+            ],
+        );
+        Dfsph {
+            factor,
+            source,
+            accel,
+            jacobi,
+            check,
+            apply,
+            factor_bg,
+            source_bg,
+            divergence,
+            density,
+            n: fluid.n,
+            _partials: partials,
+        }
+    }
+
+    fn bindings(&self, which: Solver) -> &SolverBindings {
+        match which {
+            Solver::Divergence => &self.divergence,
+            Solver::Density => &self.density,
+        }
+    }
+
+    pub fn control(&self, which: Solver) -> &wgpu::Buffer {
+        &self.bindings(which).control
+    }
+
+    pub fn max_iterations(&self, which: Solver) -> u32 {
+        self.bindings(which).max_iterations
+    }
+
+    /// Density, alpha, and the divergence solver's source and warm start.
+    pub fn encode_factor(&self, encoder: &mut wgpu::CommandEncoder, timer: &mut StageTimer) {
+        let mut pass = timer.pass(encoder, "dfsph.factor");
+        pass.set_pipeline(&self.factor);
+        pass.set_bind_group(0, &self.factor_bg, &[]);
+        pass.dispatch_workgroups(groups(self.n), 1, 1);
+    }
+
+    /// The constant-density solver's source (predicted density) and warm start.
+    pub fn encode_density_source(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timer: &mut StageTimer,
+    ) {
+        let mut pass = timer.pass(encoder, "dfsph.density");
+        pass.set_pipeline(&self.source);
+        pass.set_bind_group(0, &self.source_bg, &[]);
+        pass.dispatch_workgroups(groups(self.n), 1, 1);
+    }
+
+    /// `count` Jacobi iterations (no-ops once converged).
+    pub fn encode_iterations(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timer: &mut StageTimer,
+        which: Solver,
+        count: u32,
+    ) {
+        let b = self.bindings(which);
+        let mut pass = timer.pass(encoder, stage_label(which));
+        for _ in 0..count {
+            pass.set_pipeline(&self.accel);
+            pass.set_bind_group(0, &b.accel, &[]);
+            pass.dispatch_workgroups(groups(self.n), 1, 1);
+            pass.set_pipeline(&self.jacobi);
+            pass.set_bind_group(0, &b.jacobi, &[]);
+            pass.dispatch_workgroups(groups(self.n), 1, 1);
+            pass.set_pipeline(&self.check);
+            pass.set_bind_group(0, &b.check, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+    }
+
+    /// v += dt a with the final kappa of the solver.
+    pub fn encode_apply(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timer: &mut StageTimer,
+        which: Solver,
+    ) {
+        let mut pass = timer.pass(encoder, stage_label(which));
+        pass.set_pipeline(&self.apply);
+        pass.set_bind_group(0, &self.bindings(which).apply, &[]);
+        pass.dispatch_workgroups(groups(self.n), 1, 1);
+    }
+}
+
+fn stage_label(which: Solver) -> &'static str {
+    match which {
+        Solver::Divergence => "dfsph.divergence",
+        Solver::Density => "dfsph.density",
+    }
+}

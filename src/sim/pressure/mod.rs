@@ -1,0 +1,2 @@
+//! Pressure solvers.
+pub mod dfsph;

@@ -1,0 +1,85 @@
+//! Particle state: struct-of-arrays GPU buffers. Fluid arrays are in the order of the last
+//! neighbour sort; `ids` maps each slot to the particle's initial index.
+
+use crate::gpu::{buffers, GpuContext};
+
+/// A per-particle array that lives across steps and is permuted by the neighbour sort,
+/// with the scratch buffer the sort scatters into (which then holds the previous order).
+pub struct Persistent {
+    pub name: &'static str,
+    pub main: wgpu::Buffer,
+    pub sorted: wgpu::Buffer,
+    /// Bytes per particle: 16 (vec4) or 4 (u32 / f32).
+    pub stride: u64,
+}
+
+impl Persistent {
+    fn new(ctx: &GpuContext, name: &'static str, bytes: &[u8], stride: u64) -> Persistent {
+        let n = bytes.len() as u64;
+        let main = buffers::storage(ctx, name, bytes);
+        let sorted = buffers::storage_zeroed(ctx, &format!("{name} (sorted)"), n);
+        Persistent {
+            name,
+            main,
+            sorted,
+            stride,
+        }
+    }
+}
+
+/// Fluid particles.
+pub struct FluidState {
+    pub n: u32,
+    /// xyz position (m), w unused.
+    pub pos: Persistent,
+    /// xyz velocity (m/s), w unused.
+    pub vel: Persistent,
+    /// Initial index of the particle in each slot.
+    pub ids: Persistent,
+    /// Constant-density solver unknown kappa = p / rho^2 (rho0 units, m^2/s^2), warm start.
+    pub kappa: Persistent,
+    /// Divergence-free solver unknown, warm start.
+    pub kappa_v: Persistent,
+    /// Density (kg/m^3) at the start of the step.
+    pub rho: wgpu::Buffer,
+    /// DFSPH factor alpha_i.
+    pub alpha: wgpu::Buffer,
+    /// Source term of the running DFSPH solver.
+    pub source: wgpu::Buffer,
+    /// Scratch acceleration (pressure acceleration inside solvers, non-pressure forces between).
+    pub accel: wgpu::Buffer,
+}
+
+impl FluidState {
+    pub fn new(
+        ctx: &GpuContext,
+        pos: &[[f32; 4]],
+        vel: &[[f32; 4]],
+        ids: &[u32],
+        kappa: &[f32],
+        kappa_v: &[f32],
+    ) -> FluidState {
+        let n = pos.len() as u32;
+        let scalar = |name: &str| buffers::storage_zeroed(ctx, name, n as u64 * 4);
+        FluidState {
+            n,
+            pos: Persistent::new(ctx, "fluid.pos", bytemuck::cast_slice(pos), 16),
+            vel: Persistent::new(ctx, "fluid.vel", bytemuck::cast_slice(vel), 16),
+            ids: Persistent::new(ctx, "fluid.ids", bytemuck::cast_slice(ids), 4),
+            kappa: Persistent::new(ctx, "fluid.kappa", bytemuck::cast_slice(kappa), 4),
+            kappa_v: Persistent::new(ctx, "fluid.kappa_v", bytemuck::cast_slice(kappa_v), 4),
+            rho: scalar("fluid.rho"),
+            alpha: scalar("fluid.alpha"),
+            source: scalar("fluid.source"),
+            accel: buffers::storage_zeroed(ctx, "fluid.accel", n as u64 * 16),
+        }
+    }
+
+    /// The arrays the neighbour sort permutes.
+    pub fn persistent(&self) -> [&Persistent; 5] {
+        [&self.pos, &self.vel, &self.ids, &self.kappa, &self.kappa_v]
+    }
+
+    /// Bytes of fluid state per particle, without the neighbour list and grid.
+    pub const BYTES_PER_PARTICLE: u64 = 2 * (16 + 16 + 4 + 4 + 4) + 4 + 4 + 4 + 16;
+}

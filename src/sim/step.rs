@@ -1,0 +1,627 @@
+//! One time step (operator splitting, ../shared/DESIGN.md "The step"), every stage a compute
+//! pass on resident buffers:
+//! 1. neighbour grid: counting sort of the fluid, neighbour lists
+//! 2. density, DFSPH factor, divergence source            (dfsph.factor)
+//! 3. divergence-free solve; non-pressure forces; v* = v + dt (g + a)
+//! 4. constant-density solve
+//! 5. advect (symplectic Euler) with the statistics reduction; CFL time step for the next step
+//! The host reads back a 16-byte control block per solver chunk and 32 bytes of statistics per step.
+
+use super::boundary::akinci2012::Akinci2012Boundary;
+use super::grid::{CellGrid, GridPipelines, NeighbourLists};
+use super::params::{vec4, SimParams};
+use super::pressure::dfsph::{Dfsph, DfsphSettings, Solver, SolverControl};
+use super::state::FluidState;
+use super::stats::{GpuStats, StepReport};
+use super::viscosity::monaghan2005::Monaghan2005Viscosity;
+use crate::error::{GpuError, SimError};
+use crate::gpu::buffers::{self, cast_vec, Readback};
+use crate::gpu::{groups, shaders, timing::StageTimer, GpuContext};
+use crate::scene::{Setup, ViscosityMethod};
+use std::time::Instant;
+
+/// GPU memory the simulation allocates.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct MemoryEstimate {
+    pub fluid_bytes_per_particle: u64,
+    pub fluid_bytes: u64,
+    pub boundary_bytes: u64,
+    pub grid_bytes: u64,
+    pub total_bytes: u64,
+}
+
+impl MemoryEstimate {
+    pub fn new(n_fluid: u64, n_boundary: u64, cells: u64, capacity: u32) -> MemoryEstimate {
+        let per = FluidState::BYTES_PER_PARTICLE
+            + NeighbourLists::bytes_per_particle(capacity)
+            + CellGrid::BYTES_PER_PARTICLE
+            + 2;
+        let fluid = per * n_fluid;
+        let boundary = 16 * n_boundary;
+        let grid =
+            2 * 4 * (cells + 1) + 4 * (cells + 1).div_ceil(super::grid::SCAN_BLOCK as u64) * 2;
+        MemoryEstimate {
+            fluid_bytes_per_particle: per,
+            fluid_bytes: fluid,
+            boundary_bytes: boundary,
+            grid_bytes: grid,
+            total_bytes: fluid + boundary + grid,
+        }
+    }
+}
+
+/// Particle fields read back for output, in id order.
+#[derive(Clone, Debug, Default)]
+pub struct FrameData {
+    pub time: f64,
+    pub ids: Vec<u32>,
+    pub pos: Vec<[f32; 3]>,
+    pub vel: Vec<[f32; 3]>,
+    pub rho: Vec<f32>,
+    /// p = (kappa + kappa_v) rho^2 / rho0 (Pa).
+    pub pressure: Vec<f32>,
+}
+
+/// The persistent per-particle state, for checkpoints (current slot order).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StateArrays {
+    pub pos: Vec<[f32; 4]>,
+    pub vel: Vec<[f32; 4]>,
+    pub ids: Vec<u32>,
+    pub kappa: Vec<f32>,
+    pub kappa_v: Vec<f32>,
+}
+
+pub struct Simulation<'a> {
+    ctx: &'a GpuContext,
+    pub params: SimParams,
+    params_buf: wgpu::Buffer,
+    pub fluid: FluidState,
+    pub boundary: Akinci2012Boundary,
+    grid_pipelines: GridPipelines,
+    fluid_grid: CellGrid,
+    pub lists: NeighbourLists,
+    dfsph: Dfsph,
+    viscosity: Option<Monaghan2005Viscosity>,
+    integrate: (wgpu::ComputePipeline, wgpu::BindGroup),
+    advect: (wgpu::ComputePipeline, wgpu::BindGroup),
+    reduce: (wgpu::ComputePipeline, wgpu::BindGroup),
+    stats: wgpu::Buffer,
+    _stat_partials: wgpu::Buffer,
+    pub timer: StageTimer,
+    readback: Readback,
+    divergence_solver: bool,
+    cfl_factor: f64,
+    dt_min: f64,
+    dt_max: f64,
+    density_tolerance: f64,
+    gravity: f64,
+    /// Completed steps.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Time step of the next step (s).
+    pub dt: f64,
+    /// Time step of the last step (s).
+    pub dt_prev: f64,
+    /// Iterations recorded per chunk before the first readback, from the last step's counts.
+    chunk: [u32; 2],
+}
+
+impl<'a> Simulation<'a> {
+    /// Builds buffers, pipelines and bind groups once; sorts the boundary and computes its volumes.
+    pub fn new(ctx: &'a GpuContext, setup: &Setup) -> Result<Simulation<'a>, GpuError> {
+        let scene = &setup.scene;
+        let n_fluid = setup.fluid_positions.len() as u32;
+        let n_boundary = setup.boundary_positions.len() as u32;
+        let cap = scene.neighbours.capacity;
+        let cells = setup.grid_dims.iter().product::<u32>();
+        check_limits(ctx, setup, n_fluid, n_boundary, cells)?;
+        let h = setup.h as f32;
+        let params = SimParams {
+            n_fluid,
+            n_boundary,
+            dim: setup.dim,
+            nbr_cap: cap,
+            grid_min: vec4(setup.domain_min, 0.0),
+            grid_dims: [
+                setup.grid_dims[0],
+                setup.grid_dims[1],
+                setup.grid_dims[2],
+                cells,
+            ],
+            cell_size: h,
+            h,
+            radius: setup.radius as f32,
+            rest_density: setup.rest_density as f32,
+            mass: setup.mass as f32,
+            volume: (setup.mass / setup.rest_density) as f32,
+            dt: scene.time.dt_initial as f32,
+            dt_prev: scene.time.dt_initial as f32,
+            viscosity: setup.kinematic_viscosity as f32,
+            _pad: [0.0; 3],
+            gravity: vec4(setup.gravity, 0.0),
+            domain_min: vec4(setup.domain_min, 0.0),
+            domain_max: vec4(setup.domain_max, 0.0),
+        };
+        let params_buf = buffers::uniform(ctx, "params", &params);
+        let pos: Vec<[f32; 4]> = setup
+            .fluid_positions
+            .iter()
+            .map(|p| vec4(*p, 0.0))
+            .collect();
+        let vel: Vec<[f32; 4]> = setup
+            .fluid_velocities
+            .iter()
+            .map(|v| vec4(*v, 0.0))
+            .collect();
+        let ids: Vec<u32> = (0..n_fluid).collect();
+        let zeros = vec![0f32; n_fluid as usize];
+        let fluid = FluidState::new(ctx, &pos, &vel, &ids, &zeros, &zeros);
+        let grid_pipelines = GridPipelines::new(ctx);
+        let bpos: Vec<[f32; 4]> = setup
+            .boundary_positions
+            .iter()
+            .map(|p| vec4(*p, 0.0))
+            .collect();
+        let boundary = Akinci2012Boundary::new(ctx, &grid_pipelines, &params_buf, cells, &bpos);
+        let fluid_grid = CellGrid::new(
+            ctx,
+            &grid_pipelines,
+            &params_buf,
+            cells,
+            n_fluid,
+            &fluid.pos.main,
+            &fluid.persistent(),
+        );
+        let lists = NeighbourLists::new(
+            ctx,
+            &grid_pipelines,
+            &params_buf,
+            &fluid,
+            cap,
+            &fluid_grid,
+            &boundary.pos,
+            &boundary.cell_start,
+        );
+        let settings = DfsphSettings::from_scene(&scene.pressure, setup.dim);
+        let dfsph = Dfsph::new(ctx, &params_buf, &fluid, &lists, &boundary.pos, &settings);
+        let viscosity = (scene.viscosity.method == ViscosityMethod::Monaghan2005)
+            .then(|| Monaghan2005Viscosity::new(ctx, &params_buf, &fluid, &lists));
+        let integrate_p = shaders::pipeline(ctx, "integrate_velocity", "main");
+        let integrate_bg = buffers::bind(
+            ctx,
+            &integrate_p,
+            "integrate_velocity",
+            &[(0, &params_buf), (1, &fluid.accel), (2, &fluid.vel.main)],
+        );
+        let stat_partials =
+            buffers::storage_zeroed(ctx, "stats.partials", groups(n_fluid) as u64 * 32);
+        let stats = buffers::storage_zeroed(ctx, "stats", 32);
+        let advect_p = shaders::pipeline(ctx, "advect", "main");
+        let advect_bg = buffers::bind(
+            ctx,
+            &advect_p,
+            "advect",
+            &[
+                (0, &params_buf),
+                (1, &fluid.vel.main),
+                (2, &fluid.rho),
+                (3, &fluid.ids.main),
+                (4, &fluid.pos.main),
+                (5, &stat_partials),
+            ],
+        );
+        let reduce_p = shaders::pipeline(ctx, "stats_reduce", "main");
+        let reduce_bg = buffers::bind(
+            ctx,
+            &reduce_p,
+            "stats_reduce",
+            &[(0, &params_buf), (1, &stat_partials), (2, &stats)],
+        );
+        let t = &scene.time;
+        let dt = t.dt_initial.clamp(t.dt_min, t.dt_max);
+        Ok(Simulation {
+            ctx,
+            params,
+            params_buf,
+            fluid,
+            boundary,
+            grid_pipelines,
+            fluid_grid,
+            lists,
+            dfsph,
+            viscosity,
+            integrate: (integrate_p, integrate_bg),
+            advect: (advect_p, advect_bg),
+            reduce: (reduce_p, reduce_bg),
+            stats,
+            _stat_partials: stat_partials,
+            timer: StageTimer::new(ctx),
+            readback: Readback::new(),
+            divergence_solver: scene.pressure.divergence_solver,
+            cfl_factor: t.cfl_factor,
+            dt_min: t.dt_min,
+            dt_max: t.dt_max,
+            density_tolerance: scene.pressure.density_error_percent / 100.0,
+            gravity: setup.gravity.length(),
+            step: 0,
+            time: 0.0,
+            dt,
+            dt_prev: dt,
+            chunk: [1, scene.pressure.min_iterations.max(1)],
+        })
+    }
+
+    fn encoder(&self) -> wgpu::CommandEncoder {
+        self.ctx.device.create_command_encoder(&Default::default())
+    }
+
+    fn write_params(&mut self) {
+        self.params.dt = self.dt as f32;
+        self.params.dt_prev = self.dt_prev as f32;
+        self.ctx
+            .queue
+            .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
+    }
+
+    /// Sort, neighbour lists and density for the current positions (for output before step 1).
+    pub fn prepare(&mut self) -> Result<(), GpuError> {
+        self.write_params();
+        let mut enc = self.encoder();
+        self.fluid_grid
+            .encode_sort(&mut enc, &self.grid_pipelines, &mut self.timer);
+        self.lists
+            .encode(&mut enc, &self.grid_pipelines, &mut self.timer);
+        self.dfsph.encode_factor(&mut enc, &mut self.timer);
+        self.ctx.queue.submit([enc.finish()]);
+        self.ctx.wait()?;
+        // setup work is not part of the per-stage profile
+        self.timer = StageTimer::new(self.ctx);
+        Ok(())
+    }
+
+    /// Records iterations of a solver into `enc`, then reads its control block back and records
+    /// more chunks until it has converged or reached its iteration limit.
+    fn solve(
+        &mut self,
+        mut enc: wgpu::CommandEncoder,
+        which: Solver,
+    ) -> Result<SolverControl, GpuError> {
+        let slot = (which == Solver::Density) as usize;
+        let max = self.dfsph.max_iterations(which);
+        let mut recorded = self.chunk[slot].clamp(1, max);
+        self.dfsph
+            .encode_iterations(&mut enc, &mut self.timer, which, recorded);
+        loop {
+            let bytes = self
+                .readback
+                .read(self.ctx, enc, &[(self.dfsph.control(which), 16)])?;
+            let control: SolverControl = bytemuck::pod_read_unaligned(&bytes[0]);
+            if control.done != 0 || recorded >= max {
+                self.chunk[slot] = control.iterations.max(1);
+                return Ok(control);
+            }
+            let more = (recorded / 2).clamp(1, max - recorded);
+            enc = self.encoder();
+            self.dfsph
+                .encode_iterations(&mut enc, &mut self.timer, which, more);
+            recorded += more;
+        }
+    }
+
+    /// Advances by one time step. On an unstable state the error names step, quantity and
+    /// particle; the state at the start of this step stays readable with `read_frame(true)`.
+    pub fn step(&mut self) -> Result<StepReport, crate::error::Error> {
+        let start = Instant::now();
+        self.write_params();
+        let dt = self.dt;
+        let mut enc = self.encoder();
+        self.fluid_grid
+            .encode_sort(&mut enc, &self.grid_pipelines, &mut self.timer);
+        self.lists
+            .encode(&mut enc, &self.grid_pipelines, &mut self.timer);
+        self.dfsph.encode_factor(&mut enc, &mut self.timer);
+        let divergence = if self.divergence_solver {
+            let c = self.solve(enc, Solver::Divergence)?;
+            enc = self.encoder();
+            self.dfsph
+                .encode_apply(&mut enc, &mut self.timer, Solver::Divergence);
+            c
+        } else {
+            SolverControl::default()
+        };
+        enc.clear_buffer(&self.fluid.accel, 0, None);
+        if let Some(v) = &self.viscosity {
+            v.encode(&mut enc, &mut self.timer);
+        }
+        {
+            let mut pass = self.timer.pass(&mut enc, "integrate");
+            pass.set_pipeline(&self.integrate.0);
+            pass.set_bind_group(0, &self.integrate.1, &[]);
+            pass.dispatch_workgroups(groups(self.fluid.n), 1, 1);
+        }
+        self.dfsph.encode_density_source(&mut enc, &mut self.timer);
+        let density = self.solve(enc, Solver::Density)?;
+        let mut enc = self.encoder();
+        self.dfsph
+            .encode_apply(&mut enc, &mut self.timer, Solver::Density);
+        {
+            let mut pass = self.timer.pass(&mut enc, "advect");
+            pass.set_pipeline(&self.advect.0);
+            pass.set_bind_group(0, &self.advect.1, &[]);
+            pass.dispatch_workgroups(groups(self.fluid.n), 1, 1);
+            pass.set_pipeline(&self.reduce.0);
+            pass.set_bind_group(0, &self.reduce.1, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        let mut parts = vec![(&self.stats, 32), (&self.lists.status, 8)];
+        let timed = self.timer.resolve(&mut enc);
+        if let Some(t) = timed {
+            parts.push(t);
+        }
+        let bytes = self.readback.read(self.ctx, enc, &parts)?;
+        if timed.is_some() {
+            self.timer.collect(&bytes[2]);
+        }
+        let s: GpuStats = bytemuck::pod_read_unaligned(&bytes[0]);
+        let status: [u32; 2] = bytemuck::pod_read_unaligned(&bytes[1]);
+        self.step += 1;
+        self.time += dt;
+        let report = StepReport {
+            step: self.step,
+            time: self.time,
+            dt,
+            particles: self.fluid.n,
+            kinetic_energy: s.kinetic_energy as f64,
+            density_error: density.error as f64,
+            density_error_max: s.compression_max as f64,
+            divergence_error: divergence.error as f64,
+            pressure_iterations: density.iterations,
+            divergence_iterations: divergence.iterations,
+            volume: s.volume as f64,
+            v_max: (s.speed2_max as f64).sqrt(),
+            wall_ms: 0.0,
+        };
+        self.diagnose(
+            &s,
+            status,
+            &report,
+            density.iterations >= self.dfsph.max_iterations(Solver::Density),
+        )?;
+        // CFL for the next step, with the speed gained from gravity over it
+        let v = report.v_max + self.gravity * dt;
+        let dt_cfl = self.cfl_factor * 0.4 * 2.0 * self.params.radius as f64 / v.max(1e-9);
+        if dt_cfl < self.dt_min {
+            return Err(self.unstable(format!(
+                "CFL condition violated at time.dt_min = {:.3e} s: speed {:.4e} m/s at particle {} needs dt <= {:.3e} s",
+                self.dt_min, report.v_max, s.speed_max_id, dt_cfl
+            )));
+        }
+        self.dt_prev = dt;
+        self.dt = dt_cfl.min(self.dt_max);
+        Ok(StepReport {
+            wall_ms: start.elapsed().as_secs_f64() * 1e3,
+            ..report
+        })
+    }
+
+    fn unstable(&self, diagnosis: String) -> crate::error::Error {
+        SimError::Unstable {
+            step: self.step,
+            time: self.time,
+            diagnosis,
+        }
+        .into()
+    }
+
+    fn diagnose(
+        &mut self,
+        s: &GpuStats,
+        status: [u32; 2],
+        r: &StepReport,
+        at_limit: bool,
+    ) -> Result<(), crate::error::Error> {
+        if status[0] > self.lists.capacity {
+            let id = self.read_id(status[1])?;
+            return Err(self.unstable(format!(
+                "neighbour list overflow: particle {id} has {} neighbours, more than neighbours.capacity = {} \
+                 (strong compression: the run went unstable, or raise the capacity)",
+                status[0], self.lists.capacity
+            )));
+        }
+        if s.bad > 0 {
+            return Err(self.unstable(format!(
+                "{} particle(s) have non-finite position, velocity or density, or left the domain (first: particle {})",
+                s.bad, s.bad_id
+            )));
+        }
+        let diverging = at_limit && r.density_error > (10.0 * self.density_tolerance).max(0.01);
+        if diverging || r.density_error_max > 0.5 {
+            return Err(self.unstable(format!(
+                "density error diverging: average {:.3} % after {} pressure iterations (tolerance {:.3} %), \
+                 largest compression {:.2} % at particle {}",
+                100.0 * r.density_error,
+                r.pressure_iterations,
+                100.0 * self.density_tolerance,
+                100.0 * r.density_error_max,
+                s.compression_max_id
+            )));
+        }
+        Ok(())
+    }
+
+    fn read_id(&mut self, slot: u32) -> Result<u32, GpuError> {
+        let ids: Vec<u32> =
+            self.read_buffer(&self.fluid.ids.main.clone(), self.fluid.n as u64 * 4)?;
+        Ok(ids.get(slot as usize).copied().unwrap_or(u32::MAX))
+    }
+
+    /// The first `bytes` of a buffer as Pod values (tests and diagnostics).
+    pub fn read_buffer<T: bytemuck::Pod>(
+        &mut self,
+        buffer: &wgpu::Buffer,
+        bytes: u64,
+    ) -> Result<Vec<T>, GpuError> {
+        let enc = self.encoder();
+        let b = self.readback.read(self.ctx, enc, &[(buffer, bytes)])?;
+        Ok(cast_vec(&b[0]))
+    }
+
+    /// Reads the fields of the current state, or with `last_good` the state at the start of the
+    /// last step (kept in the sort's scratch buffers), sorted by particle id.
+    pub fn read_frame(&mut self, last_good: bool) -> Result<FrameData, GpuError> {
+        let n = self.fluid.n as u64;
+        let f = &self.fluid;
+        let (pos, vel, ids, kappa, kappa_v) = if last_good {
+            (
+                &f.pos.sorted,
+                &f.vel.sorted,
+                &f.ids.sorted,
+                &f.kappa.sorted,
+                &f.kappa_v.sorted,
+            )
+        } else {
+            (
+                &f.pos.main,
+                &f.vel.main,
+                &f.ids.main,
+                &f.kappa.main,
+                &f.kappa_v.main,
+            )
+        };
+        let enc = self.encoder();
+        let b = self.readback.read(
+            self.ctx,
+            enc,
+            &[
+                (pos, n * 16),
+                (vel, n * 16),
+                (ids, n * 4),
+                (&f.rho, n * 4),
+                (kappa, n * 4),
+                (kappa_v, n * 4),
+            ],
+        )?;
+        let pos: Vec<[f32; 4]> = cast_vec(&b[0]);
+        let vel: Vec<[f32; 4]> = cast_vec(&b[1]);
+        let ids: Vec<u32> = cast_vec(&b[2]);
+        let rho: Vec<f32> = cast_vec(&b[3]);
+        let kappa: Vec<f32> = cast_vec(&b[4]);
+        let kappa_v: Vec<f32> = cast_vec(&b[5]);
+        let mut frame = FrameData {
+            time: if last_good {
+                self.time - self.dt_prev
+            } else {
+                self.time
+            },
+            ids: (0..self.fluid.n).collect(),
+            pos: vec![[0.0; 3]; n as usize],
+            vel: vec![[0.0; 3]; n as usize],
+            rho: vec![0.0; n as usize],
+            pressure: vec![0.0; n as usize],
+        };
+        let rho0 = self.params.rest_density;
+        for (slot, &id) in ids.iter().enumerate() {
+            let i = id as usize;
+            if i >= frame.pos.len() {
+                return Err(GpuError::Readback(format!("particle id {id} out of range")));
+            }
+            frame.pos[i] = [pos[slot][0], pos[slot][1], pos[slot][2]];
+            frame.vel[i] = [vel[slot][0], vel[slot][1], vel[slot][2]];
+            frame.rho[i] = rho[slot];
+            frame.pressure[i] = (kappa[slot] + kappa_v[slot]) * rho[slot] * rho[slot] / rho0;
+        }
+        Ok(frame)
+    }
+
+    /// The persistent state, for a checkpoint.
+    pub fn save_state(&mut self) -> Result<StateArrays, GpuError> {
+        let n = self.fluid.n as u64;
+        let f = &self.fluid;
+        let enc = self.encoder();
+        let b = self.readback.read(
+            self.ctx,
+            enc,
+            &[
+                (&f.pos.main, n * 16),
+                (&f.vel.main, n * 16),
+                (&f.ids.main, n * 4),
+                (&f.kappa.main, n * 4),
+                (&f.kappa_v.main, n * 4),
+            ],
+        )?;
+        Ok(StateArrays {
+            pos: cast_vec(&b[0]),
+            vel: cast_vec(&b[1]),
+            ids: cast_vec(&b[2]),
+            kappa: cast_vec(&b[3]),
+            kappa_v: cast_vec(&b[4]),
+        })
+    }
+
+    /// Restores a checkpointed state (same scene, so the same particle count).
+    pub fn restore_state(&mut self, s: &StateArrays, step: u64, time: f64, dt: f64, dt_prev: f64) {
+        let q = &self.ctx.queue;
+        let f = &self.fluid;
+        q.write_buffer(&f.pos.main, 0, bytemuck::cast_slice(&s.pos));
+        q.write_buffer(&f.vel.main, 0, bytemuck::cast_slice(&s.vel));
+        q.write_buffer(&f.ids.main, 0, bytemuck::cast_slice(&s.ids));
+        q.write_buffer(&f.kappa.main, 0, bytemuck::cast_slice(&s.kappa));
+        q.write_buffer(&f.kappa_v.main, 0, bytemuck::cast_slice(&s.kappa_v));
+        self.step = step;
+        self.time = time;
+        self.dt = dt;
+        self.dt_prev = dt_prev;
+    }
+}
+
+fn check_limits(
+    ctx: &GpuContext,
+    setup: &Setup,
+    n_fluid: u32,
+    n_boundary: u32,
+    cells: u32,
+) -> Result<(), GpuError> {
+    let cap = setup.scene.neighbours.capacity as u64;
+    let hint = "use a larger particle_radius or a smaller scene";
+    ctx.check_storage(
+        &format!("the neighbour list of {n_fluid} fluid particles x {cap} slots"),
+        n_fluid as u64 * cap * 4,
+        hint,
+    )?;
+    ctx.check_storage(
+        &format!("{n_boundary} boundary particles"),
+        n_boundary as u64 * 16,
+        hint,
+    )?;
+    ctx.check_storage(
+        &format!("the neighbour grid of {cells} cells"),
+        (cells as u64 + 1) * 4,
+        "use a smaller domain",
+    )?;
+    let max_groups = ctx.limits.max_compute_workgroups_per_dimension as u64;
+    let needed = groups(n_fluid.max(n_boundary)) as u64;
+    if needed > max_groups {
+        return Err(GpuError::Limit {
+            what: format!("{} particles", n_fluid.max(n_boundary)),
+            needed,
+            limit: max_groups,
+            limit_name: "max_compute_workgroups_per_dimension",
+            adapter: ctx.info.name.clone(),
+            hint: hint.into(),
+        });
+    }
+    let storage = ctx.limits.max_storage_buffers_per_shader_stage as u64;
+    if storage < 10 {
+        return Err(GpuError::Limit {
+            what: "the DFSPH factor pass".into(),
+            needed: 10,
+            limit: storage,
+            limit_name: "max_storage_buffers_per_shader_stage",
+            adapter: ctx.info.name.clone(),
+            hint: "run on an adapter with more storage-buffer bindings (any desktop Vulkan, Metal or DX12 GPU)".into(),
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,2 @@
+//! Viscosity models (the non-pressure forces share `accel`, cleared each step).
+pub mod monaghan2005;

@@ -1,0 +1,40 @@
+//! Shared test helpers: the adapter (tests skip with a visible reason when there is none) and
+//! scenes written from text.
+#![allow(dead_code)]
+
+use smelt::gpu::{AdapterChoice, GpuContext};
+use std::path::PathBuf;
+
+/// The adapter for GPU tests; None (and a printed reason) when the machine has none.
+pub fn gpu() -> Option<GpuContext> {
+    let choice = AdapterChoice::from_env().unwrap_or_default();
+    match GpuContext::new(choice) {
+        Ok(ctx) => Some(ctx),
+        Err(e) => {
+            eprintln!("SKIPPED: no adapter for GPU tests: {e}");
+            if std::env::var("SMELT_REQUIRE_GPU").is_ok() {
+                panic!("SMELT_REQUIRE_GPU is set but no adapter is available: {e}");
+            }
+            None
+        }
+    }
+}
+
+/// Writes `text` as a scene file in a fresh temporary folder and returns its path.
+pub fn scene_file(name: &str, text: &str) -> PathBuf {
+    let dir = temp_dir(name);
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("smelt-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+pub fn repo_file(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(rel)
+}

@@ -1,0 +1,210 @@
+//! GPU stages against their scalar CPU references (src/cpu/), on seeded random or lattice input.
+
+mod common;
+
+use glam::DVec3;
+use smelt::cpu::{akinci2012::boundary_volumes, dfsph, kernel::Kernel, neighbours::brute_force};
+use smelt::scene;
+use smelt::sim::Simulation;
+
+/// Small deterministic generator (xorshift64*), so the tests need no extra crate.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn lattice_scene(dim: u32) -> String {
+    let v = |x: f64| {
+        if dim == 3 {
+            format!("[{x}, {x}, {x}]")
+        } else {
+            format!("[{x}, {x}]")
+        }
+    };
+    format!(
+        "dimension = {dim}\nparticle_radius = 0.025\nend_time = 0.0\n\
+         [domain]\nmin = {}\nmax = {}\n\
+         [[fluid]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n\
+         [[boundary]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n",
+        v(-0.2),
+        v(0.8),
+        v(0.0),
+        v(if dim == 3 { 0.3 } else { 0.5 }),
+        v(0.0),
+        v(0.6),
+    )
+}
+
+/// GPU neighbour lists equal brute-force CPU sets, for random particles with duplicates and
+/// particles exactly on cell faces, in 2D and 3D.
+#[test]
+fn grid_neighbours_match_brute_force() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        let file = common::scene_file(&format!("nbrs{dim}"), &lattice_scene(dim));
+        let mut setup = scene::load(&file, &["neighbours.capacity=200".into()]).unwrap();
+        let mut rng = Rng(0x9E3779B97F4A7C15 ^ dim as u64);
+        let h = setup.h;
+        let n = if dim == 3 { 1500 } else { 400 };
+        let mut pts = Vec::new();
+        for k in 0..n {
+            let mut p = DVec3::new(
+                rng.next(),
+                rng.next(),
+                if dim == 3 { rng.next() } else { 0.0 },
+            ) * 0.5;
+            if k % 10 == 1 {
+                // on a cell face: the grid starts at -0.2 with cells of size h
+                p.x = -0.2 + h * ((p.x + 0.2) / h).round();
+            }
+            if k % 17 == 3 {
+                p = pts[k / 2]; // duplicate
+            }
+            pts.push(p);
+        }
+        setup.fluid_velocities = vec![DVec3::ZERO; pts.len()];
+        setup.fluid_positions = pts.clone();
+        setup.bodies[0].end = pts.len() as u32;
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let n = sim.fluid.n as u64;
+        let cap = sim.lists.capacity as usize;
+        let ids: Vec<u32> = sim.read_buffer(&sim.fluid.ids.main.clone(), n * 4).unwrap();
+        let nbrs: Vec<u32> = sim
+            .read_buffer(&sim.lists.nbrs.clone(), n * cap as u64 * 4)
+            .unwrap();
+        let counts: Vec<u32> = sim
+            .read_buffer(&sim.lists.nbr_count.clone(), n * 4)
+            .unwrap();
+        let bpos: Vec<[f32; 4]> = sim
+            .read_buffer(&sim.boundary.pos.clone(), sim.boundary.n as u64 * 16)
+            .unwrap();
+        let f32pts: Vec<[f32; 3]> = pts
+            .iter()
+            .map(|p| [p.x as f32, p.y as f32, p.z as f32])
+            .collect();
+        let bpts: Vec<[f32; 3]> = bpos.iter().map(|b| [b[0], b[1], b[2]]).collect();
+        let want_f = brute_force(&f32pts, &f32pts, h as f32, true);
+        let want_b = brute_force(&f32pts, &bpts, h as f32, false);
+        let mut total = 0;
+        for slot in 0..n as usize {
+            let id = ids[slot] as usize;
+            let (nf, nb) = (
+                (counts[slot] & 0xffff) as usize,
+                (counts[slot] >> 16) as usize,
+            );
+            let row = &nbrs[slot * cap..(slot + 1) * cap];
+            let mut got_f: Vec<u32> = row[..nf].iter().map(|&j| ids[j as usize]).collect();
+            let mut got_b: Vec<u32> = row[cap - nb..].to_vec();
+            got_f.sort();
+            got_b.sort();
+            assert_eq!(
+                got_f, want_f[id],
+                "{dim}D fluid neighbours of particle {id}"
+            );
+            assert_eq!(
+                got_b, want_b[id],
+                "{dim}D boundary neighbours of particle {id}"
+            );
+            total += nf + nb;
+        }
+        assert!(
+            total > 10 * n as usize,
+            "{dim}D: too few neighbours ({total}) for a meaningful test"
+        );
+    }
+}
+
+/// Boundary volumes, density, DFSPH factor and divergence against src/cpu on a fluid block in
+/// a box, with a random velocity field: relative error < 1e-5.
+#[test]
+fn density_and_factor_match_cpu_reference() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        let file = common::scene_file(&format!("factor{dim}"), &lattice_scene(dim));
+        let mut setup = scene::load(&file, &[]).unwrap();
+        let mut rng = Rng(42 + dim as u64);
+        for p in &mut setup.fluid_positions {
+            // jitter, so that sums are not lattice-symmetric
+            *p += DVec3::new(
+                rng.next() - 0.5,
+                rng.next() - 0.5,
+                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
+            ) * 0.01;
+        }
+        for v in &mut setup.fluid_velocities {
+            *v = DVec3::new(
+                rng.next() - 0.5,
+                rng.next() - 0.5,
+                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
+            );
+        }
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let n = sim.fluid.n as u64;
+        let kernel = Kernel::new(setup.h, dim);
+        // GPU positions are f32: use exactly those on the CPU side
+        let x: Vec<DVec3> = setup
+            .fluid_positions
+            .iter()
+            .map(|p| p.as_vec3().as_dvec3())
+            .collect();
+        let v: Vec<DVec3> = setup
+            .fluid_velocities
+            .iter()
+            .map(|p| p.as_vec3().as_dvec3())
+            .collect();
+        let bpos: Vec<[f32; 4]> = sim
+            .read_buffer(&sim.boundary.pos.clone(), sim.boundary.n as u64 * 16)
+            .unwrap();
+        let bx: Vec<DVec3> = bpos
+            .iter()
+            .map(|b| DVec3::new(b[0] as f64, b[1] as f64, b[2] as f64))
+            .collect();
+        let bvol = boundary_volumes(&bx, &kernel);
+        for (b, want) in bpos.iter().zip(&bvol) {
+            let rel = (b[3] as f64 - want).abs() / want;
+            assert!(
+                rel < 1e-5,
+                "{dim}D boundary volume {} vs {want} (rel {rel:.2e})",
+                b[3]
+            );
+        }
+        let want = dfsph::dfsph_factor(
+            &dfsph::Particles {
+                x: &x,
+                v: &v,
+                bx: &bx,
+                bvol: &bvol,
+                mass: setup.mass,
+                rho0: setup.rest_density,
+            },
+            &kernel,
+        );
+        let ids: Vec<u32> = sim.read_buffer(&sim.fluid.ids.main.clone(), n * 4).unwrap();
+        let rho: Vec<f32> = sim.read_buffer(&sim.fluid.rho.clone(), n * 4).unwrap();
+        let alpha: Vec<f32> = sim.read_buffer(&sim.fluid.alpha.clone(), n * 4).unwrap();
+        let source: Vec<f32> = sim.read_buffer(&sim.fluid.source.clone(), n * 4).unwrap();
+        let div_scale = want.iter().map(|w| w.2.abs()).fold(0.0, f64::max);
+        for slot in 0..n as usize {
+            let (r, a, d) = want[ids[slot] as usize];
+            let rel_rho = (rho[slot] as f64 - r).abs() / r;
+            let rel_alpha = (alpha[slot] as f64 - a).abs() / a;
+            assert!(rel_rho < 1e-5, "{dim}D density {} vs {r}", rho[slot]);
+            assert!(
+                rel_alpha < 1e-5,
+                "{dim}D alpha {} vs {a} (rel {rel_alpha:.2e})",
+                alpha[slot]
+            );
+            // the divergence is a sum of cancelling terms: compare against its largest magnitude
+            let rel_div = (-source[slot] as f64 - d).abs() / div_scale;
+            assert!(rel_div < 1e-5, "{dim}D divergence {} vs {d}", -source[slot]);
+        }
+    }
+}
