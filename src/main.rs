@@ -171,7 +171,7 @@ fn real_main() -> Result<()> {
                 println!(
                     "  max_storage_buffer_binding_size {} MiB, max_buffer_size {} MiB, storage buffers/stage {}, \
                      workgroups/dim {}, invocations/workgroup {}, timestamps {}",
-                    l.max_storage_buffer_binding_size as u64 >> 20,
+                    l.max_storage_buffer_binding_size >> 20,
                     l.max_buffer_size >> 20,
                     l.max_storage_buffers_per_shader_stage,
                     l.max_compute_workgroups_per_dimension,

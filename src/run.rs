@@ -232,7 +232,7 @@ fn output_time(
         .chain(values.into_iter().map(num))
         .collect();
     o.probes.row(&row)?;
-    if frame_every > 0 && o.next_output % frame_every == 0 {
+    if frame_every > 0 && o.next_output.is_multiple_of(frame_every) {
         let name = format!("frame_{:05}.vtp", o.frames.len());
         vtk::write_frame(&frames_dir.join(&name), &frame)?;
         o.frames.push((frame.time, name));

@@ -134,8 +134,10 @@ impl GpuContext {
 
     /// Fails with a message naming the limit when a buffer of `bytes` does not fit.
     pub fn check_storage(&self, what: &str, bytes: u64, hint: &str) -> Result<(), GpuError> {
-        let limit =
-            (self.limits.max_storage_buffer_binding_size as u64).min(self.limits.max_buffer_size);
+        let limit = self
+            .limits
+            .max_storage_buffer_binding_size
+            .min(self.limits.max_buffer_size);
         if bytes > limit {
             return Err(GpuError::Limit {
                 what: what.into(),

@@ -292,7 +292,7 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             );
         }
         let start = fluid_positions.len() as u32;
-        fluid_velocities.extend(std::iter::repeat(v).take(pts.len()));
+        fluid_velocities.extend(std::iter::repeat_n(v, pts.len()));
         fluid_positions.extend(pts);
         bodies.push(BodyRange {
             name: body.name.clone(),

@@ -5,7 +5,8 @@
 //! 3. divergence-free solve; non-pressure forces; v* = v + dt (g + a)
 //! 4. constant-density solve
 //! 5. advect (symplectic Euler) with the statistics reduction; CFL time step for the next step
-//! The host reads back a 16-byte control block per solver chunk and 32 bytes of statistics per step.
+//!
+//! The host reads back a 16-byte control block per solver chunk and 40 bytes of statistics per step.
 
 use super::boundary::akinci2012::Akinci2012Boundary;
 use super::grid::{CellGrid, GridPipelines, NeighbourLists};

@@ -1,0 +1,153 @@
+//! Whole runs: the output contract, resume from a checkpoint, and an unstable run's diagnosis.
+
+mod common;
+
+use smelt::run::{run, RunOptions};
+use smelt::scene;
+
+const SCENE: &str = r#"
+dimension = 2
+particle_radius = 0.01
+end_time = 0.2
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 0.8]
+[[fluid]]
+name = "column"
+shape = { type = "box", min = [0.0, 0.0], max = [0.2, 0.4] }
+[[boundary]]
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 0.7] }
+[output]
+interval = 0.05
+checkpoint_every = 20
+[[probe]]
+name = "front"
+type = "extent"
+axis = "x"
+[[probe]]
+name = "p_bottom"
+type = "field"
+field = "pressure"
+point = [0.1, 0.03]
+[[probe]]
+name = "volume"
+type = "total"
+quantity = "volume"
+"#;
+
+fn rows(path: &std::path::Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn outputs_and_resume() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::scene_file("resume", SCENE);
+    let setup = scene::load(&file, &[]).unwrap();
+    let full = common::temp_dir("resume-full");
+    let s = run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: full.clone(),
+            quiet: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(s.status, "completed");
+    for f in [
+        "stats.csv",
+        "probes.csv",
+        "run.json",
+        "checkpoint.bin",
+        "frames/frames.pvd",
+        "frames/frame_00000.vtp",
+    ] {
+        assert!(full.join(f).exists(), "missing {f}");
+    }
+    let probes = rows(&full.join("probes.csv"));
+    assert_eq!(probes[0], "time_s,front,p_bottom,volume");
+    assert!(probes.len() >= 5, "one probe row per output time");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(full.join("run.json")).unwrap()).unwrap();
+    assert_eq!(json["summary"]["fluid_particles"], 200);
+    // stop part-way (the last checkpoint is at a multiple of 20 steps), then resume to the end
+    let part = common::temp_dir("resume-part");
+    let stop = rows(&full.join("stats.csv"))[50]
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse::<f64>()
+        .unwrap();
+    run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: part.clone(),
+            until: Some(stop),
+            quiet: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: part.clone(),
+            resume: true,
+            quiet: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let a = rows(&full.join("stats.csv"));
+    let b = rows(&part.join("stats.csv"));
+    assert_eq!(a.len(), b.len(), "same number of steps");
+    // the wall time column differs; every simulated column agrees within float round-off
+    for (ra, rb) in a.iter().zip(&b).skip(1) {
+        let (va, vb): (Vec<&str>, Vec<&str>) = (ra.split(',').collect(), rb.split(',').collect());
+        for k in 0..va.len() - 1 {
+            let (x, y): (f64, f64) = (va[k].parse().unwrap(), vb[k].parse().unwrap());
+            assert!(
+                (x - y).abs() <= 1e-4 * x.abs().max(y.abs()) + 1e-9,
+                "step {}: column {k}: {x} vs {y}",
+                va[0]
+            );
+        }
+    }
+}
+
+#[test]
+fn unstable_run_stops_with_diagnosis_and_keeps_last_good_frame() {
+    let Some(ctx) = common::gpu() else { return };
+    // a time step far beyond CFL: the column explodes
+    let text = SCENE.replace("end_time = 0.2", "end_time = 1.0\n[time]\ndt_min = 0.02\ndt_max = 0.05\ndt_initial = 0.05\n[pressure]\nmax_iterations = 5");
+    let file = common::scene_file("unstable", &text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let out = common::temp_dir("unstable-out");
+    let err = run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: out.clone(),
+            quiet: true,
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("unstable at step") && msg.contains("particle"),
+        "{msg}"
+    );
+    assert!(out.join("frames/last_good.vtp").exists());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(json["summary"]["status"], "unstable");
+}

@@ -1,0 +1,160 @@
+//! Scene input: every shipped scene loads; bad input gives an error that names file, key and
+//! reason; `--set` overrides are checked like the file.
+
+mod common;
+
+use smelt::error::SceneError;
+use smelt::scene;
+
+const BASE: &str = r#"
+dimension = 2
+particle_radius = 0.01
+end_time = 0.1
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+[[fluid]]
+shape = { type = "box", min = [0.0, 0.0], max = [0.2, 0.2] }
+[[boundary]]
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 1.0] }
+"#;
+
+fn error_of(name: &str, text: &str, overrides: &[&str]) -> String {
+    let file = common::scene_file(name, text);
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    match scene::load(&file, &overrides) {
+        Ok(_) => panic!("{name}: expected an error"),
+        Err(e) => {
+            let msg = e.to_string();
+            if !matches!(e, SceneError::Override { .. }) {
+                assert!(
+                    msg.contains(&format!("{name}.toml")),
+                    "{name}: message does not name the file: {msg}"
+                );
+            }
+            msg
+        }
+    }
+}
+
+#[test]
+fn shipped_scenes_load() {
+    for dir in ["scenes", "scenes/validation", "scenes/bench"] {
+        for entry in std::fs::read_dir(common::repo_file(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let s = scene::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
+                assert!(!s.fluid_positions.is_empty());
+            }
+        }
+    }
+}
+
+#[test]
+fn unknown_key_names_key_and_line() {
+    let msg = error_of(
+        "unknown",
+        &BASE.replace("end_time = 0.1", "end_time = 0.1\nviscosty = 3"),
+        &[],
+    );
+    assert!(msg.contains("viscosty") && msg.contains("line 5"), "{msg}");
+}
+
+#[test]
+fn wrong_type_names_key() {
+    let msg = error_of(
+        "wrongtype",
+        &BASE.replace("end_time = 0.1", "end_time = \"soon\""),
+        &[],
+    );
+    assert!(msg.contains("end_time") && msg.contains("line 4"), "{msg}");
+}
+
+#[test]
+fn negative_radius_is_rejected() {
+    let msg = error_of(
+        "negative",
+        &BASE.replace("particle_radius = 0.01", "particle_radius = -0.01"),
+        &[],
+    );
+    assert!(
+        msg.contains("`particle_radius`") && msg.contains("positive"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn body_outside_domain_is_rejected() {
+    let msg = error_of(
+        "outside",
+        &BASE.replace("max = [0.2, 0.2]", "max = [1.5, 0.2]"),
+        &[],
+    );
+    assert!(
+        msg.contains("`fluid[0].shape`") && msg.contains("outside the domain"),
+        "{msg}"
+    );
+    let msg = error_of(
+        "outside_wall",
+        &BASE.replace("max = [1.0, 1.0]", "max = [1.1, 1.0]"),
+        &[],
+    );
+    assert!(
+        msg.contains("`boundary[0].shape`") && msg.contains("outside the domain"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn wrong_vector_length_is_rejected() {
+    let msg = error_of(
+        "vector",
+        &BASE.replace("max = [1.1, 1.1]", "max = [1.1, 1.1, 1.1]"),
+        &[],
+    );
+    assert!(
+        msg.contains("`domain.max`") && msg.contains("2 components"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn overrides_are_applied_and_checked() {
+    let file = common::scene_file("override", BASE);
+    let s = scene::load(
+        &file,
+        &[
+            "particle_radius=0.02".into(),
+            "fluid.0.velocity=[1.0, 0.0]".into(),
+        ],
+    )
+    .unwrap();
+    assert_eq!(s.radius, 0.02);
+    assert_eq!(s.fluid_velocities[0].x, 1.0);
+    let msg = error_of("override_bad", BASE, &["time.cfl_factr=2"]);
+    assert!(
+        msg.contains("--set time.cfl_factr=2") && msg.contains("cfl_factr"),
+        "{msg}"
+    );
+    let msg = error_of("override_neg", BASE, &["particle_radius=-1"]);
+    assert!(msg.contains("`particle_radius`"), "{msg}");
+}
+
+/// A scene larger than the adapter's buffer limits fails with a message naming the limit.
+#[test]
+fn scene_over_adapter_limits_is_rejected() {
+    let Some(ctx) = common::gpu() else { return };
+    let text = BASE
+        .replace("max = [0.2, 0.2]", "max = [1.0, 1.0]")
+        .replace("particle_radius = 0.01", "particle_radius = 0.0005");
+    let file = common::scene_file("huge", &text);
+    let setup = scene::load(&file, &["neighbours.capacity=4096".into()]).unwrap();
+    let err = smelt::sim::Simulation::new(&ctx, &setup)
+        .err()
+        .expect("must not fit");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("max_storage_buffer_binding_size") && msg.contains("neighbour list"),
+        "{msg}"
+    );
+}
