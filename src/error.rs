@@ -45,8 +45,6 @@ pub enum GpuError {
     },
     #[error("reading results back from the GPU failed: {0}")]
     Readback(String),
-    #[error("shader {0}: {1}")]
-    Shader(String, String),
 }
 
 /// A run that stopped because the simulation became invalid.

@@ -66,7 +66,7 @@ fn hydrostatic_column(dim: i32, file: &str) {
         .unwrap();
         let rows = stats(&out);
         // column height at rest density: particle volume (2R)^d times count over the cross-section
-        let width = 0.4f64.min(if dim == 3 { 0.25 } else { 0.4 });
+        let width = if dim == 3 { 0.25 } else { 0.4 }; // the tank's inner width (m)
         let cross = if dim == 3 { width * width } else { width };
         let height = setup.fluid_positions.len() as f64 * (2.0 * setup.radius).powi(dim) / cross;
         let frames = last_frames(&out, 5);
