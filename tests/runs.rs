@@ -109,17 +109,17 @@ fn outputs_and_resume() {
     let a = rows(&full.join("stats.csv"));
     let b = rows(&part.join("stats.csv"));
     assert_eq!(a.len(), b.len(), "same number of steps");
-    // the wall time column differs; every simulated column agrees within float round-off
+    // the wall time column differs; every simulated column is identical: the grid orders each
+    // cell by particle index, so nothing in the step depends on thread scheduling
     for (ra, rb) in a.iter().zip(&b).skip(1) {
         let (va, vb): (Vec<&str>, Vec<&str>) = (ra.split(',').collect(), rb.split(',').collect());
-        for k in 0..va.len() - 1 {
-            let (x, y): (f64, f64) = (va[k].parse().unwrap(), vb[k].parse().unwrap());
-            assert!(
-                (x - y).abs() <= 1e-4 * x.abs().max(y.abs()) + 1e-9,
-                "step {}: column {k}: {x} vs {y}",
-                va[0]
-            );
-        }
+        assert_eq!(va.len(), vb.len());
+        assert_eq!(
+            va[..va.len() - 1],
+            vb[..vb.len() - 1],
+            "resumed run differs at step {}",
+            va[0]
+        );
     }
 }
 

@@ -1,7 +1,8 @@
 //! Counting-sort uniform grid (Hoetzlein 2014, "Fast Fixed-Radius Nearest Neighbors:
 //! Interactive Million-Particle Fluids", GTC): count particles per cell with atomics, exclusive
-//! prefix sum over the cells (multi-level), scatter every persistent array into cell order,
-//! then one neighbour list per fluid particle, reused by every pair loop of the step.
+//! prefix sum over the cells (multi-level), place each particle in its cell's slice (sorted by
+//! particle index inside the cell, so the order is the same on every run), gather every persistent
+//! array into cell order, then one neighbour list per fluid particle, reused by every pair loop.
 //! Shaders: grid_count.wgsl, prefix_sum.wgsl, grid_permute.wgsl, grid_neighbours.wgsl.
 //! CPU reference: src/cpu/neighbours.rs.
 
@@ -17,6 +18,8 @@ pub struct GridPipelines {
     count: wgpu::ComputePipeline,
     scan: wgpu::ComputePipeline,
     add: wgpu::ComputePipeline,
+    scatter_index: wgpu::ComputePipeline,
+    sort_cells: wgpu::ComputePipeline,
     permute_vec4: wgpu::ComputePipeline,
     permute_u32: wgpu::ComputePipeline,
     pub neighbours: wgpu::ComputePipeline,
@@ -28,6 +31,8 @@ impl GridPipelines {
             count: shaders::pipeline(ctx, "grid_count", "main"),
             scan: shaders::pipeline(ctx, "prefix_sum", "scan_blocks"),
             add: shaders::pipeline(ctx, "prefix_sum", "add_offsets"),
+            scatter_index: shaders::pipeline(ctx, "grid_permute", "scatter_index"),
+            sort_cells: shaders::pipeline(ctx, "grid_permute", "sort_cells"),
             permute_vec4: shaders::pipeline(ctx, "grid_permute", "permute_vec4"),
             permute_u32: shaders::pipeline(ctx, "grid_permute", "permute_u32"),
             neighbours: shaders::pipeline(ctx, "grid_neighbours", "main"),
@@ -88,11 +93,13 @@ impl PrefixSum {
 /// particles of cell c are cell_start[c] .. cell_start[c + 1] after the sort.
 pub struct CellGrid {
     pub n: u32,
+    cells: u32,
     pub cell_start: wgpu::Buffer,
-    _particle_cell: wgpu::Buffer,
-    _particle_rank: wgpu::Buffer,
+    _buffers: [wgpu::Buffer; 5],
     count_bg: wgpu::BindGroup,
     scan: PrefixSum,
+    scatter_bg: wgpu::BindGroup,
+    sort_cells_bg: wgpu::BindGroup,
     permute: Vec<(bool, wgpu::BindGroup)>,
     copies: Vec<(wgpu::Buffer, wgpu::Buffer, u64)>,
 }
@@ -111,7 +118,9 @@ impl CellGrid {
         let cell_start = buffers::storage_zeroed(ctx, "grid.cell_start", (cells as u64 + 1) * 4);
         let particle_cell = buffers::storage_zeroed(ctx, "grid.particle_cell", n as u64 * 4);
         let particle_rank = buffers::storage_zeroed(ctx, "grid.particle_rank", n as u64 * 4);
+        let sorted_index = buffers::storage_zeroed(ctx, "grid.sorted_index", n as u64 * 4);
         let count = buffers::uniform(ctx, "grid.count", &Count::new(n));
+        let cell_count = buffers::uniform(ctx, "grid.cell_count", &Count::new(cells));
         let count_bg = buffers::bind(
             ctx,
             &p.count,
@@ -126,14 +135,32 @@ impl CellGrid {
             ],
         );
         let scan = PrefixSum::new(ctx, p, &cell_start, cells + 1);
+        let scatter_bg = buffers::bind(
+            ctx,
+            &p.scatter_index,
+            "grid.scatter_index",
+            &[
+                (0, &count),
+                (1, &particle_cell),
+                (2, &particle_rank),
+                (3, &cell_start),
+                (4, &sorted_index),
+            ],
+        );
+        let sort_cells_bg = buffers::bind(
+            ctx,
+            &p.sort_cells,
+            "grid.sort_cells",
+            &[(0, &cell_count), (3, &cell_start), (4, &sorted_index)],
+        );
         let mut permute = Vec::new();
         let mut copies = Vec::new();
         for f in fields {
             let wide = f.stride == 16;
             let (pipe, src, dst) = if wide {
-                (&p.permute_vec4, 4, 5)
+                (&p.permute_vec4, 6, 7)
             } else {
-                (&p.permute_u32, 6, 7)
+                (&p.permute_u32, 8, 9)
             };
             let bg = buffers::bind(
                 ctx,
@@ -141,9 +168,7 @@ impl CellGrid {
                 f.name,
                 &[
                     (0, &count),
-                    (1, &particle_cell),
-                    (2, &particle_rank),
-                    (3, &cell_start),
+                    (5, &sorted_index),
                     (src, &f.main),
                     (dst, &f.sorted),
                 ],
@@ -153,17 +178,26 @@ impl CellGrid {
         }
         CellGrid {
             n,
+            cells,
             cell_start,
-            _particle_cell: particle_cell,
-            _particle_rank: particle_rank,
+            _buffers: [
+                particle_cell,
+                particle_rank,
+                sorted_index,
+                count,
+                cell_count,
+            ],
             count_bg,
             scan,
+            scatter_bg,
+            sort_cells_bg,
             permute,
             copies,
         }
     }
 
-    /// Records the sort: count, scan, scatter into the sorted buffers, copy back.
+    /// Records the sort: count, scan, order each cell's slice, gather into the sorted buffers,
+    /// copy back.
     pub fn encode_sort(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -180,6 +214,12 @@ impl CellGrid {
             pass.set_bind_group(0, &self.count_bg, &[]);
             pass.dispatch_workgroups(groups(self.n), 1, 1);
             self.scan.encode(&mut pass, p);
+            pass.set_pipeline(&p.scatter_index);
+            pass.set_bind_group(0, &self.scatter_bg, &[]);
+            pass.dispatch_workgroups(groups(self.n), 1, 1);
+            pass.set_pipeline(&p.sort_cells);
+            pass.set_bind_group(0, &self.sort_cells_bg, &[]);
+            pass.dispatch_workgroups(groups(self.cells), 1, 1);
             for (wide, bg) in &self.permute {
                 pass.set_pipeline(if *wide {
                     &p.permute_vec4
@@ -196,7 +236,7 @@ impl CellGrid {
     }
 
     /// Bytes per particle of this grid's per-particle arrays.
-    pub const BYTES_PER_PARTICLE: u64 = 8;
+    pub const BYTES_PER_PARTICLE: u64 = 12;
 }
 
 /// The fluid's neighbour lists: `capacity` slots per particle, fluid neighbours from the front,

@@ -602,10 +602,11 @@ fn check_limits(
         "use a smaller domain",
     )?;
     let max_groups = ctx.limits.max_compute_workgroups_per_dimension as u64;
-    let needed = groups(n_fluid.max(n_boundary)) as u64;
+    let largest = n_fluid.max(n_boundary).max(cells);
+    let needed = groups(largest) as u64;
     if needed > max_groups {
         return Err(GpuError::Limit {
-            what: format!("{} particles", n_fluid.max(n_boundary)),
+            what: format!("{largest} particles or grid cells"),
             needed,
             limit: max_groups,
             limit_name: "max_compute_workgroups_per_dimension",
