@@ -68,6 +68,9 @@ pub enum OutputError {
     },
     #[error("{path}: {reason}")]
     Checkpoint { path: PathBuf, reason: String },
+    /// A saved run's file (run.json, a frame) that cannot be used.
+    #[error("{path}: {reason}")]
+    Saved { path: PathBuf, reason: String },
 }
 
 impl OutputError {

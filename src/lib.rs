@@ -16,6 +16,7 @@ pub mod cpu;
 pub mod error;
 pub mod gpu;
 pub mod output;
+pub mod render;
 pub mod run;
 pub mod scene;
 pub mod sim;

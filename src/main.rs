@@ -1,4 +1,4 @@
-//! The `smelt` command line: run | check | info | bench.
+//! The `smelt` command line: run | check | render | info | bench.
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -56,9 +56,15 @@ enum Command {
         /// No progress output.
         #[arg(long)]
         quiet: bool,
+        /// Write a PNG picture beside every frame (the scene's [render] table), drawn from the
+        /// GPU buffers.
+        #[arg(long)]
+        render: bool,
         #[command(flatten)]
         adapter: AdapterArg,
     },
+    /// Render a run's saved frames to PNG, with another field, range or camera if asked.
+    Render(RenderArgs),
     /// Validate a scene and print the resolved parameters without running it.
     Check {
         scene: PathBuf,
@@ -82,9 +88,192 @@ enum Command {
         /// Folder for the runs' outputs and bench.json.
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
+        /// Time offscreen pictures of this many particles at 1920x1080 (supersampling 1x1 and
+        /// 2x2) instead.
+        #[arg(long, value_name = "PARTICLES")]
+        render: Option<u32>,
         #[command(flatten)]
         adapter: AdapterArg,
     },
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Run folders (several with --montage).
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Frame index: 0 is the first, -1 (the default) the last.
+    #[arg(long, allow_hyphen_values = true)]
+    frame: Option<i64>,
+    /// Every frame, into the --out folder.
+    #[arg(long)]
+    all: bool,
+    /// velocity | pressure | density (default: the scene's render.field).
+    #[arg(long)]
+    field: Option<String>,
+    /// viridis | inferno | coolwarm.
+    #[arg(long)]
+    colormap: Option<String>,
+    /// Colour range MIN:MAX in the field's unit.
+    #[arg(long, value_name = "MIN:MAX", allow_hyphen_values = true)]
+    range: Option<String>,
+    /// A camera value, e.g. --camera position=4,3,5 --camera target=1,0.5,0.5 (keys: position,
+    /// target, up, fov_deg, extent).
+    #[arg(long, value_name = "KEY=VALUE")]
+    camera: Vec<String>,
+    /// Picture size WxH (pixels).
+    #[arg(long, value_name = "WxH")]
+    size: Option<String>,
+    /// Output PNG (a folder with --all). Default: DIR/render/.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// One picture of several frames or runs side by side, labelled.
+    #[arg(long)]
+    montage: bool,
+    /// Frame indices for --montage (default: the last frame of each run).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    frames: Vec<i64>,
+    /// Montage columns. Default: about square.
+    #[arg(long)]
+    columns: Option<u32>,
+    /// Any render value by its path, e.g. --set render.clip.normal=[0,0,1].
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    #[command(flatten)]
+    adapter: AdapterArg,
+}
+
+impl RenderArgs {
+    /// The flags as `render.*` assignments, checked with the scene.
+    fn overrides(&self) -> Result<Vec<String>> {
+        let mut o = Vec::new();
+        if let Some(f) = &self.field {
+            o.push(format!("render.field=\"{f}\""));
+        }
+        if let Some(c) = &self.colormap {
+            o.push(format!("render.colormap=\"{c}\""));
+        }
+        if let Some(r) = &self.range {
+            let (lo, hi) = r
+                .split_once(':')
+                .with_context(|| format!("--range {r}: expected MIN:MAX"))?;
+            o.push(format!("render.range=[{lo}, {hi}]"));
+        }
+        if let Some(sz) = &self.size {
+            let (w, h) = sz
+                .split_once(['x', 'X'])
+                .with_context(|| format!("--size {sz}: expected WxH, e.g. 1920x1080"))?;
+            o.push(format!("render.size=[{w}, {h}]"));
+        }
+        for c in &self.camera {
+            let (k, v) = c
+                .split_once('=')
+                .with_context(|| format!("--camera {c}: expected KEY=VALUE"))?;
+            let value = if v.contains(',') {
+                format!("[{v}]")
+            } else {
+                v.to_string()
+            };
+            o.push(format!("render.camera.{k}={value}"));
+        }
+        o.extend(self.set.iter().cloned());
+        Ok(o)
+    }
+}
+
+/// A frame index (negative from the end) into `n` frames.
+fn frame_index(i: i64, n: usize, dir: &std::path::Path) -> Result<usize> {
+    let k = if i < 0 { n as i64 + i } else { i };
+    if k < 0 || k >= n as i64 {
+        anyhow::bail!(
+            "{}: frame {i} does not exist (the run has {n} frames, 0..{})",
+            dir.display(),
+            n - 1
+        );
+    }
+    Ok(k as usize)
+}
+
+fn render_command(a: RenderArgs) -> Result<()> {
+    use smelt::render::{montage, write_png, SavedRun};
+    let overrides = a.overrides()?;
+    let ctx = a.adapter.context()?;
+    let runs = a
+        .dirs
+        .iter()
+        .map(|d| SavedRun::open(d, &overrides))
+        .collect::<Result<Vec<_>, _>>()?;
+    let default_dir = a.dirs[0].join("render");
+    let mut written = Vec::new();
+    if a.montage {
+        let mut tiles = Vec::new();
+        for run in &runs {
+            let mut renderer = run.renderer(&ctx)?;
+            let boundary = run.boundary(&ctx, &renderer)?;
+            let picks = if a.frames.is_empty() {
+                vec![-1]
+            } else {
+                a.frames.clone()
+            };
+            for i in picks {
+                let k = frame_index(i, run.frames.len(), &run.dir)?;
+                let img = run.render(&ctx, &mut renderer, boundary.as_ref(), k)?;
+                let name = run
+                    .dir
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                tiles.push((img, format!("{name}  t = {:.4} s", run.frames[k].0)));
+            }
+        }
+        let columns = a
+            .columns
+            .unwrap_or((tiles.len() as f64).sqrt().ceil() as u32);
+        let img = montage(&tiles, columns, runs[0].scene.render.background);
+        let out = a.out.clone().unwrap_or(default_dir.join("montage.png"));
+        create_parent(&out)?;
+        write_png(&out, &img)?;
+        written.push(out);
+    } else {
+        if runs.len() > 1 {
+            anyhow::bail!("several run folders need --montage");
+        }
+        let run = &runs[0];
+        let mut renderer = run.renderer(&ctx)?;
+        let boundary = run.boundary(&ctx, &renderer)?;
+        let picks: Vec<usize> = if a.all {
+            (0..run.frames.len()).collect()
+        } else {
+            vec![frame_index(
+                a.frame.unwrap_or(-1),
+                run.frames.len(),
+                &run.dir,
+            )?]
+        };
+        for k in picks {
+            let img = run.render(&ctx, &mut renderer, boundary.as_ref(), k)?;
+            let file = run.frames[k].1.replace(".vtp", ".png");
+            let out = match (&a.out, a.all) {
+                (Some(dir), true) => dir.join(&file),
+                (Some(f), false) => f.clone(),
+                (None, _) => default_dir.join(&file),
+            };
+            create_parent(&out)?;
+            write_png(&out, &img)?;
+            written.push(out);
+        }
+    }
+    for w in &written {
+        println!("{}", w.display());
+    }
+    Ok(())
+}
+
+fn create_parent(path: &std::path::Path) -> Result<()> {
+    if let Some(p) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(p).with_context(|| format!("cannot create {}", p.display()))?;
+    }
+    Ok(())
 }
 
 fn main() {
@@ -103,6 +292,7 @@ fn real_main() -> Result<()> {
             resume,
             set,
             quiet,
+            render,
             adapter,
         } => {
             let setup = scene::load(&scene, &set)?;
@@ -125,6 +315,7 @@ fn real_main() -> Result<()> {
                 resume,
                 quiet,
                 overrides: set,
+                render,
             };
             let s = run(&ctx, &setup, &opts)
                 .with_context(|| format!("run stopped; outputs kept in {}", out.display()))?;
@@ -156,6 +347,7 @@ fn real_main() -> Result<()> {
                 Err(e) => println!("adapter check:      skipped ({e})"),
             }
         }
+        Command::Render(args) => render_command(args)?,
         Command::Info => {
             let adapters = context::list_adapters();
             if adapters.is_empty() {
@@ -170,13 +362,14 @@ fn real_main() -> Result<()> {
                 );
                 println!(
                     "  max_storage_buffer_binding_size {} MiB, max_buffer_size {} MiB, storage buffers/stage {}, \
-                     workgroups/dim {}, invocations/workgroup {}, timestamps {}",
+                     workgroups/dim {}, invocations/workgroup {}, timestamps {}, early depth test {}",
                     l.max_storage_buffer_binding_size >> 20,
                     l.max_buffer_size >> 20,
                     l.max_storage_buffers_per_shader_stage,
                     l.max_compute_workgroups_per_dimension,
                     l.max_compute_invocations_per_workgroup,
-                    a.features().contains(wgpu::Features::TIMESTAMP_QUERY)
+                    a.features().contains(wgpu::Features::TIMESTAMP_QUERY),
+                    a.features().contains(wgpu::Features::SHADER_EARLY_DEPTH_TEST)
                 );
             }
         }
@@ -185,9 +378,21 @@ fn real_main() -> Result<()> {
             radii,
             until,
             out,
+            render,
             adapter,
         } => {
             let ctx = adapter.context()?;
+            if let Some(n) = render {
+                for ss in [1, 2] {
+                    let b = smelt::bench::render(&ctx, n, [1920, 1080], ss, 5)?;
+                    println!(
+                    "{} particles at {}x{} (supersampling {}x{}) on {}: {:.0} ms per picture, {:.0} ms with PNG encoding",
+                    b.particles, b.width, b.height, b.supersample, b.supersample, ctx.describe(),
+                    b.ms_per_picture, b.ms_per_png
+                );
+                }
+                return Ok(());
+            }
             let rows = smelt::bench::dam_break(&ctx, &scene, &radii, until, &out)?;
             println!("{}", smelt::bench::table(&rows, &ctx.describe()));
             let json = serde_json::json!({ "adapter": ctx.describe(), "rows": rows });

@@ -8,6 +8,7 @@ use crate::output::{
     csv::{num, CsvFile},
     probes, vtk, write_atomic,
 };
+use crate::render::LiveRender;
 use crate::scene::Setup;
 use crate::sim::stats::StepReport;
 use crate::sim::{MemoryEstimate, Simulation};
@@ -25,6 +26,8 @@ pub struct RunOptions {
     pub quiet: bool,
     /// The `--set` assignments, recorded in run.json.
     pub overrides: Vec<String>,
+    /// A PNG picture beside every frame, drawn from the live GPU buffers.
+    pub render: bool,
 }
 
 /// What a finished (or stopped) run reports.
@@ -100,6 +103,12 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     let frames_dir = out.join("frames");
     std::fs::create_dir_all(&frames_dir).map_err(OutputError::io(&frames_dir))?;
     let mut sim = Simulation::new(ctx, setup)?;
+    crate::render::write_boundary(&frames_dir, setup)?;
+    let mut live = if opts.render {
+        Some(LiveRender::new(ctx, setup, &sim)?)
+    } else {
+        None
+    };
     let end = opts.until.unwrap_or(setup.scene.end_time);
     let interval = setup.scene.output.interval;
     let frame_every = setup.scene.output.frame_every as u64;
@@ -143,11 +152,18 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             next_output: 0,
         };
         sim.prepare()?;
-        output_time(&mut sim, setup, &mut o, &frames_dir, frame_every)?;
+        output_time(
+            &mut sim,
+            setup,
+            &mut o,
+            &frames_dir,
+            frame_every,
+            live.as_mut(),
+        )?;
         o
     };
     let started = Instant::now();
-    let progress = Progress::new(opts.quiet);
+    let progress = Progress::new(opts.quiet, end);
     let (mut iters_p, mut iters_v, mut steps_run) = (0u64, 0u64, 0u64);
     let mut failure = None;
     while sim.time < end - 1e-12 {
@@ -163,7 +179,14 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         iters_v += report.divergence_iterations as u64;
         o.stats.row(&stats_row(&report))?;
         if sim.time >= o.next_output as f64 * interval - 1e-12 {
-            output_time(&mut sim, setup, &mut o, &frames_dir, frame_every)?;
+            output_time(
+                &mut sim,
+                setup,
+                &mut o,
+                &frames_dir,
+                frame_every,
+                live.as_mut(),
+            )?;
         }
         if sim.step % setup.scene.output.checkpoint_every == 0 {
             write_checkpoint(
@@ -185,7 +208,14 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
                 && o.probes.rows > 0
             {
                 // the end time falls between output times: write the final state too
-                output_time(&mut sim, setup, &mut o, &frames_dir, frame_every)?;
+                output_time(
+                    &mut sim,
+                    setup,
+                    &mut o,
+                    &frames_dir,
+                    frame_every,
+                    live.as_mut(),
+                )?;
             }
             write_checkpoint(&mut sim, setup, &mut o, &ck_path, wall)?;
             ("completed".to_string(), None)
@@ -225,6 +255,7 @@ fn output_time(
     o: &mut Outputs,
     frames_dir: &Path,
     frame_every: u64,
+    live: Option<&mut LiveRender>,
 ) -> Result<(), Error> {
     let frame = sim.read_frame(false)?;
     let values = probes::evaluate(setup, &frame);
@@ -235,6 +266,10 @@ fn output_time(
     if frame_every > 0 && o.next_output.is_multiple_of(frame_every) {
         let name = format!("frame_{:05}.vtp", o.frames.len());
         vtk::write_frame(&frames_dir.join(&name), &frame)?;
+        if let Some(live) = live {
+            let png = frames_dir.join(name.replace(".vtp", ".png"));
+            crate::render::write_png(&png, &live.render(sim.ctx(), frame.time)?)?;
+        }
         o.frames.push((frame.time, name));
         vtk::write_collection(&frames_dir.join("frames.pvd"), &o.frames)?;
     }
@@ -329,48 +364,62 @@ fn write_run_json(
 }
 
 /// Progress on stderr: a line redrawn in place on a terminal, a plain line every 10 s otherwise.
+/// Progress on stderr: a bar (simulated time / end time, steps per second, dt, solver
+/// iterations, ETA) on a terminal; a plain line every 10 s otherwise (CI logs); nothing when quiet.
 struct Progress {
+    bar: Option<indicatif::ProgressBar>,
     quiet: bool,
-    tty: bool,
     last: std::cell::Cell<Instant>,
 }
 
 impl Progress {
-    fn new(quiet: bool) -> Progress {
+    fn new(quiet: bool, end: f64) -> Progress {
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            // position in microseconds of simulated time
+            let bar = indicatif::ProgressBar::new((end * 1e6).round() as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:30.cyan/blue} {percent:>3}%  {msg}  ETA {eta}",
+                )
+                .expect("a valid template")
+                .progress_chars("=> "),
+            );
+            bar
+        });
         Progress {
+            bar,
             quiet,
-            tty: std::io::stderr().is_terminal(),
             last: std::cell::Cell::new(Instant::now()),
         }
     }
 
     fn update(&self, r: &StepReport, end: f64, steps: u64, started: Instant) {
-        let every = if self.tty { 0.2 } else { 10.0 };
-        if self.quiet || self.last.get().elapsed().as_secs_f64() < every {
+        let elapsed = started.elapsed().as_secs_f64();
+        let rate = steps as f64 / elapsed.max(1e-9);
+        let status = format!(
+            "t {:.4}/{:.4} s  step {}  dt {:.2e} s  iter {}+{}  {:.1} steps/s",
+            r.time, end, r.step, r.dt, r.divergence_iterations, r.pressure_iterations, rate
+        );
+        if let Some(bar) = &self.bar {
+            bar.set_position((r.time.min(end) * 1e6).round() as u64);
+            bar.set_message(status);
+            return;
+        }
+        if self.quiet || self.last.get().elapsed().as_secs_f64() < 10.0 {
             return;
         }
         self.last.set(Instant::now());
-        let elapsed = started.elapsed().as_secs_f64();
-        let rate = steps as f64 / elapsed.max(1e-9);
         let eta = if r.time > 0.0 {
-            elapsed / (r.time.min(end)) * (end - r.time).max(0.0)
+            elapsed / r.time.min(end) * (end - r.time).max(0.0)
         } else {
             0.0
         };
-        let line = format!(
-            "t {:.4}/{:.4} s  step {}  dt {:.2e} s  iter {}+{}  {:.1} steps/s  ETA {:.0} s",
-            r.time, end, r.step, r.dt, r.divergence_iterations, r.pressure_iterations, rate, eta
-        );
-        if self.tty {
-            eprint!("\r{line}   ");
-        } else {
-            eprintln!("{line}");
-        }
+        eprintln!("{status}  ETA {eta:.0} s");
     }
 
     fn finish(&self) {
-        if self.tty && !self.quiet {
-            eprintln!();
+        if let Some(bar) = &self.bar {
+            bar.finish();
         }
     }
 }

@@ -57,4 +57,17 @@ fn host_structs_match_wgsl_layout() {
         wgsl_size("advect", "Stats") as usize,
         size_of::<stats::GpuStats>()
     );
+    use smelt::render::gpu;
+    assert_eq!(
+        wgsl_size("render_particles", "RenderUniform") as usize,
+        size_of::<gpu::RenderUniform>()
+    );
+    assert_eq!(
+        wgsl_size("render_field", "FieldParams") as usize,
+        size_of::<gpu::FieldParams>()
+    );
+    assert_eq!(
+        wgsl_size("render_resolve", "ResolveParams") as usize,
+        size_of::<gpu::ResolveParams>()
+    );
 }

@@ -121,3 +121,73 @@ pub fn table(rows: &[BenchRow], adapter: &str) -> String {
     }
     t
 }
+
+/// Timing of offscreen pictures: `particles` spheres at random in a unit cube.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RenderBench {
+    pub particles: u32,
+    pub width: u32,
+    pub height: u32,
+    pub supersample: u32,
+    /// Draw, resolve and read back the pixels, then colour bar and text (ms per picture).
+    pub ms_per_picture: f64,
+    /// The same, plus encoding the PNG (ms per picture).
+    pub ms_per_png: f64,
+}
+
+/// Renders `repeats` pictures of `particles` random spheres at width x height.
+pub fn render(
+    ctx: &GpuContext,
+    particles: u32,
+    size: [u32; 2],
+    supersample: u32,
+    repeats: u32,
+) -> Result<RenderBench, Error> {
+    use crate::render::{picture, Renderer, SetKind};
+    let settings = crate::scene::Render {
+        size,
+        supersample,
+        ..Default::default()
+    };
+    let (lo, hi) = (glam::DVec3::ZERO, glam::DVec3::ONE);
+    let mut r = Renderer::new(ctx, &settings, 3, lo, hi)?;
+    // a fixed linear congruential sequence: the same particles on every run
+    let mut seed = 12345u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 40) as f32 / (1u64 << 24) as f32
+    };
+    // the spacing of a lattice of that many particles in the cube
+    let radius = 0.5 / (particles as f32).cbrt();
+    let pos: Vec<[f32; 3]> = (0..particles).map(|_| [next(), next(), next()]).collect();
+    let values: Vec<[f32; 2]> = pos.iter().map(|p| [p[1], radius]).collect();
+    let set = r.upload(ctx, SetKind::Fluid, &pos, &values);
+    // one picture to warm up (pipeline compilation on first use)
+    picture(ctx, &mut r, &set, None, 0.0)?;
+    let t = std::time::Instant::now();
+    for _ in 0..repeats {
+        picture(ctx, &mut r, &set, None, 0.0)?;
+    }
+    let ms_per_picture = t.elapsed().as_secs_f64() * 1e3 / repeats as f64;
+    let t = std::time::Instant::now();
+    for _ in 0..repeats {
+        let img = picture(ctx, &mut r, &set, None, 0.0)?;
+        let mut bytes = Vec::new();
+        img.write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
+        .expect("PNG into memory");
+    }
+    let ms_per_png = t.elapsed().as_secs_f64() * 1e3 / repeats as f64;
+    Ok(RenderBench {
+        particles,
+        width: size[0],
+        height: size[1],
+        supersample: settings.supersample,
+        ms_per_picture,
+        ms_per_png,
+    })
+}

@@ -59,6 +59,16 @@ pub fn bind(
     label: &str,
     entries: &[(u32, &wgpu::Buffer)],
 ) -> wgpu::BindGroup {
+    bind_layout(ctx, &pipeline.get_bind_group_layout(0), label, entries)
+}
+
+/// A bind group of `layout` with whole buffers at the given binding numbers.
+pub fn bind_layout(
+    ctx: &GpuContext,
+    layout: &wgpu::BindGroupLayout,
+    label: &str,
+    entries: &[(u32, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
     let entries: Vec<wgpu::BindGroupEntry> = entries
         .iter()
         .map(|(binding, buffer)| wgpu::BindGroupEntry {
@@ -68,7 +78,7 @@ pub fn bind(
         .collect();
     ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(label),
-        layout: &pipeline.get_bind_group_layout(0),
+        layout,
         entries: &entries,
     })
 }

@@ -35,6 +35,8 @@ pub struct GpuContext {
     pub limits: wgpu::Limits,
     /// Timestamp queries are available: per-stage GPU times.
     pub timestamps: bool,
+    /// Fragment shaders may declare conservative depth (`@early_depth_test`).
+    pub early_depth_test: bool,
 }
 
 const INSTALL_HINT: &str = "; install a Vulkan driver for your GPU, or the software adapter \
@@ -99,12 +101,11 @@ impl GpuContext {
             );
         }
         let limits = adapter.limits();
-        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let features = if timestamps {
-            wgpu::Features::TIMESTAMP_QUERY
-        } else {
-            wgpu::Features::empty()
-        };
+        // optional features, used where the adapter has them
+        let features = adapter.features()
+            & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::SHADER_EARLY_DEPTH_TEST);
+        let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY);
+        let early_depth_test = features.contains(wgpu::Features::SHADER_EARLY_DEPTH_TEST);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("smelt"),
             required_features: features,
@@ -121,6 +122,7 @@ impl GpuContext {
             info,
             limits,
             timestamps,
+            early_depth_test,
         })
     }
 

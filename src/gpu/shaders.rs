@@ -21,6 +21,7 @@ const SHARED: &[(&str, &str)] = &[
         include_str!("../../shaders/shared/neighbours.wgsl"),
     ),
     ("params", include_str!("../../shaders/shared/params.wgsl")),
+    ("render", include_str!("../../shaders/shared/render.wgsl")),
     ("stats", include_str!("../../shaders/shared/stats.wgsl")),
 ];
 
@@ -70,6 +71,18 @@ pub const STAGES: &[(&str, &str)] = &[
     ),
     ("prefix_sum", include_str!("../../shaders/prefix_sum.wgsl")),
     (
+        "render_field",
+        include_str!("../../shaders/render_field.wgsl"),
+    ),
+    (
+        "render_particles",
+        include_str!("../../shaders/render_particles.wgsl"),
+    ),
+    (
+        "render_resolve",
+        include_str!("../../shaders/render_resolve.wgsl"),
+    ),
+    (
         "stats_reduce",
         include_str!("../../shaders/stats_reduce.wgsl"),
     ),
@@ -101,16 +114,20 @@ pub fn source(stage: &str) -> String {
     out
 }
 
+/// The module of a stage, labelled by its name.
+pub fn module(ctx: &GpuContext, stage: &str) -> wgpu::ShaderModule {
+    ctx.device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(stage),
+            source: wgpu::ShaderSource::Wgsl(source(stage).into()),
+        })
+}
+
 /// A compute pipeline for one entry point of a stage, labelled `stage.entry`; the bind group
 /// layout is derived from the shader.
 pub fn pipeline(ctx: &GpuContext, stage: &str, entry: &str) -> wgpu::ComputePipeline {
     let label = format!("{stage}.{entry}");
-    let module = ctx
-        .device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(&label),
-            source: wgpu::ShaderSource::Wgsl(source(stage).into()),
-        });
+    let module = module(ctx, stage);
     ctx.device
         .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(&label),

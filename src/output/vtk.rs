@@ -8,7 +8,33 @@ use std::path::Path;
 
 /// Writes one frame with the point fields id, velocity (m/s), density (kg/m^3), pressure (Pa).
 pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
-    let n = frame.pos.len();
+    write_points(
+        path,
+        &frame.pos,
+        &[
+            ("id", "UInt32", 1, bytemuck::cast_slice(&frame.ids)),
+            ("velocity", "Float32", 3, bytemuck::cast_slice(&frame.vel)),
+            ("density", "Float32", 1, bytemuck::cast_slice(&frame.rho)),
+            (
+                "pressure",
+                "Float32",
+                1,
+                bytemuck::cast_slice(&frame.pressure),
+            ),
+        ],
+    )
+}
+
+/// A point field: name, VTK type, components, little-endian data.
+pub type PointArray<'a> = (&'a str, &'a str, usize, &'a [u8]);
+
+/// Writes points (m) with their point fields, one vertex per point.
+pub fn write_points(
+    path: &Path,
+    points: &[[f32; 3]],
+    fields: &[PointArray],
+) -> Result<(), OutputError> {
+    let n = points.len();
     let mut appended: Vec<u8> = Vec::new();
     let mut arrays = Vec::new();
     let mut push = |name: &str, ty: &str, comps: usize, data: &[u8], point: bool| {
@@ -17,13 +43,7 @@ pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
         appended.extend_from_slice(data);
         arrays.push((name.to_string(), ty.to_string(), comps, offset, point));
     };
-    push(
-        "points",
-        "Float32",
-        3,
-        bytemuck::cast_slice(&frame.pos),
-        false,
-    );
+    push("points", "Float32", 3, bytemuck::cast_slice(points), false);
     let conn: Vec<i32> = (0..n as i32).collect();
     let offs: Vec<i32> = (1..=n as i32).collect();
     push(
@@ -34,28 +54,9 @@ pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
         false,
     );
     push("offsets", "Int32", 1, bytemuck::cast_slice(&offs), false);
-    push("id", "UInt32", 1, bytemuck::cast_slice(&frame.ids), true);
-    push(
-        "velocity",
-        "Float32",
-        3,
-        bytemuck::cast_slice(&frame.vel),
-        true,
-    );
-    push(
-        "density",
-        "Float32",
-        1,
-        bytemuck::cast_slice(&frame.rho),
-        true,
-    );
-    push(
-        "pressure",
-        "Float32",
-        1,
-        bytemuck::cast_slice(&frame.pressure),
-        true,
-    );
+    for (name, ty, comps, data) in fields {
+        push(name, ty, *comps, data, true);
+    }
     let array = |a: &(String, String, usize, usize, bool)| {
         format!(
             "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{}\"/>\n",
@@ -97,7 +98,32 @@ pub fn write_collection(path: &Path, frames: &[(f64, String)]) -> Result<(), Out
     write_atomic(path, xml.as_bytes())
 }
 
-/// Reads back the points and one scalar point field of a frame written by `write_frame`
+/// The frames of a collection written by `write_collection`: (time in s, file name).
+pub fn read_collection(path: &Path) -> Result<Vec<(f64, String)>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let attr = |line: &str, name: &str| -> Option<String> {
+        let tag = format!("{name}=\"");
+        let at = line.find(&tag)? + tag.len();
+        let end = line[at..].find('"')?;
+        Some(line[at..at + end].to_string())
+    };
+    let mut frames = Vec::new();
+    for line in text.lines().filter(|l| l.contains("<DataSet")) {
+        let (Some(t), Some(file)) = (attr(line, "timestep"), attr(line, "file")) else {
+            return Err(format!(
+                "a DataSet without timestep or file: {}",
+                line.trim()
+            ));
+        };
+        let t = t
+            .parse()
+            .map_err(|_| format!("timestep `{t}` is not a number"))?;
+        frames.push((t, file));
+    }
+    Ok(frames)
+}
+
+/// Reads back the points and one point field (all its components, flat) of a frame written by `write_frame`
 /// (used by tests and tools; only understands this writer's layout).
 pub fn read_frame(path: &Path, field: &str) -> Result<(Vec<[f32; 3]>, Vec<f32>), String> {
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;

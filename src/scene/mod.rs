@@ -146,6 +146,108 @@ fn set_path(node: &mut toml::Value, parts: &[&str], value: toml::Value) -> Resul
     }
 }
 
+/// A scene already resolved once (from run.json), with `render.*` overrides applied and
+/// checked like the file itself; `file` names where the scene came from in errors.
+pub fn override_render(
+    file: &Path,
+    scene: &Scene,
+    overrides: &[String],
+) -> Result<Scene, SceneError> {
+    let mut scene = scene.clone();
+    for assignment in overrides {
+        if !assignment.trim_start().starts_with("render.") {
+            return Err(SceneError::Override {
+                assignment: assignment.clone(),
+                reason: "a saved run can only change `render.*` values".into(),
+            });
+        }
+        let mut table = match toml::Value::try_from(&scene) {
+            Ok(toml::Value::Table(t)) => t,
+            _ => unreachable!("a scene serialises to a table"),
+        };
+        apply_override(&mut table, assignment)?;
+        scene = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| SceneError::Override {
+                assignment: assignment.clone(),
+                reason: one_line(e.message()),
+            })?;
+    }
+    check_render(file, &scene.render)?;
+    Ok(scene)
+}
+
+/// Checks the `[render]` table.
+pub fn check_render(file: &Path, r: &Render) -> Result<(), SceneError> {
+    let c = Check { file };
+    for (k, v) in ["width", "height"].iter().zip(r.size) {
+        if !(16..=8192).contains(&v) {
+            return c.fail(
+                "render.size",
+                format!("{k} must be 16 to 8192 pixels (got {v})"),
+            );
+        }
+    }
+    if !(1..=4).contains(&r.supersample) {
+        return c.fail(
+            "render.supersample",
+            format!("must be 1 to 4 (got {})", r.supersample),
+        );
+    }
+    if let Some([lo, hi]) = r.range {
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return c.fail(
+                "render.range",
+                format!("needs finite min < max (got [{lo}, {hi}])"),
+            );
+        }
+    }
+    if r.background.iter().any(|x| !(0.0..=1.0).contains(x)) {
+        return c.fail("render.background", "components must be in 0..1");
+    }
+    let cam = &r.camera;
+    for (key, v) in [
+        ("render.camera.position", &cam.position),
+        ("render.camera.target", &cam.target),
+        ("render.camera.up", &cam.up),
+    ] {
+        if let Some(v) = v {
+            c.vector(key, v, 3)?;
+        }
+    }
+    if let (Some(p), Some(t)) = (&cam.position, &cam.target) {
+        if sampling::vec(p) == sampling::vec(t) {
+            return c.fail(
+                "render.camera.target",
+                "must differ from the camera position",
+            );
+        }
+    }
+    if let Some(up) = &cam.up {
+        if sampling::vec(up).length() == 0.0 {
+            return c.fail("render.camera.up", "must not be zero");
+        }
+    }
+    if let Some(f) = cam.fov_deg {
+        if !(1.0..=150.0).contains(&f) {
+            return c.fail(
+                "render.camera.fov_deg",
+                format!("must be 1 to 150 (got {f})"),
+            );
+        }
+    }
+    if let Some(e) = cam.extent {
+        c.positive("render.camera.extent", e)?;
+    }
+    if let Some(clip) = &r.clip {
+        c.vector("render.clip.point", &clip.point, 3)?;
+        if c.vector("render.clip.normal", &clip.normal, 3)?.length() == 0.0 {
+            return c.fail("render.clip.normal", "must not be zero");
+        }
+    }
+    Ok(())
+}
+
 struct Check<'a> {
     file: &'a Path,
 }
@@ -365,6 +467,7 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             format!("must be between 8 and 4096 (got {cap})"),
         );
     }
+    check_render(file, &scene.render)?;
     c.positive("output.interval", scene.output.interval)?;
     if scene.output.checkpoint_every == 0 {
         return c.fail("output.checkpoint_every", "must be at least 1 step");

@@ -55,6 +55,9 @@ pub struct Scene {
     /// Named measurements written to probes.csv at every output time.
     #[serde(default, rename = "probe")]
     pub probes: Vec<Probe>,
+    /// Particle pictures (`smelt run --render`, `smelt render`).
+    #[serde(default)]
+    pub render: Render,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -369,4 +372,115 @@ pub enum ProbeField {
 pub enum Quantity {
     Volume,
     KineticEnergy,
+}
+
+/// Offscreen particle pictures: what is drawn, how it is coloured, and from where.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Render {
+    /// Image width and height (pixels), each 16 to 8192. Default [1280, 720].
+    pub size: [u32; 2],
+    /// The field that colours the fluid. Default velocity (the speed, m/s).
+    pub field: RenderField,
+    /// Colour map: viridis, inferno, or coolwarm (diverging, for signed fields). Default viridis.
+    pub colormap: ColormapName,
+    /// Colour range [min, max] in the field's unit. Default: the frame's smallest and largest value.
+    pub range: Option<[f64; 2]>,
+    /// Background colour, sRGB components in 0..1. Default [1, 1, 1] (white).
+    pub background: [f64; 3],
+    /// Boundary particles: hidden, shown (grey), or faint (grey, close to the background).
+    /// Default faint.
+    pub boundary: BoundaryDisplay,
+    /// Shade particles as lit spheres (3D). 2D scenes are always drawn as flat discs. Default true.
+    pub shading: bool,
+    /// Samples per pixel along each axis (1 to 4), averaged into one pixel. Default 2.
+    pub supersample: u32,
+    /// Where the camera is. Default: the whole domain in view.
+    pub camera: Camera,
+    /// A clip plane: particles whose centre lies on the side its normal points to are not drawn
+    /// (a cut through a weld shows the pool). Default: none.
+    pub clip: Option<ClipPlane>,
+}
+
+impl Default for Render {
+    fn default() -> Self {
+        Render {
+            size: [1280, 720],
+            field: RenderField::Velocity,
+            colormap: ColormapName::Viridis,
+            range: None,
+            background: [1.0, 1.0, 1.0],
+            boundary: BoundaryDisplay::Faint,
+            shading: true,
+            supersample: 2,
+            camera: Camera::default(),
+            clip: None,
+        }
+    }
+}
+
+/// The fields a picture can be coloured by.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum RenderField {
+    /// Speed |v| (m/s).
+    Velocity,
+    /// Pressure (Pa), as written to the frames.
+    Pressure,
+    /// Density (kg/m^3).
+    Density,
+}
+
+impl RenderField {
+    /// (name, unit) for the colour bar.
+    pub fn label(self) -> (&'static str, &'static str) {
+        match self {
+            RenderField::Velocity => ("speed", "m/s"),
+            RenderField::Pressure => ("pressure", "Pa"),
+            RenderField::Density => ("density", "kg/m^3"),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ColormapName {
+    Viridis,
+    Inferno,
+    Coolwarm,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundaryDisplay {
+    Hidden,
+    Shown,
+    Faint,
+}
+
+/// A perspective camera (the default in 3D) or, with `extent`, an orthographic one (the default
+/// in 2D, looking along -z). All coordinates have three components, also in 2D.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Camera {
+    /// Eye position (m). Default: in front of the domain (+z), raised and to the right, far
+    /// enough to see all of it.
+    pub position: Option<Vec<f64>>,
+    /// The point looked at (m). Default: the domain's centre.
+    pub target: Option<Vec<f64>>,
+    /// The direction that is up in the picture. Default [0, 1, 0].
+    pub up: Option<Vec<f64>>,
+    /// Vertical field of view of the perspective camera (degrees, 1 to 150). Default 35.
+    pub fov_deg: Option<f64>,
+    /// Height of the view of an orthographic camera (m); setting it selects one.
+    /// Default in 2D: the domain with a 5 % margin.
+    pub extent: Option<f64>,
+}
+
+/// A plane through `point` (m) with normal `normal`; three components each.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ClipPlane {
+    pub point: Vec<f64>,
+    pub normal: Vec<f64>,
 }

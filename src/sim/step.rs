@@ -254,6 +254,11 @@ impl<'a> Simulation<'a> {
         })
     }
 
+    /// The GPU the simulation runs on.
+    pub fn ctx(&self) -> &'a GpuContext {
+        self.ctx
+    }
+
     fn encoder(&self) -> wgpu::CommandEncoder {
         self.ctx.device.create_command_encoder(&Default::default())
     }

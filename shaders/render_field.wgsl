@@ -1,0 +1,71 @@
+//! include params
+// Offscreen pictures, from the live simulation buffers: the field that colours each fluid
+// particle (with its radius), and the colour range as the set's minimum and maximum.
+// Keep `field` in step with FrameData in src/sim/step.rs (what the frames hold).
+struct FieldParams {
+    n: u32,
+    // 0 speed, 1 pressure, 2 density
+    field: u32,
+    rest_density: f32,
+    radius: f32,
+};
+
+@group(0) @binding(0) var<uniform> fp: FieldParams;
+@group(0) @binding(1) var<storage, read> vel: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> rho: array<f32>;
+@group(0) @binding(3) var<storage, read> kappa: array<f32>;
+@group(0) @binding(4) var<storage, read> kappa_v: array<f32>;
+@group(0) @binding(5) var<storage, read_write> values: array<vec2<f32>>;
+@group(0) @binding(6) var<storage, read_write> range: array<f32, 2>;
+
+@compute @workgroup_size(WG_SIZE)
+fn field(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= fp.n) {
+        return;
+    }
+    var value = 0.0;
+    switch fp.field {
+        case 0u: {
+            let v = vel[i].xyz;
+            value = sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+        }
+        case 1u: {
+            value = (kappa[i] + kappa_v[i]) * rho[i] * rho[i] / fp.rest_density;
+        }
+        default: {
+            value = rho[i];
+        }
+    }
+    values[i] = vec2<f32>(value, fp.radius);
+}
+
+const RANGE_WG: u32 = 256u;
+var<workgroup> lo: array<f32, RANGE_WG>;
+var<workgroup> hi: array<f32, RANGE_WG>;
+
+// One workgroup: min and max of values[..n].x.
+@compute @workgroup_size(RANGE_WG)
+fn value_range(@builtin(local_invocation_index) t: u32) {
+    var a = 3.0e38;
+    var b = -3.0e38;
+    for (var i = t; i < fp.n; i += RANGE_WG) {
+        let x = values[i].x;
+        a = min(a, x);
+        b = max(b, x);
+    }
+    lo[t] = a;
+    hi[t] = b;
+    workgroupBarrier();
+    for (var s = RANGE_WG / 2u; s > 0u; s >>= 1u) {
+        if (t < s) {
+            lo[t] = min(lo[t], lo[t + s]);
+            hi[t] = max(hi[t], hi[t + s]);
+        }
+        workgroupBarrier();
+    }
+    if (t == 0u) {
+        range[0] = lo[0];
+        range[1] = hi[0];
+    }
+}

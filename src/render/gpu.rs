@@ -1,0 +1,499 @@
+//! The GPU side of a picture: sphere impostors drawn into a supersampled colour + depth target
+//! (render_particles.wgsl), averaged into the picture (render_resolve.wgsl), with the colour
+//! range taken on the GPU (render_field.wgsl). Pipelines and targets are made once per renderer;
+//! a picture reads back only its pixels and the 8-byte range.
+
+use super::camera::View;
+use super::colormap;
+use crate::error::GpuError;
+use crate::gpu::{buffers, groups, shaders, GpuContext};
+use crate::scene::{BoundaryDisplay, Render, RenderField};
+use crate::sim::state::FluidState;
+use bytemuck::{Pod, Zeroable};
+
+const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// shaders/shared/render.wgsl `RenderUniform`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct RenderUniform {
+    pub view_proj: [[f32; 4]; 4],
+    pub eye: [f32; 4],
+    pub forward: [f32; 4],
+    pub right: [f32; 4],
+    pub up: [f32; 4],
+    pub light: [f32; 4],
+    pub clip: [f32; 4],
+    pub solid: [f32; 4],
+    pub flags: [u32; 4],
+}
+
+/// shaders/render_field.wgsl `FieldParams`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct FieldParams {
+    pub n: u32,
+    pub field: u32,
+    pub rest_density: f32,
+    pub radius: f32,
+}
+
+/// shaders/render_resolve.wgsl `ResolveParams`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct ResolveParams {
+    pub width: u32,
+    pub height: u32,
+    pub ss: u32,
+    pub pad: u32,
+}
+
+/// Particles ready to draw: positions (vec4, w unused) and (value, radius) pairs.
+pub struct ParticleSet {
+    pub n: u32,
+    draw: wgpu::BindGroup,
+    range: wgpu::BindGroup,
+    /// For a live set: the pass that fills `values` from the simulation's buffers.
+    field: Option<wgpu::BindGroup>,
+    _buffers: Vec<wgpu::Buffer>,
+}
+
+/// What the GPU hands back for one picture.
+pub struct RawPicture {
+    /// Packed RGBA8, rows top to bottom.
+    pub pixels: Vec<u8>,
+    /// The colour range used.
+    pub range: [f32; 2],
+}
+
+pub struct Renderer {
+    pub settings: Render,
+    pub view: View,
+    pub table: Vec<[f32; 4]>,
+    width: u32,
+    height: u32,
+    draw: wgpu::RenderPipeline,
+    draw_faint: wgpu::RenderPipeline,
+    field: wgpu::ComputePipeline,
+    value_range: wgpu::ComputePipeline,
+    resolve: wgpu::ComputePipeline,
+    resolve_bg: wgpu::BindGroup,
+    colour_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+    pixels: wgpu::Buffer,
+    lut: wgpu::Buffer,
+    range: wgpu::Buffer,
+    fluid_uniform: wgpu::Buffer,
+    boundary_uniform: wgpu::Buffer,
+    readback: buffers::Readback,
+    _keep: Vec<wgpu::Buffer>,
+}
+
+/// Which uniform a set is drawn with.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum SetKind {
+    Fluid,
+    Boundary,
+}
+
+impl Renderer {
+    /// A renderer for `settings` (already checked) over a `dim`-dimensional domain lo..hi.
+    pub fn new(
+        ctx: &GpuContext,
+        settings: &Render,
+        dim: u32,
+        lo: glam::DVec3,
+        hi: glam::DVec3,
+    ) -> Result<Renderer, GpuError> {
+        let [width, height] = settings.size;
+        let max = ctx.limits.max_texture_dimension_2d;
+        // fewer samples where the supersampled target would exceed the adapter's textures
+        let ss = (1..=settings.supersample)
+            .rev()
+            .find(|s| width * s <= max && height * s <= max)
+            .ok_or(GpuError::Limit {
+                what: format!("a {width} x {height} picture"),
+                needed: width.max(height) as u64,
+                limit: max as u64,
+                limit_name: "max_texture_dimension_2d",
+                adapter: ctx.info.name.clone(),
+                hint: "ask for a smaller render.size".into(),
+            })?;
+        let view = View::new(&settings.camera, dim, lo, hi, width as f64 / height as f64);
+        let mut source = shaders::source("render_particles");
+        if ctx.early_depth_test {
+            source = source.replace("// EARLY_DEPTH_TEST", "@early_depth_test(greater_equal) //");
+        }
+        let module = ctx
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("render_particles"),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
+        // opaque particles write depth; faint boundary particles blend over what is drawn
+        let pipeline = |faint: bool| {
+            ctx.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(if faint {
+                        "render_particles.faint"
+                    } else {
+                        "render_particles"
+                    }),
+                    layout: None,
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("vs"),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    primitive: wgpu::PrimitiveState::default(),
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(!faint),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: COLOUR_FORMAT,
+                            blend: faint.then_some(wgpu::BlendState::ALPHA_BLENDING),
+                            write_mask: wgpu::ColorWrites::COLOR,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+        };
+        let draw = pipeline(false);
+        let draw_faint = pipeline(true);
+        let target = |label, format, usage| {
+            ctx.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: width * ss,
+                    height: height * ss,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let colour = target(
+            "render.colour",
+            COLOUR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let depth = target(
+            "render.depth",
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let colour_view = colour.create_view(&Default::default());
+        let depth_view = depth.create_view(&Default::default());
+        let pixels =
+            buffers::storage_zeroed(ctx, "render.pixels", width as u64 * height as u64 * 4);
+        let resolve = shaders::pipeline(ctx, "render_resolve", "main");
+        let resolve_params = buffers::uniform(
+            ctx,
+            "render.resolve_params",
+            &ResolveParams {
+                width,
+                height,
+                ss,
+                pad: 0,
+            },
+        );
+        let resolve_bg = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("render_resolve"),
+            layout: &resolve.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: resolve_params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&colour_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: pixels.as_entire_binding(),
+                },
+            ],
+        });
+        let table = colormap::table(settings.colormap);
+        let lut = buffers::storage(ctx, "render.colormap", &table);
+        let range = buffers::storage_zeroed(ctx, "render.range", 8);
+        let grey = [0.55f32, 0.55, 0.58];
+        // faint boundary particles: 15 % opaque
+        let alpha = match settings.boundary {
+            BoundaryDisplay::Faint => 0.15,
+            _ => 1.0,
+        };
+        let uniform = |solid: Option<[f32; 3]>| -> RenderUniform {
+            let v = &view;
+            let light = (-v.forward + v.up * 0.6 + v.right * 0.3).normalize();
+            let clip = match &settings.clip {
+                Some(c) => {
+                    let n = glam::DVec3::new(c.normal[0], c.normal[1], c.normal[2]).normalize();
+                    let p = glam::DVec3::new(c.point[0], c.point[1], c.point[2]);
+                    [n.x as f32, n.y as f32, n.z as f32, -n.dot(p) as f32]
+                }
+                None => [0.0, 0.0, 0.0, -1.0],
+            };
+            let s = solid.unwrap_or([0.0; 3]);
+            RenderUniform {
+                view_proj: v.view_proj.to_cols_array_2d(),
+                eye: v.eye.extend(if v.perspective { 1.0 } else { 0.0 }).into(),
+                forward: v.forward.extend(0.0).into(),
+                right: v.right.extend(0.0).into(),
+                up: v.up.extend(0.0).into(),
+                light: light.extend(0.0).into(),
+                clip,
+                solid: [s[0], s[1], s[2], if solid.is_some() { alpha } else { 0.0 }],
+                flags: [(settings.shading && dim == 3) as u32, 0, 0, 0],
+            }
+        };
+        let fluid_uniform = buffers::uniform(ctx, "render.fluid", &uniform(None));
+        let boundary_uniform = buffers::uniform(ctx, "render.boundary", &uniform(Some(grey)));
+        Ok(Renderer {
+            settings: settings.clone(),
+            view,
+            table,
+            width,
+            height,
+            draw,
+            draw_faint,
+            field: shaders::pipeline(ctx, "render_field", "field"),
+            value_range: shaders::pipeline(ctx, "render_field", "value_range"),
+            resolve,
+            resolve_bg,
+            colour_view,
+            depth_view,
+            pixels,
+            lut,
+            range,
+            fluid_uniform,
+            boundary_uniform,
+            readback: buffers::Readback::new(),
+            _keep: vec![resolve_params],
+        })
+    }
+
+    fn set(
+        &self,
+        ctx: &GpuContext,
+        kind: SetKind,
+        n: u32,
+        pos: &wgpu::Buffer,
+        values: wgpu::Buffer,
+        field: Option<(FieldParams, [&wgpu::Buffer; 4])>,
+    ) -> ParticleSet {
+        let uniform = match kind {
+            SetKind::Fluid => &self.fluid_uniform,
+            SetKind::Boundary => &self.boundary_uniform,
+        };
+        // each pipeline has its own derived layout
+        let pipeline =
+            if kind == SetKind::Boundary && self.settings.boundary == BoundaryDisplay::Faint {
+                &self.draw_faint
+            } else {
+                &self.draw
+            };
+        let draw = buffers::bind_layout(
+            ctx,
+            &pipeline.get_bind_group_layout(0),
+            "render.draw",
+            &[
+                (0, uniform),
+                (1, pos),
+                (2, &values),
+                (3, &self.lut),
+                (4, &self.range),
+            ],
+        );
+        let fp = field.map(|f| f.0).unwrap_or(FieldParams {
+            n,
+            field: 0,
+            rest_density: 1.0,
+            radius: 0.0,
+        });
+        let fp = buffers::uniform(ctx, "render.field_params", &fp);
+        let range = buffers::bind(
+            ctx,
+            &self.value_range,
+            "render.value_range",
+            &[(0, &fp), (5, &values), (6, &self.range)],
+        );
+        let field = field.map(|(_, [vel, rho, kappa, kappa_v])| {
+            buffers::bind(
+                ctx,
+                &self.field,
+                "render.field",
+                &[
+                    (0, &fp),
+                    (1, vel),
+                    (2, rho),
+                    (3, kappa),
+                    (4, kappa_v),
+                    (5, &values),
+                ],
+            )
+        });
+        ParticleSet {
+            n,
+            draw,
+            range,
+            field,
+            _buffers: vec![pos.clone(), values, fp],
+        }
+    }
+
+    /// The fluid of a running simulation, coloured on the GPU from its own buffers.
+    pub fn live_fluid(
+        &self,
+        ctx: &GpuContext,
+        fluid: &FluidState,
+        rest_density: f32,
+        radius: f32,
+    ) -> ParticleSet {
+        let values = buffers::storage_zeroed(ctx, "render.values", fluid.n as u64 * 8);
+        let fp = FieldParams {
+            n: fluid.n,
+            field: match self.settings.field {
+                RenderField::Velocity => 0,
+                RenderField::Pressure => 1,
+                RenderField::Density => 2,
+            },
+            rest_density,
+            radius,
+        };
+        self.set(
+            ctx,
+            SetKind::Fluid,
+            fluid.n,
+            &fluid.pos.main,
+            values,
+            Some((
+                fp,
+                [
+                    &fluid.vel.main,
+                    &fluid.rho,
+                    &fluid.kappa.main,
+                    &fluid.kappa_v.main,
+                ],
+            )),
+        )
+    }
+
+    /// Particles from the host: positions (m), the field's value and the radius (m) of each.
+    pub fn upload(
+        &self,
+        ctx: &GpuContext,
+        kind: SetKind,
+        pos: &[[f32; 3]],
+        values: &[[f32; 2]],
+    ) -> ParticleSet {
+        let p4: Vec<[f32; 4]> = pos.iter().map(|p| [p[0], p[1], p[2], 0.0]).collect();
+        let pos_buf = buffers::storage(ctx, "render.positions", &p4);
+        let values = buffers::storage(ctx, "render.values", values);
+        self.set(ctx, kind, pos.len() as u32, &pos_buf, values, None)
+    }
+
+    /// Draws the fluid (coloured by its field) and, unless hidden, the boundary.
+    pub fn draw(
+        &mut self,
+        ctx: &GpuContext,
+        fluid: &ParticleSet,
+        boundary: Option<&ParticleSet>,
+    ) -> Result<RawPicture, GpuError> {
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("render"),
+            });
+        if let Some([lo, hi]) = self.settings.range {
+            let r = [lo as f32, hi as f32];
+            ctx.queue
+                .write_buffer(&self.range, 0, bytemuck::cast_slice(&r));
+        }
+        if fluid.n > 0 {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            if let Some(bg) = &fluid.field {
+                pass.set_pipeline(&self.field);
+                pass.set_bind_group(0, bg, &[]);
+                pass.dispatch_workgroups(groups(fluid.n), 1, 1);
+            }
+            if self.settings.range.is_none() {
+                pass.set_pipeline(&self.value_range);
+                pass.set_bind_group(0, &fluid.range, &[]);
+                pass.dispatch_workgroups(1, 1, 1);
+            }
+        }
+        {
+            let [r, g, b] = self.settings.background;
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("render.particles"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &self.colour_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.draw);
+            if fluid.n > 0 {
+                pass.set_bind_group(0, &fluid.draw, &[]);
+                pass.draw(0..6, 0..fluid.n);
+            }
+            if let Some(b) = boundary.filter(|b| b.n > 0) {
+                if self.settings.boundary != BoundaryDisplay::Hidden {
+                    if self.settings.boundary == BoundaryDisplay::Faint {
+                        pass.set_pipeline(&self.draw_faint);
+                    }
+                    pass.set_bind_group(0, &b.draw, &[]);
+                    pass.draw(0..6, 0..b.n);
+                }
+            }
+        }
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.resolve);
+            pass.set_bind_group(0, &self.resolve_bg, &[]);
+            pass.dispatch_workgroups(self.width.div_ceil(16), self.height.div_ceil(16), 1);
+        }
+        let bytes = self.width as u64 * self.height as u64 * 4;
+        let out = self
+            .readback
+            .read(ctx, enc, &[(&self.pixels, bytes), (&self.range, 8)])?;
+        let range: Vec<f32> = buffers::cast_vec(&out[1]);
+        Ok(RawPicture {
+            pixels: out[0].clone(),
+            range: [range[0], range[1]],
+        })
+    }
+}

@@ -1,0 +1,277 @@
+//! Offscreen particle pictures, headless, on any adapter: sphere impostors (discs in 2D)
+//! coloured by a field through a perceptual colour map, with a colour bar and the simulated
+//! time, written as PNG. Pictures come from the live GPU buffers during a run
+//! (`smelt run --render`) or from saved frames (`smelt render DIR`), through the same draw.
+//!
+//! camera.rs: the view; gpu.rs: pipelines, targets, the draw; colormap.rs: the colour tables;
+//! overlay.rs: text and colour bar on the host; this file: pictures, saved runs, montages.
+
+pub mod camera;
+pub mod colormap;
+pub mod gpu;
+pub mod overlay;
+
+pub use gpu::{ParticleSet, RawPicture, Renderer, SetKind};
+
+use crate::error::{Error, GpuError, OutputError};
+use crate::gpu::GpuContext;
+use crate::output::{vtk, write_atomic};
+use crate::scene::{self, RenderField, Scene};
+use image::{Rgba, RgbaImage};
+use std::path::{Path, PathBuf};
+
+/// The boundary particles of a run, written once beside the frames.
+pub const BOUNDARY_FILE: &str = "boundary.vtp";
+
+/// The picture from what the GPU drew: the time in a corner and the colour bar.
+pub fn finish(renderer: &Renderer, raw: RawPicture, time: f64) -> RgbaImage {
+    let s = &renderer.settings;
+    let mut img = RgbaImage::from_raw(s.size[0], s.size[1], raw.pixels).expect("w x h x 4 bytes");
+    let ink = overlay::ink(s.background);
+    let (name, unit) = s.field.label();
+    overlay::colour_bar(&mut img, &renderer.table, raw.range, name, unit, ink);
+    overlay::time_label(&mut img, time, ink);
+    img
+}
+
+/// Draws a picture: the fluid coloured by its field, the boundary, the overlay.
+pub fn picture(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    fluid: &ParticleSet,
+    boundary: Option<&ParticleSet>,
+    time: f64,
+) -> Result<RgbaImage, GpuError> {
+    let raw = renderer.draw(ctx, fluid, boundary)?;
+    Ok(finish(renderer, raw, time))
+}
+
+/// Writes a picture as PNG (atomically: a reader never sees half a file).
+pub fn write_png(path: &Path, img: &RgbaImage) -> Result<(), OutputError> {
+    let mut bytes = Vec::new();
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| OutputError::Saved {
+        path: path.to_path_buf(),
+        reason: format!("cannot encode PNG: {e}"),
+    })?;
+    write_atomic(path, &bytes)
+}
+
+/// Particles for a draw: positions (m) and (value, radius in m) pairs.
+pub type Particles = (Vec<[f32; 3]>, Vec<[f32; 2]>);
+
+/// The value that colours each particle of a saved frame, as the live path computes it
+/// (shaders/render_field.wgsl), with the particle radius (m).
+pub fn frame_values(
+    path: &Path,
+    field: RenderField,
+    radius: f32,
+) -> Result<Particles, OutputError> {
+    let saved = |reason: String| OutputError::Saved {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let name = match field {
+        RenderField::Velocity => "velocity",
+        RenderField::Pressure => "pressure",
+        RenderField::Density => "density",
+    };
+    let (pos, data) = vtk::read_frame(path, name).map_err(saved)?;
+    let values: Vec<f32> = match field {
+        RenderField::Velocity => data
+            .chunks_exact(3)
+            .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            .collect(),
+        _ => data,
+    };
+    if values.len() != pos.len() {
+        return Err(saved(format!(
+            "{} values of `{name}` for {} points",
+            values.len(),
+            pos.len()
+        )));
+    }
+    Ok((pos, values.into_iter().map(|v| [v, radius]).collect()))
+}
+
+/// A finished run folder: its scene (from run.json, with `render.*` overrides), its frames.
+pub struct SavedRun {
+    pub dir: PathBuf,
+    pub scene: Scene,
+    /// (time in s, file name in frames/)
+    pub frames: Vec<(f64, String)>,
+}
+
+impl SavedRun {
+    pub fn open(dir: &Path, overrides: &[String]) -> Result<SavedRun, Error> {
+        let json_path = dir.join("run.json");
+        let saved = |path: &Path, reason: String| OutputError::Saved {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let text = std::fs::read_to_string(&json_path).map_err(|e| {
+            saved(
+                &json_path,
+                format!("cannot read ({e}); is {} a run folder?", dir.display()),
+            )
+        })?;
+        let json: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| saved(&json_path, format!("not JSON: {e}")))?;
+        let scene: Scene = serde_json::from_value(json["scene"].clone())
+            .map_err(|e| saved(&json_path, format!("key `scene`: {e}")))?;
+        let scene = scene::override_render(&json_path, &scene, overrides)?;
+        let pvd = dir.join("frames").join("frames.pvd");
+        let frames = vtk::read_collection(&pvd).map_err(|e| saved(&pvd, e))?;
+        if frames.is_empty() {
+            return Err(saved(&pvd, "the run wrote no frames".into()).into());
+        }
+        Ok(SavedRun {
+            dir: dir.to_path_buf(),
+            scene,
+            frames,
+        })
+    }
+
+    /// A renderer for this run's scene.
+    pub fn renderer(&self, ctx: &GpuContext) -> Result<Renderer, GpuError> {
+        let d = &self.scene.domain;
+        let v = |x: &[f64]| glam::DVec3::new(x[0], x[1], x.get(2).copied().unwrap_or(0.0));
+        Renderer::new(
+            ctx,
+            &self.scene.render,
+            self.scene.dimension,
+            v(&d.min),
+            v(&d.max),
+        )
+    }
+
+    /// The boundary particles, if the run wrote them.
+    pub fn boundary(
+        &self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+    ) -> Result<Option<ParticleSet>, OutputError> {
+        let path = self.dir.join("frames").join(BOUNDARY_FILE);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let (pos, _) = vtk::read_frame(&path, "points").map_err(|reason| OutputError::Saved {
+            path: path.clone(),
+            reason,
+        })?;
+        let r = self.scene.particle_radius as f32;
+        let values = vec![[0.0, r]; pos.len()];
+        Ok(Some(renderer.upload(ctx, SetKind::Boundary, &pos, &values)))
+    }
+
+    /// Renders frame `index` (an index into `frames`).
+    pub fn render(
+        &self,
+        ctx: &GpuContext,
+        renderer: &mut Renderer,
+        boundary: Option<&ParticleSet>,
+        index: usize,
+    ) -> Result<RgbaImage, Error> {
+        let (time, file) = &self.frames[index];
+        let path = self.dir.join("frames").join(file);
+        let (pos, values) = frame_values(
+            &path,
+            renderer.settings.field,
+            self.scene.particle_radius as f32,
+        )?;
+        let fluid = renderer.upload(ctx, SetKind::Fluid, &pos, &values);
+        Ok(picture(ctx, renderer, &fluid, boundary, *time)?)
+    }
+}
+
+/// Tiles in a grid of `columns`, each with its label under it.
+pub fn montage(tiles: &[(RgbaImage, String)], columns: u32, background: [f64; 3]) -> RgbaImage {
+    let columns = columns.clamp(1, tiles.len().max(1) as u32);
+    let rows = (tiles.len() as u32).div_ceil(columns);
+    let (tw, th) = tiles.iter().fold((1, 1), |(w, h), (t, _)| {
+        (w.max(t.width()), h.max(t.height()))
+    });
+    let s = overlay::scale_for(th);
+    let label_h = 12 * s;
+    let gap = 4 * s;
+    let bg = Rgba([
+        colormap::to_u8(background[0] as f32),
+        colormap::to_u8(background[1] as f32),
+        colormap::to_u8(background[2] as f32),
+        255,
+    ]);
+    let ink = overlay::ink(background);
+    let mut img = RgbaImage::from_pixel(
+        columns * (tw + gap) + gap,
+        rows * (th + label_h + gap) + gap,
+        bg,
+    );
+    for (k, (tile, label)) in tiles.iter().enumerate() {
+        let (col, row) = (k as u32 % columns, k as u32 / columns);
+        let x = gap + col * (tw + gap);
+        let y = gap + row * (th + label_h + gap);
+        image::imageops::replace(&mut img, tile, x as i64, y as i64);
+        let lx = x + tw.saturating_sub(overlay::text_width(label, s)) / 2;
+        overlay::text(&mut img, lx as i64, (y + th + 2 * s) as i64, label, s, ink);
+    }
+    img
+}
+
+/// Pictures of a running simulation, drawn from its own buffers.
+pub struct LiveRender {
+    renderer: Renderer,
+    fluid: ParticleSet,
+    boundary: ParticleSet,
+}
+
+impl LiveRender {
+    pub fn new(
+        ctx: &GpuContext,
+        setup: &crate::scene::Setup,
+        sim: &crate::sim::Simulation,
+    ) -> Result<LiveRender, GpuError> {
+        let renderer = Renderer::new(
+            ctx,
+            &setup.scene.render,
+            setup.dim,
+            setup.domain_min,
+            setup.domain_max,
+        )?;
+        let r = setup.radius as f32;
+        let fluid = renderer.live_fluid(ctx, &sim.fluid, setup.rest_density as f32, r);
+        let bpos: Vec<[f32; 3]> = setup
+            .boundary_positions
+            .iter()
+            .map(|p| p.as_vec3().to_array())
+            .collect();
+        let boundary = renderer.upload(ctx, SetKind::Boundary, &bpos, &vec![[0.0, r]; bpos.len()]);
+        Ok(LiveRender {
+            renderer,
+            fluid,
+            boundary,
+        })
+    }
+
+    pub fn render(&mut self, ctx: &GpuContext, time: f64) -> Result<RgbaImage, GpuError> {
+        picture(
+            ctx,
+            &mut self.renderer,
+            &self.fluid,
+            Some(&self.boundary),
+            time,
+        )
+    }
+}
+
+/// Writes the boundary particles (m) beside the frames, for ParaView and `smelt render`.
+pub fn write_boundary(frames_dir: &Path, setup: &crate::scene::Setup) -> Result<(), OutputError> {
+    let pos: Vec<[f32; 3]> = setup
+        .boundary_positions
+        .iter()
+        .map(|p| p.as_vec3().to_array())
+        .collect();
+    vtk::write_points(&frames_dir.join(BOUNDARY_FILE), &pos, &[])
+}

@@ -1,0 +1,264 @@
+//! Offscreen pictures: known spheres at known pixels, depth order, the colour bar's ends, and a
+//! picture from the live GPU buffers equal to one from the saved frame.
+
+mod common;
+
+use glam::{DVec3, Vec3};
+use smelt::render::{colormap, finish, overlay, Renderer, SavedRun, SetKind};
+use smelt::run::{run, RunOptions};
+use smelt::scene::{self, Camera, ColormapName, Render};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+/// Black background, fixed range 0..1, no shading: a sphere's centre pixel is its colour.
+fn settings(camera: Camera, shading: bool) -> Render {
+    Render {
+        size: [W, H],
+        colormap: ColormapName::Viridis,
+        range: Some([0.0, 1.0]),
+        background: [0.0, 0.0, 0.0],
+        shading,
+        camera,
+        ..Default::default()
+    }
+}
+
+fn ortho() -> Camera {
+    Camera {
+        position: Some(vec![0.0, 0.0, 5.0]),
+        target: Some(vec![0.0, 0.0, 0.0]),
+        extent: Some(2.0),
+        ..Default::default()
+    }
+}
+
+fn pixel(px: &[u8], x: f32, y: f32) -> [u8; 3] {
+    let (x, y) = (x as usize, y as usize);
+    let k = (y * W as usize + x) * 4;
+    [px[k], px[k + 1], px[k + 2]]
+}
+
+fn expect(table: &[[f32; 4]], t: f32) -> [u8; 3] {
+    let c = colormap::lookup(table, t);
+    [0, 1, 2].map(|k| colormap::to_u8(c[k]))
+}
+
+fn close(a: [u8; 3], b: [u8; 3], tol: i32, what: &str) {
+    for k in 0..3 {
+        assert!(
+            (a[k] as i32 - b[k] as i32).abs() <= tol,
+            "{what}: got {a:?}, expected {b:?}"
+        );
+    }
+}
+
+fn renderer(ctx: &smelt::gpu::GpuContext, s: &Render) -> Renderer {
+    Renderer::new(ctx, s, 3, DVec3::splat(-1.0), DVec3::splat(1.0)).unwrap()
+}
+
+#[test]
+fn known_spheres_colours_depth_and_background() {
+    let Some(ctx) = common::gpu() else { return };
+    for camera in [
+        ortho(),
+        Camera {
+            position: Some(vec![0.4, 0.3, 4.0]),
+            target: Some(vec![0.0, 0.0, 0.0]),
+            fov_deg: Some(40.0),
+            ..Default::default()
+        },
+    ] {
+        let s = settings(camera, false);
+        let mut r = renderer(&ctx, &s);
+        // the near sphere comes first in the buffer: only the depth test keeps it in front
+        let a = [-0.5, 0.0, 0.0];
+        let near = [0.5, 0.0, 0.5];
+        let far = [0.5, 0.0, -0.5];
+        let set = r.upload(
+            &ctx,
+            SetKind::Fluid,
+            &[a, near, far],
+            &[[0.0, 0.2], [0.5, 0.1], [1.0, 0.3]],
+        );
+        let raw = r.draw(&ctx, &set, None).unwrap();
+        assert_eq!(raw.range, [0.0, 1.0]);
+        let px = &raw.pixels;
+        let at = |p: [f32; 3]| {
+            let (x, y, _) = r.view.project(Vec3::from(p), W, H);
+            (x, y)
+        };
+        let (x, y) = at(a);
+        close(pixel(px, x, y), expect(&r.table, 0.0), 1, "sphere A");
+        // along the ray through the near sphere's centre the far one is hidden
+        let (x, y) = at(near);
+        close(pixel(px, x, y), expect(&r.table, 0.5), 1, "near sphere");
+        // beside the near sphere, inside the far one
+        let (x, y) = at([0.5, 0.22, -0.5]);
+        close(pixel(px, x, y), expect(&r.table, 1.0), 1, "far sphere");
+        // empty corners are background
+        for (x, y) in [(2.0, 2.0), (W as f32 - 3.0, H as f32 - 3.0)] {
+            close(pixel(px, x, y), [0, 0, 0], 0, "background");
+        }
+    }
+}
+
+#[test]
+fn shaded_sphere_is_lit_towards_the_light() {
+    let Some(ctx) = common::gpu() else { return };
+    let s = settings(ortho(), true);
+    let mut r = renderer(&ctx, &s);
+    let set = r.upload(&ctx, SetKind::Fluid, &[[0.0; 3]], &[[1.0, 0.8]]);
+    let raw = r.draw(&ctx, &set, None).unwrap();
+    let lum = |p: [u8; 3]| p.iter().map(|&c| c as u32).sum::<u32>();
+    let (cx, cy, _) = r.view.project(Vec3::ZERO, W, H);
+    // the light comes from above right: the upper-right rim is brighter than the lower-left
+    let rim = 0.7 * 0.8;
+    let (ux, uy, _) = r.view.project(Vec3::new(rim * 0.5, rim * 0.85, 0.0), W, H);
+    let (lx, ly, _) = r
+        .view
+        .project(Vec3::new(-rim * 0.5, -rim * 0.85, 0.0), W, H);
+    let (c, up, low) = (
+        lum(pixel(&raw.pixels, cx, cy)),
+        lum(pixel(&raw.pixels, ux, uy)),
+        lum(pixel(&raw.pixels, lx, ly)),
+    );
+    assert!(up > low + 60, "lit side {up} vs shadow side {low}");
+    assert!(c > low, "centre {c} vs shadow side {low}");
+}
+
+#[test]
+fn colour_bar_ends_match_the_colour_map() {
+    let Some(ctx) = common::gpu() else { return };
+    for map in [
+        ColormapName::Viridis,
+        ColormapName::Inferno,
+        ColormapName::Coolwarm,
+    ] {
+        let mut s = settings(ortho(), false);
+        s.colormap = map;
+        s.size = [640, 360];
+        let mut r = Renderer::new(&ctx, &s, 3, DVec3::splat(-1.0), DVec3::splat(1.0)).unwrap();
+        let set = r.upload(&ctx, SetKind::Fluid, &[[0.0; 3]], &[[0.5, 0.1]]);
+        let raw = r.draw(&ctx, &set, None).unwrap();
+        let img = finish(&r, raw, 0.25);
+        let (x, y, w, h) = overlay::bar_rect(640, 360);
+        let get = |yy: u32| {
+            let p = img.get_pixel(x + w / 2, yy).0;
+            [p[0], p[1], p[2]]
+        };
+        close(get(y), expect(&r.table, 1.0), 0, "bar top = max");
+        close(get(y + h - 1), expect(&r.table, 0.0), 0, "bar bottom = min");
+    }
+}
+
+const SCENE: &str = r#"
+dimension = 2
+particle_radius = 0.01
+end_time = 0.1
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 0.8]
+[[fluid]]
+shape = { type = "box", min = [0.0, 0.0], max = [0.2, 0.4] }
+[[boundary]]
+shape = { type = "box", min = [0.0, 0.0], max = [1.0, 0.7] }
+[output]
+interval = 0.05
+[render]
+size = [320, 200]
+"#;
+
+#[test]
+fn live_picture_equals_the_saved_frame_picture() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::scene_file("render-live", SCENE);
+    let setup = scene::load(&file, &[]).unwrap();
+    let out = common::temp_dir("render-live-out");
+    run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: out.clone(),
+            quiet: true,
+            render: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let saved = SavedRun::open(&out, &[]).unwrap();
+    assert_eq!(saved.frames.len(), 3);
+    let mut r = saved.renderer(&ctx).unwrap();
+    let boundary = saved.boundary(&ctx, &r).unwrap();
+    assert!(boundary.is_some(), "the run wrote boundary.vtp");
+    for k in 0..saved.frames.len() {
+        let png = out
+            .join("frames")
+            .join(saved.frames[k].1.replace(".vtp", ".png"));
+        let live = image::open(&png).unwrap().to_rgba8();
+        let again = saved.render(&ctx, &mut r, boundary.as_ref(), k).unwrap();
+        assert_eq!(live.dimensions(), (320, 200));
+        let worst = live
+            .pixels()
+            .zip(again.pixels())
+            .flat_map(|(a, b)| (0..4).map(move |c| (a.0[c] as i32 - b.0[c] as i32).abs()))
+            .max()
+            .unwrap();
+        assert!(worst <= 1, "frame {k}: pictures differ by {worst} levels");
+        // something was drawn: the fluid is not all background
+        let coloured = live
+            .pixels()
+            .filter(|p| p.0[0] != p.0[1] || p.0[1] != p.0[2])
+            .count();
+        assert!(coloured > 500, "frame {k}: only {coloured} coloured pixels");
+    }
+    // another field and size from the saved run, checked like the scene
+    let other = SavedRun::open(
+        &out,
+        &[
+            "render.field=\"pressure\"".into(),
+            "render.size=[200, 100]".into(),
+        ],
+    )
+    .unwrap();
+    let mut r2 = other.renderer(&ctx).unwrap();
+    let img = other.render(&ctx, &mut r2, None, 2).unwrap();
+    assert_eq!(img.dimensions(), (200, 100));
+    let err = SavedRun::open(&out, &["render.size=[4, 100]".into()])
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("run.json") && err.contains("render.size") && err.contains("16 to 8192"),
+        "{err}"
+    );
+    let err = SavedRun::open(&out, &["particle_radius=0.02".into()])
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("only change `render.*`"), "{err}");
+}
+
+#[test]
+fn bad_render_table_names_file_and_key() {
+    for (text, key) in [
+        ("[render]\nsupersample = 9", "render.supersample"),
+        ("[render]\nrange = [2.0, 1.0]", "render.range"),
+        (
+            "[render.camera]\nposition = [1.0, 2.0]",
+            "render.camera.position",
+        ),
+        (
+            "[render.clip]\npoint = [0, 0, 0]\nnormal = [0, 0, 0]",
+            "render.clip.normal",
+        ),
+    ] {
+        let scene_text = SCENE.replace("[render]\nsize = [320, 200]\n", "") + text;
+        let file = common::scene_file("bad-render", &scene_text);
+        let err = scene::load(&file, &[]).err().unwrap().to_string();
+        assert!(
+            err.contains("bad-render.toml") && err.contains(key),
+            "{text}: {err}"
+        );
+    }
+}
