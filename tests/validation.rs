@@ -124,3 +124,94 @@ fn hydrostatic_column_3d() {
 fn hydrostatic_column_2d() {
     hydrostatic_column(2, "scenes/validation/hydrostatic_2d.toml");
 }
+
+/// Martin & Moyce 1952 (../shared/VALIDATION.md): T = t sqrt(2 g / a), Z = x_front / a.
+const MARTIN_MOYCE: [(f64, f64); 14] = [
+    (0.0, 1.0),
+    (0.41, 1.11),
+    (0.84, 1.23),
+    (1.19, 1.44),
+    (1.43, 1.67),
+    (1.63, 1.89),
+    (1.82, 2.11),
+    (1.97, 2.33),
+    (2.20, 2.56),
+    (2.32, 2.78),
+    (2.50, 3.00),
+    (2.64, 3.22),
+    (2.82, 3.44),
+    (2.96, 3.67),
+];
+
+/// Least-squares slope of y over x.
+fn slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+/// The surge front's speed dZ/dT once the front is running (T = 1.4 .. 2.96), where the gate
+/// opening of the experiment no longer matters, within 5 % of the table's. The front position
+/// itself is printed: it runs 10-20 % ahead of the table (the tolerance there is about 5 %,
+/// not met, see the README), which the speed alone does not excuse.
+#[test]
+fn dam_break_2d_front_speed_matches_martin_moyce() {
+    let Some(ctx) = common::gpu() else { return };
+    let setup = scene::load(
+        &common::repo_file("scenes/validation/dam_break_2d.toml"),
+        &[],
+    )
+    .unwrap();
+    let (a, g): (f64, f64) = (0.5, 9.81);
+    let t_of = |big_t: f64| big_t / (2.0 * g / a).sqrt();
+    let out = common::temp_dir("dam-break-2d");
+    run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: out.clone(),
+            until: Some(t_of(3.0)),
+            quiet: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "front").unwrap();
+    // the front is the outermost particle's edge: centre + R
+    let front: Vec<(f64, f64)> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (v[0] * (2.0 * g / a).sqrt(), (v[col] + setup.radius) / a)
+        })
+        .collect();
+    let window = |p: &(f64, f64)| (1.4..=2.96).contains(&p.0);
+    let ours: Vec<_> = front.iter().copied().filter(window).collect();
+    let theirs: Vec<_> = MARTIN_MOYCE.iter().copied().filter(window).collect();
+    assert!(
+        ours.len() >= 10,
+        "{} front samples in the window",
+        ours.len()
+    );
+    let (s, s_ref) = (slope(&ours), slope(&theirs));
+    for &(t, z) in MARTIN_MOYCE.iter().filter(|p| p.0 >= 1.0) {
+        let k = front.iter().position(|p| p.0 >= t).unwrap();
+        let (p0, p1) = (front[k - 1], front[k]);
+        let zs = p0.1 + (p1.1 - p0.1) * (t - p0.0) / (p1.0 - p0.0);
+        println!(
+            "T {t:.2}: Z {zs:.3} vs {z:.2} ({:+.1} %)",
+            (zs / z - 1.0) * 100.0
+        );
+    }
+    println!("front speed dZ/dT {s:.3} vs {s_ref:.3}");
+    assert!(
+        (s / s_ref - 1.0).abs() < 0.05,
+        "front speed dZ/dT {s:.3} vs Martin & Moyce {s_ref:.3}"
+    );
+}
