@@ -23,7 +23,7 @@ const CORNERS = array<vec2<f32>, 6>(
     vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
 );
 
-// The ray through a point of the quad: (origin, direction).
+// The direction of the view ray through a point of the quad.
 fn ray_dir(p: vec3<f32>) -> vec3<f32> {
     if (u.eye.w > 0.5) {
         return normalize(p - u.eye.xyz);

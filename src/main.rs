@@ -386,10 +386,15 @@ fn real_main() -> Result<()> {
                 for ss in [1, 2] {
                     let b = smelt::bench::render(&ctx, n, [1920, 1080], ss, 5)?;
                     println!(
-                    "{} particles at {}x{} (supersampling {}x{}) on {}: {:.0} ms per picture, {:.0} ms with PNG encoding",
-                    b.particles, b.width, b.height, b.supersample, b.supersample, ctx.describe(),
-                    b.ms_per_picture, b.ms_per_png
-                );
+                        "{} particles at {}x{} (supersampling {ss}x{ss}) on {}: {:.0} ms per picture, \
+                         {:.0} ms with PNG encoding",
+                        b.particles,
+                        b.width,
+                        b.height,
+                        ctx.describe(),
+                        b.ms_per_picture,
+                        b.ms_per_png
+                    );
                 }
                 return Ok(());
             }

@@ -103,15 +103,18 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     let frames_dir = out.join("frames");
     std::fs::create_dir_all(&frames_dir).map_err(OutputError::io(&frames_dir))?;
     let mut sim = Simulation::new(ctx, setup)?;
-    crate::render::write_boundary(&frames_dir, setup)?;
-    let mut live = if opts.render {
-        Some(LiveRender::new(ctx, setup, &sim)?)
-    } else {
-        None
+    write_boundary(&mut sim, &frames_dir)?;
+    let mut frames = Frames {
+        every: setup.scene.output.frame_every as u64,
+        live: if opts.render {
+            Some(LiveRender::new(ctx, setup, &sim)?)
+        } else {
+            None
+        },
+        dir: frames_dir,
     };
     let end = opts.until.unwrap_or(setup.scene.end_time);
     let interval = setup.scene.output.interval;
-    let frame_every = setup.scene.output.frame_every as u64;
     let probe_header: Vec<String> = std::iter::once("time_s".to_string())
         .chain(setup.scene.probes.iter().map(|p| p.name().to_string()))
         .collect();
@@ -152,14 +155,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             next_output: 0,
         };
         sim.prepare()?;
-        output_time(
-            &mut sim,
-            setup,
-            &mut o,
-            &frames_dir,
-            frame_every,
-            live.as_mut(),
-        )?;
+        output_time(&mut sim, setup, &mut o, &mut frames)?;
         o
     };
     let started = Instant::now();
@@ -179,14 +175,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         iters_v += report.divergence_iterations as u64;
         o.stats.row(&stats_row(&report))?;
         if sim.time >= o.next_output as f64 * interval - 1e-12 {
-            output_time(
-                &mut sim,
-                setup,
-                &mut o,
-                &frames_dir,
-                frame_every,
-                live.as_mut(),
-            )?;
+            output_time(&mut sim, setup, &mut o, &mut frames)?;
         }
         if sim.step % setup.scene.output.checkpoint_every == 0 {
             write_checkpoint(
@@ -204,18 +193,11 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     let (status, diagnosis) = match &failure {
         None => {
             if o.frames.last().is_none_or(|(t, _)| *t < sim.time - 1e-12)
-                && frame_every > 0
+                && frames.every > 0
                 && o.probes.rows > 0
             {
                 // the end time falls between output times: write the final state too
-                output_time(
-                    &mut sim,
-                    setup,
-                    &mut o,
-                    &frames_dir,
-                    frame_every,
-                    live.as_mut(),
-                )?;
+                output_time(&mut sim, setup, &mut o, &mut frames)?;
             }
             write_checkpoint(&mut sim, setup, &mut o, &ck_path, wall)?;
             ("completed".to_string(), None)
@@ -223,7 +205,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         Some(e) => {
             // keep the last good state: the start of the failed step
             let frame = sim.read_frame(true)?;
-            vtk::write_frame(&frames_dir.join("last_good.vtp"), &frame)?;
+            vtk::write_frame(&frames.dir.join("last_good.vtp"), &frame)?;
             o.stats.flush()?;
             o.probes.flush()?;
             ("unstable".to_string(), Some(e.to_string()))
@@ -249,13 +231,34 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     }
 }
 
+/// The boundary particles as the GPU holds them (grid order), with their Akinci volume (m^3),
+/// written once beside the frames for ParaView and `smelt render`.
+fn write_boundary(sim: &mut Simulation, frames_dir: &Path) -> Result<(), Error> {
+    let (buffer, n) = (sim.boundary.pos.clone(), sim.boundary.n);
+    let data: Vec<[f32; 4]> = sim.read_buffer(&buffer, n as u64 * 16)?;
+    let pos: Vec<[f32; 3]> = data.iter().map(|p| [p[0], p[1], p[2]]).collect();
+    let volume: Vec<f32> = data.iter().map(|p| p[3]).collect();
+    vtk::write_points(
+        &frames_dir.join(vtk::BOUNDARY_FILE),
+        &pos,
+        &[("volume", "Float32", 1, bytemuck::cast_slice(&volume))],
+    )?;
+    Ok(())
+}
+
+/// Where and how often frames are written, and their pictures.
+struct Frames {
+    dir: PathBuf,
+    /// A frame every this many output times; 0 writes none.
+    every: u64,
+    live: Option<LiveRender>,
+}
+
 fn output_time(
     sim: &mut Simulation,
     setup: &Setup,
     o: &mut Outputs,
-    frames_dir: &Path,
-    frame_every: u64,
-    live: Option<&mut LiveRender>,
+    frames: &mut Frames,
 ) -> Result<(), Error> {
     let frame = sim.read_frame(false)?;
     let values = probes::evaluate(setup, &frame);
@@ -263,15 +266,15 @@ fn output_time(
         .chain(values.into_iter().map(num))
         .collect();
     o.probes.row(&row)?;
-    if frame_every > 0 && o.next_output.is_multiple_of(frame_every) {
+    if frames.every > 0 && o.next_output.is_multiple_of(frames.every) {
         let name = format!("frame_{:05}.vtp", o.frames.len());
-        vtk::write_frame(&frames_dir.join(&name), &frame)?;
-        if let Some(live) = live {
-            let png = frames_dir.join(name.replace(".vtp", ".png"));
+        vtk::write_frame(&frames.dir.join(&name), &frame)?;
+        if let Some(live) = &mut frames.live {
+            let png = frames.dir.join(name.replace(".vtp", ".png"));
             crate::render::write_png(&png, &live.render(sim.ctx(), frame.time)?)?;
         }
         o.frames.push((frame.time, name));
-        vtk::write_collection(&frames_dir.join("frames.pvd"), &o.frames)?;
+        vtk::write_collection(&frames.dir.join("frames.pvd"), &o.frames)?;
     }
     o.stats.flush()?;
     o.probes.flush()?;
@@ -363,7 +366,6 @@ fn write_run_json(
     Ok(())
 }
 
-/// Progress on stderr: a line redrawn in place on a terminal, a plain line every 10 s otherwise.
 /// Progress on stderr: a bar (simulated time / end time, steps per second, dt, solver
 /// iterations, ETA) on a terminal; a plain line every 10 s otherwise (CI logs); nothing when quiet.
 struct Progress {
@@ -394,6 +396,12 @@ impl Progress {
     }
 
     fn update(&self, r: &StepReport, end: f64, steps: u64, started: Instant) {
+        // the bar redraws at most every 0.2 s, the log line every 10 s
+        let every = if self.bar.is_some() { 0.2 } else { 10.0 };
+        if self.quiet || self.last.get().elapsed().as_secs_f64() < every {
+            return;
+        }
+        self.last.set(Instant::now());
         let elapsed = started.elapsed().as_secs_f64();
         let rate = steps as f64 / elapsed.max(1e-9);
         let status = format!(
@@ -405,10 +413,6 @@ impl Progress {
             bar.set_message(status);
             return;
         }
-        if self.quiet || self.last.get().elapsed().as_secs_f64() < 10.0 {
-            return;
-        }
-        self.last.set(Instant::now());
         let eta = if r.time > 0.0 {
             elapsed / r.time.min(end) * (end - r.time).max(0.0)
         } else {

@@ -15,6 +15,6 @@ struct RenderUniform {
     clip: vec4<f32>,
     // rgb of a set drawn in one colour, w its opacity; w = 0 colours by the colour map
     solid: vec4<f32>,
-    // x = 1 shades spheres, 0 draws flat discs; y = set size
+    // x = 1 shades spheres, 0 draws flat discs; y, z, w unused
     flags: vec4<u32>,
 };

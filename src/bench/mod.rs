@@ -143,7 +143,7 @@ pub fn render(
     supersample: u32,
     repeats: u32,
 ) -> Result<RenderBench, Error> {
-    use crate::render::{picture, Renderer, SetKind};
+    use crate::render::{encode_png, picture, Renderer, SetKind};
     let settings = crate::scene::Render {
         size,
         supersample,
@@ -173,13 +173,7 @@ pub fn render(
     let ms_per_picture = t.elapsed().as_secs_f64() * 1e3 / repeats as f64;
     let t = std::time::Instant::now();
     for _ in 0..repeats {
-        let img = picture(ctx, &mut r, &set, None, 0.0)?;
-        let mut bytes = Vec::new();
-        img.write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .expect("PNG into memory");
+        encode_png(&picture(ctx, &mut r, &set, None, 0.0)?).expect("PNG into memory");
     }
     let ms_per_png = t.elapsed().as_secs_f64() * 1e3 / repeats as f64;
     Ok(RenderBench {

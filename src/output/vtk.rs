@@ -6,6 +6,9 @@ use crate::error::OutputError;
 use crate::sim::FrameData;
 use std::path::Path;
 
+/// The boundary particles of a run, written once beside the frames.
+pub const BOUNDARY_FILE: &str = "boundary.vtp";
+
 /// Writes one frame with the point fields id, velocity (m/s), density (kg/m^3), pressure (Pa).
 pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
     write_points(

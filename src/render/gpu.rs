@@ -233,7 +233,11 @@ impl Renderer {
         });
         let table = colormap::table(settings.colormap);
         let lut = buffers::storage(ctx, "render.colormap", &table);
-        let range = buffers::storage_zeroed(ctx, "render.range", 8);
+        // a fixed range is written once; an automatic one by value_range on every picture
+        let range = match settings.range {
+            Some([lo, hi]) => buffers::storage(ctx, "render.range", &[lo as f32, hi as f32]),
+            None => buffers::storage_zeroed(ctx, "render.range", 8),
+        };
         let grey = [0.55f32, 0.55, 0.58];
         // faint boundary particles: 15 % opaque
         let alpha = match settings.boundary {
@@ -396,6 +400,18 @@ impl Renderer {
         )
     }
 
+    /// The boundary particles of a running simulation, from its buffer (xyz, volume in w).
+    pub fn live_boundary(
+        &self,
+        ctx: &GpuContext,
+        pos: &wgpu::Buffer,
+        n: u32,
+        radius: f32,
+    ) -> ParticleSet {
+        let values = buffers::storage(ctx, "render.values", &vec![[0.0f32, radius]; n as usize]);
+        self.set(ctx, SetKind::Boundary, n, pos, values, None)
+    }
+
     /// Particles from the host: positions (m), the field's value and the radius (m) of each.
     pub fn upload(
         &self,
@@ -422,11 +438,6 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("render"),
             });
-        if let Some([lo, hi]) = self.settings.range {
-            let r = [lo as f32, hi as f32];
-            ctx.queue
-                .write_buffer(&self.range, 0, bytemuck::cast_slice(&r));
-        }
         if fluid.n > 0 {
             let mut pass = enc.begin_compute_pass(&Default::default());
             if let Some(bg) = &fluid.field {
@@ -487,12 +498,12 @@ impl Renderer {
             pass.dispatch_workgroups(self.width.div_ceil(16), self.height.div_ceil(16), 1);
         }
         let bytes = self.width as u64 * self.height as u64 * 4;
-        let out = self
+        let mut out = self
             .readback
             .read(ctx, enc, &[(&self.pixels, bytes), (&self.range, 8)])?;
         let range: Vec<f32> = buffers::cast_vec(&out[1]);
         Ok(RawPicture {
-            pixels: out[0].clone(),
+            pixels: std::mem::take(&mut out[0]),
             range: [range[0], range[1]],
         })
     }

@@ -20,9 +20,6 @@ use crate::scene::{self, RenderField, Scene};
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
 
-/// The boundary particles of a run, written once beside the frames.
-pub const BOUNDARY_FILE: &str = "boundary.vtp";
-
 /// The picture from what the GPU drew: the time in a corner and the colour bar.
 pub fn finish(renderer: &Renderer, raw: RawPicture, time: f64) -> RgbaImage {
     let s = &renderer.settings;
@@ -46,14 +43,19 @@ pub fn picture(
     Ok(finish(renderer, raw, time))
 }
 
-/// Writes a picture as PNG (atomically: a reader never sees half a file).
-pub fn write_png(path: &Path, img: &RgbaImage) -> Result<(), OutputError> {
+/// A picture as PNG bytes.
+pub fn encode_png(img: &RgbaImage) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();
     img.write_to(
         &mut std::io::Cursor::new(&mut bytes),
         image::ImageFormat::Png,
-    )
-    .map_err(|e| OutputError::Saved {
+    )?;
+    Ok(bytes)
+}
+
+/// Writes a picture as PNG (atomically: a reader never sees half a file).
+pub fn write_png(path: &Path, img: &RgbaImage) -> Result<(), OutputError> {
+    let bytes = encode_png(img).map_err(|e| OutputError::Saved {
         path: path.to_path_buf(),
         reason: format!("cannot encode PNG: {e}"),
     })?;
@@ -154,7 +156,7 @@ impl SavedRun {
         ctx: &GpuContext,
         renderer: &Renderer,
     ) -> Result<Option<ParticleSet>, OutputError> {
-        let path = self.dir.join("frames").join(BOUNDARY_FILE);
+        let path = self.dir.join("frames").join(vtk::BOUNDARY_FILE);
         if !path.exists() {
             return Ok(None);
         }
@@ -242,12 +244,7 @@ impl LiveRender {
         )?;
         let r = setup.radius as f32;
         let fluid = renderer.live_fluid(ctx, &sim.fluid, setup.rest_density as f32, r);
-        let bpos: Vec<[f32; 3]> = setup
-            .boundary_positions
-            .iter()
-            .map(|p| p.as_vec3().to_array())
-            .collect();
-        let boundary = renderer.upload(ctx, SetKind::Boundary, &bpos, &vec![[0.0, r]; bpos.len()]);
+        let boundary = renderer.live_boundary(ctx, &sim.boundary.pos, sim.boundary.n, r);
         Ok(LiveRender {
             renderer,
             fluid,
@@ -264,14 +261,4 @@ impl LiveRender {
             time,
         )
     }
-}
-
-/// Writes the boundary particles (m) beside the frames, for ParaView and `smelt render`.
-pub fn write_boundary(frames_dir: &Path, setup: &crate::scene::Setup) -> Result<(), OutputError> {
-    let pos: Vec<[f32; 3]> = setup
-        .boundary_positions
-        .iter()
-        .map(|p| p.as_vec3().to_array())
-        .collect();
-    vtk::write_points(&frames_dir.join(BOUNDARY_FILE), &pos, &[])
 }

@@ -62,17 +62,7 @@ pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
         message: one_line(&e.to_string()),
     })?;
     if !overrides.is_empty() {
-        let mut table: toml::Table = toml::from_str(&text).expect("parsed above");
-        for assignment in overrides {
-            apply_override(&mut table, assignment)?;
-            scene =
-                toml::Value::Table(table.clone())
-                    .try_into()
-                    .map_err(|e: toml::de::Error| SceneError::Override {
-                        assignment: assignment.clone(),
-                        reason: one_line(e.message()),
-                    })?;
-        }
+        scene = apply_overrides(toml::from_str(&text).expect("parsed above"), overrides)?;
     }
     if scene.name.is_empty() {
         scene.name = file
@@ -81,6 +71,22 @@ pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
             .unwrap_or_default();
     }
     resolve(file, scene)
+}
+
+/// The scene with each assignment applied in turn; each is checked as it is applied, so an
+/// error names the assignment that caused it.
+fn apply_overrides(mut table: toml::Table, overrides: &[String]) -> Result<Scene, SceneError> {
+    let mut scene = None;
+    for assignment in overrides {
+        apply_override(&mut table, assignment)?;
+        scene = Some(toml::Value::Table(table.clone()).try_into().map_err(
+            |e: toml::de::Error| SceneError::Override {
+                assignment: assignment.clone(),
+                reason: one_line(e.message()),
+            },
+        )?);
+    }
+    Ok(scene.expect("at least one assignment"))
 }
 
 /// toml's messages span several lines (source excerpt with a caret); keep them readable in one.
@@ -153,26 +159,24 @@ pub fn override_render(
     scene: &Scene,
     overrides: &[String],
 ) -> Result<Scene, SceneError> {
-    let mut scene = scene.clone();
-    for assignment in overrides {
-        if !assignment.trim_start().starts_with("render.") {
-            return Err(SceneError::Override {
-                assignment: assignment.clone(),
-                reason: "a saved run can only change `render.*` values".into(),
-            });
-        }
-        let mut table = match toml::Value::try_from(&scene) {
+    if let Some(a) = overrides
+        .iter()
+        .find(|a| !a.trim_start().starts_with("render."))
+    {
+        return Err(SceneError::Override {
+            assignment: a.clone(),
+            reason: "a saved run can only change `render.*` values".into(),
+        });
+    }
+    let scene = if overrides.is_empty() {
+        scene.clone()
+    } else {
+        let table = match toml::Value::try_from(scene) {
             Ok(toml::Value::Table(t)) => t,
             _ => unreachable!("a scene serialises to a table"),
         };
-        apply_override(&mut table, assignment)?;
-        scene = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| SceneError::Override {
-                assignment: assignment.clone(),
-                reason: one_line(e.message()),
-            })?;
-    }
+        apply_overrides(table, overrides)?
+    };
     check_render(file, &scene.render)?;
     Ok(scene)
 }
