@@ -9,6 +9,8 @@
 @group(0) @binding(3) var<storage, read> colormap_table: array<vec4<f32>, 256>;
 // [min, max] of the colour range
 @group(0) @binding(4) var<storage, read> range: array<f32, 2>;
+// 1 drawn, 0 left out (clipped, off screen, or hidden: render_cull.wgsl)
+@group(0) @binding(5) var<storage, read> visible: array<u32>;
 
 struct VsOut {
     @builtin(position) clip_pos: vec4<f32>,
@@ -40,7 +42,7 @@ fn vs(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> VsOut {
     out.radius = r;
     out.value = values[i].x;
     out.world = c;
-    if (dot(u.clip.xyz, c) + u.clip.w > 0.0) {
+    if (visible[i] == 0u) {
         out.clip_pos = vec4<f32>(2.0, 2.0, 2.0, 1.0);
         return out;
     }

@@ -130,12 +130,18 @@ struct RenderArgs {
     /// One picture of several frames or runs side by side, labelled.
     #[arg(long)]
     montage: bool,
-    /// Frame indices for --montage (default: the last frame of each run).
+    /// Frame indices for --montage (default: the last frame of each run) or --gif (default: all).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     frames: Vec<i64>,
     /// Montage columns. Default: about square.
     #[arg(long)]
     columns: Option<u32>,
+    /// An animated GIF of every frame (or of --frames), looping. Default file: DIR/render/run.gif.
+    #[arg(long)]
+    gif: bool,
+    /// GIF frames per second (1 to 100).
+    #[arg(long, default_value_t = 10.0)]
+    fps: f64,
     /// Any render value by its path, e.g. --set render.clip.normal=[0,0,1].
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
@@ -205,7 +211,32 @@ fn render_command(a: RenderArgs) -> Result<()> {
         .collect::<Result<Vec<_>, _>>()?;
     let default_dir = a.dirs[0].join("render");
     let mut written = Vec::new();
-    if a.montage {
+    if a.gif {
+        if runs.len() > 1 || a.montage {
+            anyhow::bail!("--gif takes one run folder, without --montage");
+        }
+        if !(1.0..=100.0).contains(&a.fps) {
+            anyhow::bail!("--fps {}: give 1 to 100 frames per second", a.fps);
+        }
+        let run = &runs[0];
+        let mut renderer = run.renderer(&ctx)?;
+        let boundary = run.boundary(&ctx, &renderer)?;
+        let picks: Vec<usize> = if a.frames.is_empty() {
+            (0..run.frames.len()).collect()
+        } else {
+            a.frames
+                .iter()
+                .map(|&i| frame_index(i, run.frames.len(), &run.dir))
+                .collect::<Result<_>>()?
+        };
+        let out = a.out.clone().unwrap_or(default_dir.join("run.gif"));
+        create_parent(&out)?;
+        let pictures = picks
+            .into_iter()
+            .map(|k| run.render(&ctx, &mut renderer, boundary.as_ref(), k));
+        smelt::render::write_gif(&out, a.fps, pictures)?;
+        written.push(out);
+    } else if a.montage {
         let mut tiles = Vec::new();
         for run in &runs {
             let mut renderer = run.renderer(&ctx)?;
@@ -387,13 +418,16 @@ fn real_main() -> Result<()> {
                     let b = smelt::bench::render(&ctx, n, [1920, 1080], ss, 5)?;
                     println!(
                         "{} particles at {}x{} (supersampling {ss}x{ss}) on {}: {:.0} ms per picture, \
-                         {:.0} ms with PNG encoding",
+                         {:.0} ms with PNG encoding; {} drawn after culling \
+                         ({:.0} ms per picture with all drawn)",
                         b.particles,
                         b.width,
                         b.height,
                         ctx.describe(),
                         b.ms_per_picture,
-                        b.ms_per_png
+                        b.ms_per_png,
+                        b.drawn,
+                        b.ms_per_picture_unculled
                     );
                 }
                 return Ok(());

@@ -1,12 +1,13 @@
-//! Offscreen pictures: known spheres at known pixels, depth order, the colour bar's ends, and a
-//! picture from the live GPU buffers equal to one from the saved frame.
+//! Offscreen pictures: known spheres at known pixels, depth order, the colour bar's ends,
+//! occlusion culling that leaves the picture unchanged, and a picture from the live GPU buffers
+//! equal to one from the saved frame.
 
 mod common;
 
 use glam::{DVec3, Vec3};
-use smelt::render::{colormap, finish, overlay, Renderer, SavedRun, SetKind};
+use smelt::render::{colormap, finish, overlay, Particles, Renderer, SavedRun, SetKind};
 use smelt::run::{run, RunOptions};
-use smelt::scene::{self, Camera, ColormapName, Render};
+use smelt::scene::{self, BoundaryDisplay, Camera, ClipPlane, ColormapName, Render};
 
 const W: u32 = 160;
 const H: u32 = 120;
@@ -127,6 +128,106 @@ fn shaded_sphere_is_lit_towards_the_light() {
     assert!(c > low, "centre {c} vs shadow side {low}");
 }
 
+/// A block of fluid-like particles: a lattice of `side`^3 spheres jittered by up to a fifth of
+/// the spacing (fixed seed), radii 0.8 to 1.0 times half the spacing, valued by height; and a
+/// wall of spheres behind it.
+fn block(side: usize) -> (Particles, Particles) {
+    let mut seed = 7u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 40) as f32 / (1u64 << 24) as f32 - 0.5
+    };
+    let spacing = 1.2 / side as f32;
+    let mut pos = Vec::new();
+    let mut values = Vec::new();
+    for k in 0..side * side * side {
+        let ijk = [k % side, (k / side) % side, k / (side * side)];
+        let p = ijk.map(|i| (i as f32 + 0.5) * spacing - 0.6 + 0.4 * spacing * next());
+        values.push([p[1] + 0.5, 0.5 * spacing * (0.9 + 0.2 * next())]);
+        pos.push(p);
+    }
+    let wall: Vec<[f32; 3]> = (0..40 * 40)
+        .map(|k| {
+            [
+                (k % 40) as f32 * 0.04 - 0.8,
+                (k / 40) as f32 * 0.04 - 0.8,
+                -0.75,
+            ]
+        })
+        .collect();
+    let wall_values = vec![[0.0, 0.02]; wall.len()];
+    ((pos, values), (wall, wall_values))
+}
+
+#[test]
+fn culling_leaves_the_picture_unchanged() {
+    let Some(ctx) = common::gpu() else { return };
+    let ((pos, values), (wall, wall_values)) = block(20);
+    let perspective = Camera {
+        position: Some(vec![1.2, 1.0, 2.4]),
+        target: Some(vec![0.0, 0.0, 0.0]),
+        fov_deg: Some(45.0),
+        ..Default::default()
+    };
+    // from inside the block: spheres reach the eye plane
+    let inside = Camera {
+        position: Some(vec![0.1, 0.05, 0.3]),
+        target: Some(vec![0.0, 0.0, -1.0]),
+        fov_deg: Some(70.0),
+        ..Default::default()
+    };
+    let cut = ClipPlane {
+        point: vec![0.0, 0.0, 0.2],
+        normal: vec![0.3, 0.0, 1.0],
+    };
+    let oblique = Camera {
+        position: Some(vec![2.0, 1.5, 4.0]),
+        target: Some(vec![0.0, 0.0, 0.0]),
+        extent: Some(2.0),
+        ..Default::default()
+    };
+    let cases = [
+        (oblique, None, BoundaryDisplay::Shown),
+        (perspective.clone(), None, BoundaryDisplay::Faint),
+        (perspective, Some(cut), BoundaryDisplay::Shown),
+        (inside, None, BoundaryDisplay::Shown),
+    ];
+    for (k, (camera, clip, boundary)) in cases.into_iter().enumerate() {
+        let s = Render {
+            size: [480, 360],
+            supersample: 2,
+            clip,
+            boundary,
+            ..settings(camera, true)
+        };
+        let mut r = renderer(&ctx, &s);
+        let fluid = r.upload(&ctx, SetKind::Fluid, &pos, &values);
+        let walls = r.upload(&ctx, SetKind::Boundary, &wall, &wall_values);
+        let culled = r.draw(&ctx, &fluid, Some(&walls)).unwrap().pixels;
+        let drawn = r.drawn(&ctx, &fluid).unwrap();
+        r.culling = false;
+        let all = r.draw(&ctx, &fluid, Some(&walls)).unwrap().pixels;
+        let all_drawn = r.drawn(&ctx, &fluid).unwrap();
+        let differ = culled
+            .chunks_exact(4)
+            .zip(all.chunks_exact(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(differ, 0, "case {k}: {differ} pixels differ with culling");
+        eprintln!("case {k}: {drawn} of {all_drawn} drawn");
+        // seen from outside, a quarter of this 20-deep block at least is hidden (llvmpipe: 31 to
+        // 50 % are left out)
+        if k < 3 {
+            assert!(
+                (drawn as f32) < 0.75 * all_drawn as f32,
+                "case {k}: {drawn} of {all_drawn} drawn after culling"
+            );
+        }
+    }
+}
+
 #[test]
 fn colour_bar_ends_match_the_colour_map() {
     let Some(ctx) = common::gpu() else { return };
@@ -211,6 +312,45 @@ fn live_picture_equals_the_saved_frame_picture() {
             .filter(|p| p.0[0] != p.0[1] || p.0[1] != p.0[2])
             .count();
         assert!(coloured > 500, "frame {k}: only {coloured} coloured pixels");
+    }
+    // an animated GIF of the run: every frame, close to its PNG (256 colours per frame)
+    let gif = out.join("run.gif");
+    let frames = (0..saved.frames.len()).map(|k| saved.render(&ctx, &mut r, boundary.as_ref(), k));
+    assert_eq!(smelt::render::write_gif(&gif, 10.0, frames).unwrap(), 3);
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&gif).unwrap(),
+    ))
+    .unwrap();
+    let decoded = image::AnimationDecoder::into_frames(decoder)
+        .collect_frames()
+        .unwrap();
+    assert_eq!(decoded.len(), 3);
+    for (k, frame) in decoded.iter().enumerate() {
+        assert_eq!(
+            frame.delay().numer_denom_ms(),
+            (100, 1),
+            "10 frames per second"
+        );
+        let png = out
+            .join("frames")
+            .join(saved.frames[k].1.replace(".vtp", ".png"));
+        let png = image::open(&png).unwrap().to_rgba8();
+        let img = frame.buffer();
+        assert_eq!(img.dimensions(), png.dimensions());
+        let diff: f64 = img
+            .pixels()
+            .zip(png.pixels())
+            .map(|(a, b)| {
+                (0..3)
+                    .map(|c| (a.0[c] as f64 - b.0[c] as f64).abs())
+                    .sum::<f64>()
+            })
+            .sum::<f64>()
+            / (3 * img.width() * img.height()) as f64;
+        assert!(
+            diff < 4.0,
+            "GIF frame {k} differs from its PNG by {diff:.2} levels on average"
+        );
     }
     // another field and size from the saved run, checked like the scene
     let other = SavedRun::open(

@@ -63,6 +63,14 @@ fn host_structs_match_wgsl_layout() {
         size_of::<gpu::RenderUniform>()
     );
     assert_eq!(
+        wgsl_size("render_cull", "CullParams") as usize,
+        size_of::<gpu::CullParams>()
+    );
+    assert_eq!(
+        wgsl_size("render_cull", "RenderUniform") as usize,
+        size_of::<gpu::RenderUniform>()
+    );
+    assert_eq!(
         wgsl_size("render_field", "FieldParams") as usize,
         size_of::<gpu::FieldParams>()
     );

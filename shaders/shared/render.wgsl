@@ -15,6 +15,12 @@ struct RenderUniform {
     clip: vec4<f32>,
     // rgb of a set drawn in one colour, w its opacity; w = 0 colours by the colour map
     solid: vec4<f32>,
-    // x = 1 shades spheres, 0 draws flat discs; y, z, w unused
+    // x = 1 shades spheres, 0 draws flat discs; y, z: culling tiles across and down; w: tile
+    // size (pixels)
     flags: vec4<u32>,
+    // xy: the view's half width and height, at unit distance (perspective) or in m
+    // (orthographic); zw: the picture's width and height (pixels)
+    lens: vec4<f32>,
+    // x, y: near and far planes (m along `forward`); z, w unused
+    depth: vec4<f32>,
 };

@@ -129,10 +129,14 @@ pub struct RenderBench {
     pub width: u32,
     pub height: u32,
     pub supersample: u32,
-    /// Draw, resolve and read back the pixels, then colour bar and text (ms per picture).
+    /// Particles drawn after occlusion culling (the others are hidden).
+    pub drawn: u32,
+    /// Cull, draw, resolve and read back the pixels, then colour bar and text (ms per picture).
     pub ms_per_picture: f64,
     /// The same, plus encoding the PNG (ms per picture).
     pub ms_per_png: f64,
+    /// The same as ms_per_picture with every particle drawn (culling off).
+    pub ms_per_picture_unculled: f64,
 }
 
 /// Renders `repeats` pictures of `particles` random spheres at width x height.
@@ -166,22 +170,29 @@ pub fn render(
     let set = r.upload(ctx, SetKind::Fluid, &pos, &values);
     // one picture to warm up (pipeline compilation on first use)
     picture(ctx, &mut r, &set, None, 0.0)?;
-    let t = std::time::Instant::now();
-    for _ in 0..repeats {
-        picture(ctx, &mut r, &set, None, 0.0)?;
-    }
-    let ms_per_picture = t.elapsed().as_secs_f64() * 1e3 / repeats as f64;
-    let t = std::time::Instant::now();
-    for _ in 0..repeats {
-        encode_png(&picture(ctx, &mut r, &set, None, 0.0)?).expect("PNG into memory");
-    }
-    let ms_per_png = t.elapsed().as_secs_f64() * 1e3 / repeats as f64;
+    let drawn = r.drawn(ctx, &set)?;
+    let time = |r: &mut Renderer, png: bool| -> Result<f64, Error> {
+        let t = std::time::Instant::now();
+        for _ in 0..repeats {
+            let img = picture(ctx, r, &set, None, 0.0)?;
+            if png {
+                encode_png(&img).expect("PNG into memory");
+            }
+        }
+        Ok(t.elapsed().as_secs_f64() * 1e3 / repeats as f64)
+    };
+    let ms_per_picture = time(&mut r, false)?;
+    let ms_per_png = time(&mut r, true)?;
+    r.culling = false;
+    let ms_per_picture_unculled = time(&mut r, false)?;
     Ok(RenderBench {
         particles,
         width: size[0],
         height: size[1],
         supersample: settings.supersample,
+        drawn,
         ms_per_picture,
         ms_per_png,
+        ms_per_picture_unculled,
     })
 }

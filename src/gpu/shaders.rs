@@ -71,6 +71,10 @@ pub const STAGES: &[(&str, &str)] = &[
     ),
     ("prefix_sum", include_str!("../../shaders/prefix_sum.wgsl")),
     (
+        "render_cull",
+        include_str!("../../shaders/render_cull.wgsl"),
+    ),
+    (
         "render_field",
         include_str!("../../shaders/render_field.wgsl"),
     ),

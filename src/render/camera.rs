@@ -14,6 +14,12 @@ pub struct View {
     pub right: Vec3,
     pub up: Vec3,
     pub perspective: bool,
+    /// The view's half width and height: at unit distance (perspective, tan of the half
+    /// angles), or in m (orthographic).
+    pub half: glam::Vec2,
+    /// Near and far planes, distance along `forward` (m).
+    pub near: f32,
+    pub far: f32,
 }
 
 impl View {
@@ -65,9 +71,16 @@ impl View {
         let far = (dist + reach).max(1e-3);
         let near = (dist - reach).max(far * 1e-4);
         let look = Mat4::look_at_rh(eye.as_vec3(), target.as_vec3(), up.as_vec3());
+        let half = match ortho_extent {
+            Some(e) => glam::DVec2::new(0.5 * e * aspect, 0.5 * e),
+            None => {
+                let t = (0.5 * fov).tan();
+                glam::DVec2::new(t * aspect, t)
+            }
+        };
         let proj = match ortho_extent {
-            Some(e) => {
-                let (hh, hw) = (0.5 * e, 0.5 * e * aspect);
+            Some(_) => {
+                let (hw, hh) = (half.x, half.y);
                 Mat4::orthographic_rh(
                     -hw as f32,
                     hw as f32,
@@ -86,6 +99,9 @@ impl View {
             right: right.as_vec3(),
             up: up.as_vec3(),
             perspective: ortho_extent.is_none(),
+            half: half.as_vec2(),
+            near: near as f32,
+            far: far as f32,
         }
     }
 

@@ -1,7 +1,8 @@
 //! The GPU side of a picture: sphere impostors drawn into a supersampled colour + depth target
 //! (render_particles.wgsl), averaged into the picture (render_resolve.wgsl), with the colour
-//! range taken on the GPU (render_field.wgsl). Pipelines and targets are made once per renderer;
-//! a picture reads back only its pixels and the 8-byte range.
+//! range taken on the GPU (render_field.wgsl). Particles hidden behind others are left out of
+//! the draw first (render_cull.wgsl, exact: the picture does not change). Pipelines and targets
+//! are made once per renderer; a picture reads back only its pixels and the 8-byte range.
 
 use super::camera::View;
 use super::colormap;
@@ -13,6 +14,8 @@ use bytemuck::{Pod, Zeroable};
 
 const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The side of a culling tile (picture pixels).
+const TILE_PX: u32 = 2;
 
 /// shaders/shared/render.wgsl `RenderUniform`.
 #[repr(C)]
@@ -27,6 +30,17 @@ pub struct RenderUniform {
     pub clip: [f32; 4],
     pub solid: [f32; 4],
     pub flags: [u32; 4],
+    pub lens: [f32; 4],
+    pub depth: [f32; 4],
+}
+
+/// shaders/render_cull.wgsl `CullParams`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct CullParams {
+    pub n: u32,
+    pub occludes: u32,
+    pub pad: [u32; 2],
 }
 
 /// shaders/render_field.wgsl `FieldParams`.
@@ -54,6 +68,12 @@ pub struct ParticleSet {
     pub n: u32,
     draw: wgpu::BindGroup,
     range: wgpu::BindGroup,
+    /// Records the tiles this set hides (opaque sets only).
+    occlude: Option<wgpu::BindGroup>,
+    /// Decides which particles are drawn.
+    cull: wgpu::BindGroup,
+    /// 1 per drawn particle, 0 per particle left out.
+    visible: wgpu::Buffer,
     /// For a live set: the pass that fills `values` from the simulation's buffers.
     field: Option<wgpu::BindGroup>,
     _buffers: Vec<wgpu::Buffer>,
@@ -71,8 +91,14 @@ pub struct Renderer {
     pub settings: Render,
     pub view: View,
     pub table: Vec<[f32; 4]>,
+    /// Leave hidden particles out of the draw (default on; the picture is the same either way).
+    pub culling: bool,
     width: u32,
     height: u32,
+    occlude: wgpu::ComputePipeline,
+    cull: wgpu::ComputePipeline,
+    /// Per culling tile, the nearest occluder (render_cull.wgsl).
+    occluders: wgpu::Buffer,
     draw: wgpu::RenderPipeline,
     draw_faint: wgpu::RenderPipeline,
     field: wgpu::ComputePipeline,
@@ -244,6 +270,12 @@ impl Renderer {
             BoundaryDisplay::Faint => 0.15,
             _ => 1.0,
         };
+        let tiles = [width.div_ceil(TILE_PX), height.div_ceil(TILE_PX)];
+        let occluders = buffers::storage_zeroed(
+            ctx,
+            "render.occluders",
+            tiles[0] as u64 * tiles[1] as u64 * 4,
+        );
         let uniform = |solid: Option<[f32; 3]>| -> RenderUniform {
             let v = &view;
             let light = (-v.forward + v.up * 0.6 + v.right * 0.3).normalize();
@@ -265,7 +297,14 @@ impl Renderer {
                 light: light.extend(0.0).into(),
                 clip,
                 solid: [s[0], s[1], s[2], if solid.is_some() { alpha } else { 0.0 }],
-                flags: [(settings.shading && dim == 3) as u32, 0, 0, 0],
+                flags: [
+                    (settings.shading && dim == 3) as u32,
+                    tiles[0],
+                    tiles[1],
+                    TILE_PX,
+                ],
+                lens: [v.half.x, v.half.y, width as f32, height as f32],
+                depth: [v.near, v.far, 0.0, 0.0],
             }
         };
         let fluid_uniform = buffers::uniform(ctx, "render.fluid", &uniform(None));
@@ -274,8 +313,12 @@ impl Renderer {
             settings: settings.clone(),
             view,
             table,
+            culling: true,
             width,
             height,
+            occlude: shaders::pipeline(ctx, "render_cull", "occlude"),
+            cull: shaders::pipeline(ctx, "render_cull", "cull"),
+            occluders,
             draw,
             draw_faint,
             field: shaders::pipeline(ctx, "render_field", "field"),
@@ -314,6 +357,7 @@ impl Renderer {
             } else {
                 &self.draw
             };
+        let visible = buffers::storage_zeroed(ctx, "render.visible", n as u64 * 4);
         let draw = buffers::bind_layout(
             ctx,
             &pipeline.get_bind_group_layout(0),
@@ -324,6 +368,44 @@ impl Renderer {
                 (2, &values),
                 (3, &self.lut),
                 (4, &self.range),
+                (5, &visible),
+            ],
+        );
+        let occludes = kind == SetKind::Fluid || self.settings.boundary == BoundaryDisplay::Shown;
+        let cp = buffers::uniform(
+            ctx,
+            "render.cull_params",
+            &CullParams {
+                n,
+                occludes: occludes as u32,
+                pad: [0; 2],
+            },
+        );
+        let occlude = occludes.then(|| {
+            buffers::bind(
+                ctx,
+                &self.occlude,
+                "render.occlude",
+                &[
+                    (0, uniform),
+                    (1, pos),
+                    (2, &values),
+                    (3, &self.occluders),
+                    (5, &cp),
+                ],
+            )
+        });
+        let cull = buffers::bind(
+            ctx,
+            &self.cull,
+            "render.cull",
+            &[
+                (0, uniform),
+                (1, pos),
+                (2, &values),
+                (3, &self.occluders),
+                (4, &visible),
+                (5, &cp),
             ],
         );
         let fp = field.map(|f| f.0).unwrap_or(FieldParams {
@@ -358,8 +440,11 @@ impl Renderer {
             n,
             draw,
             range,
+            occlude,
+            cull,
+            visible,
             field,
-            _buffers: vec![pos.clone(), values, fp],
+            _buffers: vec![pos.clone(), values, fp, cp],
         }
     }
 
@@ -438,17 +523,41 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("render"),
             });
-        if fluid.n > 0 {
+        let boundary =
+            boundary.filter(|b| b.n > 0 && self.settings.boundary != BoundaryDisplay::Hidden);
+        let sets: Vec<&ParticleSet> = std::iter::once(fluid)
+            .chain(boundary)
+            .filter(|s| s.n > 0)
+            .collect();
+        enc.clear_buffer(&self.occluders, 0, None);
+        {
             let mut pass = enc.begin_compute_pass(&Default::default());
-            if let Some(bg) = &fluid.field {
-                pass.set_pipeline(&self.field);
-                pass.set_bind_group(0, bg, &[]);
-                pass.dispatch_workgroups(groups(fluid.n), 1, 1);
+            if fluid.n > 0 {
+                if let Some(bg) = &fluid.field {
+                    pass.set_pipeline(&self.field);
+                    pass.set_bind_group(0, bg, &[]);
+                    pass.dispatch_workgroups(groups(fluid.n), 1, 1);
+                }
+                if self.settings.range.is_none() {
+                    pass.set_pipeline(&self.value_range);
+                    pass.set_bind_group(0, &fluid.range, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                }
             }
-            if self.settings.range.is_none() {
-                pass.set_pipeline(&self.value_range);
-                pass.set_bind_group(0, &fluid.range, &[]);
-                pass.dispatch_workgroups(1, 1, 1);
+            // every opaque set marks what it hides before any set is culled
+            if self.culling {
+                pass.set_pipeline(&self.occlude);
+                for s in &sets {
+                    if let Some(bg) = &s.occlude {
+                        pass.set_bind_group(0, bg, &[]);
+                        pass.dispatch_workgroups(groups(s.n), 1, 1);
+                    }
+                }
+            }
+            pass.set_pipeline(&self.cull);
+            for s in &sets {
+                pass.set_bind_group(0, &s.cull, &[]);
+                pass.dispatch_workgroups(groups(s.n), 1, 1);
             }
         }
         {
@@ -481,14 +590,12 @@ impl Renderer {
                 pass.set_bind_group(0, &fluid.draw, &[]);
                 pass.draw(0..6, 0..fluid.n);
             }
-            if let Some(b) = boundary.filter(|b| b.n > 0) {
-                if self.settings.boundary != BoundaryDisplay::Hidden {
-                    if self.settings.boundary == BoundaryDisplay::Faint {
-                        pass.set_pipeline(&self.draw_faint);
-                    }
-                    pass.set_bind_group(0, &b.draw, &[]);
-                    pass.draw(0..6, 0..b.n);
+            if let Some(b) = boundary {
+                if self.settings.boundary == BoundaryDisplay::Faint {
+                    pass.set_pipeline(&self.draw_faint);
                 }
+                pass.set_bind_group(0, &b.draw, &[]);
+                pass.draw(0..6, 0..b.n);
             }
         }
         {
@@ -506,5 +613,16 @@ impl Renderer {
             pixels: std::mem::take(&mut out[0]),
             range: [range[0], range[1]],
         })
+    }
+
+    /// How many particles of `set` the last picture drew (the rest were clipped, off screen,
+    /// or hidden).
+    pub fn drawn(&mut self, ctx: &GpuContext, set: &ParticleSet) -> Result<u32, GpuError> {
+        let enc = ctx.device.create_command_encoder(&Default::default());
+        let out = self
+            .readback
+            .read(ctx, enc, &[(&set.visible, set.n as u64 * 4)])?;
+        let flags: Vec<u32> = buffers::cast_vec(&out[0]);
+        Ok(flags.iter().take(set.n as usize).sum())
     }
 }

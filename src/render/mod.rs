@@ -62,6 +62,35 @@ pub fn write_png(path: &Path, img: &RgbaImage) -> Result<(), OutputError> {
     write_atomic(path, &bytes)
 }
 
+/// Writes pictures as one looping animated GIF at `fps` frames per second (atomically, once all
+/// are encoded; each picture is quantised to its own 256 colours). Returns how many frames.
+pub fn write_gif(
+    path: &Path,
+    fps: f64,
+    pictures: impl IntoIterator<Item = Result<RgbaImage, Error>>,
+) -> Result<usize, Error> {
+    use image::codecs::gif::{GifEncoder, Repeat};
+    let failed = |e: image::ImageError| OutputError::Saved {
+        path: path.to_path_buf(),
+        reason: format!("cannot encode GIF: {e}"),
+    };
+    let mut bytes = Vec::new();
+    let mut count = 0;
+    {
+        // speed 10 of 1..30: NeuQuant's sampling; 1 is slowest and finest
+        let mut gif = GifEncoder::new_with_speed(&mut bytes, 10);
+        gif.set_repeat(Repeat::Infinite).map_err(failed)?;
+        let delay = image::Delay::from_numer_denom_ms(1000, fps.round().max(1.0) as u32);
+        for img in pictures {
+            gif.encode_frame(image::Frame::from_parts(img?, 0, 0, delay))
+                .map_err(failed)?;
+            count += 1;
+        }
+    }
+    write_atomic(path, &bytes)?;
+    Ok(count)
+}
+
 /// Particles for a draw: positions (m) and (value, radius in m) pairs.
 pub type Particles = (Vec<[f32; 3]>, Vec<[f32; 2]>);
 
