@@ -75,8 +75,11 @@ enum Command {
     },
     /// List the adapters wgpu can see and their limits.
     Info,
-    /// Run the reference 3D dam break at three sizes and print the speed figures.
+    /// Run the reference 3D dam break at three sizes and print the speed figures; or a suite:
+    /// accuracy, scaling, stability.
     Bench {
+        #[command(subcommand)]
+        suite: Option<BenchSuite>,
         #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
         scene: PathBuf,
         /// Particle radii (m).
@@ -95,6 +98,143 @@ enum Command {
         #[command(flatten)]
         adapter: AdapterArg,
     },
+}
+
+#[derive(Subcommand)]
+enum BenchSuite {
+    /// Each validation case over a ladder of resolutions and solver tolerances: its error
+    /// against the reference, and the cost. Writes accuracy.csv, accuracy_<case>.png, accuracy.md.
+    Accuracy {
+        /// Cases by name (default: all): hydrostatic_2d, hydrostatic_3d, dam_break_2d.
+        cases: Vec<String>,
+        #[command(flatten)]
+        common: SuiteArgs,
+    },
+    /// The 3D dam break over particle counts: ms/step and particle updates/s against N with
+    /// the fitted growth exponent, GPU ms per stage. Writes scaling.csv and charts.
+    Scaling {
+        #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
+        scene: PathBuf,
+        #[command(flatten)]
+        common: SuiteArgs,
+    },
+    /// The registered stability sweeps (method x parameter x fixed dt): a stable/unstable map
+    /// per method. Writes stability.csv and stability_<sweep>_<n>.png.
+    Stability {
+        /// Sweeps by name (default: all): viscosity, pressure.
+        sweeps: Vec<String>,
+        #[command(flatten)]
+        common: SuiteArgs,
+    },
+}
+
+#[derive(clap::Args)]
+struct SuiteArgs {
+    /// Sizes for a quick check (CI): coarse, short, few runs. The README's figures come from
+    /// the full mode.
+    #[arg(long)]
+    quick: bool,
+    /// Folder for the results (CSV, charts, summary); the runs go to its runs/. Default:
+    /// out/bench/<suite>.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Where the validation cases' scenes and reference data are.
+    #[arg(long, default_value = "scenes/validation")]
+    cases_dir: PathBuf,
+    #[command(flatten)]
+    adapter: AdapterArg,
+}
+
+impl SuiteArgs {
+    fn out(&self, suite: &str) -> Result<PathBuf> {
+        let out = self
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out/bench").join(suite));
+        std::fs::create_dir_all(&out)
+            .with_context(|| format!("cannot create {}", out.display()))?;
+        Ok(out)
+    }
+}
+
+/// Picks registered entries by name (all when none are named).
+fn pick<'a, T>(
+    all: &'a [T],
+    names: &[String],
+    name: fn(&T) -> &str,
+    what: &str,
+) -> Result<Vec<&'a T>> {
+    if names.is_empty() {
+        return Ok(all.iter().collect());
+    }
+    names
+        .iter()
+        .map(|n| {
+            all.iter().find(|c| name(c) == n).ok_or_else(|| {
+                let known: Vec<&str> = all.iter().map(name).collect();
+                anyhow::anyhow!("no {what} `{n}`; known: {}", known.join(", "))
+            })
+        })
+        .collect()
+}
+
+fn bench_suite(suite: BenchSuite) -> Result<()> {
+    use smelt::bench::{self, accuracy, stability};
+    let mut written = Vec::new();
+    match suite {
+        BenchSuite::Accuracy { cases, common } => {
+            let picked = pick(accuracy::CASES, &cases, |c| c.name, "case")?;
+            let ctx = common.adapter.context()?;
+            let out = common.out("accuracy")?;
+            let mut rows = Vec::new();
+            for case in picked {
+                eprintln!("accuracy: {} ...", case.name);
+                rows.extend(accuracy::run_case(
+                    &ctx,
+                    &common.cases_dir,
+                    case,
+                    common.quick,
+                    &out,
+                )?);
+            }
+            written.extend(accuracy::write(&out, &rows, &ctx.describe())?);
+        }
+        BenchSuite::Scaling { scene, common } => {
+            let ctx = common.adapter.context()?;
+            let out = common.out("scaling")?;
+            let (radii, until) = if common.quick {
+                (&bench::QUICK_SCALING_RADII[..], bench::QUICK_SCALING_UNTIL)
+            } else {
+                (&bench::SCALING_RADII[..], bench::SCALING_UNTIL)
+            };
+            let rows = bench::dam_break(&ctx, &scene, radii, Some(until), &out.join("runs"))?;
+            let (b, _) = bench::growth(&rows);
+            println!("{}", bench::table(&rows, &ctx.describe()));
+            println!("ms per step grows as N^{b:.3}");
+            written.extend(bench::write_scaling(&out, &rows, &ctx.describe())?);
+        }
+        BenchSuite::Stability { sweeps, common } => {
+            let picked = pick(stability::SWEEPS, &sweeps, |s| s.name, "sweep")?;
+            let ctx = common.adapter.context()?;
+            let out = common.out("stability")?;
+            let mut rows = Vec::new();
+            for sweep in picked {
+                eprintln!("stability: {} ...", sweep.name);
+                rows.extend(stability::run_sweep(
+                    &ctx,
+                    &common.cases_dir,
+                    sweep,
+                    common.quick,
+                    &out,
+                )?);
+            }
+            written.extend(stability::write(&out, &rows, &ctx.describe())?);
+        }
+    }
+    for w in written {
+        println!("{}", w.display());
+    }
+    Ok(())
 }
 
 #[derive(clap::Args)]
@@ -405,6 +545,10 @@ fn real_main() -> Result<()> {
             }
         }
         Command::Bench {
+            suite: Some(suite), ..
+        } => bench_suite(suite)?,
+        Command::Bench {
+            suite: None,
             scene,
             radii,
             until,
@@ -436,6 +580,8 @@ fn real_main() -> Result<()> {
             println!("{}", smelt::bench::table(&rows, &ctx.describe()));
             let json = serde_json::json!({ "adapter": ctx.describe(), "rows": rows });
             std::fs::write(out.join("bench.json"), serde_json::to_string_pretty(&json)?)?;
+            let stages = smelt::bench::write_stages(&out, &rows, &ctx.describe())?;
+            println!("{}", stages.display());
         }
     }
     Ok(())

@@ -45,6 +45,9 @@ pub struct RunSummary {
     pub stage_ms: std::collections::BTreeMap<String, f64>,
 }
 
+/// The one stage reported where the adapter has no timestamp queries.
+pub const HOST_STAGE: &str = "step (host timing)";
+
 pub const STATS_HEADER: &[&str] = &[
     "step",
     "time_s",
@@ -163,6 +166,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     let (mut iters_p, mut iters_v, mut steps_run) = (0u64, 0u64, 0u64);
     let mut failure = None;
     while sim.time < end - 1e-12 {
+        let step_started = Instant::now();
         let report = match sim.step() {
             Ok(r) => r,
             Err(e) => {
@@ -171,6 +175,11 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             }
         };
         steps_run += 1;
+        if !sim.timer.enabled() {
+            // no timestamp queries: the whole step, timed on the host (it ends in a readback)
+            *sim.timer.totals_ms.entry(HOST_STAGE.into()).or_default() +=
+                step_started.elapsed().as_secs_f64() * 1e3;
+        }
         iters_p += report.pressure_iterations as u64;
         iters_v += report.divergence_iterations as u64;
         o.stats.row(&stats_row(&report))?;
@@ -348,6 +357,11 @@ fn write_run_json(
         "resumed": opts.resume,
         "summary": s,
         "stage_ms_per_step": per_step,
+        "stage_timing": if ctx.timestamps {
+            "GPU timestamp queries, one pair per compute pass"
+        } else {
+            "host, whole steps (the adapter has no timestamp queries)"
+        },
         "memory": memory,
         "derived": {
             "support_radius_m": setup.h,

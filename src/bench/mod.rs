@@ -1,13 +1,23 @@
 //! `smelt bench`: the reference 3D dam break (scenes/bench/dam_break_3d.toml) at several
 //! particle radii, with the figures of the speed goal: ms per step, solver iterations, ms per
-//! solver iteration, neighbour-pass particle updates per second, GPU memory per particle.
+//! solver iteration, neighbour-pass particle updates per second, GPU memory per particle; and
+//! its growth with the particle count (`smelt bench scaling`).
+//!
+//! accuracy.rs: error against cost over the validation cases; stability.rs: stable/unstable
+//! maps; metrics.rs: error metrics and fits; chart.rs: the PNG charts.
+
+pub mod accuracy;
+pub mod chart;
+pub mod metrics;
+pub mod stability;
 
 use crate::error::Error;
 use crate::gpu::GpuContext;
 use crate::run::{run, RunOptions};
 use crate::scene;
 use crate::sim::MemoryEstimate;
-use std::path::Path;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BenchRow {
@@ -120,6 +130,131 @@ pub fn table(rows: &[BenchRow], adapter: &str) -> String {
         }
     }
     t
+}
+
+/// The radii and simulated time of `smelt bench scaling`: full, and --quick.
+pub const SCALING_RADII: [f64; 5] = [0.04, 0.032, 0.025, 0.02, 0.016];
+pub const QUICK_SCALING_RADII: [f64; 3] = [0.06, 0.05, 0.04];
+pub const SCALING_UNTIL: f64 = 0.3;
+pub const QUICK_SCALING_UNTIL: f64 = 0.02;
+
+/// The fitted growth of the cost per step with the fluid particle count: ms/step = a N^b.
+pub fn growth(rows: &[BenchRow]) -> (f64, f64) {
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.particles as f64, r.ms_per_step))
+        .collect();
+    metrics::power_law(&points)
+}
+
+/// Writes scaling.csv, scaling.png (ms/step and particle updates/s against N, with the fitted
+/// exponent) and stages.png (GPU ms per step by stage) into `out`.
+pub fn write_scaling(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<Vec<PathBuf>, Error> {
+    let (b, a) = growth(rows);
+    let mut csv = format!(
+        "# ms_per_step = {a:.4e} N^{b:.3} (least squares in log-log)\n{}\n",
+        "radius_m,particles,steps,ms_per_step,particle_updates_per_s,pressure_iterations,divergence_iterations"
+    );
+    for r in rows {
+        writeln!(
+            csv,
+            "{},{},{},{:.3},{:.4e},{:.3},{:.3}",
+            r.radius,
+            r.particles,
+            r.steps,
+            r.ms_per_step,
+            r.neighbour_updates_per_s,
+            r.pressure_iterations,
+            r.divergence_iterations
+        )
+        .expect("write to a String");
+    }
+    let csv_path = out.join("scaling.csv");
+    crate::output::write_atomic(&csv_path, csv.as_bytes())?;
+    let n_lo = rows
+        .iter()
+        .map(|r| r.particles as f64)
+        .fold(f64::INFINITY, f64::min);
+    let n_hi = rows.iter().map(|r| r.particles as f64).fold(0.0, f64::max);
+    let series = [
+        chart::Series {
+            label: "ms per step".into(),
+            points: rows
+                .iter()
+                .map(|r| (r.particles as f64, r.ms_per_step))
+                .collect(),
+        },
+        chart::Series {
+            label: format!("fit: N^{b:.2}"),
+            points: vec![(n_lo, a * n_lo.powf(b)), (n_hi, a * n_hi.powf(b))],
+        },
+    ];
+    let img = chart::lines(
+        &format!("3D dam break: ms per step against particles, fit ms = {a:.3e} N^{b:.3}"),
+        adapter,
+        chart::Axis {
+            label: "fluid particles N",
+            log: true,
+        },
+        chart::Axis {
+            label: "ms per step",
+            log: true,
+        },
+        &series,
+        &[],
+    );
+    let png = out.join("scaling.png");
+    crate::render::write_png(&png, &img)?;
+    let updates = [chart::Series {
+        label: "particle updates/s".into(),
+        points: rows
+            .iter()
+            .map(|r| (r.particles as f64, r.neighbour_updates_per_s))
+            .collect(),
+    }];
+    let img = chart::lines(
+        "3D dam break: neighbour-pass particle updates per second",
+        adapter,
+        chart::Axis {
+            label: "fluid particles N",
+            log: true,
+        },
+        chart::Axis {
+            label: "particle updates per s",
+            log: true,
+        },
+        &updates,
+        &[],
+    );
+    let updates_png = out.join("scaling_updates.png");
+    crate::render::write_png(&updates_png, &img)?;
+    let stages = write_stages(out, rows, adapter)?;
+    Ok(vec![csv_path, png, updates_png, stages])
+}
+
+/// stages.png: GPU ms per step by stage, one stacked bar per size.
+pub fn write_stages(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<PathBuf, Error> {
+    let bars: Vec<(String, Vec<(String, f64)>)> = rows
+        .iter()
+        .map(|r| {
+            (
+                format!("{}k", (r.particles as f64 / 1000.0).round()),
+                r.stage_ms_per_step
+                    .iter()
+                    .map(|(k, v)| (k.clone(), *v))
+                    .collect(),
+            )
+        })
+        .collect();
+    let img = chart::stacked_bars(
+        "3D dam break: GPU ms per step by stage (timestamp queries)",
+        adapter,
+        "ms per step",
+        &bars,
+    );
+    let path = out.join("stages.png");
+    crate::render::write_png(&path, &img)?;
+    Ok(path)
 }
 
 /// Timing of offscreen pictures: `particles` spheres at random in a unit cube.

@@ -104,7 +104,10 @@ impl GpuContext {
         // optional features, used where the adapter has them
         let features = adapter.features()
             & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::SHADER_EARLY_DEPTH_TEST);
-        let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY);
+        // SMELT_TIMESTAMPS=0 times whole steps on the host instead (for adapters whose
+        // timestamps cannot be trusted)
+        let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY)
+            && std::env::var("SMELT_TIMESTAMPS").map_or(true, |v| v != "0");
         let early_depth_test = features.contains(wgpu::Features::SHADER_EARLY_DEPTH_TEST);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("smelt"),

@@ -53,7 +53,8 @@ pub fn text(img: &mut RgbaImage, x: i64, y: i64, text: &str, scale: u32, colour:
     }
 }
 
-fn put(img: &mut RgbaImage, x: i64, y: i64, c: Rgba<u8>) {
+/// Sets one pixel; points outside the picture are skipped.
+pub fn put(img: &mut RgbaImage, x: i64, y: i64, c: Rgba<u8>) {
     if x >= 0 && y >= 0 && (x as u32) < img.width() && (y as u32) < img.height() {
         img.put_pixel(x as u32, y as u32, c);
     }

@@ -1,0 +1,347 @@
+//! `smelt bench accuracy`: each validation case over a ladder of resolutions and solver
+//! tolerances, its error against the case's reference, and what the error cost. Writes
+//! accuracy.csv, one chart per case (error against wall time, log-log, the Pareto front ringed)
+//! and accuracy.md.
+
+use super::chart::{self, Axis, Series};
+use super::metrics;
+use crate::error::{Error, OutputError};
+use crate::gpu::GpuContext;
+use crate::run::{run, RunOptions, RunSummary};
+use crate::scene::{self, FluidShape, Setup};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// How a case measures its error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    /// Relative L2 error of the centre-line pressure against rho0 g (H - y), averaged over the
+    /// last five frames (metrics::hydrostatic_pressure_l2).
+    HydrostaticPressure,
+    /// RMS relative error of the surge front Z = x_front / a against Martin & Moyce's table
+    /// (the case's reference file) at T = t sqrt(2 g / a) from 1.0 to 2.96.
+    MartinMoyceFront,
+}
+
+/// A validation case of scenes/validation/.
+pub struct Case {
+    pub name: &'static str,
+    pub metric: Metric,
+    /// What the error is, for tables and charts.
+    pub error_name: &'static str,
+    /// Particle radii as multiples of the scene's: the full ladder, then the --quick one.
+    pub ladder: [f64; 3],
+    pub quick_ladder: [f64; 3],
+    /// Simulated time (s): None for the scene's end_time (full), and the --quick one.
+    pub until: Option<f64>,
+    pub quick_until: f64,
+}
+
+/// The cases, by name. Modules add theirs here.
+pub const CASES: &[Case] = &[
+    Case {
+        name: "hydrostatic_2d",
+        metric: Metric::HydrostaticPressure,
+        error_name: "pressure L2 (relative)",
+        ladder: [2.0, 1.5, 1.0],
+        quick_ladder: [3.0, 2.5, 2.0],
+        until: None,
+        quick_until: 0.5,
+    },
+    Case {
+        name: "hydrostatic_3d",
+        metric: Metric::HydrostaticPressure,
+        error_name: "pressure L2 (relative)",
+        ladder: [1.6, 1.25, 1.0],
+        quick_ladder: [1.6, 1.4, 1.25],
+        until: None,
+        quick_until: 0.3,
+    },
+    Case {
+        name: "dam_break_2d",
+        metric: Metric::MartinMoyceFront,
+        error_name: "front position RMS (relative)",
+        ladder: [2.0, 1.5, 1.0],
+        quick_ladder: [3.0, 2.5, 2.0],
+        // T = 3
+        until: Some(0.68),
+        quick_until: 0.45,
+    },
+];
+
+/// The constant-density solver's tolerances (average density error, % of rho0); the second is
+/// the scenes' default.
+pub const TOLERANCES: [f64; 2] = [0.5, 0.05];
+/// The pressure solver every case runs with (more join as modules add them).
+pub const METHOD: &str = "dfsph";
+
+/// One run of a case.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct AccuracyRow {
+    pub case: String,
+    pub method: String,
+    /// Particle radius (m).
+    pub resolution: f64,
+    /// Average density error tolerance (%).
+    pub tolerance: f64,
+    pub particles: u32,
+    pub steps: u64,
+    pub wall_s: f64,
+    /// Sum of the timed GPU stages (s); None without timestamp queries.
+    pub gpu_s: Option<f64>,
+    /// The case's error metric; NaN where it could not be taken (see `note`).
+    pub error: f64,
+    pub note: String,
+}
+
+/// The case's scene in `cases_dir`.
+pub fn scene_path(cases_dir: &Path, case: &Case) -> PathBuf {
+    cases_dir.join(format!("{}.toml", case.name))
+}
+
+/// Runs `case` over its ladder and both tolerances; each run's outputs go to out/runs/<case>/.
+pub fn run_case(
+    ctx: &GpuContext,
+    cases_dir: &Path,
+    case: &Case,
+    quick: bool,
+    out: &Path,
+) -> Result<Vec<AccuracyRow>, Error> {
+    let file = scene_path(cases_dir, case);
+    let base = scene::load(&file, &[])?;
+    let (ladder, until) = if quick {
+        (case.quick_ladder, Some(case.quick_until))
+    } else {
+        (case.ladder, case.until)
+    };
+    let mut rows = Vec::new();
+    for tol in TOLERANCES {
+        for f in ladder {
+            // to the micrometre, for readable file names and tables
+            let r = (base.radius * f * 1e6).round() / 1e6;
+            let overrides = vec![
+                format!("particle_radius={r}"),
+                format!("pressure.density_error_percent={tol}"),
+            ];
+            let setup = scene::load(&file, &overrides)?;
+            let dir = out
+                .join("runs")
+                .join(case.name)
+                .join(format!("r{r}_tol{tol}"));
+            let s = run(
+                ctx,
+                &setup,
+                &RunOptions {
+                    out: dir.clone(),
+                    until,
+                    quiet: true,
+                    overrides,
+                    ..Default::default()
+                },
+            )?;
+            let (error, note) = match measure(case, &setup, &dir, cases_dir) {
+                Ok(e) => (e, String::new()),
+                Err(reason) => (f64::NAN, reason),
+            };
+            rows.push(row(case, &s, r, tol, error, note));
+        }
+    }
+    Ok(rows)
+}
+
+fn row(case: &Case, s: &RunSummary, r: f64, tol: f64, error: f64, note: String) -> AccuracyRow {
+    let gpu_ms: f64 = s.stage_ms.values().sum();
+    let timed_on_gpu = !s.stage_ms.is_empty() && !s.stage_ms.contains_key(crate::run::HOST_STAGE);
+    AccuracyRow {
+        case: case.name.into(),
+        method: METHOD.into(),
+        resolution: r,
+        tolerance: tol,
+        particles: s.fluid_particles,
+        steps: s.steps,
+        wall_s: s.wall_s,
+        gpu_s: timed_on_gpu.then_some(gpu_ms * 1e-3),
+        error,
+        note,
+    }
+}
+
+/// The error of a finished run of `case` in `dir`.
+pub fn measure(case: &Case, setup: &Setup, dir: &Path, cases_dir: &Path) -> Result<f64, String> {
+    match case.metric {
+        Metric::HydrostaticPressure => {
+            let frames = metrics::last_frames(dir, 5)?;
+            metrics::hydrostatic_pressure_l2(setup, &frames)
+        }
+        Metric::MartinMoyceFront => {
+            let reference = reference_path(cases_dir, case);
+            let table = metrics::read_table(&reference)
+                .map_err(|e| format!("{}: {e}", reference.display()))?;
+            Ok(martin_moyce_error(setup, dir, &table)?.rms_relative)
+        }
+    }
+}
+
+/// The case's reference data file, kept beside its scene.
+pub fn reference_path(cases_dir: &Path, case: &Case) -> PathBuf {
+    cases_dir.join(format!("{}.reference.csv", case.name))
+}
+
+/// The front Z(T) of a dam-break run from its probes.csv (probe `front`, the outermost
+/// particle centre, plus R for its edge), in Martin & Moyce's units: the column width a is the
+/// first fluid box's x extent.
+pub fn dam_break_front(setup: &Setup, dir: &Path) -> Result<Vec<(f64, f64)>, String> {
+    let Some(FluidShape::Box { min, max }) = setup.scene.fluids.first().map(|f| &f.shape) else {
+        return Err("the dam break needs a box of fluid".into());
+    };
+    let a = max[0] - min[0];
+    let g = setup.gravity.length();
+    let path = dir.join("probes.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "front")
+        .ok_or_else(|| format!("{}: no `front` column", path.display()))?;
+    lines
+        .map(|l| {
+            let v: Vec<f64> = l
+                .split(',')
+                .map(|x| x.parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            Ok((
+                v[0] * (2.0 * g / a).sqrt(),
+                (v[col] - min[0] + setup.radius) / a,
+            ))
+        })
+        .collect()
+}
+
+/// The front against the table, from T = 1.0 (the gate of the experiment delays the early
+/// front) to the table's end or the run's.
+pub fn martin_moyce_error(
+    setup: &Setup,
+    dir: &Path,
+    table: &[(f64, f64)],
+) -> Result<metrics::CurveError, String> {
+    let front = dam_break_front(setup, dir)?;
+    let end = front
+        .last()
+        .map_or(0.0, |p| p.0)
+        .min(table.last().map_or(0.0, |p| p.0));
+    if end < 1.5 {
+        return Err(format!("the run ends at T = {end:.2}, before T = 1.5"));
+    }
+    Ok(metrics::curve_error(&front, table, (1.0, end)))
+}
+
+const CSV_HEADER: &str =
+    "case,method,resolution_m,tolerance_percent,particles,steps,wall_s,gpu_s,error,error_metric";
+
+/// Writes accuracy.csv, accuracy_<case>.png per case and accuracy.md into `out`.
+pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<PathBuf>, Error> {
+    let mut csv = format!("{CSV_HEADER}\n");
+    for r in rows {
+        let case = CASES
+            .iter()
+            .find(|c| c.name == r.case)
+            .map_or("", |c| c.error_name);
+        writeln!(
+            csv,
+            "{},{},{},{},{},{},{:.3},{},{},{}",
+            r.case,
+            r.method,
+            r.resolution,
+            r.tolerance,
+            r.particles,
+            r.steps,
+            r.wall_s,
+            r.gpu_s.map_or(String::new(), |g| format!("{g:.3}")),
+            r.error,
+            case
+        )
+        .expect("write to a String");
+    }
+    let mut written = vec![out.join("accuracy.csv")];
+    crate::output::write_atomic(&written[0], csv.as_bytes())?;
+    let mut md = format!("# Accuracy against cost\n\nadapter: {adapter}\n\n");
+    for case in CASES {
+        let mine: Vec<&AccuracyRow> = rows.iter().filter(|r| r.case == case.name).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let series: Vec<Series> = TOLERANCES
+            .iter()
+            .map(|&tol| Series {
+                label: format!("{METHOD}, {tol} %"),
+                points: mine
+                    .iter()
+                    .filter(|r| r.tolerance == tol)
+                    .map(|r| (r.wall_s, r.error))
+                    .collect(),
+            })
+            .collect();
+        let points: Vec<(f64, f64)> = mine.iter().map(|r| (r.wall_s, r.error)).collect();
+        let front: Vec<(f64, f64)> = metrics::pareto(&points)
+            .into_iter()
+            .map(|k| points[k])
+            .collect();
+        let img = chart::lines(
+            &format!("{}: {} against wall time", case.name, case.error_name),
+            adapter,
+            Axis {
+                label: "wall time (s)",
+                log: true,
+            },
+            Axis {
+                label: case.error_name,
+                log: true,
+            },
+            &series,
+            &front,
+        );
+        let png = out.join(format!("accuracy_{}.png", case.name));
+        crate::render::write_png(&png, &img)?;
+        written.push(png);
+        writeln!(md, "## {}\n\n{}\n", case.name, case.error_name).expect("write to a String");
+        md.push_str("| method | R (m) | tolerance (%) | particles | steps | wall (s) | GPU (s) | error | Pareto |\n");
+        md.push_str("|---|---|---|---|---|---|---|---|---|\n");
+        let on_front = metrics::pareto(&points);
+        for (k, r) in mine.iter().enumerate() {
+            let err = if r.error.is_finite() {
+                format!("{:.4}", r.error)
+            } else {
+                format!("n/a: {}", r.note)
+            };
+            writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {:.1} | {} | {err} | {} |",
+                r.method,
+                r.resolution,
+                r.tolerance,
+                r.particles,
+                r.steps,
+                r.wall_s,
+                r.gpu_s.map_or("n/a".into(), |g| format!("{g:.1}")),
+                if on_front.contains(&k) { "yes" } else { "" }
+            )
+            .expect("write to a String");
+        }
+        md.push('\n');
+    }
+    let md_path = out.join("accuracy.md");
+    crate::output::write_atomic(&md_path, md.as_bytes())?;
+    written.push(md_path);
+    Ok(written)
+}
+
+/// A saved-output error with its file.
+pub fn saved(path: &Path, reason: String) -> Error {
+    OutputError::Saved {
+        path: path.to_path_buf(),
+        reason,
+    }
+    .into()
+}

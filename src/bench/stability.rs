@@ -1,0 +1,260 @@
+//! `smelt bench stability`: the sweeps modules register, method x parameter x fixed time step,
+//! each run judged stable or not by one stated criterion. Writes stability.csv and a
+//! stable/unstable map per sweep and method.
+
+use super::chart;
+use crate::error::{Error, SimError};
+use crate::gpu::GpuContext;
+use crate::run::{run, RunOptions};
+use crate::scene;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The criterion, as the CSV and the charts state it.
+pub const CRITERION: &str = "stable: the run reaches its end time without the solver's \
+     instability diagnosis (NaN, density error diverging) and its largest speed stays under \
+     3 sqrt(2 g H), H the domain's height (three times the free-fall speed from the top)";
+
+/// A sweep: every method over every parameter value and fixed time step.
+pub struct Sweep {
+    pub name: &'static str,
+    /// A scene of scenes/validation/.
+    pub scene: &'static str,
+    /// Particle radius as a multiple of the scene's (sweeps run coarse).
+    pub radius_factor: f64,
+    /// (label, the scene settings that select the method).
+    pub methods: &'static [(&'static str, &'static [&'static str])],
+    /// The swept scene value, by its dotted path, and its label with unit.
+    pub parameter: &'static str,
+    pub parameter_label: &'static str,
+    pub values: &'static [f64],
+    pub quick_values: &'static [f64],
+    /// Fixed time steps (s).
+    pub dts: &'static [f64],
+    pub quick_dts: &'static [f64],
+    /// Simulated time (s), full and --quick.
+    pub until: f64,
+    pub quick_until: f64,
+}
+
+/// The sweeps, by name. Modules add theirs here.
+pub const SWEEPS: &[Sweep] = &[
+    // explicit viscosity is bounded by dt < C h^2 / nu: at high viscosity it fails first
+    Sweep {
+        name: "viscosity",
+        scene: "hydrostatic_2d",
+        radius_factor: 2.0,
+        methods: &[(
+            "monaghan2005 (explicit)",
+            &["viscosity.method=\"monaghan2005\""],
+        )],
+        parameter: "materials.damped_water.viscosity",
+        parameter_label: "dynamic viscosity mu (Pa s)",
+        values: &[10.0, 100.0, 1000.0, 10000.0],
+        quick_values: &[10.0, 10000.0],
+        dts: &[2.5e-4, 5e-4, 1e-3, 2e-3, 4e-3],
+        quick_dts: &[2.5e-4, 4e-3],
+        until: 0.3,
+        quick_until: 0.02,
+    },
+    // the divergence-free solver is what lets DFSPH take large steps
+    Sweep {
+        name: "pressure",
+        scene: "dam_break_2d",
+        radius_factor: 2.0,
+        methods: &[
+            ("dfsph", &[]),
+            (
+                "dfsph without divergence solver",
+                &["pressure.divergence_solver=false"],
+            ),
+        ],
+        parameter: "pressure.density_error_percent",
+        parameter_label: "density error tolerance (%)",
+        values: &[0.5, 0.05],
+        quick_values: &[0.5],
+        dts: &[2e-3, 4e-3, 8e-3, 1.2e-2, 1.6e-2],
+        quick_dts: &[1e-3, 8e-3],
+        until: 0.5,
+        quick_until: 0.03,
+    },
+];
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct StabilityRow {
+    pub sweep: String,
+    pub method: String,
+    pub parameter: String,
+    pub value: f64,
+    pub dt: f64,
+    pub stable: bool,
+    pub steps: u64,
+    /// Why a run counts as unstable; empty when stable.
+    pub reason: String,
+}
+
+/// Runs one sweep; each run's outputs go to out/runs/<sweep>/.
+pub fn run_sweep(
+    ctx: &GpuContext,
+    cases_dir: &Path,
+    sweep: &Sweep,
+    quick: bool,
+    out: &Path,
+) -> Result<Vec<StabilityRow>, Error> {
+    let file = cases_dir.join(format!("{}.toml", sweep.scene));
+    let base = scene::load(&file, &[])?;
+    let (values, dts, until) = if quick {
+        (sweep.quick_values, sweep.quick_dts, sweep.quick_until)
+    } else {
+        (sweep.values, sweep.dts, sweep.until)
+    };
+    let height = base.domain_max.y - base.domain_min.y;
+    let speed_limit = 3.0 * (2.0 * base.gravity.length() * height).sqrt();
+    let mut rows = Vec::new();
+    for (m, (method, settings)) in sweep.methods.iter().enumerate() {
+        for &value in values {
+            for &dt in dts {
+                let mut overrides: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+                overrides.extend([
+                    format!("particle_radius={}", base.radius * sweep.radius_factor),
+                    format!("{}={value}", sweep.parameter),
+                    // a fixed step: the CFL bound never binds
+                    format!("time.dt_min={dt}"),
+                    format!("time.dt_max={dt}"),
+                    format!("time.dt_initial={dt}"),
+                    "time.cfl_factor=1e9".into(),
+                    format!("output.interval={until}"),
+                ]);
+                let setup = scene::load(&file, &overrides)?;
+                let dir = out
+                    .join("runs")
+                    .join(sweep.name)
+                    .join(format!("m{m}_{value}_{dt}"));
+                let result = run(
+                    ctx,
+                    &setup,
+                    &RunOptions {
+                        out: dir.clone(),
+                        until: Some(until),
+                        quiet: true,
+                        overrides,
+                        ..Default::default()
+                    },
+                );
+                let (stable, steps, reason) = match result {
+                    Ok(s) => {
+                        let v_max = last_speed(&dir)?;
+                        if v_max < speed_limit {
+                            (true, s.steps, String::new())
+                        } else {
+                            (
+                                false,
+                                s.steps,
+                                format!("speed {v_max:.3e} m/s over {speed_limit:.3e}"),
+                            )
+                        }
+                    }
+                    Err(Error::Sim(SimError::Unstable {
+                        step, diagnosis, ..
+                    })) => (false, step, diagnosis),
+                    Err(e) => return Err(e),
+                };
+                rows.push(StabilityRow {
+                    sweep: sweep.name.into(),
+                    method: method.to_string(),
+                    parameter: sweep.parameter.into(),
+                    value,
+                    dt,
+                    stable,
+                    steps,
+                    reason,
+                });
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// The largest speed of the run's last step (stats.csv, column v_max_m_s).
+fn last_speed(dir: &Path) -> Result<f64, Error> {
+    let path = dir.join("stats.csv");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| super::accuracy::saved(&path, format!("cannot read: {e}")))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = header.iter().position(|h| *h == "v_max_m_s");
+    let last = lines.last();
+    match (col, last) {
+        (Some(c), Some(l)) => l
+            .split(',')
+            .nth(c)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| super::accuracy::saved(&path, "unreadable v_max_m_s".into())),
+        _ => Err(super::accuracy::saved(
+            &path,
+            "no v_max_m_s column or no rows".into(),
+        )),
+    }
+}
+
+/// Writes stability.csv and stability_<sweep>_<method number>.png into `out`.
+pub fn write(out: &Path, rows: &[StabilityRow], adapter: &str) -> Result<Vec<PathBuf>, Error> {
+    let mut csv = format!("# {CRITERION}\nsweep,method,parameter,value,dt_s,stable,steps,reason\n");
+    for r in rows {
+        writeln!(
+            csv,
+            "{},{},{},{},{},{},{},\"{}\"",
+            r.sweep,
+            r.method,
+            r.parameter,
+            r.value,
+            r.dt,
+            r.stable,
+            r.steps,
+            r.reason.replace('"', "'")
+        )
+        .expect("write to a String");
+    }
+    let mut written = vec![out.join("stability.csv")];
+    crate::output::write_atomic(&written[0], csv.as_bytes())?;
+    for sweep in SWEEPS {
+        for (m, (method, _)) in sweep.methods.iter().enumerate() {
+            let mine: Vec<&StabilityRow> = rows
+                .iter()
+                .filter(|r| r.sweep == sweep.name && r.method == *method)
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let mut values: Vec<f64> = mine.iter().map(|r| r.value).collect();
+            let mut dts: Vec<f64> = mine.iter().map(|r| r.dt).collect();
+            for v in [&mut values, &mut dts] {
+                v.sort_by(f64::total_cmp);
+                v.dedup();
+            }
+            let cells: Vec<(usize, usize, bool)> = mine
+                .iter()
+                .map(|r| {
+                    let i = values.iter().position(|v| *v == r.value).unwrap_or(0);
+                    let j = dts.iter().position(|v| *v == r.dt).unwrap_or(0);
+                    (i, j, r.stable)
+                })
+                .collect();
+            let img = chart::stability_map(
+                &format!("{}: {method}", sweep.name),
+                adapter,
+                sweep.parameter_label,
+                &values.iter().map(|v| format!("{v}")).collect::<Vec<_>>(),
+                "fixed time step (ms)",
+                &dts.iter()
+                    .map(|v| format!("{}", v * 1e3))
+                    .collect::<Vec<_>>(),
+                &cells,
+            );
+            let png = out.join(format!("stability_{}_{}.png", sweep.name, m + 1));
+            crate::render::write_png(&png, &img)?;
+            written.push(png);
+        }
+    }
+    Ok(written)
+}

@@ -1,0 +1,143 @@
+//! `smelt bench accuracy | scaling | stability --quick`, as a user runs them: the files each
+//! writes and their columns (not the timings), and the one verdict a quick sweep can check.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+fn smelt(args: &[&str]) {
+    smelt_with(args, &[]);
+}
+
+fn smelt_with(args: &[&str], env: &[(&str, &str)]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_smelt"))
+        .args(args)
+        .envs(env.iter().copied())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "smelt {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The CSV's data rows as maps from column name to value, after `#` comment lines.
+fn csv(path: &Path, header: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let head = lines.next().unwrap();
+    assert_eq!(head, header, "{}", path.display());
+    let names: Vec<&str> = head.split(',').collect();
+    lines
+        .map(|l| {
+            // a quoted last column may hold commas
+            let mut v: Vec<String> = l.splitn(names.len(), ',').map(String::from).collect();
+            v.resize(names.len(), String::new());
+            names.iter().map(|n| n.to_string()).zip(v).collect()
+        })
+        .collect()
+}
+
+fn chart(path: &Path) {
+    let img = image::open(path).unwrap();
+    assert_eq!(
+        (img.width(), img.height()),
+        (800, 500),
+        "{}",
+        path.display()
+    );
+}
+
+#[test]
+fn quick_accuracy_scaling_and_stability_write_their_files() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("bench-quick");
+    let out = |s: &str| dir.join(s).to_string_lossy().into_owned();
+
+    smelt(&["bench", "accuracy", "--quick", "--out", &out("accuracy")]);
+    let acc = dir.join("accuracy");
+    let rows = csv(
+        &acc.join("accuracy.csv"),
+        "case,method,resolution_m,tolerance_percent,particles,steps,wall_s,gpu_s,error,error_metric",
+    );
+    // 3 cases x 3 resolutions x 2 tolerances
+    assert_eq!(rows.len(), 18);
+    for r in &rows {
+        let e: f64 = r["error"].parse().unwrap();
+        assert!(e.is_finite() && e > 0.0, "{r:?}");
+        assert!(r["wall_s"].parse::<f64>().unwrap() > 0.0);
+        assert!(r["particles"].parse::<u32>().unwrap() > 0);
+    }
+    for case in ["hydrostatic_2d", "hydrostatic_3d", "dam_break_2d"] {
+        chart(&acc.join(format!("accuracy_{case}.png")));
+        assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), 6);
+    }
+    let md = std::fs::read_to_string(acc.join("accuracy.md")).unwrap();
+    assert!(
+        md.contains("## dam_break_2d") && md.contains("| yes |"),
+        "{md}"
+    );
+
+    smelt(&["bench", "scaling", "--quick", "--out", &out("scaling")]);
+    let sc = dir.join("scaling");
+    let rows = csv(
+        &sc.join("scaling.csv"),
+        "radius_m,particles,steps,ms_per_step,particle_updates_per_s,pressure_iterations,divergence_iterations",
+    );
+    assert_eq!(rows.len(), 3);
+    let text = std::fs::read_to_string(sc.join("scaling.csv")).unwrap();
+    assert!(text.starts_with("# ms_per_step = "), "{text}");
+    for f in ["scaling.png", "scaling_updates.png", "stages.png"] {
+        chart(&sc.join(f));
+    }
+
+    // without timestamp queries, whole steps timed on the host
+    smelt_with(
+        &["bench", "scaling", "--quick", "--out", &out("host")],
+        &[("SMELT_TIMESTAMPS", "0")],
+    );
+    let run_json =
+        std::fs::read_to_string(dir.join("host").join("runs").join("r0.04").join("run.json"))
+            .unwrap();
+    let json: serde_json::Value = serde_json::from_str(&run_json).unwrap();
+    let stages = json["stage_ms_per_step"].as_object().unwrap();
+    assert_eq!(
+        stages.keys().collect::<Vec<_>>(),
+        vec![smelt::run::HOST_STAGE]
+    );
+    assert!(stages[smelt::run::HOST_STAGE].as_f64().unwrap() > 0.0);
+    assert!(json["stage_timing"].as_str().unwrap().starts_with("host"));
+
+    smelt(&["bench", "stability", "--quick", "--out", &out("stability")]);
+    let st = dir.join("stability");
+    let rows = csv(
+        &st.join("stability.csv"),
+        "sweep,method,parameter,value,dt_s,stable,steps,reason",
+    );
+    // viscosity: 1 method x 2 values x 2 steps; pressure: 2 methods x 1 value x 2 steps
+    assert_eq!(rows.len(), 8);
+    let verdict = |sweep: &str, value: &str, dt: &str| {
+        rows.iter()
+            .find(|r| r["sweep"] == sweep && r["value"] == value && r["dt_s"] == dt)
+            .map(|r| r["stable"] == "true")
+            .unwrap()
+    };
+    // explicit viscosity: stable at mu = 10 Pa s and a small step; at 10^4 Pa s (nu = 10 m^2/s,
+    // h^2 / nu = 0.6 ms for R = 20 mm) it blows up at either step
+    assert!(verdict("viscosity", "10", "0.00025"));
+    assert!(!verdict("viscosity", "10000", "0.00025"));
+    assert!(!verdict("viscosity", "10000", "0.004"));
+    for f in [
+        "stability_viscosity_1.png",
+        "stability_pressure_1.png",
+        "stability_pressure_2.png",
+    ] {
+        chart(&st.join(f));
+    }
+}
