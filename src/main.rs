@@ -126,9 +126,17 @@ enum BenchSuite {
         #[command(flatten)]
         common: SuiteArgs,
     },
+    /// accuracy, scaling and stability in turn, into DIR/accuracy, DIR/scaling, DIR/stability
+    /// (the README's figures: `smelt bench all --out benches/results`).
+    All {
+        #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
+        scene: PathBuf,
+        #[command(flatten)]
+        common: SuiteArgs,
+    },
 }
 
-#[derive(clap::Args)]
+#[derive(clap::Args, Clone)]
 struct SuiteArgs {
     /// Sizes for a quick check (CI): coarse, short, few runs. The README's figures come from
     /// the full mode.
@@ -212,6 +220,28 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
             println!("{}", bench::table(&rows, &ctx.describe()));
             println!("ms per step grows as N^{b:.3}");
             written.extend(bench::write_scaling(&out, &rows, &ctx.describe())?);
+        }
+        BenchSuite::All { scene, common } => {
+            let root = common
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("out/bench"));
+            let inside = |name: &str| SuiteArgs {
+                out: Some(root.join(name)),
+                ..common.clone()
+            };
+            bench_suite(BenchSuite::Accuracy {
+                cases: Vec::new(),
+                common: inside("accuracy"),
+            })?;
+            bench_suite(BenchSuite::Scaling {
+                scene,
+                common: inside("scaling"),
+            })?;
+            bench_suite(BenchSuite::Stability {
+                sweeps: Vec::new(),
+                common: inside("stability"),
+            })?;
         }
         BenchSuite::Stability { sweeps, common } => {
             let picked = pick(stability::SWEEPS, &sweeps, |s| s.name, "sweep")?;

@@ -1,4 +1,4 @@
-//! `smelt bench accuracy | scaling | stability --quick`, as a user runs them: the files each
+//! `smelt bench all --quick` (accuracy, scaling, stability), as a user runs it: the files each
 //! writes and their columns (not the timings), and the one verdict a quick sweep can check.
 
 mod common;
@@ -60,7 +60,8 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
     let dir = common::temp_dir("bench-quick");
     let out = |s: &str| dir.join(s).to_string_lossy().into_owned();
 
-    smelt(&["bench", "accuracy", "--quick", "--out", &out("accuracy")]);
+    // the three suites in one command, each into its folder
+    smelt(&["bench", "all", "--quick", "--out", dir.to_str().unwrap()]);
     let acc = dir.join("accuracy");
     let rows = csv(
         &acc.join("accuracy.csv"),
@@ -84,7 +85,6 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
         "{md}"
     );
 
-    smelt(&["bench", "scaling", "--quick", "--out", &out("scaling")]);
     let sc = dir.join("scaling");
     let rows = csv(
         &sc.join("scaling.csv"),
@@ -114,7 +114,6 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
     assert!(stages[smelt::run::HOST_STAGE].as_f64().unwrap() > 0.0);
     assert!(json["stage_timing"].as_str().unwrap().starts_with("host"));
 
-    smelt(&["bench", "stability", "--quick", "--out", &out("stability")]);
     let st = dir.join("stability");
     let rows = csv(
         &st.join("stability.csv"),
