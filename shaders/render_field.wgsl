@@ -4,7 +4,7 @@
 // Keep `field` in step with FrameData in src/sim/step.rs (what the frames hold).
 struct FieldParams {
     n: u32,
-    // 0 speed, 1 pressure, 2 density
+    // 0 speed, 1 pressure, 2 density, 3 temperature, 4 liquid fraction
     field: u32,
     rest_density: f32,
     radius: f32,
@@ -17,6 +17,8 @@ struct FieldParams {
 @group(0) @binding(4) var<storage, read> kappa_v: array<f32>;
 @group(0) @binding(5) var<storage, read_write> values: array<vec2<f32>>;
 @group(0) @binding(6) var<storage, read_write> range: array<f32, 2>;
+// with heat: (T, lambda, liquid fraction, held) per particle (src/sim/state.rs ThermalState)
+@group(0) @binding(7) var<storage, read> thermal: array<vec4<f32>>;
 
 @compute @workgroup_size(WG_SIZE)
 fn field(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -33,8 +35,14 @@ fn field(@builtin(global_invocation_id) gid: vec3<u32>) {
         case 1u: {
             value = (kappa[i] + kappa_v[i]) * rho[i] * rho[i] / fp.rest_density;
         }
-        default: {
+        case 2u: {
             value = rho[i];
+        }
+        case 3u: {
+            value = thermal[i].x;
+        }
+        default: {
+            value = thermal[i].z;
         }
     }
     values[i] = vec2<f32>(value, fp.radius);

@@ -278,7 +278,8 @@ struct RenderArgs {
     /// Every frame, into the --out folder.
     #[arg(long)]
     all: bool,
-    /// velocity | pressure | density (default: the scene's render.field).
+    /// velocity | pressure | density | temperature | liquid_fraction (default: the scene's
+    /// render.field).
     #[arg(long)]
     field: Option<String>,
     /// viridis | inferno | coolwarm.
@@ -625,6 +626,7 @@ fn print_check(s: &scene::Setup) {
         s.boundary_positions.len() as u64,
         cells as u64,
         sc.neighbours.capacity,
+        s.thermal.is_some(),
     );
     let v0 = s
         .fluid_velocities
@@ -667,6 +669,26 @@ fn print_check(s: &scene::Setup) {
         sc.pressure.min_iterations,
         sc.pressure.max_iterations
     );
+    if !sc.flow.enabled {
+        println!("flow:               off (particles stay where they are)");
+    }
+    if let Some(t) = &s.thermal {
+        let rows = &t.table.rows;
+        let first = rows.first().map_or(0.0, |r| r[0]);
+        let last = rows.last().map_or(0.0, |r| r[0]);
+        let held = t.held.iter().filter(|h| **h).count();
+        let walls = t
+            .boundary_temperature
+            .iter()
+            .filter(|x| x.is_finite())
+            .count();
+        println!(
+            "heat:               explicit, stable dt <= {:.3e} s; enthalpy table {} rows over {first:.1}..{last:.1} K; \
+             {held} held particles, {walls} boundary particles at a fixed temperature",
+            t.dt_limit,
+            rows.len()
+        );
+    }
     println!(
         "end time:           {} s, output every {} s",
         sc.end_time, sc.output.interval

@@ -64,8 +64,17 @@ pub const STATS_HEADER: &[&str] = &[
     "wall_ms",
 ];
 
+/// The stats.csv columns a scene with [heat] adds.
+pub const THERMAL_HEADER: &[&str] = &[
+    "temperature_min_K",
+    "temperature_mean_K",
+    "temperature_max_K",
+    "enthalpy_J",
+    "liquid_fraction",
+];
+
 fn stats_row(r: &StepReport) -> Vec<String> {
-    vec![
+    let mut row = vec![
         r.step.to_string(),
         num(r.time),
         num(r.dt),
@@ -79,7 +88,17 @@ fn stats_row(r: &StepReport) -> Vec<String> {
         num(r.volume),
         num(r.v_max),
         format!("{:.3}", r.wall_ms),
-    ]
+    ];
+    if let Some(t) = &r.thermal {
+        row.extend([
+            num(t.t_min),
+            num(t.t_mean),
+            num(t.t_max),
+            num(t.enthalpy),
+            num(t.liquid_fraction),
+        ]);
+    }
+    row
 }
 
 /// FNV-1a of the resolved scene without its end time: what a checkpoint must match.
@@ -121,7 +140,10 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     let probe_header: Vec<String> = std::iter::once("time_s".to_string())
         .chain(setup.scene.probes.iter().map(|p| p.name().to_string()))
         .collect();
-    let stats_header: Vec<String> = STATS_HEADER.iter().map(|s| s.to_string()).collect();
+    let mut stats_header: Vec<String> = STATS_HEADER.iter().map(|s| s.to_string()).collect();
+    if setup.thermal.is_some() {
+        stats_header.extend(THERMAL_HEADER.iter().map(|s| s.to_string()));
+    }
     let ck_path = out.join("checkpoint.bin");
     let mut wall_before = 0.0;
     let mut o = if opts.resume {
@@ -130,6 +152,15 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             return Err(OutputError::Checkpoint {
                 path: ck_path,
                 reason: "was written for a different scene (or different --set values); run without --resume".into(),
+            }
+            .into());
+        }
+        if state.enthalpy.len() != setup.thermal.as_ref().map_or(0, |t| t.enthalpy.len()) {
+            return Err(OutputError::Checkpoint {
+                path: ck_path,
+                reason:
+                    "its enthalpy does not match the scene's [heat] setting; run without --resume"
+                        .into(),
             }
             .into());
         }
@@ -337,6 +368,7 @@ fn write_run_json(
         s.boundary_particles as u64,
         cells as u64,
         setup.scene.neighbours.capacity,
+        setup.thermal.is_some(),
     );
     let per_step: std::collections::BTreeMap<&String, f64> = s
         .stage_ms

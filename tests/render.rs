@@ -299,12 +299,7 @@ fn live_picture_equals_the_saved_frame_picture() {
         let live = image::open(&png).unwrap().to_rgba8();
         let again = saved.render(&ctx, &mut r, boundary.as_ref(), k).unwrap();
         assert_eq!(live.dimensions(), (320, 200));
-        let worst = live
-            .pixels()
-            .zip(again.pixels())
-            .flat_map(|(a, b)| (0..4).map(move |c| (a.0[c] as i32 - b.0[c] as i32).abs()))
-            .max()
-            .unwrap();
+        let worst = common::worst_level(&live, &again);
         assert!(worst <= 1, "frame {k}: pictures differ by {worst} levels");
         // something was drawn: the fluid is not all background
         let coloured = live

@@ -71,6 +71,10 @@ fn host_structs_match_wgsl_layout() {
         size_of::<gpu::RenderUniform>()
     );
     assert_eq!(
+        wgsl_size("enthalpy_temperature", "ThermalCount") as usize,
+        size_of::<smelt::sim::thermal::enthalpy::ThermalCount>()
+    );
+    assert_eq!(
         wgsl_size("render_field", "FieldParams") as usize,
         size_of::<gpu::FieldParams>()
     );

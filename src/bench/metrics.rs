@@ -147,6 +147,7 @@ pub fn last_frames(dir: &Path, count: usize) -> Result<Vec<FrameData>, String> {
                 pos,
                 rho,
                 pressure,
+                ..Default::default()
             })
         })
         .collect()

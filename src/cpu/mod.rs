@@ -3,5 +3,6 @@
 
 pub mod akinci2012;
 pub mod dfsph;
+pub mod enthalpy;
 pub mod kernel;
 pub mod neighbours;

@@ -56,6 +56,14 @@ pub const STAGES: &[(&str, &str)] = &[
         "dfsph_source",
         include_str!("../../shaders/dfsph_source.wgsl"),
     ),
+    (
+        "enthalpy_conduction",
+        include_str!("../../shaders/enthalpy_conduction.wgsl"),
+    ),
+    (
+        "enthalpy_temperature",
+        include_str!("../../shaders/enthalpy_temperature.wgsl"),
+    ),
     ("grid_count", include_str!("../../shaders/grid_count.wgsl")),
     (
         "grid_neighbours",

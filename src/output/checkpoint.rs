@@ -41,6 +41,7 @@ pub fn write(path: &Path, header: &Header, state: &StateArrays) -> Result<(), Ou
     bytes.extend_from_slice(bytemuck::cast_slice(&state.ids));
     bytes.extend_from_slice(bytemuck::cast_slice(&state.kappa));
     bytes.extend_from_slice(bytemuck::cast_slice(&state.kappa_v));
+    bytes.extend_from_slice(bytemuck::cast_slice(&state.enthalpy));
     write_atomic(path, &bytes)
 }
 
@@ -60,19 +61,22 @@ pub fn read(path: &Path) -> Result<(Header, StateArrays), OutputError> {
         .ok_or_else(|| bad("unreadable header"))?;
     let n = header.particles as usize;
     let body = &bytes[16 + len..];
-    if body.len() != n * 44 {
+    // 44 bytes per particle, 48 with heat (the enthalpy)
+    if body.len() != n * 44 && body.len() != n * 48 {
         return Err(bad("truncated particle data"));
     }
     let (pos, rest) = body.split_at(n * 16);
     let (vel, rest) = rest.split_at(n * 16);
     let (ids, rest) = rest.split_at(n * 4);
-    let (kappa, kappa_v) = rest.split_at(n * 4);
+    let (kappa, rest) = rest.split_at(n * 4);
+    let (kappa_v, enthalpy) = rest.split_at(n * 4);
     let state = StateArrays {
         pos: bytemuck::pod_collect_to_vec(pos),
         vel: bytemuck::pod_collect_to_vec(vel),
         ids: bytemuck::pod_collect_to_vec(ids),
         kappa: bytemuck::pod_collect_to_vec(kappa),
         kappa_v: bytemuck::pod_collect_to_vec(kappa_v),
+        enthalpy: bytemuck::pod_collect_to_vec(enthalpy),
     };
     Ok((header, state))
 }

@@ -11,21 +11,28 @@ pub const BOUNDARY_FILE: &str = "boundary.vtp";
 
 /// Writes one frame with the point fields id, velocity (m/s), density (kg/m^3), pressure (Pa).
 pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
-    write_points(
-        path,
-        &frame.pos,
-        &[
-            ("id", "UInt32", 1, bytemuck::cast_slice(&frame.ids)),
-            ("velocity", "Float32", 3, bytemuck::cast_slice(&frame.vel)),
-            ("density", "Float32", 1, bytemuck::cast_slice(&frame.rho)),
-            (
-                "pressure",
-                "Float32",
-                1,
-                bytemuck::cast_slice(&frame.pressure),
-            ),
-        ],
-    )
+    let mut fields: Vec<PointArray> = vec![
+        ("id", "UInt32", 1, bytemuck::cast_slice(&frame.ids)),
+        ("velocity", "Float32", 3, bytemuck::cast_slice(&frame.vel)),
+        ("density", "Float32", 1, bytemuck::cast_slice(&frame.rho)),
+        (
+            "pressure",
+            "Float32",
+            1,
+            bytemuck::cast_slice(&frame.pressure),
+        ),
+    ];
+    // with heat
+    for (name, data) in [
+        ("temperature", &frame.temperature),
+        ("enthalpy", &frame.enthalpy),
+        ("liquid_fraction", &frame.liquid_fraction),
+    ] {
+        if !data.is_empty() {
+            fields.push((name, "Float32", 1, bytemuck::cast_slice(data)));
+        }
+    }
+    write_points(path, &frame.pos, &fields)
 }
 
 /// A point field: name, VTK type, components, little-endian data.

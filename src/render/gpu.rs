@@ -344,7 +344,7 @@ impl Renderer {
         n: u32,
         pos: &wgpu::Buffer,
         values: wgpu::Buffer,
-        field: Option<(FieldParams, [&wgpu::Buffer; 4])>,
+        field: Option<(FieldParams, [&wgpu::Buffer; 5])>,
     ) -> ParticleSet {
         let uniform = match kind {
             SetKind::Fluid => &self.fluid_uniform,
@@ -421,7 +421,7 @@ impl Renderer {
             "render.value_range",
             &[(0, &fp), (5, &values), (6, &self.range)],
         );
-        let field = field.map(|(_, [vel, rho, kappa, kappa_v])| {
+        let field = field.map(|(_, [vel, rho, kappa, kappa_v, thermal])| {
             buffers::bind(
                 ctx,
                 &self.field,
@@ -433,6 +433,7 @@ impl Renderer {
                     (3, kappa),
                     (4, kappa_v),
                     (5, &values),
+                    (7, thermal),
                 ],
             )
         });
@@ -457,12 +458,23 @@ impl Renderer {
         radius: f32,
     ) -> ParticleSet {
         let values = buffers::storage_zeroed(ctx, "render.values", fluid.n as u64 * 8);
+        // without heat the thermal fields are never read: a placeholder fills the binding
+        let placeholder;
+        let thermal = match &fluid.thermal {
+            Some(t) => &t.state.main,
+            None => {
+                placeholder = buffers::storage_zeroed(ctx, "render.no_thermal", 16);
+                &placeholder
+            }
+        };
         let fp = FieldParams {
             n: fluid.n,
             field: match self.settings.field {
                 RenderField::Velocity => 0,
                 RenderField::Pressure => 1,
                 RenderField::Density => 2,
+                RenderField::Temperature => 3,
+                RenderField::LiquidFraction => 4,
             },
             rest_density,
             radius,
@@ -480,6 +492,7 @@ impl Renderer {
                     &fluid.rho,
                     &fluid.kappa.main,
                     &fluid.kappa_v.main,
+                    thermal,
                 ],
             )),
         )

@@ -109,6 +109,8 @@ pub fn frame_values(
         RenderField::Velocity => "velocity",
         RenderField::Pressure => "pressure",
         RenderField::Density => "density",
+        RenderField::Temperature => "temperature",
+        RenderField::LiquidFraction => "liquid_fraction",
     };
     let (pos, data) = vtk::read_frame(path, name).map_err(saved)?;
     let values: Vec<f32> = match field {

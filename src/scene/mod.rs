@@ -1,11 +1,13 @@
 //! Scenes: the TOML schema, loading with `--set` overrides, validation with errors that name
 //! file, key and reason, and the resolved setup (particles sampled, derived quantities).
 
+pub mod materials;
 pub mod sampling;
 pub mod schema;
 
 use crate::error::SceneError;
 use glam::DVec3;
+pub use materials::{water, EnthalpyTable};
 pub use schema::*;
 use std::path::{Path, PathBuf};
 
@@ -41,15 +43,27 @@ pub struct Setup {
     pub boundary_positions: Vec<DVec3>,
     /// Neighbour grid: cells of size h over the domain.
     pub grid_dims: [u32; 3],
+    /// With [heat]: what the thermal stage starts from.
+    pub thermal: Option<ThermalSetup>,
 }
 
-/// The built-in water: rho0 = 1000 kg/m^3, mu = 1.0e-3 Pa s.
-pub fn water() -> Material {
-    Material {
-        density: 1000.0,
-        viscosity: 1.0e-3,
-    }
+/// The heat stage's inputs, resolved from the scene.
+#[derive(Clone, Debug)]
+pub struct ThermalSetup {
+    /// The fluid material's enthalpy table.
+    pub table: EnthalpyTable,
+    /// Initial specific enthalpy per fluid particle (J/kg), in id order.
+    pub enthalpy: Vec<f64>,
+    /// Per fluid particle: held at its initial temperature (prescribed-temperature body).
+    pub held: Vec<bool>,
+    /// Per boundary particle: its wall's fixed temperature (K), NaN for an insulated wall.
+    pub boundary_temperature: Vec<f64>,
+    /// The explicit solver's largest stable step (s).
+    pub dt_limit: f64,
 }
+
+/// Default initial temperature of a fluid body with [heat] (K).
+pub const DEFAULT_TEMPERATURE: f64 = 293.15;
 
 /// Reads a scene file, applies `--set KEY=VALUE` overrides in order and validates the result.
 pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
@@ -177,13 +191,19 @@ pub fn override_render(
         };
         apply_overrides(table, overrides)?
     };
-    check_render(file, &scene.render)?;
+    check_render(file, &scene.render, scene.heat.is_some())?;
     Ok(scene)
 }
 
-/// Checks the `[render]` table.
-pub fn check_render(file: &Path, r: &Render) -> Result<(), SceneError> {
+/// Checks the `[render]` table (`heat`: whether the scene has [heat]).
+pub fn check_render(file: &Path, r: &Render, heat: bool) -> Result<(), SceneError> {
     let c = Check { file };
+    if r.field.needs_heat() && !heat {
+        return c.fail(
+            "render.field",
+            format!("`{}` exists only in a scene with [heat]", r.field.label().0),
+        );
+    }
     for (k, v) in ["width", "height"].iter().zip(r.size) {
         if !(16..=8192).contains(&v) {
             return c.fail(
@@ -346,7 +366,9 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             );
         }
     }
-    scene.materials.entry("water".into()).or_insert_with(water);
+    for (name, m) in materials::builtin() {
+        scene.materials.entry(name.into()).or_insert(m);
+    }
     for (name, m) in &scene.materials {
         c.positive(&format!("materials.{name}.density"), m.density)?;
         if !(m.viscosity.is_finite() && m.viscosity >= 0.0) {
@@ -406,8 +428,9 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             end: fluid_positions.len() as u32,
         });
     }
-    let (_, material) = material.expect("at least one fluid");
+    let (material_name, material) = material.expect("at least one fluid");
     let mut boundary_positions = Vec::new();
+    let mut boundary_temperature = Vec::new();
     for (i, body) in scene.boundaries.iter_mut().enumerate() {
         let key = format!("boundary[{i}]");
         if body.name.is_empty() {
@@ -436,6 +459,10 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
                 (a.min(*p), b.max(*p))
             });
         c.inside(&format!("{key}.shape"), lo, hi, dmin, dmax, dim)?;
+        boundary_temperature.extend(std::iter::repeat_n(
+            body.temperature.unwrap_or(f64::NAN),
+            pts.len(),
+        ));
         boundary_positions.extend(pts);
     }
     let p = &scene.pressure;
@@ -471,7 +498,7 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             format!("must be between 8 and 4096 (got {cap})"),
         );
     }
-    check_render(file, &scene.render)?;
+    check_render(file, &scene.render, scene.heat.is_some())?;
     c.positive("output.interval", scene.output.interval)?;
     if scene.output.checkpoint_every == 0 {
         return c.fail("output.checkpoint_every", "must be at least 1 step");
@@ -511,6 +538,18 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             }
         }
     }
+    let thermal = match &scene.heat {
+        Some(heat) => Some(thermal_setup(
+            &c,
+            &scene,
+            heat,
+            (&material_name, &material),
+            &bodies,
+            boundary_temperature,
+            h,
+        )?),
+        None => None,
+    };
     let cells = |a: usize| (((dmax[a] - dmin[a]) / h).ceil() as u32).max(1);
     let grid_dims = [cells(0), cells(1), if dim == 3 { cells(2) } else { 1 }];
     Ok(Setup {
@@ -529,7 +568,104 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         bodies,
         boundary_positions,
         grid_dims,
+        thermal,
         scene,
+    })
+}
+
+/// Checks the thermal inputs of a scene with [heat] and builds the enthalpy table.
+fn thermal_setup(
+    c: &Check,
+    scene: &Scene,
+    heat: &Heat,
+    (name, m): (&str, &Material),
+    bodies: &[BodyRange],
+    boundary_temperature: Vec<f64>,
+    h: f64,
+) -> Result<ThermalSetup, SceneError> {
+    let key = |field: &str| format!("materials.{name}.{field}");
+    for (field, p) in [
+        ("heat_capacity", &m.heat_capacity),
+        ("conductivity", &m.conductivity),
+    ] {
+        match p {
+            None => {
+                return c.fail(key(field), "is required when the scene has [heat]");
+            }
+            Some(p) => {
+                if let Some(problem) = p.problem() {
+                    return c.fail(key(field), problem);
+                }
+            }
+        }
+    }
+    if !(m.latent_heat.is_finite() && m.latent_heat >= 0.0) {
+        return c.fail(
+            key("latent_heat"),
+            format!("must be >= 0 J/kg (got {})", m.latent_heat),
+        );
+    }
+    match (m.solidus, m.liquidus) {
+        (Some(s), Some(l)) => {
+            c.positive(&key("solidus"), s)?;
+            if !(l.is_finite() && l > s) {
+                return c.fail(
+                    key("solidus"),
+                    format!("the solidus {s} K must lie below the liquidus {l} K"),
+                );
+            }
+        }
+        (None, None) if m.latent_heat == 0.0 => {}
+        (None, None) => {
+            return c.fail(
+                key("latent_heat"),
+                "needs a solidus and a liquidus to be released over",
+            );
+        }
+        (Some(_), None) => return c.fail(key("liquidus"), "is required with a solidus"),
+        (None, Some(_)) => return c.fail(key("solidus"), "is required with a liquidus"),
+    }
+    c.positive("heat.explicit_dt_factor", heat.explicit_dt_factor)?;
+    let mut temps = Vec::new();
+    for (i, body) in scene.fluids.iter().enumerate() {
+        let t = body.temperature.unwrap_or(DEFAULT_TEMPERATURE);
+        c.positive(&format!("fluid[{i}].temperature"), t)?;
+        temps.push(t);
+    }
+    for (i, body) in scene.boundaries.iter().enumerate() {
+        if let Some(t) = body.temperature {
+            c.positive(&format!("boundary[{i}].temperature"), t)?;
+            temps.push(t);
+        }
+    }
+    let lo = temps.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = temps.iter().copied().fold(0.0, f64::max);
+    let table = EnthalpyTable::new(m, lo, hi.max(lo + 1.0));
+    let mut enthalpy = Vec::new();
+    let mut held = Vec::new();
+    for (body, range) in scene.fluids.iter().zip(bodies) {
+        let t = body.temperature.unwrap_or(DEFAULT_TEMPERATURE);
+        let n = (range.end - range.start) as usize;
+        enthalpy.extend(std::iter::repeat_n(table.enthalpy(t), n));
+        held.extend(std::iter::repeat_n(body.hold_temperature, n));
+    }
+    let (cp_min, lambda_max) = table.extremes(m);
+    let dt_limit = heat.explicit_dt_factor * m.density * cp_min * h * h / lambda_max;
+    if dt_limit < scene.time.dt_min {
+        return c.fail(
+            "time.dt_min",
+            format!(
+                "{} s is above the explicit heat solver's stable step {dt_limit:.3e} s                  (heat.explicit_dt_factor rho0 cp_min h^2 / lambda_max)",
+                scene.time.dt_min
+            ),
+        );
+    }
+    Ok(ThermalSetup {
+        table,
+        enthalpy,
+        held,
+        boundary_temperature,
+        dt_limit,
     })
 }
 

@@ -58,6 +58,64 @@ pub struct Scene {
     /// Particle pictures (`smelt run --render`, `smelt render`).
     #[serde(default)]
     pub render: Render,
+    /// Heat conduction with phase change (enthalpy). Default: off (no thermal stage at all).
+    #[serde(default)]
+    pub heat: Option<Heat>,
+    /// Whether particles move. Default: they do.
+    #[serde(default)]
+    pub flow: Flow,
+}
+
+/// Fluid motion.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Flow {
+    /// false: particles stay where they are (no pressure solve, forces or advection), for
+    /// heat-only cases. Default true.
+    pub enabled: bool,
+}
+
+impl Default for Flow {
+    fn default() -> Self {
+        Flow { enabled: true }
+    }
+}
+
+/// Heat: specific enthalpy per particle, conduction after Cleary & Monaghan 1999.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Heat {
+    /// `explicit` (forward Euler; the time step is capped at its stability limit). Default explicit.
+    pub solver: HeatSolver,
+    /// The explicit solver's step: dt <= explicit_dt_factor * rho0 cp_min h^2 / lambda_max
+    /// (cp_min, lambda_max over the material's tables; h = 4R). Default 0.025, i.e.
+    /// alpha dt / (2R)^2 = 0.1 (a 2D test diverges at 0.1 and holds at 0.05).
+    pub explicit_dt_factor: f64,
+}
+
+impl Default for Heat {
+    fn default() -> Self {
+        Heat {
+            solver: HeatSolver::Explicit,
+            explicit_dt_factor: 0.025,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum HeatSolver {
+    #[default]
+    Explicit,
+}
+
+/// A material property: a constant, or a table of [temperature (K), value] rows with strictly
+/// increasing temperatures, linear in between and constant beyond its ends.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum Property {
+    Constant(f64),
+    Table(Vec<[f64; 2]>),
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -69,8 +127,9 @@ pub struct Domain {
     pub max: Vec<f64>,
 }
 
-/// A material. Constant properties in this version; tables over temperature come with heat.
-#[derive(Clone, Debug, Deserialize, Serialize)]
+/// A material. Density and viscosity are constants in this version; the thermal properties
+/// (needed when the scene has [heat]) are constants or tables over temperature.
+#[derive(Clone, Debug, Deserialize, Serialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Rest density rho0 (kg/m^3). Required.
@@ -78,6 +137,21 @@ pub struct Material {
     /// Dynamic viscosity mu (Pa s). Default: 0.
     #[serde(default)]
     pub viscosity: f64,
+    /// Specific heat capacity cp (J/(kg K)), > 0. Required with [heat].
+    #[serde(default)]
+    pub heat_capacity: Option<Property>,
+    /// Thermal conductivity lambda (W/(m K)), > 0. Required with [heat].
+    #[serde(default)]
+    pub conductivity: Option<Property>,
+    /// Latent heat of fusion (J/kg), released linearly over [solidus, liquidus]. Default 0.
+    #[serde(default)]
+    pub latent_heat: f64,
+    /// Solidus and liquidus temperatures (K), solidus < liquidus. Default: none (always
+    /// liquid; then latent_heat must be 0).
+    #[serde(default)]
+    pub solidus: Option<f64>,
+    #[serde(default)]
+    pub liquidus: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -94,6 +168,13 @@ pub struct FluidBody {
     /// Initial velocity (m/s). Default: zero.
     #[serde(default)]
     pub velocity: Option<Vec<f64>>,
+    /// Initial temperature (K), with [heat]. Default 293.15 K.
+    #[serde(default)]
+    pub temperature: Option<f64>,
+    /// With [heat]: hold the body at its temperature (a prescribed-temperature region: it
+    /// gives and takes heat, its own enthalpy does not change). Default false.
+    #[serde(default)]
+    pub hold_temperature: bool,
 }
 
 fn default_material() -> String {
@@ -132,6 +213,11 @@ pub struct BoundaryBody {
     /// in front of the wall has rest density there (within 1.5 % in 2D and 3D).
     #[serde(default)]
     pub offset: Option<f64>,
+    /// With [heat]: the wall's temperature (K), held fixed; the fluid exchanges heat with its
+    /// particles (harmonic mean of the fluid's conductivity with itself, i.e. the fluid's).
+    /// Default: none, an insulated wall.
+    #[serde(default)]
+    pub temperature: Option<f64>,
 }
 
 /// Wall surfaces, sampled with one layer of boundary particles.
@@ -429,6 +515,10 @@ pub enum RenderField {
     Pressure,
     /// Density (kg/m^3).
     Density,
+    /// Temperature (K), with [heat].
+    Temperature,
+    /// Liquid fraction (0 solid .. 1 liquid), with [heat].
+    LiquidFraction,
 }
 
 impl RenderField {
@@ -438,7 +528,14 @@ impl RenderField {
             RenderField::Velocity => ("speed", "m/s"),
             RenderField::Pressure => ("pressure", "Pa"),
             RenderField::Density => ("density", "kg/m^3"),
+            RenderField::Temperature => ("temperature", "K"),
+            RenderField::LiquidFraction => ("liquid fraction", "1"),
         }
+    }
+
+    /// Whether the field exists only with [heat].
+    pub fn needs_heat(self) -> bool {
+        matches!(self, RenderField::Temperature | RenderField::LiquidFraction)
     }
 }
 

@@ -7,6 +7,7 @@ pub mod pressure;
 pub mod state;
 pub mod stats;
 pub mod step;
+pub mod thermal;
 pub mod viscosity;
 
 pub use step::{FrameData, MemoryEstimate, Simulation};

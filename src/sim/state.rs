@@ -14,7 +14,7 @@ pub struct Persistent {
 }
 
 impl Persistent {
-    fn new(ctx: &GpuContext, name: &'static str, bytes: &[u8], stride: u64) -> Persistent {
+    pub fn new(ctx: &GpuContext, name: &'static str, bytes: &[u8], stride: u64) -> Persistent {
         let n = bytes.len() as u64;
         let main = buffers::storage(ctx, name, bytes);
         let sorted = buffers::storage_zeroed(ctx, &format!("{name} (sorted)"), n);
@@ -48,6 +48,32 @@ pub struct FluidState {
     pub source: wgpu::Buffer,
     /// Scratch acceleration (pressure acceleration inside solvers, non-pressure forces between).
     pub accel: wgpu::Buffer,
+    /// With heat: the thermal arrays (sorted with the rest).
+    pub thermal: Option<ThermalState>,
+}
+
+/// Per fluid particle, with heat (src/sim/thermal/enthalpy.rs).
+pub struct ThermalState {
+    /// Specific enthalpy h (J/kg, 0 at 293.15 K).
+    pub enthalpy: Persistent,
+    /// (T in K, lambda in W/(m K), liquid fraction, 1 if held) from h, at the end of a step.
+    pub state: Persistent,
+    /// 1 for a particle of a prescribed-temperature body.
+    pub held: Persistent,
+}
+
+impl ThermalState {
+    pub fn new(ctx: &GpuContext, enthalpy: &[f32], held: &[u32]) -> ThermalState {
+        let n = enthalpy.len() as u64;
+        ThermalState {
+            enthalpy: Persistent::new(ctx, "fluid.enthalpy", bytemuck::cast_slice(enthalpy), 4),
+            state: Persistent::new(ctx, "fluid.thermal", &vec![0u8; (n * 16) as usize], 16),
+            held: Persistent::new(ctx, "fluid.held", bytemuck::cast_slice(held), 4),
+        }
+    }
+
+    /// Bytes per particle: enthalpy, state and held with their sort copies.
+    pub const BYTES_PER_PARTICLE: u64 = 2 * (4 + 16 + 4);
 }
 
 impl FluidState {
@@ -58,6 +84,7 @@ impl FluidState {
         ids: &[u32],
         kappa: &[f32],
         kappa_v: &[f32],
+        thermal: Option<ThermalState>,
     ) -> FluidState {
         let n = pos.len() as u32;
         let scalar = |name: &str| buffers::storage_zeroed(ctx, name, n as u64 * 4);
@@ -72,12 +99,17 @@ impl FluidState {
             alpha: scalar("fluid.alpha"),
             source: scalar("fluid.source"),
             accel: buffers::storage_zeroed(ctx, "fluid.accel", n as u64 * 16),
+            thermal,
         }
     }
 
     /// The arrays the neighbour sort permutes.
-    pub fn persistent(&self) -> [&Persistent; 5] {
-        [&self.pos, &self.vel, &self.ids, &self.kappa, &self.kappa_v]
+    pub fn persistent(&self) -> Vec<&Persistent> {
+        let mut all = vec![&self.pos, &self.vel, &self.ids, &self.kappa, &self.kappa_v];
+        if let Some(t) = &self.thermal {
+            all.extend([&t.enthalpy, &t.state, &t.held]);
+        }
+        all
     }
 
     /// Bytes of fluid state per particle, without the neighbour list and grid.

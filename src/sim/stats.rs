@@ -36,4 +36,6 @@ pub struct StepReport {
     pub volume: f64,
     pub v_max: f64,
     pub wall_ms: f64,
+    /// With heat: temperatures, total enthalpy, liquid fraction at the end of the step.
+    pub thermal: Option<crate::sim::thermal::enthalpy::ThermalStats>,
 }

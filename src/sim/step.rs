@@ -5,15 +5,19 @@
 //! 3. divergence-free solve; non-pressure forces; v* = v + dt (g + a)
 //! 4. constant-density solve
 //! 5. advect (symplectic Euler) with the statistics reduction; CFL time step for the next step
+//! 6. with heat: conduction in enthalpy, then temperature from enthalpy (thermal/enthalpy.rs)
 //!
-//! The host reads back a 16-byte control block per solver chunk and 40 bytes of statistics per step.
+//! With `flow.enabled = false` steps 3 and 4 are left out and velocities stay zero.
+//! The host reads back a 16-byte control block per solver chunk and 40 bytes of statistics per
+//! step (72 with heat).
 
 use super::boundary::akinci2012::Akinci2012Boundary;
 use super::grid::{CellGrid, GridPipelines, NeighbourLists};
 use super::params::{vec4, SimParams};
 use super::pressure::dfsph::{Dfsph, DfsphSettings, Solver, SolverControl};
-use super::state::FluidState;
+use super::state::{FluidState, ThermalState};
 use super::stats::{GpuStats, StepReport};
+use super::thermal::enthalpy::Enthalpy;
 use super::viscosity::monaghan2005::Monaghan2005Viscosity;
 use crate::error::{GpuError, SimError};
 use crate::gpu::buffers::{self, cast_vec, Readback};
@@ -32,13 +36,25 @@ pub struct MemoryEstimate {
 }
 
 impl MemoryEstimate {
-    pub fn new(n_fluid: u64, n_boundary: u64, cells: u64, capacity: u32) -> MemoryEstimate {
+    pub fn new(
+        n_fluid: u64,
+        n_boundary: u64,
+        cells: u64,
+        capacity: u32,
+        heat: bool,
+    ) -> MemoryEstimate {
+        let thermal = if heat {
+            ThermalState::BYTES_PER_PARTICLE
+        } else {
+            0
+        };
         let per = FluidState::BYTES_PER_PARTICLE
+            + thermal
             + NeighbourLists::bytes_per_particle(capacity)
             + CellGrid::BYTES_PER_PARTICLE
             + 2;
         let fluid = per * n_fluid;
-        let boundary = 16 * n_boundary;
+        let boundary = (16 + if heat { 8 } else { 0 }) * n_boundary;
         let grid =
             2 * 4 * (cells + 1) + 4 * (cells + 1).div_ceil(super::grid::SCAN_BLOCK as u64) * 2;
         MemoryEstimate {
@@ -61,6 +77,10 @@ pub struct FrameData {
     pub rho: Vec<f32>,
     /// p = (kappa + kappa_v) rho^2 / rho0 (Pa).
     pub pressure: Vec<f32>,
+    /// With heat (empty without): temperature (K), specific enthalpy (J/kg), liquid fraction.
+    pub temperature: Vec<f32>,
+    pub enthalpy: Vec<f32>,
+    pub liquid_fraction: Vec<f32>,
 }
 
 /// The persistent per-particle state, for checkpoints (current slot order).
@@ -71,6 +91,8 @@ pub struct StateArrays {
     pub ids: Vec<u32>,
     pub kappa: Vec<f32>,
     pub kappa_v: Vec<f32>,
+    /// With heat (empty without): specific enthalpy (J/kg).
+    pub enthalpy: Vec<f32>,
 }
 
 pub struct Simulation<'a> {
@@ -84,6 +106,12 @@ pub struct Simulation<'a> {
     pub lists: NeighbourLists,
     dfsph: Dfsph,
     viscosity: Option<Monaghan2005Viscosity>,
+    heat: Option<Enthalpy>,
+    /// Per particle id: held at its temperature (heat only).
+    held: Vec<bool>,
+    flow: bool,
+    /// The explicit heat solver's stable step (s); infinite without heat.
+    dt_heat: f64,
     integrate: (wgpu::ComputePipeline, wgpu::BindGroup),
     advect: (wgpu::ComputePipeline, wgpu::BindGroup),
     reduce: (wgpu::ComputePipeline, wgpu::BindGroup),
@@ -156,16 +184,41 @@ impl<'a> Simulation<'a> {
             .iter()
             .map(|v| vec4(*v, 0.0))
             .collect();
+        // without flow nothing moves
+        let vel: Vec<[f32; 4]> = if scene.flow.enabled {
+            vel
+        } else {
+            vec![[0.0; 4]; vel.len()]
+        };
         let ids: Vec<u32> = (0..n_fluid).collect();
         let zeros = vec![0f32; n_fluid as usize];
-        let fluid = FluidState::new(ctx, &pos, &vel, &ids, &zeros, &zeros);
+        let thermal = setup.thermal.as_ref().map(|t| {
+            let h: Vec<f32> = t.enthalpy.iter().map(|&h| h as f32).collect();
+            let held: Vec<u32> = t.held.iter().map(|&b| b as u32).collect();
+            ThermalState::new(ctx, &h, &held)
+        });
+        let fluid = FluidState::new(ctx, &pos, &vel, &ids, &zeros, &zeros, thermal);
         let grid_pipelines = GridPipelines::new(ctx);
         let bpos: Vec<[f32; 4]> = setup
             .boundary_positions
             .iter()
             .map(|p| vec4(*p, 0.0))
             .collect();
-        let boundary = Akinci2012Boundary::new(ctx, &grid_pipelines, &params_buf, cells, &bpos);
+        // insulated walls carry -1
+        let btemp: Option<Vec<f32>> = setup.thermal.as_ref().map(|t| {
+            t.boundary_temperature
+                .iter()
+                .map(|&x| if x.is_finite() { x as f32 } else { -1.0 })
+                .collect()
+        });
+        let boundary = Akinci2012Boundary::new(
+            ctx,
+            &grid_pipelines,
+            &params_buf,
+            cells,
+            &bpos,
+            btemp.as_deref(),
+        );
         let fluid_grid = CellGrid::new(
             ctx,
             &grid_pipelines,
@@ -189,6 +242,17 @@ impl<'a> Simulation<'a> {
         let dfsph = Dfsph::new(ctx, &params_buf, &fluid, &lists, &boundary.pos, &settings);
         let viscosity = (scene.viscosity.method == ViscosityMethod::Monaghan2005)
             .then(|| Monaghan2005Viscosity::new(ctx, &params_buf, &fluid, &lists));
+        let heat = setup.thermal.as_ref().map(|t| {
+            Enthalpy::new(
+                ctx,
+                &params_buf,
+                &fluid,
+                &lists,
+                &boundary,
+                &t.table,
+                setup.mass,
+            )
+        });
         let integrate_p = shaders::pipeline(ctx, "integrate_velocity", "main");
         let integrate_bg = buffers::bind(
             ctx,
@@ -221,7 +285,8 @@ impl<'a> Simulation<'a> {
             &[(0, &params_buf), (1, &stat_partials), (2, &stats)],
         );
         let t = &scene.time;
-        let dt = t.dt_initial.clamp(t.dt_min, t.dt_max);
+        let dt_heat = setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
+        let dt = t.dt_initial.clamp(t.dt_min, t.dt_max).min(dt_heat);
         Ok(Simulation {
             ctx,
             params,
@@ -233,6 +298,14 @@ impl<'a> Simulation<'a> {
             lists,
             dfsph,
             viscosity,
+            heat,
+            held: setup
+                .thermal
+                .as_ref()
+                .map(|t| t.held.clone())
+                .unwrap_or_default(),
+            flow: scene.flow.enabled,
+            dt_heat: setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit),
             integrate: (integrate_p, integrate_bg),
             advect: (advect_p, advect_bg),
             reduce: (reduce_p, reduce_bg),
@@ -280,6 +353,9 @@ impl<'a> Simulation<'a> {
         self.lists
             .encode(&mut enc, &self.grid_pipelines, &mut self.timer);
         self.dfsph.encode_factor(&mut enc, &mut self.timer);
+        if let Some(heat) = &self.heat {
+            heat.encode_temperature(&mut enc, &mut self.timer);
+        }
         self.ctx.queue.submit([enc.finish()]);
         self.ctx.wait()?;
         // setup work is not part of the per-stage profile
@@ -328,6 +404,110 @@ impl<'a> Simulation<'a> {
         self.lists
             .encode(&mut enc, &self.grid_pipelines, &mut self.timer);
         self.dfsph.encode_factor(&mut enc, &mut self.timer);
+        let (divergence, density, mut enc) = if self.flow {
+            self.encode_flow(enc)?
+        } else {
+            (SolverControl::default(), SolverControl::default(), enc)
+        };
+        {
+            let mut pass = self.timer.pass(&mut enc, "advect");
+            pass.set_pipeline(&self.advect.0);
+            pass.set_bind_group(0, &self.advect.1, &[]);
+            pass.dispatch_workgroups(groups(self.fluid.n), 1, 1);
+            pass.set_pipeline(&self.reduce.0);
+            pass.set_bind_group(0, &self.reduce.1, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        if let Some(heat) = &self.heat {
+            heat.encode_conduction(&mut enc, &mut self.timer);
+            heat.encode_temperature(&mut enc, &mut self.timer);
+        }
+        let mut parts = vec![(&self.stats, 32), (&self.lists.status, 8)];
+        if let Some(heat) = &self.heat {
+            parts.push((&heat.totals, 32));
+        }
+        let timed = self.timer.resolve(&mut enc);
+        if let Some(t) = timed {
+            parts.push(t);
+        }
+        let bytes = self.readback.read(self.ctx, enc, &parts)?;
+        if timed.is_some() {
+            self.timer.collect(bytes.last().expect("the timestamps"));
+        }
+        let thermal = self.heat.as_ref().map(|h| h.stats(&bytes[2]));
+        let s: GpuStats = bytemuck::pod_read_unaligned(&bytes[0]);
+        let status: [u32; 2] = bytemuck::pod_read_unaligned(&bytes[1]);
+        self.step += 1;
+        self.time += dt;
+        let report = StepReport {
+            step: self.step,
+            time: self.time,
+            dt,
+            particles: self.fluid.n,
+            kinetic_energy: s.kinetic_energy as f64,
+            density_error: density.error as f64,
+            density_error_max: s.compression_max as f64,
+            divergence_error: divergence.error as f64,
+            pressure_iterations: density.iterations,
+            divergence_iterations: divergence.iterations,
+            volume: s.volume as f64,
+            v_max: (s.speed2_max as f64).sqrt(),
+            wall_ms: 0.0,
+            thermal,
+        };
+        if let Some(t) = &report.thermal {
+            if !(t.t_min.is_finite() && t.t_max.is_finite()) || t.t_min <= 0.0 {
+                return Err(self.unstable(format!(
+                    "temperature out of range: min {:.4e} K, max {:.4e} K (the explicit heat \
+                     solver diverges above its stable step; lower heat.explicit_dt_factor)",
+                    t.t_min, t.t_max
+                )));
+            }
+        }
+        if self.flow {
+            self.diagnose(
+                &s,
+                status,
+                &report,
+                density.iterations >= self.dfsph.max_iterations(Solver::Density),
+            )?;
+        } else {
+            self.diagnose_static(&s, status)?;
+        }
+        if !self.flow {
+            // nothing moves: no CFL bound
+            self.dt_prev = dt;
+            self.dt = self.dt_max.min(self.dt_heat);
+            return Ok(StepReport {
+                wall_ms: start.elapsed().as_secs_f64() * 1e3,
+                ..report
+            });
+        }
+        // CFL for the next step, with the speed gained from gravity over it
+        let v = report.v_max + self.gravity * dt;
+        let dt_cfl = self.cfl_factor * 0.4 * 2.0 * self.params.radius as f64 / v.max(1e-9);
+        if dt_cfl < self.dt_min {
+            return Err(self.unstable(format!(
+                "CFL condition violated at time.dt_min = {:.3e} s: speed {:.4e} m/s at particle {} needs dt <= {:.3e} s",
+                self.dt_min, report.v_max, s.speed_max_id, dt_cfl
+            )));
+        }
+        self.dt_prev = dt;
+        self.dt = dt_cfl.min(self.dt_max).min(self.dt_heat);
+        Ok(StepReport {
+            wall_ms: start.elapsed().as_secs_f64() * 1e3,
+            ..report
+        })
+    }
+
+    /// The fluid part of a step after the factor pass: divergence-free solve, non-pressure
+    /// forces, v* = v + dt (g + a), constant-density solve. Returns the solvers' controls and
+    /// the encoder to go on with.
+    fn encode_flow(
+        &mut self,
+        enc: wgpu::CommandEncoder,
+    ) -> Result<(SolverControl, SolverControl, wgpu::CommandEncoder), GpuError> {
+        let mut enc = enc;
         let divergence = if self.divergence_solver {
             let c = self.solve(enc, Solver::Divergence)?;
             enc = self.encoder();
@@ -352,64 +532,7 @@ impl<'a> Simulation<'a> {
         let mut enc = self.encoder();
         self.dfsph
             .encode_apply(&mut enc, &mut self.timer, Solver::Density);
-        {
-            let mut pass = self.timer.pass(&mut enc, "advect");
-            pass.set_pipeline(&self.advect.0);
-            pass.set_bind_group(0, &self.advect.1, &[]);
-            pass.dispatch_workgroups(groups(self.fluid.n), 1, 1);
-            pass.set_pipeline(&self.reduce.0);
-            pass.set_bind_group(0, &self.reduce.1, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-        }
-        let mut parts = vec![(&self.stats, 32), (&self.lists.status, 8)];
-        let timed = self.timer.resolve(&mut enc);
-        if let Some(t) = timed {
-            parts.push(t);
-        }
-        let bytes = self.readback.read(self.ctx, enc, &parts)?;
-        if timed.is_some() {
-            self.timer.collect(&bytes[2]);
-        }
-        let s: GpuStats = bytemuck::pod_read_unaligned(&bytes[0]);
-        let status: [u32; 2] = bytemuck::pod_read_unaligned(&bytes[1]);
-        self.step += 1;
-        self.time += dt;
-        let report = StepReport {
-            step: self.step,
-            time: self.time,
-            dt,
-            particles: self.fluid.n,
-            kinetic_energy: s.kinetic_energy as f64,
-            density_error: density.error as f64,
-            density_error_max: s.compression_max as f64,
-            divergence_error: divergence.error as f64,
-            pressure_iterations: density.iterations,
-            divergence_iterations: divergence.iterations,
-            volume: s.volume as f64,
-            v_max: (s.speed2_max as f64).sqrt(),
-            wall_ms: 0.0,
-        };
-        self.diagnose(
-            &s,
-            status,
-            &report,
-            density.iterations >= self.dfsph.max_iterations(Solver::Density),
-        )?;
-        // CFL for the next step, with the speed gained from gravity over it
-        let v = report.v_max + self.gravity * dt;
-        let dt_cfl = self.cfl_factor * 0.4 * 2.0 * self.params.radius as f64 / v.max(1e-9);
-        if dt_cfl < self.dt_min {
-            return Err(self.unstable(format!(
-                "CFL condition violated at time.dt_min = {:.3e} s: speed {:.4e} m/s at particle {} needs dt <= {:.3e} s",
-                self.dt_min, report.v_max, s.speed_max_id, dt_cfl
-            )));
-        }
-        self.dt_prev = dt;
-        self.dt = dt_cfl.min(self.dt_max);
-        Ok(StepReport {
-            wall_ms: start.elapsed().as_secs_f64() * 1e3,
-            ..report
-        })
+        Ok((divergence, density, enc))
     }
 
     fn unstable(&self, diagnosis: String) -> crate::error::Error {
@@ -419,6 +542,19 @@ impl<'a> Simulation<'a> {
             diagnosis,
         }
         .into()
+    }
+
+    /// Without flow: only a non-finite state or overflowing neighbour lists can go wrong.
+    fn diagnose_static(
+        &mut self,
+        s: &GpuStats,
+        status: [u32; 2],
+    ) -> Result<(), crate::error::Error> {
+        if status[0] > self.lists.capacity || s.bad > 0 {
+            let r = StepReport::default();
+            return self.diagnose(s, status, &r, false);
+        }
+        Ok(())
     }
 
     fn diagnose(
@@ -496,19 +632,24 @@ impl<'a> Simulation<'a> {
                 &f.kappa_v.main,
             )
         };
+        let mut parts = vec![
+            (pos, n * 16),
+            (vel, n * 16),
+            (ids, n * 4),
+            (&f.rho, n * 4),
+            (kappa, n * 4),
+            (kappa_v, n * 4),
+        ];
+        if let Some(t) = &f.thermal {
+            let (h, state) = if last_good {
+                (&t.enthalpy.sorted, &t.state.sorted)
+            } else {
+                (&t.enthalpy.main, &t.state.main)
+            };
+            parts.extend([(h, n * 4), (state, n * 16)]);
+        }
         let enc = self.encoder();
-        let b = self.readback.read(
-            self.ctx,
-            enc,
-            &[
-                (pos, n * 16),
-                (vel, n * 16),
-                (ids, n * 4),
-                (&f.rho, n * 4),
-                (kappa, n * 4),
-                (kappa_v, n * 4),
-            ],
-        )?;
+        let b = self.readback.read(self.ctx, enc, &parts)?;
         let pos: Vec<[f32; 4]> = cast_vec(&b[0]);
         let vel: Vec<[f32; 4]> = cast_vec(&b[1]);
         let ids: Vec<u32> = cast_vec(&b[2]);
@@ -526,7 +667,18 @@ impl<'a> Simulation<'a> {
             vel: vec![[0.0; 3]; n as usize],
             rho: vec![0.0; n as usize],
             pressure: vec![0.0; n as usize],
+            ..Default::default()
         };
+        let thermal = (b.len() == 8).then(|| {
+            let h: Vec<f32> = cast_vec(&b[6]);
+            let state: Vec<[f32; 4]> = cast_vec(&b[7]);
+            (h, state)
+        });
+        if thermal.is_some() {
+            frame.temperature = vec![0.0; n as usize];
+            frame.enthalpy = vec![0.0; n as usize];
+            frame.liquid_fraction = vec![0.0; n as usize];
+        }
         let rho0 = self.params.rest_density;
         for (slot, &id) in ids.iter().enumerate() {
             let i = id as usize;
@@ -537,6 +689,11 @@ impl<'a> Simulation<'a> {
             frame.vel[i] = [vel[slot][0], vel[slot][1], vel[slot][2]];
             frame.rho[i] = rho[slot];
             frame.pressure[i] = (kappa[slot] + kappa_v[slot]) * rho[slot] * rho[slot] / rho0;
+            if let Some((h, state)) = &thermal {
+                frame.enthalpy[i] = h[slot];
+                frame.temperature[i] = state[slot][0];
+                frame.liquid_fraction[i] = state[slot][2];
+            }
         }
         Ok(frame)
     }
@@ -545,24 +702,25 @@ impl<'a> Simulation<'a> {
     pub fn save_state(&mut self) -> Result<StateArrays, GpuError> {
         let n = self.fluid.n as u64;
         let f = &self.fluid;
+        let mut parts = vec![
+            (&f.pos.main, n * 16),
+            (&f.vel.main, n * 16),
+            (&f.ids.main, n * 4),
+            (&f.kappa.main, n * 4),
+            (&f.kappa_v.main, n * 4),
+        ];
+        if let Some(t) = &f.thermal {
+            parts.push((&t.enthalpy.main, n * 4));
+        }
         let enc = self.encoder();
-        let b = self.readback.read(
-            self.ctx,
-            enc,
-            &[
-                (&f.pos.main, n * 16),
-                (&f.vel.main, n * 16),
-                (&f.ids.main, n * 4),
-                (&f.kappa.main, n * 4),
-                (&f.kappa_v.main, n * 4),
-            ],
-        )?;
+        let b = self.readback.read(self.ctx, enc, &parts)?;
         Ok(StateArrays {
             pos: cast_vec(&b[0]),
             vel: cast_vec(&b[1]),
             ids: cast_vec(&b[2]),
             kappa: cast_vec(&b[3]),
             kappa_v: cast_vec(&b[4]),
+            enthalpy: b.get(5).map(|e| cast_vec(e)).unwrap_or_default(),
         })
     }
 
@@ -575,6 +733,19 @@ impl<'a> Simulation<'a> {
         q.write_buffer(&f.ids.main, 0, bytemuck::cast_slice(&s.ids));
         q.write_buffer(&f.kappa.main, 0, bytemuck::cast_slice(&s.kappa));
         q.write_buffer(&f.kappa_v.main, 0, bytemuck::cast_slice(&s.kappa_v));
+        if let (Some(t), Some(heat)) = (&f.thermal, &self.heat) {
+            q.write_buffer(&t.enthalpy.main, 0, bytemuck::cast_slice(&s.enthalpy));
+            let held: Vec<u32> = s
+                .ids
+                .iter()
+                .map(|&id| self.held.get(id as usize).copied().unwrap_or(false) as u32)
+                .collect();
+            q.write_buffer(&t.held.main, 0, bytemuck::cast_slice(&held));
+            // the thermal state follows from the enthalpy
+            let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+            heat.encode_temperature(&mut enc, &mut StageTimer::disabled(self.ctx));
+            q.submit([enc.finish()]);
+        }
         self.step = step;
         self.time = time;
         self.dt = dt;

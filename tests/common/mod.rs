@@ -38,3 +38,17 @@ pub fn temp_dir(name: &str) -> PathBuf {
 pub fn repo_file(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
+
+/// The largest difference of one channel between two pictures of the same size (levels).
+pub fn worst_level(a: &image::RgbaImage, b: &image::RgbaImage) -> i32 {
+    assert_eq!(
+        a.dimensions(),
+        b.dimensions(),
+        "pictures of different sizes"
+    );
+    a.pixels()
+        .zip(b.pixels())
+        .flat_map(|(p, q)| (0..4).map(move |c| (p.0[c] as i32 - q.0[c] as i32).abs()))
+        .max()
+        .unwrap_or(0)
+}

@@ -14,16 +14,20 @@ pub struct Akinci2012Boundary {
     pub n: u32,
     pub pos: wgpu::Buffer,
     pub cell_start: wgpu::Buffer,
+    /// With heat: the wall temperature per particle (K), <= 0 for an insulated wall.
+    pub temperature: Option<wgpu::Buffer>,
 }
 
 impl Akinci2012Boundary {
-    /// Sorts the boundary particles into the grid and computes their volumes (one submission).
+    /// Sorts the boundary particles (and their wall temperatures, with heat) into the grid and
+    /// computes their volumes (one submission).
     pub fn new(
         ctx: &GpuContext,
         grid: &GridPipelines,
         params: &wgpu::Buffer,
         cells: u32,
         positions: &[[f32; 4]],
+        temperature: Option<&[f32]>,
     ) -> Akinci2012Boundary {
         let n = positions.len() as u32;
         let raw = Persistent {
@@ -33,7 +37,11 @@ impl Akinci2012Boundary {
             stride: 16,
         };
         let pos = buffers::storage_zeroed(ctx, "boundary.pos", n as u64 * 16);
-        let cells_grid = CellGrid::new(ctx, grid, params, cells, n, &raw.main, &[&raw]);
+        let temperature = temperature
+            .map(|t| Persistent::new(ctx, "boundary.temperature", bytemuck::cast_slice(t), 4));
+        let mut fields = vec![&raw];
+        fields.extend(temperature.as_ref());
+        let cells_grid = CellGrid::new(ctx, grid, params, cells, n, &raw.main, &fields);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         let mut timer = StageTimer::disabled(ctx);
         cells_grid.encode_sort(&mut encoder, grid, &mut timer);
@@ -60,6 +68,7 @@ impl Akinci2012Boundary {
             n,
             pos,
             cell_start: cells_grid.cell_start.clone(),
+            temperature: temperature.map(|t| t.main),
         }
     }
 }

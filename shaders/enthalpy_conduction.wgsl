@@ -1,0 +1,60 @@
+//! include params kernel neighbours
+// Heat conduction in specific enthalpy h, explicit (forward Euler), after Jeske et al. 2022
+// (TIG spot welding, doi 10.1007/s40571-022-00465-x) with the pairwise-conservative term of
+// Cleary & Monaghan 1999 (J. Comput. Phys. 148, doi 10.1006/jcph.1998.6118):
+// (div lambda grad T)_i = sum_j V_j 4 lambda_i lambda_j / (lambda_i + lambda_j) (T_i - T_j)
+//                         (x_ij . grad W_ij) / (|x_ij|^2 + 0.01 h^2),     V_j = m / rho_j
+// plus the same sum over the particles of fixed-temperature walls (V_b their Akinci volume,
+// lambda_b = lambda_i, so the pair factor is 2 lambda_i); insulated walls take no part.
+// h_i += dt / rho_i (div lambda grad T)_i; particles of a held body keep their h.
+// Keep in step with src/cpu/enthalpy.rs.
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> rho: array<f32>;
+@group(0) @binding(3) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(4) var<storage, read> nbr_count: array<u32>;
+// (T in K, lambda in W/(m K), liquid fraction, 1 if held), from the end of the last step
+@group(0) @binding(5) var<storage, read> thermal: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> bpos: array<vec4<f32>>;
+// the wall temperature per boundary particle (K); <= 0: an insulated wall
+@group(0) @binding(7) var<storage, read> btemp: array<f32>;
+@group(0) @binding(8) var<storage, read_write> enthalpy: array<f32>;
+
+@compute @workgroup_size(WG_SIZE)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let si = thermal[i];
+    if (si.w > 0.5) {
+        return;
+    }
+    let kr = kernel_for(params.h, params.dim);
+    let xi = pos[i].xyz;
+    let eta = 0.01 * params.h * params.h;
+    let packed = nbr_count[i];
+    var sum = 0.0;
+    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
+        let j = nbrs[nbr_fluid_slot(i, k)];
+        let x = xi - pos[j].xyz;
+        let r2 = dot(x, x);
+        let sj = thermal[j];
+        let pair = 4.0 * si.y * sj.y / (si.y + sj.y);
+        let f = dot(x, kernel_grad(kr, x, sqrt(r2))) / (r2 + eta);
+        sum += (params.mass / rho[j]) * pair * (si.x - sj.x) * f;
+    }
+    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
+        let b = nbrs[nbr_boundary_slot(i, k)];
+        let tb = btemp[b];
+        if (tb <= 0.0) {
+            continue;
+        }
+        let p = bpos[b];
+        let x = xi - p.xyz;
+        let r2 = dot(x, x);
+        let f = dot(x, kernel_grad(kr, x, sqrt(r2))) / (r2 + eta);
+        sum += p.w * 2.0 * si.y * (si.x - tb) * f;
+    }
+    enthalpy[i] += params.dt * sum / rho[i];
+}

@@ -1,0 +1,114 @@
+//! include params
+// Temperature, conductivity and liquid fraction from specific enthalpy, by the material's
+// enthalpy table (src/scene/materials.rs, rows (T, h, lambda, f) with h increasing): binary
+// search for the interval, linear in h inside it (exact at the rows), extended beyond the ends
+// with the end interval's slope (lambda and f held). With the per-workgroup statistics of the
+// thermal state and their one-workgroup reduction. Keep in step with EnthalpyTable::state.
+struct ThermalCount {
+    // table rows
+    rows: u32,
+    // workgroups of `temperature` (partials to reduce)
+    groups: u32,
+    _pad0: u32,
+    _pad1: u32,
+};
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<uniform> tc: ThermalCount;
+@group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> enthalpy: array<f32>;
+@group(0) @binding(4) var<storage, read> held: array<u32>;
+@group(0) @binding(5) var<storage, read_write> thermal: array<vec4<f32>>;
+// per workgroup: (T min, T max, sum T, sum h), (sum liquid fraction, 0, 0, 0)
+@group(0) @binding(6) var<storage, read_write> partials: array<vec4<f32>>;
+// the same for all particles
+@group(0) @binding(7) var<storage, read_write> totals: array<vec4<f32>, 2>;
+
+fn enthalpy_state(h: f32) -> vec3<f32> {
+    var lo = 0u;
+    var hi = tc.rows - 1u;
+    while (hi - lo > 1u) {
+        let mid = (lo + hi) / 2u;
+        if (enthalpy_table[mid].y <= h) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let a = enthalpy_table[lo];
+    let b = enthalpy_table[hi];
+    let f = (h - a.y) / (b.y - a.y);
+    let fc = clamp(f, 0.0, 1.0);
+    return vec3<f32>(a.x + (b.x - a.x) * f, mix(a.z, b.z, fc), mix(a.w, b.w, fc));
+}
+
+var<workgroup> t_min: array<f32, WG_SIZE>;
+var<workgroup> t_max: array<f32, WG_SIZE>;
+var<workgroup> t_sum: array<f32, WG_SIZE>;
+var<workgroup> h_sum: array<f32, WG_SIZE>;
+var<workgroup> f_sum: array<f32, WG_SIZE>;
+
+fn reduce_shared(t: u32) {
+    workgroupBarrier();
+    for (var s = WG_SIZE / 2u; s > 0u; s >>= 1u) {
+        if (t < s) {
+            t_min[t] = min(t_min[t], t_min[t + s]);
+            t_max[t] = max(t_max[t], t_max[t + s]);
+            t_sum[t] += t_sum[t + s];
+            h_sum[t] += h_sum[t + s];
+            f_sum[t] += f_sum[t + s];
+        }
+        workgroupBarrier();
+    }
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn temperature(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(local_invocation_index) t: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+) {
+    let i = gid.x;
+    t_min[t] = 3.0e38;
+    t_max[t] = -3.0e38;
+    t_sum[t] = 0.0;
+    h_sum[t] = 0.0;
+    f_sum[t] = 0.0;
+    if (i < params.n_fluid) {
+        let h = enthalpy[i];
+        let s = enthalpy_state(h);
+        thermal[i] = vec4<f32>(s, f32(held[i]));
+        t_min[t] = s.x;
+        t_max[t] = s.x;
+        t_sum[t] = s.x;
+        h_sum[t] = h;
+        f_sum[t] = s.z;
+    }
+    reduce_shared(t);
+    if (t == 0u) {
+        partials[2u * wid.x] = vec4<f32>(t_min[0], t_max[0], t_sum[0], h_sum[0]);
+        partials[2u * wid.x + 1u] = vec4<f32>(f_sum[0], 0.0, 0.0, 0.0);
+    }
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn reduce(@builtin(local_invocation_index) t: u32) {
+    t_min[t] = 3.0e38;
+    t_max[t] = -3.0e38;
+    t_sum[t] = 0.0;
+    h_sum[t] = 0.0;
+    f_sum[t] = 0.0;
+    for (var g = t; g < tc.groups; g += WG_SIZE) {
+        let a = partials[2u * g];
+        t_min[t] = min(t_min[t], a.x);
+        t_max[t] = max(t_max[t], a.y);
+        t_sum[t] += a.z;
+        h_sum[t] += a.w;
+        f_sum[t] += partials[2u * g + 1u].x;
+    }
+    reduce_shared(t);
+    if (t == 0u) {
+        totals[0] = vec4<f32>(t_min[0], t_max[0], t_sum[0], h_sum[0]);
+        totals[1] = vec4<f32>(f_sum[0], 0.0, 0.0, 0.0);
+    }
+}

@@ -1,0 +1,2 @@
+//! Heat: specific enthalpy per particle, conduction, temperature from enthalpy.
+pub mod enthalpy;

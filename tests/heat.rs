@@ -1,0 +1,398 @@
+//! Heat: the GPU conduction step against the CPU reference, energy conservation of an insulated
+//! body, semi-infinite conduction against the erfc solution, and bad thermal input.
+
+mod common;
+
+use glam::DVec3;
+use smelt::cpu::enthalpy::{conduction, HeatParticles, Thermal};
+use smelt::cpu::kernel::Kernel;
+use smelt::scene;
+use smelt::sim::Simulation;
+
+/// Two touching blocks at 293.15 K and 353.15 K in a tank with room above them (a free
+/// surface: lower density there), its walls at `wall` or insulated; no flow. A good conductor (alpha = 5e-4 m^2/s) so that heat moves within a few hundred steps;
+/// `material` names the blocks' material (`conductor` is defined here).
+fn two_blocks(dim: u32, wall: Option<f64>, material: &str) -> String {
+    let v = |x: f64, y: f64, z: f64| {
+        if dim == 3 {
+            format!("[{x}, {y}, {z}]")
+        } else {
+            format!("[{x}, {y}]")
+        }
+    };
+    let wall = wall.map_or(String::new(), |t| format!("temperature = {t}\n"));
+    format!(
+        "dimension = {dim}\nparticle_radius = 0.01\nend_time = 1.0\n\
+         [domain]\nmin = {}\nmax = {}\n\
+         [flow]\nenabled = false\n[heat]\n[time]\ndt_max = 1.0\ndt_initial = 0.02\n\
+         [materials.conductor]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 500.0\n\
+         [[fluid]]\nmaterial = \"{material}\"\nshape = {{ type = \"box\", min = {}, max = {} }}\ntemperature = 293.15\n\
+         [[fluid]]\nmaterial = \"{material}\"\nshape = {{ type = \"box\", min = {}, max = {} }}\ntemperature = 353.15\n\
+         [[boundary]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n{wall}",
+        v(-0.1, -0.1, -0.1),
+        v(0.3, 0.25, 0.2),
+        v(0.0, 0.0, 0.0),
+        v(0.1, 0.12, 0.08),
+        v(0.1, 0.0, 0.0),
+        v(0.2, 0.12, 0.08),
+        v(0.0, 0.0, 0.0),
+        v(0.2, 0.2, 0.08),
+    )
+}
+
+fn d3(p: &[f32]) -> DVec3 {
+    DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+}
+
+/// One explicit step: the GPU's change of enthalpy equals the CPU sum, in 2D and 3D, with a
+/// wall at a third temperature (fluid-fluid and fluid-wall exchange), to 1e-5 of the largest
+/// change.
+#[test]
+fn gpu_conduction_matches_cpu_reference() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        let file = common::scene_file(
+            &format!("heat-ref{dim}"),
+            &two_blocks(dim, Some(400.0), "conductor"),
+        );
+        let setup = scene::load(&file, &[]).unwrap();
+        let table = &setup.thermal.as_ref().unwrap().table;
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let before = sim.read_frame(false).unwrap();
+        let n_b = sim.boundary.n as u64;
+        let bpos: Vec<[f32; 4]> = sim
+            .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
+            .unwrap();
+        let btemp_buf = sim.boundary.temperature.clone().unwrap();
+        let btemp: Vec<f32> = sim.read_buffer(&btemp_buf, n_b * 4).unwrap();
+        let report = sim.step().unwrap();
+        let after = sim.read_frame(false).unwrap();
+
+        let x: Vec<DVec3> = before.pos.iter().map(|p| d3(p)).collect();
+        let rho: Vec<f64> = before.rho.iter().map(|&r| r as f64).collect();
+        let thermal: Vec<Thermal> = before
+            .enthalpy
+            .iter()
+            .map(|&h| {
+                let [t, lambda, _] = table.state(h as f64);
+                Thermal {
+                    t,
+                    lambda,
+                    held: false,
+                }
+            })
+            .collect();
+        let bx: Vec<DVec3> = bpos.iter().map(|p| d3(p)).collect();
+        let bvol: Vec<f64> = bpos.iter().map(|p| p[3] as f64).collect();
+        let bt: Vec<Option<f64>> = btemp
+            .iter()
+            .map(|&t| (t > 0.0).then_some(t as f64))
+            .collect();
+        assert!(bt.iter().all(|t| *t == Some(400.0)));
+        let rate = conduction(
+            &HeatParticles {
+                x: &x,
+                rho: &rho,
+                thermal: &thermal,
+                mass: setup.mass,
+                bx: &bx,
+                bvol: &bvol,
+                btemp: &bt,
+            },
+            &Kernel::new(setup.h, dim),
+        );
+        let expect: Vec<f64> = rate.iter().map(|r| r * report.dt).collect();
+        let largest = expect.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        assert!(
+            largest > 100.0,
+            "{dim}D: the step changes h by {largest} J/kg only"
+        );
+        let mut worst = 0.0f64;
+        for ((&h0, &h1), &e) in before.enthalpy.iter().zip(&after.enthalpy).zip(&expect) {
+            let got = h1 as f64 - h0 as f64;
+            // f32 enthalpy: its last bit, on top of the tolerance
+            let ulp = (h0.abs() as f64).max(1.0) * f32::EPSILON as f64;
+            worst = worst.max(((got - e).abs() - ulp) / largest);
+        }
+        assert!(
+            worst < 1e-5,
+            "{dim}D: GPU vs CPU enthalpy change {worst:e} of the largest"
+        );
+        // the temperature written back follows the table
+        for i in 0..x.len() {
+            let t = table.state(after.enthalpy[i] as f64)[0];
+            assert!(
+                (after.temperature[i] as f64 - t).abs() < 1e-3,
+                "{} vs {t}",
+                after.temperature[i]
+            );
+        }
+    }
+}
+
+/// Insulated walls, no source: the total enthalpy sum m h stays constant over 1000 steps to
+/// float round-off (the pairwise term is conservative), while heat flows.
+#[test]
+fn insulated_body_conserves_enthalpy() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::scene_file("heat-energy", &two_blocks(2, None, "conductor"));
+    let setup = scene::load(&file, &[]).unwrap();
+    let mut sim = Simulation::new(&ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let total =
+        |f: &smelt::sim::FrameData| f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass;
+    let start = sim.read_frame(false).unwrap();
+    let e0 = total(&start);
+    for _ in 0..1000 {
+        sim.step().unwrap();
+    }
+    let end = sim.read_frame(false).unwrap();
+    let e1 = total(&end);
+    let spread = |f: &smelt::sim::FrameData| {
+        let t = &f.temperature;
+        t.iter().copied().fold(f32::MIN, f32::max) - t.iter().copied().fold(f32::MAX, f32::min)
+    };
+    assert!(
+        spread(&end) < 0.9 * spread(&start),
+        "heat did not flow: spread {} K -> {} K",
+        spread(&start),
+        spread(&end)
+    );
+    let rel = (e1 - e0).abs() / e0.abs();
+    assert!(
+        rel < 1e-5,
+        "total enthalpy {e0} J -> {e1} J ({rel:e} relative)"
+    );
+}
+
+/// ../shared/VALIDATION.md: a body at T_i against a face held at T_s,
+/// T = T_i + (T_s - T_i) erfc(x / (2 sqrt(alpha t))), about 1 %. The face is a body of fluid
+/// particles held at T_s (x < 0); no walls; 2D, the middle rows of a 16-row strip; the explicit
+/// solver at its default step (alpha dt / (2R)^2 = 0.1). Particles carry temperatures at their
+/// centres, so the surface where T = T_s is the centre line of the outermost held particles,
+/// x = -R: measured from there the error is 0.04 % of T_s - T_i (from x = 0 it is 2.8 %, the
+/// solution shifted by R).
+#[test]
+fn semi_infinite_conduction_matches_erfc() {
+    let Some(ctx) = common::gpu() else { return };
+    // rho cp = 1e6, lambda = 1: alpha = 1e-6 m^2/s; R = 0.5 mm
+    let text = "dimension = 2\nparticle_radius = 0.0005\nend_time = 100.0\n\
+        [domain]\nmin = [-0.01, -0.004]\nmax = [0.11, 0.02]\n\
+        [flow]\nenabled = false\n[heat]\n\
+        [time]\ndt_max = 1.0\n\
+        [materials.slab]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+        [[fluid]]\nmaterial = \"slab\"\nshape = { type = \"box\", min = [-0.006, 0.0], max = [0.0, 0.016] }\n\
+        temperature = 400.0\nhold_temperature = true\n\
+        [[fluid]]\nmaterial = \"slab\"\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.016] }\n\
+        temperature = 300.0\n";
+    let file = common::scene_file("heat-erfc", text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let mut sim = Simulation::new(&ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let (t_s, t_i, alpha) = (400.0, 300.0, 1e-6);
+    const R: f64 = 0.0005;
+    let mut time = 0.0;
+    while time < 100.0 - 1e-9 {
+        time = sim.step().unwrap().time;
+    }
+    let f = sim.read_frame(false).unwrap();
+    let mut worst = 0.0f64;
+    let mut compared = 0;
+    for (p, &t) in f.pos.iter().zip(&f.temperature) {
+        let (x, y) = (p[0] as f64, p[1] as f64);
+        if x <= 0.0 || !(0.006..0.010).contains(&y) {
+            continue;
+        }
+        let exact = t_i + (t_s - t_i) * erfc((x + R) / (2.0 * (alpha * time).sqrt()));
+        worst = worst.max((t as f64 - exact).abs() / (t_s - t_i));
+        compared += 1;
+    }
+    eprintln!("semi-infinite conduction at t = {time} s: worst error {:.3} % of T_s - T_i over {compared} particles", 100.0 * worst);
+    assert!(compared > 300);
+    assert!(
+        worst < 0.01,
+        "worst error {:.3} % of T_s - T_i",
+        100.0 * worst
+    );
+}
+
+/// erfc by the Abramowitz & Stegun 7.1.26 rational approximation (|error| < 1.5e-7).
+fn erfc(x: f64) -> f64 {
+    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
+    let poly = t
+        * (0.254829592
+            + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    let e = poly * (-x * x).exp();
+    if x >= 0.0 {
+        e
+    } else {
+        2.0 - e
+    }
+}
+
+/// A run with heat writes temperature, enthalpy and liquid fraction into its frames and
+/// stats.csv, and its live temperature picture equals the one rendered from the saved frame.
+#[test]
+fn heat_outputs_and_temperature_pictures() {
+    use smelt::render::SavedRun;
+    use smelt::run::{run, RunOptions};
+    let Some(ctx) = common::gpu() else { return };
+    let text = format!(
+        "{}[output]\ninterval = 0.5\n[render]\nfield = \"temperature\"\nsize = [240, 160]\n",
+        two_blocks(2, Some(400.0), "conductor")
+    );
+    let file = common::scene_file("heat-run", &text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let out = common::temp_dir("heat-run-out");
+    run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: out.clone(),
+            until: Some(1.0),
+            quiet: true,
+            render: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let stats = std::fs::read_to_string(out.join("stats.csv")).unwrap();
+    let header = stats.lines().next().unwrap();
+    assert!(header.ends_with(
+        "temperature_min_K,temperature_mean_K,temperature_max_K,enthalpy_J,liquid_fraction"
+    ));
+    let saved = SavedRun::open(&out, &[]).unwrap();
+    let last = saved.frames.len() - 1;
+    let frame = out.join("frames").join(&saved.frames[last].1);
+    let (_, t) = smelt::output::vtk::read_frame(&frame, "temperature").unwrap();
+    assert!(
+        t.iter().all(|&t| (293.0..401.0).contains(&t)),
+        "temperatures {t:?}"
+    );
+    smelt::output::vtk::read_frame(&frame, "liquid_fraction").unwrap();
+    let mut r = saved.renderer(&ctx).unwrap();
+    let boundary = saved.boundary(&ctx, &r).unwrap();
+    let again = saved.render(&ctx, &mut r, boundary.as_ref(), last).unwrap();
+    let png = frame.with_extension("png");
+    let live = image::open(&png).unwrap().to_rgba8();
+    let worst = common::worst_level(&live, &again);
+    assert!(
+        worst <= 1,
+        "live and saved temperature pictures differ by {worst} levels"
+    );
+    // a field that needs heat is refused without it
+    let err = scene::load(
+        &common::scene_file(
+            "heat-no",
+            &format!(
+                "{}[render]\nfield = \"temperature\"\n",
+                two_blocks(2, None, "conductor").replace("[heat]\n", "")
+            ),
+        ),
+        &[],
+    )
+    .expect_err("temperature without heat")
+    .to_string();
+    assert!(
+        err.contains("render.field") && err.contains("[heat]"),
+        "{err}"
+    );
+}
+
+/// With flow and heat (the sort permutes the thermal arrays) and a held body, a run resumed
+/// from a checkpoint gives the same stats, bit for bit, as an uninterrupted one.
+#[test]
+fn heat_run_resumes_bitwise() {
+    use smelt::run::{run, RunOptions};
+    let Some(ctx) = common::gpu() else { return };
+    let text = format!(
+        "{}[output]\ninterval = 0.1\ncheckpoint_every = 10\n",
+        two_blocks(2, Some(400.0), "conductor")
+            .replace("[flow]\nenabled = false\n", "")
+            .replace("[time]\ndt_max = 1.0\n", "[time]\ndt_max = 0.005\n")
+            .replace(
+                "temperature = 353.15\n",
+                "temperature = 353.15\nhold_temperature = true\n"
+            )
+    );
+    let file = common::scene_file("heat-resume", &text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let opts = |out: &std::path::Path, until: Option<f64>, resume: bool| RunOptions {
+        out: out.to_path_buf(),
+        until,
+        resume,
+        quiet: true,
+        ..Default::default()
+    };
+    let rows = |dir: &std::path::Path| -> Vec<Vec<String>> {
+        std::fs::read_to_string(dir.join("stats.csv"))
+            .unwrap()
+            .lines()
+            .map(|l| l.split(',').map(String::from).collect())
+            .collect()
+    };
+    let full = common::temp_dir("heat-resume-full");
+    run(&ctx, &setup, &opts(&full, Some(0.3), false)).unwrap();
+    let a = rows(&full);
+    let wall = a[0].iter().position(|c| c == "wall_ms").unwrap();
+    let stop: f64 = a[35][1].parse().unwrap();
+    let part = common::temp_dir("heat-resume-part");
+    run(&ctx, &setup, &opts(&part, Some(stop), false)).unwrap();
+    run(&ctx, &setup, &opts(&part, Some(0.3), true)).unwrap();
+    let b = rows(&part);
+    assert_eq!(a.len(), b.len(), "same number of steps");
+    for (ra, rb) in a.iter().zip(&b).skip(1) {
+        for (k, (x, y)) in ra.iter().zip(rb).enumerate() {
+            assert!(
+                k == wall || x == y,
+                "step {}: column {} differs: {x} vs {y}",
+                ra[0],
+                a[0][k]
+            );
+        }
+    }
+}
+
+/// Thermal input errors name the file, the key and the reason.
+#[test]
+fn bad_thermal_input_names_file_and_key() {
+    let base = two_blocks(2, None, "m");
+    let cases = [
+        (
+            "[materials.m]\ndensity = 1000.0\nheat_capacity = [[400.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0\n",
+            "materials.m.heat_capacity",
+            "strictly increasing",
+        ),
+        (
+            "[materials.m]\ndensity = 1000.0\nheat_capacity = [[300.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0\n",
+            "materials.m.heat_capacity",
+            "without repeats",
+        ),
+        (
+            "[materials.m]\ndensity = 1000.0\nheat_capacity = -5.0\nconductivity = 1.0\n",
+            "materials.m.heat_capacity",
+            "must be > 0",
+        ),
+        (
+            "[materials.m]\ndensity = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nlatent_heat = 1e5\nsolidus = 900.0\nliquidus = 800.0\n",
+            "materials.m.solidus",
+            "below the liquidus",
+        ),
+        (
+            "[materials.m]\ndensity = 1000.0\nconductivity = 1.0\n",
+            "materials.m.heat_capacity",
+            "required",
+        ),
+    ];
+    for (k, (material, key, reason)) in cases.iter().enumerate() {
+        // both bodies of the two-block scene made of material m
+        let text = format!("{base}{material}");
+        let file = common::scene_file(&format!("heat-bad{k}"), &text);
+        let err = scene::load(&file, &[]).expect_err("an error").to_string();
+        assert!(
+            err.contains(file.to_str().unwrap()) && err.contains(key) && err.contains(reason),
+            "case {k}: {err}"
+        );
+    }
+}
