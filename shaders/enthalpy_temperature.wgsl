@@ -1,8 +1,7 @@
-//! include params
+//! include params enthalpy
 // Temperature, conductivity and liquid fraction from specific enthalpy, by the material's
-// enthalpy table (src/scene/materials.rs, rows (T, h, lambda, f) with h increasing): binary
-// search for the interval, linear in h inside it (exact at the rows), extended beyond the ends
-// with the end interval's slope (lambda and f held). With the per-workgroup statistics of the
+// enthalpy table (shared/enthalpy.wgsl): linear in h inside the interval (exact at the rows),
+// extended beyond the ends with the end interval's slope (lambda and f held). With the per-workgroup statistics of the
 // thermal state and their one-workgroup reduction. Keep in step with EnthalpyTable::state.
 struct ThermalCount {
     // table rows
@@ -25,21 +24,10 @@ struct ThermalCount {
 @group(0) @binding(7) var<storage, read_write> totals: array<vec4<f32>, 2>;
 
 fn enthalpy_state(h: f32) -> vec3<f32> {
-    var lo = 0u;
-    var hi = tc.rows - 1u;
-    while (hi - lo > 1u) {
-        let mid = (lo + hi) / 2u;
-        if (enthalpy_table[mid].y <= h) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let a = enthalpy_table[lo];
-    let b = enthalpy_table[hi];
-    let f = (h - a.y) / (b.y - a.y);
+    let r = enthalpy_interval(h, tc.rows);
+    let f = (h - r.a.y) / (r.b.y - r.a.y);
     let fc = clamp(f, 0.0, 1.0);
-    return vec3<f32>(a.x + (b.x - a.x) * f, mix(a.z, b.z, fc), mix(a.w, b.w, fc));
+    return vec3<f32>(r.a.x + (r.b.x - r.a.x) * f, mix(r.a.z, r.b.z, fc), mix(r.a.w, r.b.w, fc));
 }
 
 var<workgroup> t_min: array<f32, WG_SIZE>;

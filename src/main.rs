@@ -682,10 +682,13 @@ fn print_check(s: &scene::Setup) {
             .iter()
             .filter(|x| x.is_finite())
             .count();
+        let solver = match sc.heat.as_ref().map(|h| h.solver) {
+            Some(scene::HeatSolver::Implicit) => "implicit (Jacobi), no step limit".to_string(),
+            _ => format!("explicit, stable dt <= {:.3e} s", t.dt_limit),
+        };
         println!(
-            "heat:               explicit, stable dt <= {:.3e} s; enthalpy table {} rows over {first:.1}..{last:.1} K; \
+            "heat:               {solver}; enthalpy table {} rows over {first:.1}..{last:.1} K; \
              {held} held particles, {walls} boundary particles at a fixed temperature",
-            t.dt_limit,
             rows.len()
         );
     }

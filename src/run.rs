@@ -71,6 +71,7 @@ pub const THERMAL_HEADER: &[&str] = &[
     "temperature_max_K",
     "enthalpy_J",
     "liquid_fraction",
+    "heat_iterations",
 ];
 
 fn stats_row(r: &StepReport) -> Vec<String> {
@@ -96,6 +97,7 @@ fn stats_row(r: &StepReport) -> Vec<String> {
             num(t.t_max),
             num(t.enthalpy),
             num(t.liquid_fraction),
+            t.iterations.to_string(),
         ]);
     }
     row

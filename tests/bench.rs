@@ -119,20 +119,34 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
         &st.join("stability.csv"),
         "sweep,method,parameter,value,dt_s,stable,steps,reason",
     );
-    // viscosity: 1 method x 2 values x 2 steps; pressure: 2 methods x 1 value x 2 steps
-    assert_eq!(rows.len(), 8);
-    let verdict = |sweep: &str, value: &str, dt: &str| {
+    // viscosity: 1 method x 2 values x 2 steps; heat and pressure: 2 methods x 1 value x 2 steps
+    assert_eq!(rows.len(), 12);
+    let verdict_of = |sweep: &str, method: Option<&str>, value: &str, dt: &str| {
         rows.iter()
-            .find(|r| r["sweep"] == sweep && r["value"] == value && r["dt_s"] == dt)
+            .find(|r| {
+                r["sweep"] == sweep
+                    && method.is_none_or(|m| r["method"] == m)
+                    && r["value"] == value
+                    && r["dt_s"] == dt
+            })
             .map(|r| r["stable"] == "true")
             .unwrap()
     };
+    let verdict = |sweep: &str, value: &str, dt: &str| verdict_of(sweep, None, value, dt);
     // explicit viscosity: stable at mu = 10 Pa s and a small step; at 10^4 Pa s (nu = 10 m^2/s,
     // h^2 / nu = 0.6 ms for R = 20 mm) it blows up at either step
     assert!(verdict("viscosity", "10", "0.00025"));
     assert!(!verdict("viscosity", "10000", "0.00025"));
     assert!(!verdict("viscosity", "10000", "0.004"));
+    // conduction at lambda = 1 W/(m K), R = 1 mm: explicit stable at 0.25 s, not at 4 s
+    // (4 alpha dt / h^2 = 1); implicit stable at both
+    let explicit = Some("explicit (uncapped)");
+    assert!(verdict_of("heat", explicit, "1", "0.25"));
+    assert!(!verdict_of("heat", explicit, "1", "4"));
+    assert!(verdict_of("heat", Some("implicit"), "1", "4"));
     for f in [
+        "stability_heat_1.png",
+        "stability_heat_2.png",
         "stability_viscosity_1.png",
         "stability_pressure_1.png",
         "stability_pressure_2.png",

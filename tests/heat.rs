@@ -4,7 +4,7 @@
 mod common;
 
 use glam::DVec3;
-use smelt::cpu::enthalpy::{conduction, HeatParticles, Thermal};
+use smelt::cpu::enthalpy::{conduction, implicit_temperatures, HeatParticles, Thermal};
 use smelt::cpu::kernel::Kernel;
 use smelt::scene;
 use smelt::sim::Simulation;
@@ -44,18 +44,31 @@ fn d3(p: &[f32]) -> DVec3 {
     DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
 
-/// One explicit step: the GPU's change of enthalpy equals the CPU sum, in 2D and 3D, with a
-/// wall at a third temperature (fluid-fluid and fluid-wall exchange), to 1e-5 of the largest
-/// change.
+/// One step: the GPU's change of enthalpy equals the CPU's, in 2D and 3D, with a wall at a
+/// third temperature (fluid-fluid and fluid-wall exchange): explicit to 1e-5 of the largest
+/// change; implicit (the CPU runs as many Jacobi sweeps in f64 as the GPU did) to 1e-4.
 #[test]
 fn gpu_conduction_matches_cpu_reference() {
     let Some(ctx) = common::gpu() else { return };
-    for dim in [2u32, 3] {
+    let implicit: Vec<String> = [
+        "heat.solver=\"implicit\"",
+        "heat.tolerance=1e-4",
+        "heat.check_every=20",
+        "heat.max_iterations=400",
+    ]
+    .map(String::from)
+    .to_vec();
+    for (dim, overrides, limit) in [
+        (2u32, vec![], 1e-5),
+        (3, vec![], 1e-5),
+        (2, implicit.clone(), 1e-4),
+        (3, implicit, 1e-4),
+    ] {
         let file = common::scene_file(
             &format!("heat-ref{dim}"),
             &two_blocks(dim, Some(400.0), "conductor"),
         );
-        let setup = scene::load(&file, &[]).unwrap();
+        let setup = scene::load(&file, &overrides).unwrap();
         let table = &setup.thermal.as_ref().unwrap().table;
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
@@ -90,18 +103,37 @@ fn gpu_conduction_matches_cpu_reference() {
             .map(|&t| (t > 0.0).then_some(t as f64))
             .collect();
         assert!(bt.iter().all(|t| *t == Some(400.0)));
-        let rate = conduction(
-            &HeatParticles {
-                x: &x,
-                rho: &rho,
-                thermal: &thermal,
-                mass: setup.mass,
-                bx: &bx,
-                bvol: &bvol,
-                btemp: &bt,
-            },
-            &Kernel::new(setup.h, dim),
-        );
+        let kernel = Kernel::new(setup.h, dim);
+        let mut particles = HeatParticles {
+            x: &x,
+            rho: &rho,
+            thermal: &thermal,
+            mass: setup.mass,
+            bx: &bx,
+            bvol: &bvol,
+            btemp: &bt,
+        };
+        let iterations = report.thermal.unwrap().iterations;
+        let solved: Vec<Thermal>;
+        if !overrides.is_empty() {
+            assert!(
+                iterations > 1,
+                "{dim}D implicit: {iterations} Jacobi iterations"
+            );
+            let c: Vec<f64> = before
+                .enthalpy
+                .iter()
+                .map(|&h| table.slope(h as f64))
+                .collect();
+            let t = implicit_temperatures(&particles, &kernel, &c, report.dt, iterations);
+            solved = thermal
+                .iter()
+                .zip(t)
+                .map(|(s, t)| Thermal { t, ..*s })
+                .collect();
+            particles.thermal = &solved;
+        }
+        let rate = conduction(&particles, &kernel);
         let expect: Vec<f64> = rate.iter().map(|r| r * report.dt).collect();
         let largest = expect.iter().fold(0.0f64, |m, e| m.max(e.abs()));
         assert!(
@@ -115,9 +147,10 @@ fn gpu_conduction_matches_cpu_reference() {
             let ulp = (h0.abs() as f64).max(1.0) * f32::EPSILON as f64;
             worst = worst.max(((got - e).abs() - ulp) / largest);
         }
+        eprintln!("{dim}D, {iterations} iterations: GPU vs CPU {worst:e} of the largest change");
         assert!(
-            worst < 1e-5,
-            "{dim}D: GPU vs CPU enthalpy change {worst:e} of the largest"
+            worst < limit,
+            "{dim}D ({overrides:?}): GPU vs CPU enthalpy change {worst:e} of the largest"
         );
         // the temperature written back follows the table
         for i in 0..x.len() {
@@ -132,89 +165,98 @@ fn gpu_conduction_matches_cpu_reference() {
 }
 
 /// Insulated walls, no source: the total enthalpy sum m h stays constant over 1000 steps to
-/// float round-off (the pairwise term is conservative), while heat flows.
+/// float round-off (the pairwise term is conservative), while heat flows; explicit, and
+/// implicit at a loose tolerance and ten times the step (the final update is the same
+/// conservative flux, whatever the residual).
 #[test]
 fn insulated_body_conserves_enthalpy() {
     let Some(ctx) = common::gpu() else { return };
     let file = common::scene_file("heat-energy", &two_blocks(2, None, "conductor"));
-    let setup = scene::load(&file, &[]).unwrap();
-    let mut sim = Simulation::new(&ctx, &setup).unwrap();
-    sim.prepare().unwrap();
-    let total =
-        |f: &smelt::sim::FrameData| f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass;
-    let start = sim.read_frame(false).unwrap();
-    let e0 = total(&start);
-    for _ in 0..1000 {
-        sim.step().unwrap();
+    let implicit = [
+        "heat.solver=\"implicit\"",
+        "heat.tolerance=0.5",
+        "time.dt_initial=0.8",
+    ];
+    for overrides in [vec![], implicit.map(String::from).to_vec()] {
+        let setup = scene::load(&file, &overrides).unwrap();
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let total = |f: &smelt::sim::FrameData| {
+            f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass
+        };
+        let start = sim.read_frame(false).unwrap();
+        let e0 = total(&start);
+        for _ in 0..1000 {
+            sim.step().unwrap();
+        }
+        let end = sim.read_frame(false).unwrap();
+        let e1 = total(&end);
+        let spread = |f: &smelt::sim::FrameData| {
+            let t = &f.temperature;
+            t.iter().copied().fold(f32::MIN, f32::max) - t.iter().copied().fold(f32::MAX, f32::min)
+        };
+        assert!(
+            spread(&end) < 0.9 * spread(&start),
+            "{overrides:?}: heat did not flow: spread {} K -> {} K",
+            spread(&start),
+            spread(&end)
+        );
+        let rel = (e1 - e0).abs() / e0.abs();
+        eprintln!("{overrides:?}: total enthalpy {e0} J -> {e1} J ({rel:e} relative)");
+        assert!(
+            rel < 1e-5,
+            "{overrides:?}: total enthalpy {e0} J -> {e1} J ({rel:e} relative)"
+        );
     }
-    let end = sim.read_frame(false).unwrap();
-    let e1 = total(&end);
-    let spread = |f: &smelt::sim::FrameData| {
-        let t = &f.temperature;
-        t.iter().copied().fold(f32::MIN, f32::max) - t.iter().copied().fold(f32::MAX, f32::min)
-    };
-    assert!(
-        spread(&end) < 0.9 * spread(&start),
-        "heat did not flow: spread {} K -> {} K",
-        spread(&start),
-        spread(&end)
-    );
-    let rel = (e1 - e0).abs() / e0.abs();
-    assert!(
-        rel < 1e-5,
-        "total enthalpy {e0} J -> {e1} J ({rel:e} relative)"
-    );
 }
 
 /// ../shared/VALIDATION.md: a body at T_i against a face held at T_s,
-/// T = T_i + (T_s - T_i) erfc(x / (2 sqrt(alpha t))), about 1 %. The face is a body of fluid
-/// particles held at T_s (x < 0); no walls; 2D, the middle rows of a 16-row strip; the explicit
-/// solver at its default step (alpha dt / (2R)^2 = 0.1). Particles carry temperatures at their
-/// centres, so the surface where T = T_s is the centre line of the outermost held particles,
-/// x = -R: measured from there the error is 0.04 % of T_s - T_i (from x = 0 it is 2.8 %, the
-/// solution shifted by R).
+/// T = T_i + (T_s - T_i) erfc(x / (2 sqrt(alpha t))), about 1 %, for both solvers
+/// (scenes/validation/semi_infinite_conduction_2d.toml: the face a body of particles held at
+/// T_s, x < 0; 2D, the middle rows of a 16-row strip). The explicit solver runs at its default
+/// step (alpha dt / (2R)^2 = 0.1, 1001 steps), the implicit one at dt = 1 s (alpha dt / (2R)^2
+/// = 1, ten times the explicit step, 101 steps). Particles carry temperatures at their centres,
+/// so the surface where T = T_s is the centre line of the outermost held particles, x = -R
+/// (from x = 0 the explicit error would be 2.8 %: the solution shifted by R).
 #[test]
 fn semi_infinite_conduction_matches_erfc() {
     let Some(ctx) = common::gpu() else { return };
-    // rho cp = 1e6, lambda = 1: alpha = 1e-6 m^2/s; R = 0.5 mm
-    let text = "dimension = 2\nparticle_radius = 0.0005\nend_time = 100.0\n\
-        [domain]\nmin = [-0.01, -0.004]\nmax = [0.11, 0.02]\n\
-        [flow]\nenabled = false\n[heat]\n\
-        [time]\ndt_max = 1.0\n\
-        [materials.slab]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
-        [[fluid]]\nmaterial = \"slab\"\nshape = { type = \"box\", min = [-0.006, 0.0], max = [0.0, 0.016] }\n\
-        temperature = 400.0\nhold_temperature = true\n\
-        [[fluid]]\nmaterial = \"slab\"\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.016] }\n\
-        temperature = 300.0\n";
-    let file = common::scene_file("heat-erfc", text);
-    let setup = scene::load(&file, &[]).unwrap();
-    let mut sim = Simulation::new(&ctx, &setup).unwrap();
-    sim.prepare().unwrap();
-    let (t_s, t_i, alpha) = (400.0, 300.0, 1e-6);
-    const R: f64 = 0.0005;
-    let mut time = 0.0;
-    while time < 100.0 - 1e-9 {
-        time = sim.step().unwrap().time;
-    }
-    let f = sim.read_frame(false).unwrap();
-    let mut worst = 0.0f64;
-    let mut compared = 0;
-    for (p, &t) in f.pos.iter().zip(&f.temperature) {
-        let (x, y) = (p[0] as f64, p[1] as f64);
-        if x <= 0.0 || !(0.006..0.010).contains(&y) {
-            continue;
+    let file = common::repo_file("scenes/validation/semi_infinite_conduction_2d.toml");
+    let (t_s, t_i, alpha, r) = (400.0, 300.0, 1e-6, 0.0005);
+    for (solver, limit) in [("explicit", 0.001), ("implicit", 0.01)] {
+        let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let mut time = 0.0;
+        let mut steps = 0;
+        while time < 100.0 - 1e-9 {
+            time = sim.step().unwrap().time;
+            steps += 1;
         }
-        let exact = t_i + (t_s - t_i) * erfc((x + R) / (2.0 * (alpha * time).sqrt()));
-        worst = worst.max((t as f64 - exact).abs() / (t_s - t_i));
-        compared += 1;
+        let f = sim.read_frame(false).unwrap();
+        let mut worst = 0.0f64;
+        let mut compared = 0;
+        for (p, &t) in f.pos.iter().zip(&f.temperature) {
+            let (x, y) = (p[0] as f64, p[1] as f64);
+            if x <= 0.0 || !(0.006..0.010).contains(&y) {
+                continue;
+            }
+            let exact = t_i + (t_s - t_i) * erfc((x + r) / (2.0 * (alpha * time).sqrt()));
+            worst = worst.max((t as f64 - exact).abs() / (t_s - t_i));
+            compared += 1;
+        }
+        eprintln!(
+            "{solver}: t = {time} s in {steps} steps, worst error {:.3} % of T_s - T_i over {compared} particles",
+            100.0 * worst
+        );
+        assert!(compared > 300);
+        assert!(
+            worst < limit,
+            "{solver}: worst error {:.3} % of T_s - T_i (limit {} %)",
+            100.0 * worst,
+            100.0 * limit
+        );
     }
-    eprintln!("semi-infinite conduction at t = {time} s: worst error {:.3} % of T_s - T_i over {compared} particles", 100.0 * worst);
-    assert!(compared > 300);
-    assert!(
-        worst < 0.01,
-        "worst error {:.3} % of T_s - T_i",
-        100.0 * worst
-    );
 }
 
 /// erfc by the Abramowitz & Stegun 7.1.26 rational approximation (|error| < 1.5e-7).
@@ -260,7 +302,7 @@ fn heat_outputs_and_temperature_pictures() {
     let stats = std::fs::read_to_string(out.join("stats.csv")).unwrap();
     let header = stats.lines().next().unwrap();
     assert!(header.ends_with(
-        "temperature_min_K,temperature_mean_K,temperature_max_K,enthalpy_J,liquid_fraction"
+        "temperature_min_K,temperature_mean_K,temperature_max_K,enthalpy_J,liquid_fraction,heat_iterations"
     ));
     let saved = SavedRun::open(&out, &[]).unwrap();
     let last = saved.frames.len() - 1;

@@ -12,8 +12,10 @@ use std::path::{Path, PathBuf};
 
 /// The criterion, as the CSV and the charts state it.
 pub const CRITERION: &str = "stable: the run reaches its end time without the solver's \
-     instability diagnosis (NaN, density error diverging) and its largest speed stays under \
-     3 sqrt(2 g H), H the domain's height (three times the free-fall speed from the top)";
+     instability diagnosis (NaN, density error diverging, temperature out of range), its largest \
+     speed stays under 3 sqrt(2 g H), H the domain's height (three times the free-fall speed \
+     from the top), and with heat its temperatures stay within their initial range widened by \
+     1 % of it (conduction alone obeys a maximum principle)";
 
 /// A sweep: every method over every parameter value and fixed time step.
 pub struct Sweep {
@@ -56,6 +58,27 @@ pub const SWEEPS: &[Sweep] = &[
         quick_dts: &[2.5e-4, 4e-3],
         until: 0.3,
         quick_until: 0.02,
+    },
+    // explicit conduction is bounded by dt < C rho cp h^2 / lambda; backward Euler is not
+    Sweep {
+        name: "heat",
+        scene: "semi_infinite_conduction_2d",
+        radius_factor: 2.0,
+        methods: &[
+            (
+                "explicit (uncapped)",
+                &["heat.solver=\"explicit\"", "heat.explicit_dt_factor=1e9"],
+            ),
+            ("implicit", &["heat.solver=\"implicit\""]),
+        ],
+        parameter: "materials.slab.conductivity",
+        parameter_label: "conductivity lambda (W/(m K)), rho cp = 1e6 J/(m^3 K)",
+        values: &[0.1, 1.0, 10.0],
+        quick_values: &[1.0],
+        dts: &[0.25, 1.0, 4.0, 16.0],
+        quick_dts: &[0.25, 4.0],
+        until: 64.0,
+        quick_until: 8.0,
     },
     // the divergence-free solver is what lets DFSPH take large steps
     Sweep {
@@ -143,15 +166,32 @@ pub fn run_sweep(
                 );
                 let (stable, steps, reason) = match result {
                     Ok(s) => {
-                        let v_max = last_speed(&dir)?;
-                        if v_max < speed_limit {
-                            (true, s.steps, String::new())
-                        } else {
+                        let v_max = column(&dir, "v_max_m_s", Row::Last)?.unwrap_or(0.0);
+                        let t = |name, row| column(&dir, name, row);
+                        let bounds = match (
+                            t("temperature_min_K", Row::First)?,
+                            t("temperature_max_K", Row::First)?,
+                            t("temperature_min_K", Row::Last)?,
+                            t("temperature_max_K", Row::Last)?,
+                        ) {
+                            (Some(lo0), Some(hi0), Some(lo), Some(hi)) => {
+                                let slack = 0.01 * (hi0 - lo0);
+                                (lo < lo0 - slack || hi > hi0 + slack).then(|| {
+                                    format!("temperatures {lo:.4e}..{hi:.4e} K left {lo0:.4e}..{hi0:.4e} K")
+                                })
+                            }
+                            _ => None,
+                        };
+                        if v_max >= speed_limit {
                             (
                                 false,
                                 s.steps,
                                 format!("speed {v_max:.3e} m/s over {speed_limit:.3e}"),
                             )
+                        } else if let Some(b) = bounds {
+                            (false, s.steps, b)
+                        } else {
+                            (true, s.steps, String::new())
                         }
                     }
                     Err(Error::Sim(SimError::Unstable {
@@ -175,26 +215,31 @@ pub fn run_sweep(
     Ok(rows)
 }
 
-/// The largest speed of the run's last step (stats.csv, column v_max_m_s).
-fn last_speed(dir: &Path) -> Result<f64, Error> {
+#[derive(Clone, Copy)]
+enum Row {
+    First,
+    Last,
+}
+
+/// A value of the run's stats.csv: column `name` in its first or last row; None where the run
+/// has no such column.
+fn column(dir: &Path, name: &str, row: Row) -> Result<Option<f64>, Error> {
     let path = dir.join("stats.csv");
     let text = std::fs::read_to_string(&path)
         .map_err(|e| super::accuracy::saved(&path, format!("cannot read: {e}")))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let col = header.iter().position(|h| *h == "v_max_m_s");
-    let last = lines.last();
-    match (col, last) {
-        (Some(c), Some(l)) => l
-            .split(',')
-            .nth(c)
-            .and_then(|v| v.parse().ok())
-            .ok_or_else(|| super::accuracy::saved(&path, "unreadable v_max_m_s".into())),
-        _ => Err(super::accuracy::saved(
-            &path,
-            "no v_max_m_s column or no rows".into(),
-        )),
-    }
+    let Some(col) = header.iter().position(|h| *h == name) else {
+        return Ok(None);
+    };
+    let line = match row {
+        Row::First => lines.next(),
+        Row::Last => lines.last(),
+    };
+    line.and_then(|l| l.split(',').nth(col))
+        .and_then(|v| v.parse().ok())
+        .map(Some)
+        .ok_or_else(|| super::accuracy::saved(&path, format!("no readable `{name}` value")))
 }
 
 /// Writes stability.csv and stability_<sweep>_<method number>.png into `out`.

@@ -14,6 +14,10 @@ const SHARED: &[(&str, &str)] = &[
         "dfsph_pressure_accel",
         include_str!("../../shaders/shared/dfsph_pressure_accel.wgsl"),
     ),
+    (
+        "enthalpy",
+        include_str!("../../shaders/shared/enthalpy.wgsl"),
+    ),
     ("grid", include_str!("../../shaders/shared/grid.wgsl")),
     ("kernel", include_str!("../../shaders/shared/kernel.wgsl")),
     (
@@ -59,6 +63,10 @@ pub const STAGES: &[(&str, &str)] = &[
     (
         "enthalpy_conduction",
         include_str!("../../shaders/enthalpy_conduction.wgsl"),
+    ),
+    (
+        "enthalpy_implicit",
+        include_str!("../../shaders/enthalpy_implicit.wgsl"),
     ),
     (
         "enthalpy_temperature",

@@ -198,6 +198,13 @@ impl EnthalpyTable {
         ]
     }
 
+    /// dh/dT (J/(kg K)) of the interval that holds h, as the implicit solver linearises.
+    pub fn slope(&self, h: f64) -> f64 {
+        let r = &self.rows;
+        let k = r.partition_point(|row| row[1] <= h).clamp(1, r.len() - 1);
+        (r[k][1] - r[k - 1][1]) / (r[k][0] - r[k - 1][0])
+    }
+
     /// The smallest cp and the largest lambda over the table (for the explicit step limit).
     pub fn extremes(&self, m: &Material) -> (f64, f64) {
         let cp = m.heat_capacity.as_ref().expect("checked: heat capacity");

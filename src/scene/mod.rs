@@ -626,6 +626,13 @@ fn thermal_setup(
         (None, Some(_)) => return c.fail(key("solidus"), "is required with a liquidus"),
     }
     c.positive("heat.explicit_dt_factor", heat.explicit_dt_factor)?;
+    c.positive("heat.tolerance", heat.tolerance)?;
+    if heat.max_iterations == 0 || heat.check_every == 0 {
+        return c.fail(
+            "heat.max_iterations",
+            "heat.max_iterations and heat.check_every must be at least 1",
+        );
+    }
     let mut temps = Vec::new();
     for (i, body) in scene.fluids.iter().enumerate() {
         let t = body.temperature.unwrap_or(DEFAULT_TEMPERATURE);
@@ -650,7 +657,10 @@ fn thermal_setup(
         held.extend(std::iter::repeat_n(body.hold_temperature, n));
     }
     let (cp_min, lambda_max) = table.extremes(m);
-    let dt_limit = heat.explicit_dt_factor * m.density * cp_min * h * h / lambda_max;
+    let dt_limit = match heat.solver {
+        HeatSolver::Explicit => heat.explicit_dt_factor * m.density * cp_min * h * h / lambda_max,
+        HeatSolver::Implicit => f64::INFINITY,
+    };
     if dt_limit < scene.time.dt_min {
         return c.fail(
             "time.dt_min",

@@ -85,12 +85,20 @@ impl Default for Flow {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Heat {
-    /// `explicit` (forward Euler; the time step is capped at its stability limit). Default explicit.
+    /// `explicit` (forward Euler; the time step is capped at its stability limit) or `implicit`
+    /// (backward Euler in temperature by Jacobi iterations, no step limit). Default explicit.
     pub solver: HeatSolver,
     /// The explicit solver's step: dt <= explicit_dt_factor * rho0 cp_min h^2 / lambda_max
     /// (cp_min, lambda_max over the material's tables; h = 4R). Default 0.025, i.e.
     /// alpha dt / (2R)^2 = 0.1 (a 2D test diverges at 0.1 and holds at 0.05).
     pub explicit_dt_factor: f64,
+    /// Implicit solver: stop once an iteration changes no temperature by more than this (K).
+    /// Default 1e-3 K.
+    pub tolerance: f64,
+    /// Implicit solver: at most this many Jacobi iterations per step. Default 200.
+    pub max_iterations: u32,
+    /// Implicit solver: read the residual back every this many iterations. Default 8.
+    pub check_every: u32,
 }
 
 impl Default for Heat {
@@ -98,6 +106,9 @@ impl Default for Heat {
         Heat {
             solver: HeatSolver::Explicit,
             explicit_dt_factor: 0.025,
+            tolerance: 1e-3,
+            max_iterations: 200,
+            check_every: 8,
         }
     }
 }
@@ -107,6 +118,7 @@ impl Default for Heat {
 pub enum HeatSolver {
     #[default]
     Explicit,
+    Implicit,
 }
 
 /// A material property: a constant, or a table of [temperature (K), value] rows with strictly

@@ -17,7 +17,7 @@ use super::params::{vec4, SimParams};
 use super::pressure::dfsph::{Dfsph, DfsphSettings, Solver, SolverControl};
 use super::state::{FluidState, ThermalState};
 use super::stats::{GpuStats, StepReport};
-use super::thermal::enthalpy::Enthalpy;
+use super::thermal::enthalpy::{Enthalpy, ThermalStats};
 use super::viscosity::monaghan2005::Monaghan2005Viscosity;
 use crate::error::{GpuError, SimError};
 use crate::gpu::buffers::{self, cast_vec, Readback};
@@ -242,17 +242,10 @@ impl<'a> Simulation<'a> {
         let dfsph = Dfsph::new(ctx, &params_buf, &fluid, &lists, &boundary.pos, &settings);
         let viscosity = (scene.viscosity.method == ViscosityMethod::Monaghan2005)
             .then(|| Monaghan2005Viscosity::new(ctx, &params_buf, &fluid, &lists));
-        let heat = setup.thermal.as_ref().map(|t| {
-            Enthalpy::new(
-                ctx,
-                &params_buf,
-                &fluid,
-                &lists,
-                &boundary,
-                &t.table,
-                setup.mass,
-            )
-        });
+        let heat = setup
+            .thermal
+            .is_some()
+            .then(|| Enthalpy::new(ctx, &params_buf, &fluid, &lists, &boundary, setup));
         let integrate_p = shaders::pipeline(ctx, "integrate_velocity", "main");
         let integrate_bg = buffers::bind(
             ctx,
@@ -418,8 +411,12 @@ impl<'a> Simulation<'a> {
             pass.set_bind_group(0, &self.reduce.1, &[]);
             pass.dispatch_workgroups(1, 1, 1);
         }
+        let mut heat_solve = (0, 0.0);
         if let Some(heat) = &self.heat {
-            heat.encode_conduction(&mut enc, &mut self.timer);
+            let (e, iterations, residual) =
+                heat.encode_step(self.ctx, enc, &mut self.timer, &mut self.readback)?;
+            enc = e;
+            heat_solve = (iterations, residual);
             heat.encode_temperature(&mut enc, &mut self.timer);
         }
         let mut parts = vec![(&self.stats, 32), (&self.lists.status, 8)];
@@ -434,7 +431,11 @@ impl<'a> Simulation<'a> {
         if timed.is_some() {
             self.timer.collect(bytes.last().expect("the timestamps"));
         }
-        let thermal = self.heat.as_ref().map(|h| h.stats(&bytes[2]));
+        let thermal = self.heat.as_ref().map(|h| ThermalStats {
+            iterations: heat_solve.0,
+            residual: heat_solve.1,
+            ..h.stats(&bytes[2])
+        });
         let s: GpuStats = bytemuck::pod_read_unaligned(&bytes[0]);
         let status: [u32; 2] = bytemuck::pod_read_unaligned(&bytes[1]);
         self.step += 1;

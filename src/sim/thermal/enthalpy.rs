@@ -1,15 +1,21 @@
 //! Heat conduction in specific enthalpy (Jeske et al. 2022, "Quantitative evaluation of SPH in
 //! TIG spot welding", Comput. Part. Mech., doi 10.1007/s40571-022-00465-x), with the
 //! pairwise-conservative Cleary & Monaghan 1999 Laplacian and the harmonic mean of the
-//! conductivities; explicit (forward Euler), its step capped at the stable limit by the host.
-//! Per step, after advection: `enthalpy.conduction` updates h from the temperatures at the end
-//! of the last step, then `enthalpy.temperature` takes T, lambda and the liquid fraction from
-//! the new h by the material's enthalpy table, with the thermal statistics.
-//! Shaders: enthalpy_conduction.wgsl, enthalpy_temperature.wgsl; CPU reference:
-//! src/cpu/enthalpy.rs.
+//! conductivities. Per step, after advection:
+//! - explicit (forward Euler, its step capped at the stable limit by the host):
+//!   `enthalpy.conduction` updates h from the temperatures at the end of the last step;
+//! - implicit (backward Euler): `enthalpy.implicit_setup`, then `enthalpy.jacobi` iterations
+//!   for the new temperatures (the host reads the largest change every `check_every`), then
+//!   `enthalpy.conduction` with those temperatures (conservative at any residual);
+//!
+//! then `enthalpy.temperature` takes T, lambda and the liquid fraction from the new h by the
+//! material's enthalpy table, with the thermal statistics.
+//!
+//! Shaders: enthalpy_conduction.wgsl, enthalpy_implicit.wgsl, enthalpy_temperature.wgsl;
+//! CPU reference: src/cpu/enthalpy.rs.
 
 use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
-use crate::scene::EnthalpyTable;
+use crate::scene::{HeatSolver, Setup};
 use crate::sim::boundary::akinci2012::Akinci2012Boundary;
 use crate::sim::grid::NeighbourLists;
 use crate::sim::state::FluidState;
@@ -34,6 +40,26 @@ pub struct ThermalStats {
     pub enthalpy: f64,
     /// Mean liquid fraction.
     pub liquid_fraction: f64,
+    /// Jacobi iterations of the implicit solver (0 for the explicit one).
+    pub iterations: u32,
+    /// The implicit solver's last change (K).
+    pub residual: f64,
+}
+
+/// The implicit solver's passes and iterates (two ping-pong buffers).
+struct Implicit {
+    setup: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// Jacobi from iterate 0 into 1, and from 1 into 0.
+    jacobi: wgpu::ComputePipeline,
+    jacobi_bg: [wgpu::BindGroup; 2],
+    /// Conduction with the temperatures of iterate 0 or 1.
+    conduction_bg: [wgpu::BindGroup; 2],
+    iterates: [wgpu::Buffer; 2],
+    residual: wgpu::Buffer,
+    tolerance: f64,
+    max_iterations: u32,
+    check_every: u32,
+    _keep: Vec<wgpu::Buffer>,
 }
 
 pub struct Enthalpy {
@@ -44,6 +70,8 @@ pub struct Enthalpy {
     reduce: (wgpu::ComputePipeline, wgpu::BindGroup),
     /// The reduced statistics: 32 bytes.
     pub totals: wgpu::Buffer,
+    implicit: Option<Implicit>,
+    state: wgpu::Buffer,
     _keep: Vec<wgpu::Buffer>,
 }
 
@@ -54,9 +82,11 @@ impl Enthalpy {
         fluid: &FluidState,
         lists: &NeighbourLists,
         boundary: &Akinci2012Boundary,
-        table: &EnthalpyTable,
-        mass: f64,
+        setup: &Setup,
     ) -> Enthalpy {
+        let table = &setup.thermal.as_ref().expect("a scene with heat").table;
+        let settings = setup.scene.heat.as_ref().expect("a scene with heat");
+        let mass = setup.mass;
         let t = fluid.thermal.as_ref().expect("a fluid with thermal state");
         let btemp = boundary
             .temperature
@@ -77,22 +107,94 @@ impl Enthalpy {
         let partials = buffers::storage_zeroed(ctx, "enthalpy.partials", wg as u64 * 32);
         let totals = buffers::storage_zeroed(ctx, "enthalpy.totals", 32);
         let conduction = shaders::pipeline(ctx, "enthalpy_conduction", "main");
-        let conduction_bg = buffers::bind(
-            ctx,
-            &conduction,
-            "enthalpy.conduction",
-            &[
-                (0, params),
-                (1, &fluid.pos.main),
-                (2, &fluid.rho),
-                (3, &lists.nbrs),
-                (4, &lists.nbr_count),
-                (5, &t.state.main),
-                (6, &boundary.pos),
-                (7, &btemp),
-                (8, &t.enthalpy.main),
-            ],
-        );
+        // conduction from the temperatures in `temps` (T in x, lambda in y, held in w)
+        let conduction_with = |temps: &wgpu::Buffer| {
+            buffers::bind(
+                ctx,
+                &conduction,
+                "enthalpy.conduction",
+                &[
+                    (0, params),
+                    (1, &fluid.pos.main),
+                    (2, &fluid.rho),
+                    (3, &lists.nbrs),
+                    (4, &lists.nbr_count),
+                    (5, temps),
+                    (6, &boundary.pos),
+                    (7, &btemp),
+                    (8, &t.enthalpy.main),
+                ],
+            )
+        };
+        let conduction_bg = conduction_with(&t.state.main);
+        let implicit = (settings.solver == HeatSolver::Implicit).then(|| {
+            let iterates = [0, 1].map(|k| {
+                buffers::storage_zeroed(ctx, &format!("enthalpy.iterate{k}"), fluid.n as u64 * 16)
+            });
+            let coeff = buffers::storage_zeroed(ctx, "enthalpy.coeff", fluid.n as u64 * 8);
+            let residual = buffers::storage_zeroed(ctx, "enthalpy.residual", 4);
+            let icount = buffers::uniform(
+                ctx,
+                "enthalpy.implicit_count",
+                &ThermalCount {
+                    rows: rows.len() as u32,
+                    groups: 0,
+                    pad: [0; 2],
+                },
+            );
+            let setup = shaders::pipeline(ctx, "enthalpy_implicit", "setup");
+            let setup_bg = buffers::bind(
+                ctx,
+                &setup,
+                "enthalpy.implicit_setup",
+                &[
+                    (0, params),
+                    (1, &icount),
+                    (2, &table_buf),
+                    (3, &fluid.pos.main),
+                    (4, &fluid.rho),
+                    (5, &lists.nbrs),
+                    (6, &lists.nbr_count),
+                    (7, &t.enthalpy.main),
+                    (8, &boundary.pos),
+                    (9, &btemp),
+                    (10, &coeff),
+                    (11, &iterates[0]),
+                ],
+            );
+            let jacobi = shaders::pipeline(ctx, "enthalpy_implicit", "jacobi");
+            let jacobi_bg = [(0, 1), (1, 0)].map(|(a, b)| {
+                buffers::bind(
+                    ctx,
+                    &jacobi,
+                    "enthalpy.jacobi",
+                    &[
+                        (0, params),
+                        (3, &fluid.pos.main),
+                        (4, &fluid.rho),
+                        (5, &lists.nbrs),
+                        (6, &lists.nbr_count),
+                        (10, &coeff),
+                        (11, &iterates[a]),
+                        (12, &iterates[b]),
+                        (13, &residual),
+                    ],
+                )
+            });
+            let conduction_bg = [0, 1].map(|k| conduction_with(&iterates[k]));
+            Implicit {
+                setup: (setup, setup_bg),
+                jacobi,
+                jacobi_bg,
+                conduction_bg,
+                iterates,
+                residual,
+                tolerance: settings.tolerance,
+                max_iterations: settings.max_iterations,
+                check_every: settings.check_every,
+                _keep: vec![coeff, icount],
+            }
+        });
         let temperature = shaders::pipeline(ctx, "enthalpy_temperature", "temperature");
         let temperature_bg = buffers::bind(
             ctx,
@@ -122,15 +224,76 @@ impl Enthalpy {
             temperature: (temperature, temperature_bg),
             reduce: (reduce, reduce_bg),
             totals,
+            implicit,
+            state: t.state.main.clone(),
             _keep: vec![table_buf, count, partials, btemp],
         }
     }
 
-    /// h += dt / rho div(lambda grad T), from the temperatures of the last step's end.
-    pub fn encode_conduction(&self, encoder: &mut wgpu::CommandEncoder, timer: &mut StageTimer) {
+    /// The heat step up to the new enthalpy: conduction (explicit), or the implicit solve then
+    /// conduction. Returns the encoder to go on with, and (iterations, last change in K).
+    pub fn encode_step(
+        &self,
+        ctx: &GpuContext,
+        mut enc: wgpu::CommandEncoder,
+        timer: &mut StageTimer,
+        readback: &mut buffers::Readback,
+    ) -> Result<(wgpu::CommandEncoder, u32, f64), crate::error::GpuError> {
+        let Some(im) = &self.implicit else {
+            self.encode_conduction(&mut enc, timer, &self.conduction.1);
+            return Ok((enc, 0, 0.0));
+        };
+        enc.copy_buffer_to_buffer(&self.state, 0, &im.iterates[0], 0, self.n as u64 * 16);
+        {
+            let mut pass = timer.pass(&mut enc, "enthalpy.implicit_setup");
+            pass.set_pipeline(&im.setup.0);
+            pass.set_bind_group(0, &im.setup.1, &[]);
+            pass.dispatch_workgroups(groups(self.n), 1, 1);
+        }
+        let mut done = 0u32;
+        let mut residual;
+        loop {
+            let chunk = im.check_every.min(im.max_iterations - done);
+            // all but the last iteration of the chunk in one pass; the residual is the last
+            // iteration's largest change
+            for part in [chunk - 1, 1] {
+                if part == 0 {
+                    continue;
+                }
+                if part == 1 {
+                    enc.clear_buffer(&im.residual, 0, None);
+                }
+                let mut pass = timer.pass(&mut enc, "enthalpy.jacobi");
+                pass.set_pipeline(&im.jacobi);
+                for _ in 0..part {
+                    pass.set_bind_group(0, &im.jacobi_bg[(done % 2) as usize], &[]);
+                    pass.dispatch_workgroups(groups(self.n), 1, 1);
+                    done += 1;
+                }
+            }
+            let bytes = readback.read(ctx, enc, &[(&im.residual, 4)])?;
+            residual = f32::from_bits(bytemuck::pod_read_unaligned::<u32>(&bytes[0][..4])) as f64;
+            enc = ctx.device.create_command_encoder(&Default::default());
+            if residual <= im.tolerance || done >= im.max_iterations {
+                break;
+            }
+        }
+        // after an odd count the last iterate is in buffer 1
+        let last = (done % 2) as usize;
+        self.encode_conduction(&mut enc, timer, &im.conduction_bg[last]);
+        Ok((enc, done, residual))
+    }
+
+    /// h += dt / rho div(lambda grad T), with the temperatures bound in `bg`.
+    fn encode_conduction(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timer: &mut StageTimer,
+        bg: &wgpu::BindGroup,
+    ) {
         let mut pass = timer.pass(encoder, "enthalpy.conduction");
         pass.set_pipeline(&self.conduction.0);
-        pass.set_bind_group(0, &self.conduction.1, &[]);
+        pass.set_bind_group(0, bg, &[]);
         pass.dispatch_workgroups(groups(self.n), 1, 1);
     }
 
@@ -155,6 +318,8 @@ impl Enthalpy {
             t_mean: v[2] as f64 / n,
             enthalpy: v[3] as f64 * self.mass,
             liquid_fraction: v[4] as f64 / n,
+            iterations: 0,
+            residual: 0.0,
         }
     }
 }

@@ -1,0 +1,109 @@
+//! include params kernel neighbours enthalpy
+// Implicit heat conduction: backward Euler in temperature, matrix-free Jacobi iterations.
+// Linearised about the step's start: h^{n+1} - h^n = c_i (T^{n+1} - T^n), c_i = dh/dT there
+// (the slope of the enthalpy table's interval, latent heat included), conductivities at T^n:
+//   c_i (T_i - T_i^n) = dt/rho_i (sum_j a_ij (T_j - T_i) + sum_b a_ib (T_b - T_i)),
+//   a_ij = -V_j 4 l_i l_j / (l_i + l_j) (x_ij . grad W_ij) / (r^2 + 0.01 h^2) >= 0,
+// the same pair term as enthalpy_conduction.wgsl (walls: V_b, 2 l_i). Jacobi:
+//   T_i <- (c_i T_i^n + dt/rho_i (sum_j a_ij T_j + sum_b a_ib T_b)) / (c_i + dt/rho_i (sum_j a_ij + sum_b a_ib)).
+// `setup` computes the constant part (numerator without the fluid sum) and the diagonal;
+// `jacobi` runs one iteration from `src` into `dst`, both (T, lambda, liquid fraction, held)
+// per particle, and records the largest change. enthalpy_conduction.wgsl then applies the
+// conservative flux with the final temperatures, so the energy balance holds at any residual.
+struct ImplicitCount {
+    rows: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+};
+
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<uniform> ic: ImplicitCount;
+@group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rho: array<f32>;
+@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
+@group(0) @binding(7) var<storage, read> enthalpy: array<f32>;
+@group(0) @binding(8) var<storage, read> bpos: array<vec4<f32>>;
+// the wall temperature per boundary particle (K); <= 0: an insulated wall
+@group(0) @binding(9) var<storage, read> btemp: array<f32>;
+// per particle: (constant part of the numerator, diagonal)
+@group(0) @binding(10) var<storage, read_write> coeff: array<vec2<f32>>;
+@group(0) @binding(11) var<storage, read> src: array<vec4<f32>>;
+@group(0) @binding(12) var<storage, read_write> dst: array<vec4<f32>>;
+// the largest |T change| of the iteration (f32 bits; >= 0 compares as u32)
+@group(0) @binding(13) var<storage, read_write> residual: atomic<u32>;
+
+// -(x . grad W) / (r^2 + 0.01 h^2) >= 0 for a pair at x = x_i - x_j
+fn pair_weight(kr: Kernel, x: vec3<f32>) -> f32 {
+    let r2 = dot(x, x);
+    return -dot(x, kernel_grad(kr, x, sqrt(r2))) / (r2 + 0.01 * params.h * params.h);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let si = src[i];
+    if (si.w > 0.5) {
+        // held: T_i = T_i^n
+        coeff[i] = vec2<f32>(si.x, 1.0);
+        return;
+    }
+    let r = enthalpy_interval(enthalpy[i], ic.rows);
+    let c = (r.b.y - r.a.y) / (r.b.x - r.a.x);
+    let kr = kernel_for(params.h, params.dim);
+    let xi = pos[i].xyz;
+    let packed = nbr_count[i];
+    var a_sum = 0.0;
+    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
+        let j = nbrs[nbr_fluid_slot(i, k)];
+        let lj = src[j].y;
+        let a = (params.mass / rho[j]) * 4.0 * si.y * lj / (si.y + lj) * pair_weight(kr, xi - pos[j].xyz);
+        a_sum += a;
+    }
+    var wall = 0.0;
+    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
+        let b = nbrs[nbr_boundary_slot(i, k)];
+        let tb = btemp[b];
+        if (tb <= 0.0) {
+            continue;
+        }
+        let p = bpos[b];
+        let a = p.w * 2.0 * si.y * pair_weight(kr, xi - p.xyz);
+        a_sum += a;
+        wall += a * tb;
+    }
+    let s = params.dt / rho[i];
+    coeff[i] = vec2<f32>(c * si.x + s * wall, c + s * a_sum);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let si = src[i];
+    if (si.w > 0.5) {
+        dst[i] = si;
+        return;
+    }
+    let kr = kernel_for(params.h, params.dim);
+    let xi = pos[i].xyz;
+    let packed = nbr_count[i];
+    var sum = 0.0;
+    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
+        let j = nbrs[nbr_fluid_slot(i, k)];
+        let sj = src[j];
+        let a = (params.mass / rho[j]) * 4.0 * si.y * sj.y / (si.y + sj.y) * pair_weight(kr, xi - pos[j].xyz);
+        sum += a * sj.x;
+    }
+    let cf = coeff[i];
+    let t = (cf.x + params.dt / rho[i] * sum) / cf.y;
+    dst[i] = vec4<f32>(t, si.y, si.z, si.w);
+    atomicMax(&residual, bitcast<u32>(abs(t - si.x)));
+}
