@@ -10,15 +10,8 @@
 // `jacobi` runs one iteration from `src` into `dst`, both (T, lambda, liquid fraction, held)
 // per particle, and records the largest change. enthalpy_conduction.wgsl then applies the
 // conservative flux with the final temperatures, so the energy balance holds at any residual.
-struct ImplicitCount {
-    rows: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
-};
-
 @group(0) @binding(0) var<uniform> params: SimParams;
-@group(0) @binding(1) var<uniform> ic: ImplicitCount;
+@group(0) @binding(1) var<uniform> ic: ThermalCount;
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rho: array<f32>;

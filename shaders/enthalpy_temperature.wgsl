@@ -3,15 +3,6 @@
 // enthalpy table (shared/enthalpy.wgsl): linear in h inside the interval (exact at the rows),
 // extended beyond the ends with the end interval's slope (lambda and f held). With the per-workgroup statistics of the
 // thermal state and their one-workgroup reduction. Keep in step with EnthalpyTable::state.
-struct ThermalCount {
-    // table rows
-    rows: u32,
-    // workgroups of `temperature` (partials to reduce)
-    groups: u32,
-    _pad0: u32,
-    _pad1: u32,
-};
-
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<uniform> tc: ThermalCount;
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;

@@ -1,6 +1,16 @@
 // The enthalpy table (src/scene/materials.rs EnthalpyTable): rows (T in K, h in J/kg, lambda in
 // W/(m K), liquid fraction) with h increasing. A stage that includes this declares
 // `enthalpy_table: array<vec4<f32>>` and passes its row count.
+// Keep in step with ThermalCount in src/sim/thermal/enthalpy.rs.
+struct ThermalCount {
+    // table rows
+    rows: u32,
+    // workgroups of enthalpy_temperature's `temperature` (partials to reduce)
+    groups: u32,
+    _pad0: u32,
+    _pad1: u32,
+};
+
 struct TableInterval {
     a: vec4<f32>,
     b: vec4<f32>,
