@@ -259,6 +259,69 @@ fn semi_infinite_conduction_matches_erfc() {
     }
 }
 
+/// ../shared/VALIDATION.md: the one-phase Stefan problem at St = 1, interface
+/// s(t) = 2 lambda_s sqrt(alpha t) with lambda_s = 0.6201, within 1-3 %, for both solvers
+/// (scenes/validation/stefan_2d.toml; the interface where the liquid fraction crosses 1/2 on
+/// the middle rows, measured from the held face's surface at x = -R).
+#[test]
+fn stefan_interface_matches_the_analytic_solution() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::repo_file("scenes/validation/stefan_2d.toml");
+    let (alpha, lambda_s, r) = (1e-6, 0.6201, 0.0005);
+    for solver in ["explicit", "implicit"] {
+        let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let mut time = 0.0;
+        while time < 100.0 - 1e-9 {
+            time = sim.step().unwrap().time;
+        }
+        let f = sim.read_frame(false).unwrap();
+        // (x, liquid fraction) on the middle rows, by x
+        let mut line: Vec<(f64, f64)> = f
+            .pos
+            .iter()
+            .zip(&f.liquid_fraction)
+            .filter(|(p, _)| p[0] > 0.0 && (0.0075..0.0085).contains(&p[1]))
+            .map(|(p, &l)| (p[0] as f64, l as f64))
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let k = line
+            .iter()
+            .position(|p| p.1 < 0.5)
+            .expect("a solid part left");
+        assert!(k > 0, "{solver}: nothing melted");
+        let (a, b) = (line[k - 1], line[k]);
+        let front = a.0 + (b.0 - a.0) * (a.1 - 0.5) / (a.1 - b.1);
+        let exact = 2.0 * lambda_s * (alpha * time).sqrt();
+        let err = (front + r) / exact - 1.0;
+        eprintln!(
+            "{solver}: interface at {:.3} mm from the face, analytic {:.3} mm ({:+.2} %)",
+            1e3 * (front + r),
+            1e3 * exact,
+            100.0 * err
+        );
+        assert!(
+            err.abs() < 0.03,
+            "{solver}: interface {:+.2} % off",
+            100.0 * err
+        );
+        // the scene's melt-front probe: the interpolated liquid fraction's crossing of 1/2
+        let probe = smelt::output::probes::evaluate(&setup, &f)[0];
+        let probe_err = probe / exact - 1.0;
+        eprintln!(
+            "{solver}: melt_front probe {:.3} mm ({:+.2} %)",
+            1e3 * probe,
+            100.0 * probe_err
+        );
+        assert!(
+            probe_err.abs() < 0.03,
+            "{solver}: probe {:+.2} % off",
+            100.0 * probe_err
+        );
+    }
+}
+
 /// erfc by the Abramowitz & Stegun 7.1.26 rational approximation (|error| < 1.5e-7).
 fn erfc(x: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.3275911 * x.abs());
@@ -340,6 +403,23 @@ fn heat_outputs_and_temperature_pictures() {
         err.contains("render.field") && err.contains("[heat]"),
         "{err}"
     );
+    let err = scene::load(
+        &common::scene_file(
+            "heat-no-probe",
+            &format!(
+                "{}[[probe]]\nname = \"front\"\ntype = \"crossing\"\nfield = \"liquid_fraction\"\n\
+                 value = 0.5\nfrom = [0.0, 0.05]\nto = [0.2, 0.05]\n",
+                two_blocks(2, None, "conductor").replace("[heat]\n", "")
+            ),
+        ),
+        &[],
+    )
+    .expect_err("a liquid-fraction probe without heat")
+    .to_string();
+    assert!(
+        err.contains("probe[0].field") && err.contains("[heat]"),
+        "{err}"
+    );
 }
 
 /// With flow and heat (the sort permutes the thermal arrays) and a held body, a run resumed
@@ -394,6 +474,42 @@ fn heat_run_resumes_bitwise() {
             );
         }
     }
+}
+
+/// The freezing surrogate: a block of 316L below its solidus stays where it is under gravity,
+/// a liquid one beside it (apart by more than h: no heat exchange) falls.
+#[test]
+fn frozen_particles_are_held_still() {
+    let Some(ctx) = common::gpu() else { return };
+    let text = "dimension = 2\nparticle_radius = 0.005\nend_time = 0.2\n\
+        [domain]\nmin = [-0.05, -0.05]\nmax = [0.45, 0.45]\n[heat]\n\
+        [[fluid]]\nname = \"solid\"\nmaterial = \"316L\"\ntemperature = 1500.0\n\
+        shape = { type = \"box\", min = [0.02, 0.2], max = [0.12, 0.3] }\n\
+        [[fluid]]\nname = \"liquid\"\nmaterial = \"316L\"\ntemperature = 1750.0\n\
+        shape = { type = \"box\", min = [0.22, 0.2], max = [0.32, 0.3] }\n\
+        [[boundary]]\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.4, 0.4] }\n";
+    let file = common::scene_file("heat-freeze", text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let mut sim = Simulation::new(&ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let start = sim.read_frame(false).unwrap();
+    while sim.time < 0.2 {
+        sim.step().unwrap();
+    }
+    let end = sim.read_frame(false).unwrap();
+    let solid = setup.bodies.iter().find(|b| b.name == "solid").unwrap();
+    let liquid = setup.bodies.iter().find(|b| b.name == "liquid").unwrap();
+    for i in solid.start as usize..solid.end as usize {
+        assert_eq!(end.liquid_fraction[i], 0.0);
+        assert_eq!(start.pos[i], end.pos[i], "frozen particle {i} moved");
+    }
+    // free fall over 0.2 s: 0.196 m, less once it lands; the block is 0.2 m up
+    let drop = |i: usize| start.pos[i][1] - end.pos[i][1];
+    let mean = (liquid.start as usize..liquid.end as usize)
+        .map(drop)
+        .sum::<f32>()
+        / (liquid.end - liquid.start) as f32;
+    assert!(mean > 0.1, "the liquid block fell only {mean} m");
 }
 
 /// Thermal input errors name the file, the key and the reason.

@@ -72,6 +72,10 @@ pub const STAGES: &[(&str, &str)] = &[
         "enthalpy_temperature",
         include_str!("../../shaders/enthalpy_temperature.wgsl"),
     ),
+    (
+        "freeze_hold",
+        include_str!("../../shaders/freeze_hold.wgsl"),
+    ),
     ("grid_count", include_str!("../../shaders/grid_count.wgsl")),
     (
         "grid_neighbours",

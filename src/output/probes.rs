@@ -49,8 +49,52 @@ pub fn evaluate(setup: &Setup, frame: &FrameData) -> Vec<f64> {
             Probe::Field { field, point, .. } => {
                 interpolate(setup, frame, *field, crate::scene::sampling::vec(point))
             }
+            Probe::Crossing {
+                field,
+                value,
+                from,
+                to,
+                ..
+            } => crossing(
+                setup,
+                frame,
+                *field,
+                *value,
+                crate::scene::sampling::vec(from),
+                crate::scene::sampling::vec(to),
+            ),
         })
         .collect()
+}
+
+/// The distance from `a` along a -> b of the first crossing of `value` by the interpolated
+/// field, sampled every R/2 and linear in between; NaN if none.
+pub fn crossing(
+    setup: &Setup,
+    frame: &FrameData,
+    field: ProbeField,
+    value: f64,
+    a: DVec3,
+    b: DVec3,
+) -> f64 {
+    let length = (b - a).length();
+    let steps = (length / (0.5 * setup.radius)).ceil().max(1.0) as usize;
+    let at = |k: usize| {
+        let s = length * k as f64 / steps as f64;
+        (
+            s,
+            interpolate(setup, frame, field, a + (b - a) * (s / length)) - value,
+        )
+    };
+    let mut last = at(0);
+    for k in 1..=steps {
+        let next = at(k);
+        if last.1.is_finite() && next.1.is_finite() && (last.1 == 0.0 || last.1 * next.1 < 0.0) {
+            return last.0 + (next.0 - last.0) * last.1 / (last.1 - next.1);
+        }
+        last = next;
+    }
+    f64::NAN
 }
 
 /// Shepard-normalised SPH interpolation sum_j V_j A_j W / sum_j V_j W at `x` (NaN if no
@@ -72,6 +116,9 @@ pub fn interpolate(setup: &Setup, frame: &FrameData, field: ProbeField, x: DVec3
             ProbeField::VelocityX => v.x,
             ProbeField::VelocityY => v.y,
             ProbeField::VelocityZ => v.z,
+            // empty without heat: the scene check refuses these fields then
+            ProbeField::Temperature => frame.temperature[i] as f64,
+            ProbeField::LiquidFraction => frame.liquid_fraction[i] as f64,
         };
         let vw = setup.mass / frame.rho[i] as f64 * w;
         num += vw * a;

@@ -527,8 +527,31 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
                 body
             }
             Probe::Total { body, .. } => body,
-            Probe::Field { point, .. } => {
+            Probe::Field { point, field, .. } => {
                 c.vector(&format!("{key}.point"), point, dim)?;
+                if field.needs_heat() && scene.heat.is_none() {
+                    return c.fail(format!("{key}.field"), "exists only in a scene with [heat]");
+                }
+                &None
+            }
+            Probe::Crossing {
+                from,
+                to,
+                field,
+                value,
+                ..
+            } => {
+                let a = c.vector(&format!("{key}.from"), from, dim)?;
+                let b = c.vector(&format!("{key}.to"), to, dim)?;
+                if (b - a).length() <= 0.0 {
+                    return c.fail(format!("{key}.to"), "must differ from `from`");
+                }
+                if !value.is_finite() {
+                    return c.fail(format!("{key}.value"), "must be a finite number");
+                }
+                if field.needs_heat() && scene.heat.is_none() {
+                    return c.fail(format!("{key}.field"), "exists only in a scene with [heat]");
+                }
                 &None
             }
         };

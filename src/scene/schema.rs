@@ -401,12 +401,22 @@ pub enum Probe {
         end: End,
     },
     /// A field interpolated at `point` (m) with the SPH kernel (Shepard-normalised):
-    /// pressure (Pa), density (kg/m^3), speed (m/s) or velocity_x/y/z (m/s); NaN where no
-    /// particle is within h.
+    /// pressure (Pa), density (kg/m^3), speed (m/s), velocity_x/y/z (m/s), and with [heat]
+    /// temperature (K) or liquid_fraction; NaN where no particle is within h.
     Field {
         name: String,
         field: ProbeField,
         point: Vec<f64>,
+    },
+    /// Where an interpolated `field` first crosses `value` on the segment `from` -> `to` (m):
+    /// the distance from `from` (m), sampled every R/2 and linear in between; NaN if it does
+    /// not cross. An isotherm (field temperature) or the melt front (liquid_fraction, 0.5).
+    Crossing {
+        name: String,
+        field: ProbeField,
+        value: f64,
+        from: Vec<f64>,
+        to: Vec<f64>,
     },
     /// A sum over the particles of `body` (default: all fluid): volume (m^3, sum of m/rho)
     /// or kinetic_energy (J).
@@ -421,9 +431,10 @@ pub enum Probe {
 impl Probe {
     pub fn name(&self) -> &str {
         match self {
-            Probe::Extent { name, .. } | Probe::Field { name, .. } | Probe::Total { name, .. } => {
-                name
-            }
+            Probe::Extent { name, .. }
+            | Probe::Field { name, .. }
+            | Probe::Total { name, .. }
+            | Probe::Crossing { name, .. } => name,
         }
     }
 }
@@ -463,6 +474,17 @@ pub enum ProbeField {
     VelocityX,
     VelocityY,
     VelocityZ,
+    /// With [heat] (K).
+    Temperature,
+    /// With [heat] (0 solid .. 1 liquid).
+    LiquidFraction,
+}
+
+impl ProbeField {
+    /// Whether the field exists only with [heat].
+    pub fn needs_heat(self) -> bool {
+        matches!(self, ProbeField::Temperature | ProbeField::LiquidFraction)
+    }
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]

@@ -4,6 +4,7 @@ pub mod boundary;
 pub mod grid;
 pub mod params;
 pub mod pressure;
+pub mod solid;
 pub mod state;
 pub mod stats;
 pub mod step;

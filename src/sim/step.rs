@@ -15,6 +15,7 @@ use super::boundary::akinci2012::Akinci2012Boundary;
 use super::grid::{CellGrid, GridPipelines, NeighbourLists};
 use super::params::{vec4, SimParams};
 use super::pressure::dfsph::{Dfsph, DfsphSettings, Solver, SolverControl};
+use super::solid::freeze::Freeze;
 use super::state::{FluidState, ThermalState};
 use super::stats::{GpuStats, StepReport};
 use super::thermal::enthalpy::{Enthalpy, ThermalStats};
@@ -107,6 +108,8 @@ pub struct Simulation<'a> {
     dfsph: Dfsph,
     viscosity: Option<Monaghan2005Viscosity>,
     heat: Option<Enthalpy>,
+    /// With heat and a melting range: frozen particles are held still.
+    freeze: Option<Freeze>,
     /// Per particle id: held at its temperature (heat only).
     held: Vec<bool>,
     flow: bool,
@@ -246,6 +249,11 @@ impl<'a> Simulation<'a> {
             .thermal
             .is_some()
             .then(|| Enthalpy::new(ctx, &params_buf, &fluid, &lists, &boundary, setup));
+        let melts = setup
+            .thermal
+            .as_ref()
+            .is_some_and(|t| t.table.rows.iter().any(|r| r[3] < 1.0));
+        let freeze = (melts && scene.flow.enabled).then(|| Freeze::new(ctx, &params_buf, &fluid));
         let integrate_p = shaders::pipeline(ctx, "integrate_velocity", "main");
         let integrate_bg = buffers::bind(
             ctx,
@@ -292,6 +300,7 @@ impl<'a> Simulation<'a> {
             dfsph,
             viscosity,
             heat,
+            freeze,
             held: setup
                 .thermal
                 .as_ref()
@@ -402,6 +411,9 @@ impl<'a> Simulation<'a> {
         } else {
             (SolverControl::default(), SolverControl::default(), enc)
         };
+        if let Some(f) = &self.freeze {
+            f.encode(&mut enc, &mut self.timer);
+        }
         {
             let mut pass = self.timer.pass(&mut enc, "advect");
             pass.set_pipeline(&self.advect.0);

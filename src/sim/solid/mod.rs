@@ -1,0 +1,2 @@
+//! Solids: the freezing surrogate.
+pub mod freeze;
