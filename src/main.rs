@@ -688,8 +688,9 @@ fn print_check(s: &scene::Setup) {
         };
         println!(
             "heat:               {solver}; enthalpy table {} rows over {first:.1}..{last:.1} K; \
-             {held} held particles, {walls} boundary particles at a fixed temperature",
-            rows.len()
+             {held} held particles, {walls} boundary particles at a fixed temperature, {} heat source(s)",
+            rows.len(),
+            t.sources.len()
         );
     }
     println!(

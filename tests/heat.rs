@@ -512,6 +512,143 @@ fn frozen_particles_are_held_still() {
     assert!(mean > 0.1, "the liquid block fell only {mean} m");
 }
 
+/// A slab for the source tests: `dim`, R = 0.5 mm, no flow, its top at y = 0.01 m.
+fn slab(dim: u32, extra: &str) -> String {
+    let (min, max, dmin, dmax) = if dim == 3 {
+        (
+            "[-0.01, 0.0, -0.01]",
+            "[0.01, 0.01, 0.01]",
+            "[-0.02, -0.01, -0.02]",
+            "[0.02, 0.02, 0.02]",
+        )
+    } else {
+        (
+            "[-0.02, 0.0]",
+            "[0.02, 0.01]",
+            "[-0.03, -0.01]",
+            "[0.03, 0.02]",
+        )
+    };
+    format!(
+        "dimension = {dim}\nparticle_radius = 0.0005\nend_time = 1.0\n\
+         [domain]\nmin = {dmin}\nmax = {dmax}\n[flow]\nenabled = false\n\
+         [materials.m]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+         [[fluid]]\nmaterial = \"m\"\ntemperature = 400.0\nshape = {{ type = \"box\", min = {min}, max = {max} }}\n\
+         {extra}"
+    )
+}
+
+/// Runs one step and returns (the particles' power, W or W/m; how many are on the surface;
+/// the total enthalpy's change over the step divided by dt, W).
+fn one_step_power(ctx: &smelt::gpu::GpuContext, text: &str, name: &str) -> (f64, usize, f64) {
+    let file = common::scene_file(name, text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let mut sim = Simulation::new(ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let total =
+        |f: &smelt::sim::FrameData| f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass;
+    let e0 = total(&sim.read_frame(false).unwrap());
+    let dt = sim.step().unwrap().dt;
+    let e1 = total(&sim.read_frame(false).unwrap());
+    let power = sim.heat_power().unwrap().expect("sources or losses");
+    let sum = power.iter().map(|p| p[0] as f64).sum::<f64>();
+    let surface = power.iter().filter(|p| p[1] > 0.5).count();
+    (sum, surface, (e1 - e0) / dt)
+}
+
+/// Heat sources deliver their power: the Gaussian arc flux (2D per metre, 3D) and the Goldak
+/// double ellipsoid (3D, centre on the surface) put P into the slab within 1 %, and the
+/// enthalpy grows at that rate (conduction moves it, without losing any).
+#[test]
+fn heat_sources_deliver_their_power() {
+    let Some(ctx) = common::gpu() else { return };
+    let arc = |p: &str, r: f64| {
+        format!(
+            "[heat]\n[[heat_source]]\ntype = \"gaussian_surface\"\nefficiency = 0.5\nvoltage = 10.0\n\
+             current = 100.0\nradius = {r}\nposition = {p}\n"
+        )
+    };
+    let goldak = "[heat]\n[[heat_source]]\ntype = \"goldak\"\npower = 500.0\n\
+        position = [0.0, 0.01, 0.0]\na_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002\n";
+    for (name, text) in [
+        ("arc 2D", slab(2, &arc("[0.0, 0.02]", 0.003))),
+        ("arc 3D", slab(3, &arc("[0.0, 0.02, 0.0]", 0.002))),
+        ("Goldak", slab(3, goldak)),
+    ] {
+        let (sum, _, rate) = one_step_power(&ctx, &text, &name.replace(' ', "-"));
+        eprintln!("{name}: particles take {sum:.3} W, enthalpy grows at {rate:.3} W (P = 500)");
+        assert!((sum / 500.0 - 1.0).abs() < 0.01, "{name}: {sum} W of 500 W");
+        assert!(
+            (rate / sum - 1.0).abs() < 1e-3,
+            "{name}: enthalpy rate {rate} W vs {sum} W"
+        );
+    }
+}
+
+/// A moving arc: the centroid of the power the particles take follows position + velocity t.
+#[test]
+fn moving_arc_follows_its_path() {
+    let Some(ctx) = common::gpu() else { return };
+    let text = slab(
+        2,
+        "[heat]\n[[heat_source]]\ntype = \"gaussian_surface\"\nefficiency = 0.5\nvoltage = 10.0\n\
+         current = 100.0\nradius = 0.002\nposition = [-0.01, 0.02]\nvelocity = [0.01, 0.0]\n",
+    );
+    let file = common::scene_file("heat-moving", &text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let mut sim = Simulation::new(&ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let mut start = 0.0;
+    while sim.time < 1.0 {
+        start = sim.time;
+        sim.step().unwrap();
+    }
+    let power = sim.heat_power().unwrap().unwrap();
+    let frame_pos: Vec<[f32; 4]> = sim
+        .read_buffer(&sim.fluid.pos.main.clone(), power.len() as u64 * 16)
+        .unwrap();
+    let (mut num, mut den) = (0.0, 0.0);
+    for (p, x) in power.iter().zip(&frame_pos) {
+        num += p[0] as f64 * x[0] as f64;
+        den += p[0] as f64;
+    }
+    let centroid = num / den;
+    let expect = -0.01 + 0.01 * start;
+    assert!(
+        (centroid - expect).abs() < 1e-4,
+        "power centroid at x = {centroid} m, the arc at {expect} m"
+    );
+}
+
+/// Convection and radiation at the free surface: every surface particle loses
+/// (h_c (T - T_amb) + eps sigma (T^4 - T_amb^4)) (2R)^(d-1), and the surface particles of a 2D
+/// block (40 x 10 mm) are its outer ring: 96 of them, 96 mm of its 100 mm perimeter (a corner
+/// particle counts once for two faces).
+#[test]
+fn surface_losses_follow_the_perimeter() {
+    let Some(ctx) = common::gpu() else { return };
+    let text = slab(
+        2,
+        "[heat]\nconvection = 50.0\nemissivity = 0.8\nambient = 300.0\n",
+    );
+    let (sum, surface, rate) = one_step_power(&ctx, &text, "losses");
+    let flux = 50.0 * 100.0 + 0.8 * 5.670374e-8 * (400f64.powi(4) - 300f64.powi(4));
+    assert_eq!(
+        surface,
+        2 * 40 + 2 * 10 - 4,
+        "the outer ring of the 40 x 10 block"
+    );
+    let expect = -flux * surface as f64 * 0.001;
+    assert!(
+        (sum / expect - 1.0).abs() < 1e-4,
+        "loss {sum} W/m vs {expect}"
+    );
+    assert!(
+        (rate / sum - 1.0).abs() < 1e-3,
+        "enthalpy rate {rate} vs {sum}"
+    );
+}
+
 /// Thermal input errors name the file, the key and the reason.
 #[test]
 fn bad_thermal_input_names_file_and_key() {

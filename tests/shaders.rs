@@ -71,6 +71,14 @@ fn host_structs_match_wgsl_layout() {
         size_of::<gpu::RenderUniform>()
     );
     assert_eq!(
+        wgsl_size("enthalpy_sources", "HeatParams") as usize,
+        size_of::<smelt::sim::thermal::enthalpy::HeatParams>()
+    );
+    assert_eq!(
+        wgsl_size("enthalpy_sources", "HeatSource") as usize,
+        size_of::<smelt::sim::thermal::enthalpy::GpuHeatSource>()
+    );
+    assert_eq!(
         wgsl_size("enthalpy_temperature", "ThermalCount") as usize,
         size_of::<smelt::sim::thermal::enthalpy::ThermalCount>()
     );

@@ -69,6 +69,10 @@ pub const STAGES: &[(&str, &str)] = &[
         include_str!("../../shaders/enthalpy_implicit.wgsl"),
     ),
     (
+        "enthalpy_sources",
+        include_str!("../../shaders/enthalpy_sources.wgsl"),
+    ),
+    (
         "enthalpy_temperature",
         include_str!("../../shaders/enthalpy_temperature.wgsl"),
     ),

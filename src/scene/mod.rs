@@ -60,6 +60,23 @@ pub struct ThermalSetup {
     pub boundary_temperature: Vec<f64>,
     /// The explicit solver's largest stable step (s).
     pub dt_limit: f64,
+    /// The heat sources, resolved.
+    pub sources: Vec<SourceSetup>,
+}
+
+/// A heat source as the GPU takes it (shaders/enthalpy_sources.wgsl `HeatSource`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SourceSetup {
+    /// 0 Gaussian surface flux, 1 Goldak double ellipsoid.
+    pub kind: u32,
+    /// At t = 0 (m).
+    pub position: DVec3,
+    /// m/s.
+    pub velocity: DVec3,
+    /// Unit arc direction (Gaussian).
+    pub direction: DVec3,
+    /// Gaussian: power (W or W/m), r_q. Goldak: power, a_front, a_rear, b, c, f_front, f_rear.
+    pub params: [f64; 7],
 }
 
 /// Default initial temperature of a fluid body with [heat] (K).
@@ -561,6 +578,9 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             }
         }
     }
+    if scene.heat.is_none() && !scene.heat_sources.is_empty() {
+        return c.fail("heat_source", "heat sources need [heat]");
+    }
     let thermal = match &scene.heat {
         Some(heat) => Some(thermal_setup(
             &c,
@@ -693,12 +713,115 @@ fn thermal_setup(
             ),
         );
     }
+    c.positive("heat.ambient", heat.ambient)?;
+    if !(heat.convection.is_finite() && heat.convection >= 0.0) {
+        return c.fail(
+            "heat.convection",
+            format!("must be >= 0 W/(m^2 K) (got {})", heat.convection),
+        );
+    }
+    if !(0.0..=1.0).contains(&heat.emissivity) {
+        return c.fail(
+            "heat.emissivity",
+            format!("must be 0 to 1 (got {})", heat.emissivity),
+        );
+    }
+    let dim = scene.dimension;
+    let mut sources = Vec::new();
+    for (i, src) in scene.heat_sources.iter().enumerate() {
+        let key = |f: &str| format!("heat_source[{i}].{f}");
+        let vel = |v: &Option<Vec<f64>>| match v {
+            Some(v) => c.vector(&key("velocity"), v, dim),
+            None => Ok(DVec3::ZERO),
+        };
+        sources.push(match src {
+            HeatSource::GaussianSurface {
+                efficiency,
+                voltage,
+                current,
+                radius,
+                position,
+                velocity,
+                direction,
+            } => {
+                if !(0.0..=1.0).contains(efficiency) {
+                    return c.fail(
+                        key("efficiency"),
+                        format!("must be 0 to 1 (got {efficiency})"),
+                    );
+                }
+                c.positive(&key("voltage"), *voltage)?;
+                c.positive(&key("current"), *current)?;
+                c.positive(&key("radius"), *radius)?;
+                let d = match direction {
+                    Some(d) => c.vector(&key("direction"), d, dim)?,
+                    None => -DVec3::Y,
+                };
+                if d.length() == 0.0 {
+                    return c.fail(key("direction"), "must not be zero");
+                }
+                SourceSetup {
+                    kind: 0,
+                    position: c.vector(&key("position"), position, dim)?,
+                    velocity: vel(velocity)?,
+                    direction: d.normalize(),
+                    params: [
+                        efficiency * voltage * current,
+                        *radius,
+                        0.0,
+                        0.0,
+                        0.0,
+                        0.0,
+                        0.0,
+                    ],
+                }
+            }
+            HeatSource::Goldak {
+                power,
+                position,
+                velocity,
+                a_front,
+                a_rear,
+                b,
+                c: cz,
+                f_front,
+                f_rear,
+            } => {
+                if dim != 3 {
+                    return c.fail(key("type"), "the Goldak double ellipsoid is a 3D source");
+                }
+                c.positive(&key("power"), *power)?;
+                for (f, v) in [
+                    ("a_front", a_front),
+                    ("a_rear", a_rear),
+                    ("b", b),
+                    ("c", cz),
+                ] {
+                    c.positive(&key(f), *v)?;
+                }
+                if (f_front + f_rear - 2.0).abs() > 1e-6 || *f_front <= 0.0 || *f_rear <= 0.0 {
+                    return c.fail(
+                        key("f_front"),
+                        format!("f_front + f_rear must be 2, both > 0 (got {f_front} + {f_rear})"),
+                    );
+                }
+                SourceSetup {
+                    kind: 1,
+                    position: c.vector(&key("position"), position, dim)?,
+                    velocity: vel(velocity)?,
+                    direction: DVec3::X,
+                    params: [*power, *a_front, *a_rear, *b, *cz, *f_front, *f_rear],
+                }
+            }
+        });
+    }
     Ok(ThermalSetup {
         table,
         enthalpy,
         held,
         boundary_temperature,
         dt_limit,
+        sources,
     })
 }
 

@@ -61,6 +61,9 @@ pub struct Scene {
     /// Heat conduction with phase change (enthalpy). Default: off (no thermal stage at all).
     #[serde(default)]
     pub heat: Option<Heat>,
+    /// Heat sources, with [heat]. Default: none.
+    #[serde(default, rename = "heat_source")]
+    pub heat_sources: Vec<HeatSource>,
     /// Whether particles move. Default: they do.
     #[serde(default)]
     pub flow: Flow,
@@ -99,6 +102,72 @@ pub struct Heat {
     pub max_iterations: u32,
     /// Implicit solver: read the residual back every this many iterations. Default 8.
     pub check_every: u32,
+    /// Convective loss h_c (T - T_amb) at the free surface (W/(m^2 K)). Default 0.
+    pub convection: f64,
+    /// Radiative loss eps sigma_SB (T^4 - T_amb^4) at the free surface: the emissivity eps
+    /// (0..1). Default 0.
+    pub emissivity: f64,
+    /// The ambient temperature of the losses (K). Default 293.15.
+    pub ambient: f64,
+}
+
+/// A heat source (power in W; in 2D per metre of depth, W/m). Sources move with `velocity`
+/// from `position` (the place at t = 0).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum HeatSource {
+    /// An arc: the Gaussian surface flux q(r) = P / (2 pi r_q^2) exp(-r^2 / (2 r_q^2)) (3D;
+    /// in 2D P / (sqrt(2 pi) r_q) exp(...)), P = efficiency voltage current, r the distance
+    /// from the arc's axis, on free-surface particles that face the arc.
+    GaussianSurface {
+        /// Arc efficiency eta (0..1). Required.
+        efficiency: f64,
+        /// V. Required.
+        voltage: f64,
+        /// A. Required.
+        current: f64,
+        /// r_q (m). Required.
+        radius: f64,
+        /// A point on the arc's axis at t = 0 (m). Required.
+        position: Vec<f64>,
+        /// m/s. Default zero.
+        #[serde(default)]
+        velocity: Option<Vec<f64>>,
+        /// The arc's direction, towards the work piece. Default -y.
+        #[serde(default)]
+        direction: Option<Vec<f64>>,
+    },
+    /// The Goldak double ellipsoid (3D, volumetric): q = 6 sqrt(3) f P / (a b c pi sqrt(pi))
+    /// exp(-3 x^2/a^2 - 3 y^2/b^2 - 3 z^2/c^2) about the moving centre, x along the travel
+    /// (+x front with a_front and f_front, -x rear with a_rear and f_rear), y the depth, z the
+    /// width.
+    Goldak {
+        /// P (W). Required.
+        power: f64,
+        /// The centre at t = 0 (m). Required.
+        position: Vec<f64>,
+        /// m/s. Default zero.
+        #[serde(default)]
+        velocity: Option<Vec<f64>>,
+        /// Semi-axes (m). Required.
+        a_front: f64,
+        a_rear: f64,
+        b: f64,
+        c: f64,
+        /// Shares of the power, f_front + f_rear = 2. Default 0.6 and 1.4.
+        #[serde(default = "goldak_front")]
+        f_front: f64,
+        #[serde(default = "goldak_rear")]
+        f_rear: f64,
+    },
+}
+
+fn goldak_front() -> f64 {
+    0.6
+}
+
+fn goldak_rear() -> f64 {
+    1.4
 }
 
 impl Default for Heat {
@@ -109,6 +178,9 @@ impl Default for Heat {
             tolerance: 1e-3,
             max_iterations: 200,
             check_every: 8,
+            convection: 0.0,
+            emissivity: 0.0,
+            ambient: 293.15,
         }
     }
 }

@@ -424,6 +424,9 @@ impl<'a> Simulation<'a> {
             pass.dispatch_workgroups(1, 1, 1);
         }
         let mut heat_solve = (0, 0.0);
+        if let Some(heat) = &mut self.heat {
+            heat.set_time(self.ctx, self.time);
+        }
         if let Some(heat) = &self.heat {
             let (e, iterations, residual) =
                 heat.encode_step(self.ctx, enc, &mut self.timer, &mut self.readback)?;
@@ -610,6 +613,16 @@ impl<'a> Simulation<'a> {
         let ids: Vec<u32> =
             self.read_buffer(&self.fluid.ids.main.clone(), self.fluid.n as u64 * 4)?;
         Ok(ids.get(slot as usize).copied().unwrap_or(u32::MAX))
+    }
+
+    /// Per fluid particle, in slot order: (heat power taken in the last step in W, or W/m in
+    /// 2D; 1 on the free surface, else 0). None without heat sources and losses.
+    pub fn heat_power(&mut self) -> Result<Option<Vec<[f32; 2]>>, GpuError> {
+        let Some(buffer) = self.heat.as_ref().and_then(|h| h.power().cloned()) else {
+            return Ok(None);
+        };
+        let n = self.fluid.n as u64;
+        Ok(Some(self.read_buffer(&buffer, n * 8)?))
     }
 
     /// The first `bytes` of a buffer as Pod values (tests and diagnostics).

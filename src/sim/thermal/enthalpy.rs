@@ -30,6 +30,40 @@ pub struct ThermalCount {
     pub pad: [u32; 2],
 }
 
+/// shaders/enthalpy_sources.wgsl `HeatParams`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct HeatParams {
+    pub time: f32,
+    pub sources: u32,
+    pub convection: f32,
+    pub emissivity: f32,
+    pub ambient: f32,
+    pub pad: [f32; 3],
+}
+
+/// shaders/enthalpy_sources.wgsl `HeatSource`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuHeatSource {
+    pub position: [f32; 4],
+    pub velocity: [f32; 4],
+    pub direction: [f32; 4],
+    pub p0: [f32; 4],
+    pub p1: [f32; 4],
+}
+
+/// Sources and losses (enthalpy_sources.wgsl), built when the scene has either.
+struct Sources {
+    pipeline: wgpu::ComputePipeline,
+    bind_group: wgpu::BindGroup,
+    params: HeatParams,
+    uniform: wgpu::Buffer,
+    /// Per particle: (power taken in W or W/m, 1 on the free surface).
+    power: wgpu::Buffer,
+    _keep: Vec<wgpu::Buffer>,
+}
+
 /// The thermal statistics of a step, as the GPU reduces them.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ThermalStats {
@@ -71,6 +105,7 @@ pub struct Enthalpy {
     /// The reduced statistics: 32 bytes.
     pub totals: wgpu::Buffer,
     implicit: Option<Implicit>,
+    sources: Option<Sources>,
     state: wgpu::Buffer,
     _keep: Vec<wgpu::Buffer>,
 }
@@ -127,6 +162,66 @@ impl Enthalpy {
             )
         };
         let conduction_bg = conduction_with(&t.state.main);
+        let th = setup.thermal.as_ref().expect("a scene with heat");
+        let losses = settings.convection > 0.0 || settings.emissivity > 0.0;
+        let sources = (!th.sources.is_empty() || losses).then(|| {
+            let mut list: Vec<GpuHeatSource> = th
+                .sources
+                .iter()
+                .map(|s| {
+                    let p = s.params.map(|v| v as f32);
+                    GpuHeatSource {
+                        position: crate::sim::params::vec4(s.position, 0.0),
+                        velocity: crate::sim::params::vec4(s.velocity, 0.0),
+                        direction: crate::sim::params::vec4(s.direction, s.kind as f32),
+                        p0: [p[0], p[1], p[2], p[3]],
+                        p1: [p[4], p[5], p[6], 0.0],
+                    }
+                })
+                .collect();
+            let heat_params = HeatParams {
+                time: 0.0,
+                sources: th.sources.len() as u32,
+                convection: settings.convection as f32,
+                emissivity: settings.emissivity as f32,
+                ambient: settings.ambient as f32,
+                pad: [0.0; 3],
+            };
+            let uniform = buffers::uniform(ctx, "enthalpy.heat_params", &heat_params);
+            // a binding holds at least one source; `sources` counts the real ones
+            if list.is_empty() {
+                list.push(GpuHeatSource::zeroed());
+            }
+            let list_buf = buffers::storage(ctx, "enthalpy.sources", &list);
+            let power = buffers::storage_zeroed(ctx, "enthalpy.power", fluid.n as u64 * 8);
+            let pipeline = shaders::pipeline(ctx, "enthalpy_sources", "main");
+            let bind_group = buffers::bind(
+                ctx,
+                &pipeline,
+                "enthalpy.sources",
+                &[
+                    (0, params),
+                    (1, &uniform),
+                    (2, &list_buf),
+                    (3, &fluid.pos.main),
+                    (4, &fluid.rho),
+                    (5, &lists.nbrs),
+                    (6, &lists.nbr_count),
+                    (7, &boundary.pos),
+                    (8, &t.state.main),
+                    (9, &t.enthalpy.main),
+                    (10, &power),
+                ],
+            );
+            Sources {
+                pipeline,
+                bind_group,
+                params: heat_params,
+                uniform,
+                power,
+                _keep: vec![list_buf],
+            }
+        });
         let implicit = (settings.solver == HeatSolver::Implicit).then(|| {
             let iterates = [0, 1].map(|k| {
                 buffers::storage_zeroed(ctx, &format!("enthalpy.iterate{k}"), fluid.n as u64 * 16)
@@ -225,6 +320,7 @@ impl Enthalpy {
             reduce: (reduce, reduce_bg),
             totals,
             implicit,
+            sources,
             state: t.state.main.clone(),
             _keep: vec![table_buf, count, partials, btemp],
         }
@@ -239,6 +335,12 @@ impl Enthalpy {
         timer: &mut StageTimer,
         readback: &mut buffers::Readback,
     ) -> Result<(wgpu::CommandEncoder, u32, f64), crate::error::GpuError> {
+        if let Some(s) = &self.sources {
+            let mut pass = timer.pass(&mut enc, "enthalpy.sources");
+            pass.set_pipeline(&s.pipeline);
+            pass.set_bind_group(0, &s.bind_group, &[]);
+            pass.dispatch_workgroups(groups(self.n), 1, 1);
+        }
         let Some(im) = &self.implicit else {
             self.encode_conduction(&mut enc, timer, &self.conduction.1);
             return Ok((enc, 0, 0.0));
@@ -306,6 +408,21 @@ impl Enthalpy {
         pass.set_pipeline(&self.reduce.0);
         pass.set_bind_group(0, &self.reduce.1, &[]);
         pass.dispatch_workgroups(1, 1, 1);
+    }
+
+    /// Sets the sources' time for the coming step (s): they move.
+    pub fn set_time(&mut self, ctx: &GpuContext, time: f64) {
+        if let Some(s) = &mut self.sources {
+            s.params.time = time as f32;
+            ctx.queue
+                .write_buffer(&s.uniform, 0, bytemuck::bytes_of(&s.params));
+        }
+    }
+
+    /// Per particle (power taken in W or W/m, 1 on the free surface) of the last step, in slot
+    /// order; None without sources and losses.
+    pub fn power(&self) -> Option<&wgpu::Buffer> {
+        self.sources.as_ref().map(|s| &s.power)
     }
 
     /// The statistics from the 32 bytes of `totals`.
