@@ -65,19 +65,25 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
     let acc = dir.join("accuracy");
     let rows = csv(
         &acc.join("accuracy.csv"),
-        "case,method,resolution_m,tolerance_percent,particles,steps,wall_s,gpu_s,error,error_metric",
+        "case,method,resolution_m,tolerance,tolerance_key,particles,steps,wall_s,gpu_s,error,error_metric",
     );
-    // 3 cases x 3 resolutions x 2 tolerances
-    assert_eq!(rows.len(), 18);
+    // 3 fluid cases x 3 resolutions x 2 tolerances; 2 heat cases x 2 solvers x 3 x 2
+    assert_eq!(rows.len(), 18 + 24);
     for r in &rows {
         let e: f64 = r["error"].parse().unwrap();
         assert!(e.is_finite() && e > 0.0, "{r:?}");
         assert!(r["wall_s"].parse::<f64>().unwrap() > 0.0);
         assert!(r["particles"].parse::<u32>().unwrap() > 0);
     }
-    for case in ["hydrostatic_2d", "hydrostatic_3d", "dam_break_2d"] {
+    for (case, runs) in [
+        ("hydrostatic_2d", 6),
+        ("hydrostatic_3d", 6),
+        ("dam_break_2d", 6),
+        ("semi_infinite_conduction_2d", 12),
+        ("stefan_2d", 12),
+    ] {
         chart(&acc.join(format!("accuracy_{case}.png")));
-        assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), 6);
+        assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), runs);
     }
     let md = std::fs::read_to_string(acc.join("accuracy.md")).unwrap();
     assert!(

@@ -4,6 +4,7 @@
 mod common;
 
 use glam::DVec3;
+use smelt::bench::metrics;
 use smelt::cpu::enthalpy::{conduction, implicit_temperatures, HeatParticles, Thermal};
 use smelt::cpu::kernel::Kernel;
 use smelt::scene;
@@ -222,7 +223,6 @@ fn insulated_body_conserves_enthalpy() {
 fn semi_infinite_conduction_matches_erfc() {
     let Some(ctx) = common::gpu() else { return };
     let file = common::repo_file("scenes/validation/semi_infinite_conduction_2d.toml");
-    let (t_s, t_i, alpha, r) = (400.0, 300.0, 1e-6, 0.0005);
     for (solver, limit) in [("explicit", 0.001), ("implicit", 0.01)] {
         let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
@@ -234,22 +234,11 @@ fn semi_infinite_conduction_matches_erfc() {
             steps += 1;
         }
         let f = sim.read_frame(false).unwrap();
-        let mut worst = 0.0f64;
-        let mut compared = 0;
-        for (p, &t) in f.pos.iter().zip(&f.temperature) {
-            let (x, y) = (p[0] as f64, p[1] as f64);
-            if x <= 0.0 || !(0.006..0.010).contains(&y) {
-                continue;
-            }
-            let exact = t_i + (t_s - t_i) * erfc((x + r) / (2.0 * (alpha * time).sqrt()));
-            worst = worst.max((t as f64 - exact).abs() / (t_s - t_i));
-            compared += 1;
-        }
+        let worst = metrics::semi_infinite_error(&setup, &f, time).unwrap();
         eprintln!(
-            "{solver}: t = {time} s in {steps} steps, worst error {:.3} % of T_s - T_i over {compared} particles",
+            "{solver}: t = {time} s in {steps} steps, worst error {:.3} % of T_s - T_i",
             100.0 * worst
         );
-        assert!(compared > 300);
         assert!(
             worst < limit,
             "{solver}: worst error {:.3} % of T_s - T_i (limit {} %)",
@@ -267,7 +256,7 @@ fn semi_infinite_conduction_matches_erfc() {
 fn stefan_interface_matches_the_analytic_solution() {
     let Some(ctx) = common::gpu() else { return };
     let file = common::repo_file("scenes/validation/stefan_2d.toml");
-    let (alpha, lambda_s, r) = (1e-6, 0.6201, 0.0005);
+    let exact = |t: f64| 2.0 * 0.6201 * (1e-6 * t).sqrt();
     for solver in ["explicit", "implicit"] {
         let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
@@ -277,62 +266,22 @@ fn stefan_interface_matches_the_analytic_solution() {
             time = sim.step().unwrap().time;
         }
         let f = sim.read_frame(false).unwrap();
-        // (x, liquid fraction) on the middle rows, by x
-        let mut line: Vec<(f64, f64)> = f
-            .pos
-            .iter()
-            .zip(&f.liquid_fraction)
-            .filter(|(p, _)| p[0] > 0.0 && (0.0075..0.0085).contains(&p[1]))
-            .map(|(p, &l)| (p[0] as f64, l as f64))
-            .collect();
-        line.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let k = line
-            .iter()
-            .position(|p| p.1 < 0.5)
-            .expect("a solid part left");
-        assert!(k > 0, "{solver}: nothing melted");
-        let (a, b) = (line[k - 1], line[k]);
-        let front = a.0 + (b.0 - a.0) * (a.1 - 0.5) / (a.1 - b.1);
-        let exact = 2.0 * lambda_s * (alpha * time).sqrt();
-        let err = (front + r) / exact - 1.0;
-        eprintln!(
-            "{solver}: interface at {:.3} mm from the face, analytic {:.3} mm ({:+.2} %)",
-            1e3 * (front + r),
-            1e3 * exact,
-            100.0 * err
-        );
-        assert!(
-            err.abs() < 0.03,
-            "{solver}: interface {:+.2} % off",
-            100.0 * err
-        );
+        let err = metrics::stefan_error(&setup, &f, time).unwrap();
         // the scene's melt-front probe: the interpolated liquid fraction's crossing of 1/2
         let probe = smelt::output::probes::evaluate(&setup, &f)[0];
-        let probe_err = probe / exact - 1.0;
+        let probe_err = probe / exact(time) - 1.0;
         eprintln!(
-            "{solver}: melt_front probe {:.3} mm ({:+.2} %)",
+            "{solver}: interface {:.2} % off, melt_front probe {:.3} mm ({:+.2} %)",
+            100.0 * err,
             1e3 * probe,
             100.0 * probe_err
         );
+        assert!(err < 0.03, "{solver}: interface {:.2} % off", 100.0 * err);
         assert!(
             probe_err.abs() < 0.03,
             "{solver}: probe {:+.2} % off",
             100.0 * probe_err
         );
-    }
-}
-
-/// erfc by the Abramowitz & Stegun 7.1.26 rational approximation (|error| < 1.5e-7).
-fn erfc(x: f64) -> f64 {
-    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
-    let poly = t
-        * (0.254829592
-            + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
-    let e = poly * (-x * x).exp();
-    if x >= 0.0 {
-        e
-    } else {
-        2.0 - e
     }
 }
 

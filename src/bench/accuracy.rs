@@ -21,7 +21,22 @@ pub enum Metric {
     /// RMS relative error of the surge front Z = x_front / a against Martin & Moyce's table
     /// (the case's reference file) at T = t sqrt(2 g / a) from 1.0 to 2.96.
     MartinMoyceFront,
+    /// Largest error of T against the erfc solution on the middle rows of the second body, a
+    /// fraction of T_s - T_i (metrics::semi_infinite_error).
+    SemiInfiniteErfc,
+    /// Relative error of the melt front against the one-phase Stefan solution
+    /// (metrics::stefan_error).
+    StefanFront,
 }
+
+/// A method of a case: its label and the scene settings that select it.
+pub type Method = (&'static str, &'static [&'static str]);
+
+const DFSPH: &[Method] = &[("dfsph", &[])];
+const HEAT_SOLVERS: &[Method] = &[
+    ("explicit", &["heat.solver=\"explicit\""]),
+    ("implicit", &["heat.solver=\"implicit\""]),
+];
 
 /// A validation case of scenes/validation/.
 pub struct Case {
@@ -35,6 +50,12 @@ pub struct Case {
     /// Simulated time (s): None for the scene's end_time (full), and the --quick one.
     pub until: Option<f64>,
     pub quick_until: f64,
+    pub methods: &'static [Method],
+    /// The solver tolerance the ladder varies: its scene key, unit and two values (the
+    /// second the default).
+    pub tolerance_key: &'static str,
+    pub tolerance_unit: &'static str,
+    pub tolerances: [f64; 2],
 }
 
 /// The cases, by name. Modules add theirs here.
@@ -47,6 +68,10 @@ pub const CASES: &[Case] = &[
         quick_ladder: [3.0, 2.5, 2.0],
         until: None,
         quick_until: 0.5,
+        methods: DFSPH,
+        tolerance_key: DENSITY_TOLERANCE,
+        tolerance_unit: "%",
+        tolerances: DENSITY_TOLERANCES,
     },
     Case {
         name: "hydrostatic_3d",
@@ -56,6 +81,10 @@ pub const CASES: &[Case] = &[
         quick_ladder: [1.6, 1.4, 1.25],
         until: None,
         quick_until: 0.3,
+        methods: DFSPH,
+        tolerance_key: DENSITY_TOLERANCE,
+        tolerance_unit: "%",
+        tolerances: DENSITY_TOLERANCES,
     },
     Case {
         name: "dam_break_2d",
@@ -66,14 +95,43 @@ pub const CASES: &[Case] = &[
         // T = 3
         until: Some(0.68),
         quick_until: 0.45,
+        methods: DFSPH,
+        tolerance_key: DENSITY_TOLERANCE,
+        tolerance_unit: "%",
+        tolerances: DENSITY_TOLERANCES,
+    },
+    Case {
+        name: "semi_infinite_conduction_2d",
+        metric: Metric::SemiInfiniteErfc,
+        error_name: "T error against erfc (of T_s - T_i)",
+        ladder: [2.0, 1.5, 1.0],
+        quick_ladder: [4.0, 3.0, 2.0],
+        until: None,
+        quick_until: 20.0,
+        methods: HEAT_SOLVERS,
+        tolerance_key: "heat.tolerance",
+        tolerance_unit: "K",
+        tolerances: [0.1, 0.001],
+    },
+    Case {
+        name: "stefan_2d",
+        metric: Metric::StefanFront,
+        error_name: "melt front (relative)",
+        ladder: [2.0, 1.5, 1.0],
+        quick_ladder: [4.0, 3.0, 2.0],
+        until: None,
+        quick_until: 20.0,
+        methods: HEAT_SOLVERS,
+        tolerance_key: "heat.tolerance",
+        tolerance_unit: "K",
+        tolerances: [0.1, 0.001],
     },
 ];
 
-/// The constant-density solver's tolerances (average density error, % of rho0); the second is
-/// the scenes' default.
-pub const TOLERANCES: [f64; 2] = [0.5, 0.05];
-/// The pressure solver every case runs with (more join as modules add them).
-pub const METHOD: &str = "dfsph";
+/// The constant-density solver's tolerance (average density error, % of rho0): its key and
+/// values, the second the scenes' default.
+const DENSITY_TOLERANCE: &str = "pressure.density_error_percent";
+const DENSITY_TOLERANCES: [f64; 2] = [0.5, 0.05];
 
 /// One run of a case.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -82,7 +140,7 @@ pub struct AccuracyRow {
     pub method: String,
     /// Particle radius (m).
     pub resolution: f64,
-    /// Average density error tolerance (%).
+    /// The case's solver tolerance (its `tolerance_key`, in its unit).
     pub tolerance: f64,
     pub particles: u32,
     pub steps: u64,
@@ -115,46 +173,57 @@ pub fn run_case(
         (case.ladder, case.until)
     };
     let mut rows = Vec::new();
-    for tol in TOLERANCES {
-        for f in ladder {
-            // to the micrometre, for readable file names and tables
-            let r = (base.radius * f * 1e6).round() / 1e6;
-            let overrides = vec![
-                format!("particle_radius={r}"),
-                format!("pressure.density_error_percent={tol}"),
-            ];
-            let setup = scene::load(&file, &overrides)?;
-            let dir = out
-                .join("runs")
-                .join(case.name)
-                .join(format!("r{r}_tol{tol}"));
-            let s = run(
-                ctx,
-                &setup,
-                &RunOptions {
-                    out: dir.clone(),
-                    until,
-                    quiet: true,
-                    overrides,
-                    ..Default::default()
-                },
-            )?;
-            let (error, note) = match measure(case, &setup, &dir, cases_dir) {
-                Ok(e) => (e, String::new()),
-                Err(reason) => (f64::NAN, reason),
-            };
-            rows.push(row(case, &s, r, tol, error, note));
+    for (m, (method, settings)) in case.methods.iter().enumerate() {
+        for tol in case.tolerances {
+            for f in ladder {
+                // to the micrometre, for readable file names and tables
+                let r = (base.radius * f * 1e6).round() / 1e6;
+                let mut overrides: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+                overrides.extend([
+                    format!("particle_radius={r}"),
+                    format!("{}={tol}", case.tolerance_key),
+                ]);
+                let setup = scene::load(&file, &overrides)?;
+                let dir = out
+                    .join("runs")
+                    .join(case.name)
+                    .join(format!("m{m}_r{r}_tol{tol}"));
+                let s = run(
+                    ctx,
+                    &setup,
+                    &RunOptions {
+                        out: dir.clone(),
+                        until,
+                        quiet: true,
+                        overrides,
+                        ..Default::default()
+                    },
+                )?;
+                let (error, note) = match measure(case, &setup, &dir, cases_dir, s.time) {
+                    Ok(e) => (e, String::new()),
+                    Err(reason) => (f64::NAN, reason),
+                };
+                rows.push(row(case, method, &s, r, tol, error, note));
+            }
         }
     }
     Ok(rows)
 }
 
-fn row(case: &Case, s: &RunSummary, r: f64, tol: f64, error: f64, note: String) -> AccuracyRow {
+fn row(
+    case: &Case,
+    method: &str,
+    s: &RunSummary,
+    r: f64,
+    tol: f64,
+    error: f64,
+    note: String,
+) -> AccuracyRow {
     let gpu_ms: f64 = s.stage_ms.values().sum();
     let timed_on_gpu = !s.stage_ms.is_empty() && !s.stage_ms.contains_key(crate::run::HOST_STAGE);
     AccuracyRow {
         case: case.name.into(),
-        method: METHOD.into(),
+        method: method.into(),
         resolution: r,
         tolerance: tol,
         particles: s.fluid_particles,
@@ -166,8 +235,14 @@ fn row(case: &Case, s: &RunSummary, r: f64, tol: f64, error: f64, note: String) 
     }
 }
 
-/// The error of a finished run of `case` in `dir`.
-pub fn measure(case: &Case, setup: &Setup, dir: &Path, cases_dir: &Path) -> Result<f64, String> {
+/// The error of a finished run of `case` in `dir` that ended at `time` (s).
+pub fn measure(
+    case: &Case,
+    setup: &Setup,
+    dir: &Path,
+    cases_dir: &Path,
+    time: f64,
+) -> Result<f64, String> {
     match case.metric {
         Metric::HydrostaticPressure => {
             let frames = metrics::last_frames(dir, 5)?;
@@ -179,7 +254,25 @@ pub fn measure(case: &Case, setup: &Setup, dir: &Path, cases_dir: &Path) -> Resu
                 .map_err(|e| format!("{}: {e}", reference.display()))?;
             Ok(martin_moyce_error(setup, dir, &table)?.rms_relative)
         }
+        Metric::SemiInfiniteErfc => metrics::semi_infinite_error(setup, &last_frame(dir)?, time),
+        Metric::StefanFront => metrics::stefan_error(setup, &last_frame(dir)?, time),
     }
+}
+
+/// The last frame a run wrote, with its temperatures.
+fn last_frame(dir: &Path) -> Result<crate::sim::FrameData, String> {
+    let pvd = dir.join("frames").join("frames.pvd");
+    let frames = crate::output::vtk::read_collection(&pvd)?;
+    let (_, file) = frames.last().ok_or("the run wrote no frames")?;
+    let path = dir.join("frames").join(file);
+    let (pos, temperature) = crate::output::vtk::read_frame(&path, "temperature")?;
+    let (_, liquid_fraction) = crate::output::vtk::read_frame(&path, "liquid_fraction")?;
+    Ok(crate::sim::FrameData {
+        pos,
+        temperature,
+        liquid_fraction,
+        ..Default::default()
+    })
 }
 
 /// The case's reference data file, kept beside its scene.
@@ -238,29 +331,27 @@ pub fn martin_moyce_error(
 }
 
 const CSV_HEADER: &str =
-    "case,method,resolution_m,tolerance_percent,particles,steps,wall_s,gpu_s,error,error_metric";
+    "case,method,resolution_m,tolerance,tolerance_key,particles,steps,wall_s,gpu_s,error,error_metric";
 
 /// Writes accuracy.csv, accuracy_<case>.png per case and accuracy.md into `out`.
 pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<PathBuf>, Error> {
     let mut csv = format!("{CSV_HEADER}\n");
     for r in rows {
-        let case = CASES
-            .iter()
-            .find(|c| c.name == r.case)
-            .map_or("", |c| c.error_name);
+        let case = CASES.iter().find(|c| c.name == r.case);
         writeln!(
             csv,
-            "{},{},{},{},{},{},{:.3},{},{},{}",
+            "{},{},{},{},{},{},{},{:.3},{},{},{}",
             r.case,
             r.method,
             r.resolution,
             r.tolerance,
+            case.map_or("", |c| c.tolerance_key),
             r.particles,
             r.steps,
             r.wall_s,
             r.gpu_s.map_or(String::new(), |g| format!("{g:.3}")),
             r.error,
-            case
+            case.map_or("", |c| c.error_name)
         )
         .expect("write to a String");
     }
@@ -272,15 +363,19 @@ pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<Path
         if mine.is_empty() {
             continue;
         }
-        let series: Vec<Series> = TOLERANCES
+        let mine_ref = &mine;
+        let series: Vec<Series> = case
+            .methods
             .iter()
-            .map(|&tol| Series {
-                label: format!("{METHOD}, {tol} %"),
-                points: mine
-                    .iter()
-                    .filter(|r| r.tolerance == tol)
-                    .map(|r| (r.wall_s, r.error))
-                    .collect(),
+            .flat_map(|(method, _)| {
+                case.tolerances.iter().map(move |&tol| Series {
+                    label: format!("{method}, {tol} {}", case.tolerance_unit),
+                    points: mine_ref
+                        .iter()
+                        .filter(|r| r.method == *method && r.tolerance == tol)
+                        .map(|r| (r.wall_s, r.error))
+                        .collect(),
+                })
             })
             .collect();
         let points: Vec<(f64, f64)> = mine.iter().map(|r| (r.wall_s, r.error)).collect();
@@ -306,7 +401,12 @@ pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<Path
         crate::render::write_png(&png, &img)?;
         written.push(png);
         writeln!(md, "## {}\n\n{}\n", case.name, case.error_name).expect("write to a String");
-        md.push_str("| method | R (m) | tolerance (%) | particles | steps | wall (s) | GPU (s) | error | Pareto |\n");
+        writeln!(
+            md,
+            "| method | R (m) | {} ({}) | particles | steps | wall (s) | GPU (s) | error | Pareto |",
+            case.tolerance_key, case.tolerance_unit
+        )
+        .expect("write to a String");
         md.push_str("|---|---|---|---|---|---|---|---|---|\n");
         let on_front = metrics::pareto(&points);
         for (k, r) in mine.iter().enumerate() {

@@ -192,6 +192,122 @@ pub fn hydrostatic_pressure_l2(setup: &Setup, frames: &[FrameData]) -> Result<f6
     Ok(relative_l2(&pairs))
 }
 
+/// The particles of fluid body `index` on its middle rows (the central 40 % of its extent in
+/// y), as (x, y, index into the frame).
+fn middle_rows(setup: &Setup, frame: &FrameData, index: usize) -> Result<Vec<usize>, String> {
+    let body = setup
+        .bodies
+        .get(index)
+        .ok_or("the case needs two fluid bodies")?;
+    let range = body.start as usize..body.end as usize;
+    let ys = || range.clone().map(|i| frame.pos[i][1] as f64);
+    let lo = ys().fold(f64::INFINITY, f64::min);
+    let hi = ys().fold(f64::NEG_INFINITY, f64::max);
+    let (a, b) = (lo + 0.3 * (hi - lo), hi - 0.3 * (hi - lo));
+    Ok(range
+        .filter(|&i| (a..=b).contains(&(frame.pos[i][1] as f64)))
+        .collect())
+}
+
+/// Constant thermal properties of the first fluid body's material: (rho cp, lambda, latent
+/// heat, solidus).
+fn constants(setup: &Setup) -> Result<(f64, f64, f64, Option<f64>), String> {
+    use crate::scene::Property;
+    let body = setup.scene.fluids.first().ok_or("no fluid")?;
+    let m = &setup.scene.materials[&body.material];
+    match (&m.heat_capacity, &m.conductivity) {
+        (Some(Property::Constant(cp)), Some(Property::Constant(l))) => {
+            Ok((m.density * cp, *l, m.latent_heat, m.solidus))
+        }
+        _ => Err("the case needs a constant heat capacity and conductivity".into()),
+    }
+}
+
+/// Semi-infinite conduction: the first fluid body is held at T_s on x < 0, the second starts at
+/// T_i; the largest |T - T_exact| over the second body's middle rows at `time`, a fraction of
+/// T_s - T_i, with T_exact = T_i + (T_s - T_i) erfc((x + R) / (2 sqrt(alpha t))) (the surface
+/// at the centre line of the held particles, x = -R).
+pub fn semi_infinite_error(setup: &Setup, frame: &FrameData, time: f64) -> Result<f64, String> {
+    let temp = |k: usize| setup.scene.fluids.get(k).and_then(|b| b.temperature);
+    let (Some(t_s), Some(t_i)) = (temp(0), temp(1)) else {
+        return Err("the case needs the temperatures of both bodies".into());
+    };
+    let (rho_cp, lambda, _, _) = constants(setup)?;
+    let alpha = lambda / rho_cp;
+    let rows = middle_rows(setup, frame, 1)?;
+    let worst = rows
+        .iter()
+        .map(|&i| {
+            let x = frame.pos[i][0] as f64;
+            let exact =
+                t_i + (t_s - t_i) * erfc((x + setup.radius) / (2.0 * (alpha * time).sqrt()));
+            (frame.temperature[i] as f64 - exact).abs() / (t_s - t_i).abs()
+        })
+        .fold(0.0, f64::max);
+    Ok(worst)
+}
+
+/// The one-phase Stefan problem: the first fluid body is held at T_w, the second starts at its
+/// solidus T_m; the melt front (liquid fraction 1/2 on its middle rows, linear between
+/// particles, from the held surface at x = -R) against s = 2 lambda_s sqrt(alpha t),
+/// lambda_s e^(lambda_s^2) erf(lambda_s) = St / sqrt(pi), St = cp (T_w - T_m) / L. Relative error.
+pub fn stefan_error(setup: &Setup, frame: &FrameData, time: f64) -> Result<f64, String> {
+    let (rho_cp, lambda, latent, solidus) = constants(setup)?;
+    let t_m = solidus.ok_or("the case needs a solidus")?;
+    let t_w = setup.scene.fluids[0]
+        .temperature
+        .ok_or("the held body needs a temperature")?;
+    let cp = rho_cp / setup.scene.materials[&setup.scene.fluids[0].material].density;
+    let st = cp * (t_w - t_m) / latent;
+    let ls = stefan_lambda(st);
+    let mut line: Vec<(f64, f64)> = middle_rows(setup, frame, 1)?
+        .into_iter()
+        .map(|i| (frame.pos[i][0] as f64, frame.liquid_fraction[i] as f64))
+        .collect();
+    line.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let k = line
+        .iter()
+        .position(|p| p.1 < 0.5)
+        .ok_or("the whole body melted")?;
+    let front = if k == 0 {
+        line[0].0
+    } else {
+        let (a, b) = (line[k - 1], line[k]);
+        a.0 + (b.0 - a.0) * (a.1 - 0.5) / (a.1 - b.1)
+    };
+    let exact = 2.0 * ls * (lambda / rho_cp * time).sqrt();
+    Ok(((front + setup.radius) / exact - 1.0).abs())
+}
+
+/// lambda with lambda e^(lambda^2) erf(lambda) = St / sqrt(pi), by bisection.
+pub fn stefan_lambda(st: f64) -> f64 {
+    let f = |l: f64| l * (l * l).exp() * (1.0 - erfc(l)) - st / std::f64::consts::PI.sqrt();
+    let (mut lo, mut hi) = (0.0, 3.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// erfc by the Abramowitz & Stegun 7.1.26 rational approximation (|error| < 1.5e-7).
+pub fn erfc(x: f64) -> f64 {
+    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
+    let poly = t
+        * (0.254829592
+            + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    let e = poly * (-x * x).exp();
+    if x >= 0.0 {
+        e
+    } else {
+        2.0 - e
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -228,6 +344,20 @@ mod tests {
         let e = curve_error(&lagging, &reference, (0.9, 2.9));
         assert!((e.worst_relative + 0.1).abs() < 1e-9, "{e:?}");
         assert!((e.rms_relative - 0.1 / 10f64.sqrt()).abs() < 1e-9, "{e:?}");
+    }
+
+    #[test]
+    fn stefan_lambda_and_erfc_match_the_tabulated_values() {
+        // ../shared/VALIDATION.md: St 0.1 -> 0.2200, 0.5 -> 0.4648, 1 -> 0.6201, 2 -> 0.8006
+        for (st, l) in [(0.1, 0.2200), (0.5, 0.4648), (1.0, 0.6201), (2.0, 0.8006)] {
+            assert!(
+                (stefan_lambda(st) - l).abs() < 1e-4,
+                "St {st}: {}",
+                stefan_lambda(st)
+            );
+        }
+        assert!((erfc(0.0) - 1.0).abs() < 1e-7 && (erfc(1.0) - 0.157299207).abs() < 2e-7);
+        assert!((erfc(-1.0) - 1.842700793).abs() < 2e-7);
     }
 
     #[test]
