@@ -104,29 +104,31 @@ pub const CASES: &[Case] = &[
         name: "semi_infinite_conduction_2d",
         metric: Metric::SemiInfiniteErfc,
         error_name: "T error against erfc (of T_s - T_i)",
-        ladder: [2.0, 1.5, 1.0],
-        quick_ladder: [4.0, 3.0, 2.0],
-        until: None,
-        quick_until: 20.0,
-        methods: HEAT_SOLVERS,
-        tolerance_key: "heat.tolerance",
-        tolerance_unit: "K",
-        tolerances: [0.1, 0.001],
+        ..HEAT_CASE
     },
     Case {
         name: "stefan_2d",
         metric: Metric::StefanFront,
         error_name: "melt front (relative)",
-        ladder: [2.0, 1.5, 1.0],
-        quick_ladder: [4.0, 3.0, 2.0],
-        until: None,
-        quick_until: 20.0,
-        methods: HEAT_SOLVERS,
-        tolerance_key: "heat.tolerance",
-        tolerance_unit: "K",
-        tolerances: [0.1, 0.001],
+        ..HEAT_CASE
     },
 ];
+
+/// What the heat cases share: R = 2, 1.5, 1 times the scene's (0.5 mm), both solvers, the
+/// implicit tolerance 0.1 and 0.001 K.
+const HEAT_CASE: Case = Case {
+    name: "",
+    metric: Metric::SemiInfiniteErfc,
+    error_name: "",
+    ladder: [2.0, 1.5, 1.0],
+    quick_ladder: [4.0, 3.0, 2.0],
+    until: None,
+    quick_until: 20.0,
+    methods: HEAT_SOLVERS,
+    tolerance_key: "heat.tolerance",
+    tolerance_unit: "K",
+    tolerances: [0.1, 0.001],
+};
 
 /// The constant-density solver's tolerance (average density error, % of rho0): its key and
 /// values, the second the scenes' default.
