@@ -1,4 +1,4 @@
-//! include params kernel neighbours
+//! include params kernel neighbours thermal
 // Heat conduction in specific enthalpy h, explicit (forward Euler), after Jeske et al. 2022
 // (TIG spot welding, doi 10.1007/s40571-022-00465-x) with the pairwise-conservative term of
 // Cleary & Monaghan 1999 (J. Comput. Phys. 148, doi 10.1006/jcph.1998.6118):
@@ -27,7 +27,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let si = thermal[i];
-    if (si.w > 0.5) {
+    if (tag_held(si.w)) {
         return;
     }
     let kr = kernel_for(params.h, params.dim);

@@ -1,4 +1,4 @@
-//! include params kernel neighbours enthalpy
+//! include params kernel neighbours enthalpy thermal
 // Implicit heat conduction: backward Euler in temperature, matrix-free Jacobi iterations.
 // Linearised about the step's start: h^{n+1} - h^n = c_i (T^{n+1} - T^n), c_i = dh/dT there
 // (the slope of the enthalpy table's interval, latent heat included), conductivities at T^n:
@@ -11,7 +11,6 @@
 // per particle, and records the largest change. enthalpy_conduction.wgsl then applies the
 // conservative flux with the final temperatures, so the energy balance holds at any residual.
 @group(0) @binding(0) var<uniform> params: SimParams;
-@group(0) @binding(1) var<uniform> ic: ThermalCount;
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rho: array<f32>;
@@ -41,12 +40,12 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let si = src[i];
-    if (si.w > 0.5) {
+    if (tag_held(si.w)) {
         // held: T_i = T_i^n
         coeff[i] = vec2<f32>(si.x, 1.0);
         return;
     }
-    let r = enthalpy_interval(enthalpy[i], ic.rows);
+    let r = enthalpy_interval(enthalpy[i], tag_material(si.w));
     let c = (r.b.y - r.a.y) / (r.b.x - r.a.x);
     let kr = kernel_for(params.h, params.dim);
     let xi = pos[i].xyz;
@@ -81,7 +80,7 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let si = src[i];
-    if (si.w > 0.5) {
+    if (tag_held(si.w)) {
         dst[i] = si;
         return;
     }

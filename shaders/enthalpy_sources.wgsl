@@ -1,4 +1,4 @@
-//! include params kernel neighbours
+//! include params kernel neighbours thermal
 // Heat sources and surface losses, added to the specific enthalpy before conduction:
 // h_i += dt P_i / m, P_i (W; in 2D W/m) the power particle i takes:
 // - free surface: the colour gradient g_i = sum_j V_j grad W_ij + sum_b V_b grad W_ib points
@@ -120,7 +120,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         p -= (hp.convection * (t - ta) + hp.emissivity * STEFAN_BOLTZMANN * (t * t * t * t - ta * ta * ta * ta)) * area;
     }
     power[i] = vec2<f32>(p, f32(surface));
-    if (si.w < 0.5) {
+    if (!tag_held(si.w)) {
         enthalpy[i] += params.dt * p / params.mass;
     }
 }

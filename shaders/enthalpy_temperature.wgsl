@@ -1,4 +1,4 @@
-//! include params enthalpy
+//! include params enthalpy thermal
 // Temperature, conductivity and liquid fraction from specific enthalpy, by the material's
 // enthalpy table (shared/enthalpy.wgsl): linear in h inside the interval (exact at the rows),
 // extended beyond the ends with the end interval's slope (lambda and f held). With the per-workgroup statistics of the
@@ -7,15 +7,16 @@
 @group(0) @binding(1) var<uniform> tc: ThermalCount;
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> enthalpy: array<f32>;
-@group(0) @binding(4) var<storage, read> held: array<u32>;
+// per particle: its thermal tag (shared/thermal.wgsl)
+@group(0) @binding(4) var<storage, read> tags: array<u32>;
 @group(0) @binding(5) var<storage, read_write> thermal: array<vec4<f32>>;
 // per workgroup: (T min, T max, sum T, sum h), (sum liquid fraction, 0, 0, 0)
 @group(0) @binding(6) var<storage, read_write> partials: array<vec4<f32>>;
 // the same for all particles
 @group(0) @binding(7) var<storage, read_write> totals: array<vec4<f32>, 2>;
 
-fn enthalpy_state(h: f32) -> vec3<f32> {
-    let r = enthalpy_interval(h, tc.rows);
+fn enthalpy_state(h: f32, m: u32) -> vec3<f32> {
+    let r = enthalpy_interval(h, m);
     let f = (h - r.a.y) / (r.b.y - r.a.y);
     let fc = clamp(f, 0.0, 1.0);
     return vec3<f32>(r.a.x + (r.b.x - r.a.x) * f, mix(r.a.z, r.b.z, fc), mix(r.a.w, r.b.w, fc));
@@ -55,8 +56,9 @@ fn temperature(
     f_sum[t] = 0.0;
     if (i < params.n_fluid) {
         let h = enthalpy[i];
-        let s = enthalpy_state(h);
-        thermal[i] = vec4<f32>(s, f32(held[i]));
+        let tag = tags[i];
+        let s = enthalpy_state(h, tag >> 1u);
+        thermal[i] = vec4<f32>(s, f32(tag));
         t_min[t] = s.x;
         t_max[t] = s.x;
         t_sum[t] = s.x;

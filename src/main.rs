@@ -673,9 +673,10 @@ fn print_check(s: &scene::Setup) {
         println!("flow:               off (particles stay where they are)");
     }
     if let Some(t) = &s.thermal {
-        let rows = &t.table.rows;
+        let rows = &t.tables[0].rows;
         let first = rows.first().map_or(0.0, |r| r[0]);
         let last = rows.last().map_or(0.0, |r| r[0]);
+        let total_rows: usize = t.tables.iter().map(|t| t.rows.len()).sum();
         let held = t.held.iter().filter(|h| **h).count();
         let walls = t
             .boundary_temperature
@@ -687,9 +688,9 @@ fn print_check(s: &scene::Setup) {
             _ => format!("explicit, stable dt <= {:.3e} s", t.dt_limit),
         };
         println!(
-            "heat:               {solver}; enthalpy table {} rows over {first:.1}..{last:.1} K; \
+            "heat:               {solver}; {} material table(s), {total_rows} rows over {first:.1}..{last:.1} K; \
              {held} held particles, {walls} boundary particles at a fixed temperature, {} heat source(s)",
-            rows.len(),
+            t.tables.len(),
             t.sources.len()
         );
     }

@@ -70,7 +70,7 @@ fn gpu_conduction_matches_cpu_reference() {
             &two_blocks(dim, Some(400.0), "conductor"),
         );
         let setup = scene::load(&file, &overrides).unwrap();
-        let table = &setup.thermal.as_ref().unwrap().table;
+        let table = &setup.thermal.as_ref().unwrap().tables[0];
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
         let before = sim.read_frame(false).unwrap();
@@ -422,6 +422,54 @@ fn heat_run_resumes_bitwise() {
                 a[0][k]
             );
         }
+    }
+}
+
+/// Two materials in contact (harmonic mean of the conductivities, a table each): semi-infinite
+/// bodies at T_1 = 400 K (lambda 1, alpha 1e-6) and T_2 = 300 K (lambda 4, alpha 4e-6) touch at
+/// x = 0; the contact temperature is T_c = (e_1 T_1 + e_2 T_2) / (e_1 + e_2), e = sqrt(lambda rho
+/// cp), and each side is T_c + (T_k - T_c) erf(|x| / (2 sqrt(alpha_k t))). Within 1 % of
+/// T_1 - T_2 on the middle rows after 100 s, both solvers (R = 1 mm).
+#[test]
+fn two_materials_in_contact_match_the_analytic_solution() {
+    let Some(ctx) = common::gpu() else { return };
+    let text = "dimension = 2\nparticle_radius = 0.001\nend_time = 100.0\n\
+        [domain]\nmin = [-0.06, -0.01]\nmax = [0.11, 0.04]\n[flow]\nenabled = false\n[heat]\n\
+        [time]\ndt_max = 0.5\n\
+        [materials.a]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+        [materials.b]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 4.0\n\
+        [[fluid]]\nmaterial = \"a\"\ntemperature = 400.0\nshape = { type = \"box\", min = [-0.05, 0.0], max = [0.0, 0.032] }\n\
+        [[fluid]]\nmaterial = \"b\"\ntemperature = 300.0\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.032] }\n";
+    let file = common::scene_file("heat-contact", text);
+    let (t1, t2) = (400.0, 300.0);
+    let (e1, e2) = (1e3, 2e3);
+    let tc = (e1 * t1 + e2 * t2) / (e1 + e2);
+    for solver in ["explicit", "implicit"] {
+        let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
+        assert_eq!(setup.thermal.as_ref().unwrap().tables.len(), 2);
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let mut time = 0.0;
+        while time < 100.0 - 1e-9 {
+            time = sim.step().unwrap().time;
+        }
+        let f = sim.read_frame(false).unwrap();
+        let mut worst = 0.0f64;
+        for (p, &t) in f.pos.iter().zip(&f.temperature) {
+            let (x, y) = (p[0] as f64, p[1] as f64);
+            if !(0.012..0.020).contains(&y) {
+                continue;
+            }
+            let (tk, alpha) = if x < 0.0 { (t1, 1e-6) } else { (t2, 4e-6) };
+            let exact =
+                tc + (tk - tc) * (1.0 - metrics::erfc(x.abs() / (2.0 * (alpha * time).sqrt())));
+            worst = worst.max((t as f64 - exact).abs() / (t1 - t2));
+        }
+        eprintln!(
+            "{solver}: worst error {:.3} % of T_1 - T_2 (T_c = {tc:.2} K)",
+            100.0 * worst
+        );
+        assert!(worst < 0.01, "{solver}: worst error {:.3} %", 100.0 * worst);
     }
 }
 

@@ -1,10 +1,11 @@
-// The enthalpy table (src/scene/materials.rs EnthalpyTable): rows (T in K, h in J/kg, lambda in
-// W/(m K), liquid fraction) with h increasing. A stage that includes this declares
-// `enthalpy_table: array<vec4<f32>>` and passes its row count.
+// The enthalpy tables (src/scene/materials.rs EnthalpyTable), one per material: rows (T in K,
+// h in J/kg, lambda in W/(m K), liquid fraction) with h increasing. The buffer begins with one
+// header row per material, (index of its first row, its row count, 0, 0), then the rows. A
+// stage that includes this declares `enthalpy_table: array<vec4<f32>>`.
 // Keep in step with ThermalCount in src/sim/thermal/enthalpy.rs.
 struct ThermalCount {
-    // table rows
-    rows: u32,
+    // materials (header rows of the table buffer)
+    materials: u32,
     // workgroups of enthalpy_temperature's `temperature` (partials to reduce)
     groups: u32,
     _pad0: u32,
@@ -16,11 +17,12 @@ struct TableInterval {
     b: vec4<f32>,
 };
 
-// The rows around h by binary search: the last row with h_row <= h and the next one; below
-// the first row the first interval, above the last the last.
-fn enthalpy_interval(h: f32, rows: u32) -> TableInterval {
-    var lo = 0u;
-    var hi = rows - 1u;
+// The rows of material m around h by binary search: the last row with h_row <= h and the next
+// one; below the first row the first interval, above the last the last.
+fn enthalpy_interval(h: f32, m: u32) -> TableInterval {
+    let head = enthalpy_table[m];
+    var lo = u32(head.x);
+    var hi = lo + u32(head.y) - 1u;
     while (hi - lo > 1u) {
         let mid = (lo + hi) / 2u;
         if (enthalpy_table[mid].y <= h) {

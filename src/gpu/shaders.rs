@@ -27,6 +27,7 @@ const SHARED: &[(&str, &str)] = &[
     ("params", include_str!("../../shaders/shared/params.wgsl")),
     ("render", include_str!("../../shaders/shared/render.wgsl")),
     ("stats", include_str!("../../shaders/shared/stats.wgsl")),
+    ("thermal", include_str!("../../shaders/shared/thermal.wgsl")),
 ];
 
 /// One compute stage per file in shaders/.

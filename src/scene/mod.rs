@@ -50,8 +50,10 @@ pub struct Setup {
 /// The heat stage's inputs, resolved from the scene.
 #[derive(Clone, Debug)]
 pub struct ThermalSetup {
-    /// The fluid material's enthalpy table.
-    pub table: EnthalpyTable,
+    /// The enthalpy table of each fluid material, in order of first use by the bodies.
+    pub tables: Vec<EnthalpyTable>,
+    /// Per fluid particle (id order): its material, an index into `tables`.
+    pub material: Vec<u32>,
     /// Initial specific enthalpy per fluid particle (J/kg), in id order.
     pub enthalpy: Vec<f64>,
     /// Per fluid particle: held at its initial temperature (prescribed-temperature body).
@@ -417,7 +419,7 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             Some((first, fm)) if fm.density != m.density || fm.viscosity != m.viscosity => {
                 return c.fail(
                     format!("{key}.material"),
-                    format!("all fluid bodies must share one material in this version (`{first}` and `{}`)", body.material),
+                    format!("all fluid bodies must share one density and viscosity in this version (`{first}` and `{}`); their thermal properties may differ", body.material),
                 );
             }
             None => material = Some((body.material.clone(), m.clone())),
@@ -445,7 +447,7 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             end: fluid_positions.len() as u32,
         });
     }
-    let (material_name, material) = material.expect("at least one fluid");
+    let (_, material) = material.expect("at least one fluid");
     let mut boundary_positions = Vec::new();
     let mut boundary_temperature = Vec::new();
     for (i, body) in scene.boundaries.iter_mut().enumerate() {
@@ -586,7 +588,6 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             &c,
             &scene,
             heat,
-            (&material_name, &material),
             &bodies,
             boundary_temperature,
             h,
@@ -617,15 +618,8 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
 }
 
 /// Checks the thermal inputs of a scene with [heat] and builds the enthalpy table.
-fn thermal_setup(
-    c: &Check,
-    scene: &Scene,
-    heat: &Heat,
-    (name, m): (&str, &Material),
-    bodies: &[BodyRange],
-    boundary_temperature: Vec<f64>,
-    h: f64,
-) -> Result<ThermalSetup, SceneError> {
+/// The thermal properties of a material that a scene with [heat] uses.
+fn check_thermal_material(c: &Check, name: &str, m: &Material) -> Result<(), SceneError> {
     let key = |field: &str| format!("materials.{name}.{field}");
     for (field, p) in [
         ("heat_capacity", &m.heat_capacity),
@@ -668,6 +662,27 @@ fn thermal_setup(
         (Some(_), None) => return c.fail(key("liquidus"), "is required with a solidus"),
         (None, Some(_)) => return c.fail(key("solidus"), "is required with a liquidus"),
     }
+    Ok(())
+}
+
+fn thermal_setup(
+    c: &Check,
+    scene: &Scene,
+    heat: &Heat,
+    bodies: &[BodyRange],
+    boundary_temperature: Vec<f64>,
+    h: f64,
+) -> Result<ThermalSetup, SceneError> {
+    // the fluid bodies' materials, in order of first use
+    let mut names: Vec<&str> = Vec::new();
+    for body in &scene.fluids {
+        if !names.contains(&body.material.as_str()) {
+            names.push(&body.material);
+        }
+    }
+    for name in &names {
+        check_thermal_material(c, name, &scene.materials[*name])?;
+    }
     c.positive("heat.explicit_dt_factor", heat.explicit_dt_factor)?;
     c.positive("heat.tolerance", heat.tolerance)?;
     if heat.max_iterations == 0 || heat.check_every == 0 {
@@ -690,25 +705,43 @@ fn thermal_setup(
     }
     let lo = temps.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = temps.iter().copied().fold(0.0, f64::max);
-    let table = EnthalpyTable::new(m, lo, hi.max(lo + 1.0));
+    let tables: Vec<EnthalpyTable> = names
+        .iter()
+        .map(|n| EnthalpyTable::new(&scene.materials[*n], lo, hi.max(lo + 1.0)))
+        .collect();
     let mut enthalpy = Vec::new();
     let mut held = Vec::new();
+    let mut material = Vec::new();
     for (body, range) in scene.fluids.iter().zip(bodies) {
         let t = body.temperature.unwrap_or(DEFAULT_TEMPERATURE);
         let n = (range.end - range.start) as usize;
-        enthalpy.extend(std::iter::repeat_n(table.enthalpy(t), n));
+        let k = names
+            .iter()
+            .position(|m| *m == body.material)
+            .expect("listed");
+        enthalpy.extend(std::iter::repeat_n(tables[k].enthalpy(t), n));
         held.extend(std::iter::repeat_n(body.hold_temperature, n));
+        material.extend(std::iter::repeat_n(k as u32, n));
     }
-    let (cp_min, lambda_max) = table.extremes(m);
+    // the most restrictive material sets the explicit step
     let dt_limit = match heat.solver {
-        HeatSolver::Explicit => heat.explicit_dt_factor * m.density * cp_min * h * h / lambda_max,
+        HeatSolver::Explicit => names
+            .iter()
+            .zip(&tables)
+            .map(|(n, t)| {
+                let m = &scene.materials[*n];
+                let (cp_min, lambda_max) = t.extremes(m);
+                heat.explicit_dt_factor * m.density * cp_min * h * h / lambda_max
+            })
+            .fold(f64::INFINITY, f64::min),
         HeatSolver::Implicit => f64::INFINITY,
     };
     if dt_limit < scene.time.dt_min {
         return c.fail(
             "time.dt_min",
             format!(
-                "{} s is above the explicit heat solver's stable step {dt_limit:.3e} s                  (heat.explicit_dt_factor rho0 cp_min h^2 / lambda_max)",
+                "{} s is above the explicit heat solver's stable step {dt_limit:.3e} s \
+                 (heat.explicit_dt_factor rho0 cp_min h^2 / lambda_max)",
                 scene.time.dt_min
             ),
         );
@@ -816,7 +849,8 @@ fn thermal_setup(
         });
     }
     Ok(ThermalSetup {
-        table,
+        tables,
+        material,
         enthalpy,
         held,
         boundary_temperature,

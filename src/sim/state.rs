@@ -56,23 +56,29 @@ pub struct FluidState {
 pub struct ThermalState {
     /// Specific enthalpy h (J/kg, 0 at 293.15 K).
     pub enthalpy: Persistent,
-    /// (T in K, lambda in W/(m K), liquid fraction, 1 if held) from h, at the end of a step.
+    /// (T in K, lambda in W/(m K), liquid fraction, tag) from h, at the end of a step.
     pub state: Persistent,
-    /// 1 for a particle of a prescribed-temperature body.
-    pub held: Persistent,
+    /// Per particle: bit 0 set for a particle of a prescribed-temperature (held) body, the bits
+    /// above its material (an index into the enthalpy tables).
+    pub tag: Persistent,
+}
+
+/// The tag of a particle (ThermalState::tag).
+pub fn thermal_tag(material: u32, held: bool) -> u32 {
+    (material << 1) | held as u32
 }
 
 impl ThermalState {
-    pub fn new(ctx: &GpuContext, enthalpy: &[f32], held: &[u32]) -> ThermalState {
+    pub fn new(ctx: &GpuContext, enthalpy: &[f32], tag: &[u32]) -> ThermalState {
         let n = enthalpy.len() as u64;
         ThermalState {
             enthalpy: Persistent::new(ctx, "fluid.enthalpy", bytemuck::cast_slice(enthalpy), 4),
             state: Persistent::new(ctx, "fluid.thermal", &vec![0u8; (n * 16) as usize], 16),
-            held: Persistent::new(ctx, "fluid.held", bytemuck::cast_slice(held), 4),
+            tag: Persistent::new(ctx, "fluid.thermal_tag", bytemuck::cast_slice(tag), 4),
         }
     }
 
-    /// Bytes per particle: enthalpy, state and held with their sort copies.
+    /// Bytes per particle: enthalpy, state and tag with their sort copies.
     pub const BYTES_PER_PARTICLE: u64 = 2 * (4 + 16 + 4);
 }
 
@@ -107,7 +113,7 @@ impl FluidState {
     pub fn persistent(&self) -> Vec<&Persistent> {
         let mut all = vec![&self.pos, &self.vel, &self.ids, &self.kappa, &self.kappa_v];
         if let Some(t) = &self.thermal {
-            all.extend([&t.enthalpy, &t.state, &t.held]);
+            all.extend([&t.enthalpy, &t.state, &t.tag]);
         }
         all
     }

@@ -16,7 +16,7 @@ use super::grid::{CellGrid, GridPipelines, NeighbourLists};
 use super::params::{vec4, SimParams};
 use super::pressure::dfsph::{Dfsph, DfsphSettings, Solver, SolverControl};
 use super::solid::freeze::Freeze;
-use super::state::{FluidState, ThermalState};
+use super::state::{thermal_tag, FluidState, ThermalState};
 use super::stats::{GpuStats, StepReport};
 use super::thermal::enthalpy::{Enthalpy, ThermalStats};
 use super::viscosity::monaghan2005::Monaghan2005Viscosity;
@@ -110,8 +110,8 @@ pub struct Simulation<'a> {
     heat: Option<Enthalpy>,
     /// With heat and a melting range: frozen particles are held still.
     freeze: Option<Freeze>,
-    /// Per particle id: held at its temperature (heat only).
-    held: Vec<bool>,
+    /// Per particle id: its thermal tag (material, held; heat only).
+    tags: Vec<u32>,
     flow: bool,
     /// The explicit heat solver's stable step (s); infinite without heat.
     dt_heat: f64,
@@ -197,8 +197,7 @@ impl<'a> Simulation<'a> {
         let zeros = vec![0f32; n_fluid as usize];
         let thermal = setup.thermal.as_ref().map(|t| {
             let h: Vec<f32> = t.enthalpy.iter().map(|&h| h as f32).collect();
-            let held: Vec<u32> = t.held.iter().map(|&b| b as u32).collect();
-            ThermalState::new(ctx, &h, &held)
+            ThermalState::new(ctx, &h, &tags_of(t))
         });
         let fluid = FluidState::new(ctx, &pos, &vel, &ids, &zeros, &zeros, thermal);
         let grid_pipelines = GridPipelines::new(ctx);
@@ -252,7 +251,7 @@ impl<'a> Simulation<'a> {
         let melts = setup
             .thermal
             .as_ref()
-            .is_some_and(|t| t.table.rows.iter().any(|r| r[3] < 1.0));
+            .is_some_and(|t| t.tables.iter().any(|tb| tb.rows.iter().any(|r| r[3] < 1.0)));
         let freeze = (melts && scene.flow.enabled).then(|| Freeze::new(ctx, &params_buf, &fluid));
         let integrate_p = shaders::pipeline(ctx, "integrate_velocity", "main");
         let integrate_bg = buffers::bind(
@@ -301,11 +300,7 @@ impl<'a> Simulation<'a> {
             viscosity,
             heat,
             freeze,
-            held: setup
-                .thermal
-                .as_ref()
-                .map(|t| t.held.clone())
-                .unwrap_or_default(),
+            tags: setup.thermal.as_ref().map(tags_of).unwrap_or_default(),
             flow: scene.flow.enabled,
             dt_heat: setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit),
             integrate: (integrate_p, integrate_bg),
@@ -761,12 +756,12 @@ impl<'a> Simulation<'a> {
         q.write_buffer(&f.kappa_v.main, 0, bytemuck::cast_slice(&s.kappa_v));
         if let (Some(t), Some(heat)) = (&f.thermal, &self.heat) {
             q.write_buffer(&t.enthalpy.main, 0, bytemuck::cast_slice(&s.enthalpy));
-            let held: Vec<u32> = s
+            let tags: Vec<u32> = s
                 .ids
                 .iter()
-                .map(|&id| self.held.get(id as usize).copied().unwrap_or(false) as u32)
+                .map(|&id| self.tags.get(id as usize).copied().unwrap_or(0))
                 .collect();
-            q.write_buffer(&t.held.main, 0, bytemuck::cast_slice(&held));
+            q.write_buffer(&t.tag.main, 0, bytemuck::cast_slice(&tags));
             // the thermal state follows from the enthalpy
             let mut enc = self.ctx.device.create_command_encoder(&Default::default());
             heat.encode_temperature(&mut enc, &mut StageTimer::disabled(self.ctx));
@@ -777,6 +772,15 @@ impl<'a> Simulation<'a> {
         self.dt = dt;
         self.dt_prev = dt_prev;
     }
+}
+
+/// The thermal tag of every particle, in id order.
+fn tags_of(t: &crate::scene::ThermalSetup) -> Vec<u32> {
+    t.material
+        .iter()
+        .zip(&t.held)
+        .map(|(&m, &h)| thermal_tag(m, h))
+        .collect()
 }
 
 fn check_limits(

@@ -25,7 +25,7 @@ use bytemuck::{Pod, Zeroable};
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct ThermalCount {
-    pub rows: u32,
+    pub materials: u32,
     pub groups: u32,
     pub pad: [u32; 2],
 }
@@ -119,7 +119,7 @@ impl Enthalpy {
         boundary: &Akinci2012Boundary,
         setup: &Setup,
     ) -> Enthalpy {
-        let table = &setup.thermal.as_ref().expect("a scene with heat").table;
+        let tables = &setup.thermal.as_ref().expect("a scene with heat").tables;
         let settings = setup.scene.heat.as_ref().expect("a scene with heat");
         let mass = setup.mass;
         let t = fluid.thermal.as_ref().expect("a fluid with thermal state");
@@ -127,14 +127,23 @@ impl Enthalpy {
             .temperature
             .clone()
             .expect("boundary temperatures with heat");
-        let rows: Vec<[f32; 4]> = table.rows.iter().map(|r| r.map(|v| v as f32)).collect();
+        // one header row per material (first row, row count), then every material's rows
+        let mut rows: Vec<[f32; 4]> = Vec::new();
+        let mut first = tables.len();
+        for t in tables {
+            rows.push([first as f32, t.rows.len() as f32, 0.0, 0.0]);
+            first += t.rows.len();
+        }
+        for t in tables {
+            rows.extend(t.rows.iter().map(|r| r.map(|v| v as f32)));
+        }
         let table_buf = buffers::storage(ctx, "enthalpy.table", &rows);
         let wg = groups(fluid.n);
         let count = buffers::uniform(
             ctx,
             "enthalpy.count",
             &ThermalCount {
-                rows: rows.len() as u32,
+                materials: tables.len() as u32,
                 groups: wg,
                 pad: [0; 2],
             },
@@ -228,15 +237,6 @@ impl Enthalpy {
             });
             let coeff = buffers::storage_zeroed(ctx, "enthalpy.coeff", fluid.n as u64 * 8);
             let residual = buffers::storage_zeroed(ctx, "enthalpy.residual", 4);
-            let icount = buffers::uniform(
-                ctx,
-                "enthalpy.implicit_count",
-                &ThermalCount {
-                    rows: rows.len() as u32,
-                    groups: 0,
-                    pad: [0; 2],
-                },
-            );
             let setup = shaders::pipeline(ctx, "enthalpy_implicit", "setup");
             let setup_bg = buffers::bind(
                 ctx,
@@ -244,7 +244,6 @@ impl Enthalpy {
                 "enthalpy.implicit_setup",
                 &[
                     (0, params),
-                    (1, &icount),
                     (2, &table_buf),
                     (3, &fluid.pos.main),
                     (4, &fluid.rho),
@@ -287,7 +286,7 @@ impl Enthalpy {
                 tolerance: settings.tolerance,
                 max_iterations: settings.max_iterations,
                 check_every: settings.check_every,
-                _keep: vec![coeff, icount],
+                _keep: vec![coeff],
             }
         });
         let temperature = shaders::pipeline(ctx, "enthalpy_temperature", "temperature");
@@ -297,10 +296,9 @@ impl Enthalpy {
             "enthalpy.temperature",
             &[
                 (0, params),
-                (1, &count),
                 (2, &table_buf),
                 (3, &t.enthalpy.main),
-                (4, &t.held.main),
+                (4, &t.tag.main),
                 (5, &t.state.main),
                 (6, &partials),
             ],
