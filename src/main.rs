@@ -105,7 +105,8 @@ enum BenchSuite {
     /// Each validation case over a ladder of resolutions and solver tolerances: its error
     /// against the reference, and the cost. Writes accuracy.csv, accuracy_<case>.png, accuracy.md.
     Accuracy {
-        /// Cases by name (default: all): hydrostatic_2d, hydrostatic_3d, dam_break_2d.
+        /// Cases by name (default: all): hydrostatic_2d, hydrostatic_3d, dam_break_2d,
+        /// semi_infinite_conduction_2d, stefan_2d.
         cases: Vec<String>,
         #[command(flatten)]
         common: SuiteArgs,
@@ -121,7 +122,7 @@ enum BenchSuite {
     /// The registered stability sweeps (method x parameter x fixed dt): a stable/unstable map
     /// per method. Writes stability.csv and stability_<sweep>_<n>.png.
     Stability {
-        /// Sweeps by name (default: all): viscosity, pressure.
+        /// Sweeps by name (default: all): viscosity, heat, pressure.
         sweeps: Vec<String>,
         #[command(flatten)]
         common: SuiteArgs,
@@ -626,7 +627,7 @@ fn print_check(s: &scene::Setup) {
         s.boundary_positions.len() as u64,
         cells as u64,
         sc.neighbours.capacity,
-        s.thermal.is_some(),
+        smelt::sim::step::thermal_bytes_per_particle(s),
     );
     let v0 = s
         .fluid_velocities

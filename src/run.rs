@@ -370,7 +370,7 @@ fn write_run_json(
         s.boundary_particles as u64,
         cells as u64,
         setup.scene.neighbours.capacity,
-        setup.thermal.is_some(),
+        crate::sim::step::thermal_bytes_per_particle(setup),
     );
     let per_step: std::collections::BTreeMap<&String, f64> = s
         .stage_ms

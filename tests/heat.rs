@@ -41,6 +41,15 @@ fn two_blocks(dim: u32, wall: Option<f64>, material: &str) -> String {
     )
 }
 
+/// A scene's text without [heat] and its temperatures.
+fn without_heat(text: &str) -> String {
+    text.replace("[heat]\n", "")
+        .lines()
+        .filter(|l| !l.starts_with("temperature =") && !l.starts_with("hold_temperature"))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
 fn d3(p: &[f32]) -> DVec3 {
     DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
@@ -341,7 +350,7 @@ fn heat_outputs_and_temperature_pictures() {
             "heat-no",
             &format!(
                 "{}[render]\nfield = \"temperature\"\n",
-                two_blocks(2, None, "conductor").replace("[heat]\n", "")
+                without_heat(&two_blocks(2, None, "conductor"))
             ),
         ),
         &[],
@@ -358,7 +367,7 @@ fn heat_outputs_and_temperature_pictures() {
             &format!(
                 "{}[[probe]]\nname = \"front\"\ntype = \"crossing\"\nfield = \"liquid_fraction\"\n\
                  value = 0.5\nfrom = [0.0, 0.05]\nto = [0.2, 0.05]\n",
-                two_blocks(2, None, "conductor").replace("[heat]\n", "")
+                without_heat(&two_blocks(2, None, "conductor"))
             ),
         ),
         &[],
@@ -677,6 +686,29 @@ fn bad_thermal_input_names_file_and_key() {
             "required",
         ),
     ];
+    // a Goldak source travelling along y, and temperatures in a scene without heat
+    let goldak = "[[heat_source]]\ntype = \"goldak\"\npower = 500.0\nposition = [0.0, 0.01, 0.0]\n\
+        velocity = [0.0, 0.01, 0.0]\na_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002\n";
+    let three_d = two_blocks(3, None, "conductor");
+    for (k, (text, key, reason)) in [
+        (
+            format!("{three_d}{goldak}"),
+            "heat_source[0].velocity",
+            "travel along +x",
+        ),
+        (
+            two_blocks(2, None, "conductor").replace("[heat]\n", ""),
+            "fluid[0].temperature",
+            "need [heat]",
+        ),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let file = common::scene_file(&format!("heat-bad-extra{k}"), text);
+        let err = scene::load(&file, &[]).expect_err("an error").to_string();
+        assert!(err.contains(key) && err.contains(reason), "{err}");
+    }
     for (k, (material, key, reason)) in cases.iter().enumerate() {
         // both bodies of the two-block scene made of material m
         let text = format!("{base}{material}");

@@ -92,8 +92,8 @@ pub const CASES: &[Case] = &[
         error_name: "front position RMS (relative)",
         ladder: [2.0, 1.5, 1.0],
         quick_ladder: [3.0, 2.5, 2.0],
-        // T = 3
-        until: Some(0.68),
+        // T = t sqrt(2 g / a) = 3 with a = 0.5 m
+        until: Some(0.48),
         quick_until: 0.45,
         methods: DFSPH,
         tolerance_key: DENSITY_TOLERANCE,

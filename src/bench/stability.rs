@@ -13,9 +13,10 @@ use std::path::{Path, PathBuf};
 /// The criterion, as the CSV and the charts state it.
 pub const CRITERION: &str = "stable: the run reaches its end time without the solver's \
      instability diagnosis (NaN, density error diverging, temperature out of range), its largest \
-     speed stays under 3 sqrt(2 g H), H the domain's height (three times the free-fall speed \
-     from the top), and with heat its temperatures stay within their initial range widened by \
-     1 % of it (conduction alone obeys a maximum principle)";
+     speed over all steps stays under 3 sqrt(2 g H), H the domain's height (three times the \
+     free-fall speed from the top), and with heat its temperatures over all steps stay within \
+     the initial range of the scene (bodies and held walls) widened by 1 % of it (conduction \
+     alone obeys a maximum principle)";
 
 /// A sweep: every method over every parameter value and fixed time step.
 pub struct Sweep {
@@ -166,23 +167,23 @@ pub fn run_sweep(
                 );
                 let (stable, steps, reason) = match result {
                     Ok(s) => {
-                        let v_max = column(&dir, "v_max_m_s", Row::Last)?.unwrap_or(0.0);
-                        let t = |name, row| column(&dir, name, row);
+                        let v_max = extreme(&dir, "v_max_m_s", f64::max)?.unwrap_or(0.0);
+                        let v_ok = v_max < speed_limit;
                         let bounds = match (
-                            t("temperature_min_K", Row::First)?,
-                            t("temperature_max_K", Row::First)?,
-                            t("temperature_min_K", Row::Last)?,
-                            t("temperature_max_K", Row::Last)?,
+                            initial_range(&setup),
+                            extreme(&dir, "temperature_min_K", f64::min)?,
+                            extreme(&dir, "temperature_max_K", f64::max)?,
                         ) {
-                            (Some(lo0), Some(hi0), Some(lo), Some(hi)) => {
+                            (Some((lo0, hi0)), Some(lo), Some(hi)) => {
                                 let slack = 0.01 * (hi0 - lo0);
-                                (lo < lo0 - slack || hi > hi0 + slack).then(|| {
+                                let outside = !(lo >= lo0 - slack && hi <= hi0 + slack);
+                                outside.then(|| {
                                     format!("temperatures {lo:.4e}..{hi:.4e} K left {lo0:.4e}..{hi0:.4e} K")
                                 })
                             }
                             _ => None,
                         };
-                        if v_max >= speed_limit {
+                        if !v_ok {
                             (
                                 false,
                                 s.steps,
@@ -215,15 +216,9 @@ pub fn run_sweep(
     Ok(rows)
 }
 
-#[derive(Clone, Copy)]
-enum Row {
-    First,
-    Last,
-}
-
-/// A value of the run's stats.csv: column `name` in its first or last row; None where the run
-/// has no such column.
-fn column(dir: &Path, name: &str, row: Row) -> Result<Option<f64>, Error> {
+/// The largest (`pick` = max) or smallest value of column `name` over every row of the run's
+/// stats.csv; None where the run has no such column.
+fn extreme(dir: &Path, name: &str, pick: fn(f64, f64) -> f64) -> Result<Option<f64>, Error> {
     let path = dir.join("stats.csv");
     let text = std::fs::read_to_string(&path)
         .map_err(|e| super::accuracy::saved(&path, format!("cannot read: {e}")))?;
@@ -232,14 +227,36 @@ fn column(dir: &Path, name: &str, row: Row) -> Result<Option<f64>, Error> {
     let Some(col) = header.iter().position(|h| *h == name) else {
         return Ok(None);
     };
-    let line = match row {
-        Row::First => lines.next(),
-        Row::Last => lines.last(),
-    };
-    line.and_then(|l| l.split(',').nth(col))
-        .and_then(|v| v.parse().ok())
-        .map(Some)
-        .ok_or_else(|| super::accuracy::saved(&path, format!("no readable `{name}` value")))
+    let mut best: Option<f64> = None;
+    for line in lines {
+        let v: f64 = line
+            .split(',')
+            .nth(col)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| super::accuracy::saved(&path, format!("no readable `{name}` value")))?;
+        // a NaN makes the run unstable: keep it
+        best = Some(match best {
+            Some(b) if v.is_nan() || b.is_nan() => f64::NAN,
+            Some(b) => pick(b, v),
+            None => v,
+        });
+    }
+    Ok(best)
+}
+
+/// The range of the scene's initial temperatures (bodies and walls held at one), with heat.
+fn initial_range(setup: &scene::Setup) -> Option<(f64, f64)> {
+    let t = setup.thermal.as_ref()?;
+    let mut temps: Vec<f64> = setup
+        .scene
+        .fluids
+        .iter()
+        .map(|b| b.temperature.unwrap_or(scene::DEFAULT_TEMPERATURE))
+        .collect();
+    temps.extend(t.boundary_temperature.iter().filter(|x| x.is_finite()));
+    let lo = temps.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = temps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Some((lo, hi))
 }
 
 /// Writes stability.csv and stability_<sweep>_<method number>.png into `out`.

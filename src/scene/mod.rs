@@ -580,8 +580,27 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             }
         }
     }
-    if scene.heat.is_none() && !scene.heat_sources.is_empty() {
-        return c.fail("heat_source", "heat sources need [heat]");
+    if scene.heat.is_none() {
+        // thermal settings of a scene without heat would be silently ignored
+        if !scene.heat_sources.is_empty() {
+            return c.fail("heat_source", "heat sources need [heat]");
+        }
+        for (i, b) in scene.fluids.iter().enumerate() {
+            if b.temperature.is_some() || b.hold_temperature {
+                return c.fail(
+                    format!("fluid[{i}].temperature"),
+                    "temperatures need [heat]",
+                );
+            }
+        }
+        for (i, b) in scene.boundaries.iter().enumerate() {
+            if b.temperature.is_some() {
+                return c.fail(
+                    format!("boundary[{i}].temperature"),
+                    "temperatures need [heat]",
+                );
+            }
+        }
     }
     let thermal = match &scene.heat {
         Some(heat) => Some(thermal_setup(
@@ -832,6 +851,13 @@ fn thermal_setup(
                 ] {
                     c.positive(&key(f), *v)?;
                 }
+                let v = vel(velocity)?;
+                if v.y != 0.0 || v.z != 0.0 || v.x < 0.0 {
+                    return c.fail(
+                        key("velocity"),
+                        "the ellipsoid's front faces +x: travel along +x (or stand still)",
+                    );
+                }
                 if (f_front + f_rear - 2.0).abs() > 1e-6 || *f_front <= 0.0 || *f_rear <= 0.0 {
                     return c.fail(
                         key("f_front"),
@@ -841,7 +867,7 @@ fn thermal_setup(
                 SourceSetup {
                     kind: 1,
                     position: c.vector(&key("position"), position, dim)?,
-                    velocity: vel(velocity)?,
+                    velocity: v,
                     direction: DVec3::X,
                     params: [*power, *a_front, *a_rear, *b, *cz, *f_front, *f_rear],
                 }

@@ -37,18 +37,15 @@ pub struct MemoryEstimate {
 }
 
 impl MemoryEstimate {
+    /// `thermal`: the heat stage's bytes per fluid particle (thermal_bytes_per_particle).
     pub fn new(
         n_fluid: u64,
         n_boundary: u64,
         cells: u64,
         capacity: u32,
-        heat: bool,
+        thermal: u64,
     ) -> MemoryEstimate {
-        let thermal = if heat {
-            ThermalState::BYTES_PER_PARTICLE
-        } else {
-            0
-        };
+        let heat = thermal > 0;
         let per = FluidState::BYTES_PER_PARTICLE
             + thermal
             + NeighbourLists::bytes_per_particle(capacity)
@@ -66,6 +63,26 @@ impl MemoryEstimate {
             total_bytes: fluid + boundary + grid,
         }
     }
+}
+
+/// The heat stage's GPU bytes per fluid particle: 0 without heat; the thermal state, plus the
+/// implicit solver's iterates and coefficients, plus the sources' power buffer.
+pub fn thermal_bytes_per_particle(setup: &Setup) -> u64 {
+    let (Some(heat), Some(t)) = (&setup.scene.heat, &setup.thermal) else {
+        return 0;
+    };
+    let implicit = if heat.solver == crate::scene::HeatSolver::Implicit {
+        2 * 16 + 8
+    } else {
+        0
+    };
+    let losses = heat.convection > 0.0 || heat.emissivity > 0.0;
+    let sources = if !t.sources.is_empty() || losses {
+        8
+    } else {
+        0
+    };
+    ThermalState::BYTES_PER_PARTICLE + implicit + sources
 }
 
 /// Particle fields read back for output, in id order.
@@ -466,15 +483,6 @@ impl<'a> Simulation<'a> {
             wall_ms: 0.0,
             thermal,
         };
-        if let Some(t) = &report.thermal {
-            if !(t.t_min.is_finite() && t.t_max.is_finite()) || t.t_min <= 0.0 {
-                return Err(self.unstable(format!(
-                    "temperature out of range: min {:.4e} K, max {:.4e} K (the explicit heat \
-                     solver diverges above its stable step; lower heat.explicit_dt_factor)",
-                    t.t_min, t.t_max
-                )));
-            }
-        }
         if self.flow {
             self.diagnose(
                 &s,
@@ -484,6 +492,19 @@ impl<'a> Simulation<'a> {
             )?;
         } else {
             self.diagnose_static(&s, status)?;
+        }
+        if let Some(t) = &report.thermal {
+            if !(t.t_min.is_finite() && t.t_max.is_finite()) || t.t_min <= 0.0 {
+                let hint = if self.dt_heat.is_finite() {
+                    "the explicit heat solver diverges above its stable step; lower heat.explicit_dt_factor"
+                } else {
+                    "a heat source or loss too strong for the step, or a diverging implicit solve"
+                };
+                return Err(self.unstable(format!(
+                    "temperature out of range: min {:.4e} K, max {:.4e} K ({hint})",
+                    t.t_min, t.t_max
+                )));
+            }
         }
         if !self.flow {
             // nothing moves: no CFL bound
