@@ -83,13 +83,18 @@ pub struct ThermalStats {
 /// The implicit solver's passes and iterates (two ping-pong buffers).
 struct Implicit {
     setup: (wgpu::ComputePipeline, wgpu::BindGroup),
-    /// Jacobi from iterate 0 into 1, and from 1 into 0.
+    /// Jacobi from iterate 0 into 1 and from 1 into 0 ([parity]), recording the largest change
+    /// into residual 0 or 1 ([slot]).
     jacobi: wgpu::ComputePipeline,
-    jacobi_bg: [wgpu::BindGroup; 2],
+    jacobi_bg: [[wgpu::BindGroup; 2]; 2],
     /// Conduction with the temperatures of iterate 0 or 1.
     conduction_bg: [wgpu::BindGroup; 2],
     iterates: [wgpu::Buffer; 2],
-    residual: wgpu::Buffer,
+    /// The largest change of a chunk's second-to-last and last sweep (f32 bits).
+    residual: [wgpu::Buffer; 2],
+    /// Sweeps to record first in the next step: what this step needed, estimated from the
+    /// contraction between the last two sweeps.
+    first_chunk: std::cell::Cell<u32>,
     tolerance: f64,
     max_iterations: u32,
     check_every: u32,
@@ -236,7 +241,8 @@ impl Enthalpy {
                 buffers::storage_zeroed(ctx, &format!("enthalpy.iterate{k}"), fluid.n as u64 * 16)
             });
             let coeff = buffers::storage_zeroed(ctx, "enthalpy.coeff", fluid.n as u64 * 8);
-            let residual = buffers::storage_zeroed(ctx, "enthalpy.residual", 4);
+            let residual =
+                [0, 1].map(|k| buffers::storage_zeroed(ctx, &format!("enthalpy.residual{k}"), 4));
             let setup = shaders::pipeline(ctx, "enthalpy_implicit", "setup");
             let setup_bg = buffers::bind(
                 ctx,
@@ -258,22 +264,24 @@ impl Enthalpy {
             );
             let jacobi = shaders::pipeline(ctx, "enthalpy_implicit", "jacobi");
             let jacobi_bg = [(0, 1), (1, 0)].map(|(a, b)| {
-                buffers::bind(
-                    ctx,
-                    &jacobi,
-                    "enthalpy.jacobi",
-                    &[
-                        (0, params),
-                        (3, &fluid.pos.main),
-                        (4, &fluid.rho),
-                        (5, &lists.nbrs),
-                        (6, &lists.nbr_count),
-                        (10, &coeff),
-                        (11, &iterates[a]),
-                        (12, &iterates[b]),
-                        (13, &residual),
-                    ],
-                )
+                [0, 1].map(|slot| {
+                    buffers::bind(
+                        ctx,
+                        &jacobi,
+                        "enthalpy.jacobi",
+                        &[
+                            (0, params),
+                            (3, &fluid.pos.main),
+                            (4, &fluid.rho),
+                            (5, &lists.nbrs),
+                            (6, &lists.nbr_count),
+                            (10, &coeff),
+                            (11, &iterates[a]),
+                            (12, &iterates[b]),
+                            (13, &residual[slot]),
+                        ],
+                    )
+                })
             });
             let conduction_bg = [0, 1].map(|k| conduction_with(&iterates[k]));
             Implicit {
@@ -283,6 +291,7 @@ impl Enthalpy {
                 conduction_bg,
                 iterates,
                 residual,
+                first_chunk: std::cell::Cell::new(settings.check_every),
                 tolerance: settings.tolerance,
                 max_iterations: settings.max_iterations,
                 check_every: settings.check_every,
@@ -351,32 +360,64 @@ impl Enthalpy {
             pass.dispatch_workgroups(groups(self.n), 1, 1);
         }
         let mut done = 0u32;
+        let mut chunk = im.first_chunk.get();
         let mut residual;
         loop {
-            let chunk = im.check_every.min(im.max_iterations - done);
-            // all but the last iteration of the chunk in one pass; the residual is the last
-            // iteration's largest change
-            for part in [chunk - 1, 1] {
-                if part == 0 {
-                    continue;
-                }
-                if part == 1 {
-                    enc.clear_buffer(&im.residual, 0, None);
-                }
-                let mut pass = timer.pass(&mut enc, "enthalpy.jacobi");
+            let chunk_now = chunk.clamp(1, im.max_iterations - done);
+            // the sweeps in one timed pass, but the last two each record their largest change
+            // (residual 0 and 1) for the convergence check and the contraction estimate
+            let bulk = chunk_now.saturating_sub(2);
+            let mut pass_of = |enc: &mut wgpu::CommandEncoder, sweeps: u32, slot: usize| {
+                let mut pass = timer.pass(enc, "enthalpy.jacobi");
                 pass.set_pipeline(&im.jacobi);
-                for _ in 0..part {
-                    pass.set_bind_group(0, &im.jacobi_bg[(done % 2) as usize], &[]);
+                for _ in 0..sweeps {
+                    pass.set_bind_group(0, &im.jacobi_bg[(done % 2) as usize][slot], &[]);
                     pass.dispatch_workgroups(groups(self.n), 1, 1);
                     done += 1;
                 }
+            };
+            if bulk > 0 {
+                pass_of(&mut enc, bulk, 0);
             }
-            let bytes = readback.read(ctx, enc, &[(&im.residual, 4)])?;
-            residual = f32::from_bits(bytemuck::pod_read_unaligned::<u32>(&bytes[0][..4])) as f64;
+            enc.clear_buffer(&im.residual[0], 0, None);
+            if chunk_now >= 2 {
+                pass_of(&mut enc, 1, 0);
+            }
+            enc.clear_buffer(&im.residual[1], 0, None);
+            pass_of(&mut enc, 1, 1);
+            let bytes = readback.read(ctx, enc, &[(&im.residual[0], 4), (&im.residual[1], 4)])?;
+            let change = |k: usize| {
+                f32::from_bits(bytemuck::pod_read_unaligned::<u32>(&bytes[k][..4])) as f64
+            };
+            let (before, last) = (change(0), change(1));
+            residual = last;
             enc = ctx.device.create_command_encoder(&Default::default());
+            // Jacobi contracts about geometrically: the change falls by q per sweep
+            let q = if chunk_now >= 2 && before > 0.0 && last < before {
+                Some(last / before)
+            } else {
+                None
+            };
             if residual <= im.tolerance || done >= im.max_iterations {
+                // the sweep at which the change passed the tolerance, for the next step; if
+                // the second-to-last was already within it, fewer would have done
+                let needed = match q {
+                    Some(q) if residual > 0.0 => {
+                        done as f64 + (im.tolerance / residual).ln() / q.ln()
+                    }
+                    _ if before <= im.tolerance => (chunk_now / 2) as f64,
+                    _ => done as f64,
+                };
+                im.first_chunk
+                    .set((needed.ceil() as u32).clamp(2, im.check_every.max(2)));
                 break;
             }
+            // the sweeps still to go, as estimated, at most check_every
+            chunk = match q {
+                Some(q) => ((im.tolerance / residual).ln() / q.ln()).ceil().max(1.0) as u32,
+                None => im.check_every,
+            }
+            .min(im.check_every);
         }
         // after an odd count the last iterate is in buffer 1
         let last = (done % 2) as usize;
