@@ -1,4 +1,4 @@
-//! include params kernel neighbours thermal
+//! include params kernel neighbours thermal conduction
 // Heat conduction in specific enthalpy h, explicit (forward Euler), after Jeske et al. 2022
 // (TIG spot welding, doi 10.1007/s40571-022-00465-x) with the pairwise-conservative term of
 // Cleary & Monaghan 1999 (J. Comput. Phys. 148, doi 10.1006/jcph.1998.6118):
@@ -32,17 +32,13 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let kr = kernel_for(params.h, params.dim);
     let xi = pos[i].xyz;
-    let eta = 0.01 * params.h * params.h;
     let packed = nbr_count[i];
     var sum = 0.0;
     for (var k = 0u; k < nbr_fluid_count(packed); k++) {
         let j = nbrs[nbr_fluid_slot(i, k)];
-        let x = xi - pos[j].xyz;
-        let r2 = dot(x, x);
         let sj = thermal[j];
-        let pair = 4.0 * si.y * sj.y / (si.y + sj.y);
-        let f = dot(x, kernel_grad(kr, x, sqrt(r2))) / (r2 + eta);
-        sum += (params.mass / rho[j]) * pair * (si.x - sj.x) * f;
+        let w = conduction_weight(kr, xi - pos[j].xyz);
+        sum += (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * w * (sj.x - si.x);
     }
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];
@@ -51,10 +47,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             continue;
         }
         let p = bpos[b];
-        let x = xi - p.xyz;
-        let r2 = dot(x, x);
-        let f = dot(x, kernel_grad(kr, x, sqrt(r2))) / (r2 + eta);
-        sum += p.w * 2.0 * si.y * (si.x - tb) * f;
+        sum += p.w * 2.0 * si.y * conduction_weight(kr, xi - p.xyz) * (tb - si.x);
     }
     enthalpy[i] += params.dt * sum / rho[i];
 }

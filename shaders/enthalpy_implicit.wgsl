@@ -1,4 +1,4 @@
-//! include params kernel neighbours enthalpy thermal
+//! include params kernel neighbours enthalpy thermal conduction
 // Implicit heat conduction: backward Euler in temperature, matrix-free Jacobi iterations.
 // Linearised about the step's start: h^{n+1} - h^n = c_i (T^{n+1} - T^n), c_i = dh/dT there
 // (the slope of the enthalpy table's interval, latent heat included), conductivities at T^n:
@@ -27,12 +27,6 @@
 // the largest |T change| of the iteration (f32 bits; >= 0 compares as u32)
 @group(0) @binding(13) var<storage, read_write> residual: atomic<u32>;
 
-// -(x . grad W) / (r^2 + 0.01 h^2) >= 0 for a pair at x = x_i - x_j
-fn pair_weight(kr: Kernel, x: vec3<f32>) -> f32 {
-    let r2 = dot(x, x);
-    return -dot(x, kernel_grad(kr, x, sqrt(r2))) / (r2 + 0.01 * params.h * params.h);
-}
-
 @compute @workgroup_size(WG_SIZE)
 fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -54,7 +48,7 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var k = 0u; k < nbr_fluid_count(packed); k++) {
         let j = nbrs[nbr_fluid_slot(i, k)];
         let lj = src[j].y;
-        let a = (params.mass / rho[j]) * 4.0 * si.y * lj / (si.y + lj) * pair_weight(kr, xi - pos[j].xyz);
+        let a = (params.mass / rho[j]) * conduction_pair(si.y, lj) * conduction_weight(kr, xi - pos[j].xyz);
         a_sum += a;
     }
     var wall = 0.0;
@@ -65,7 +59,7 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
             continue;
         }
         let p = bpos[b];
-        let a = p.w * 2.0 * si.y * pair_weight(kr, xi - p.xyz);
+        let a = p.w * 2.0 * si.y * conduction_weight(kr, xi - p.xyz);
         a_sum += a;
         wall += a * tb;
     }
@@ -91,7 +85,7 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var k = 0u; k < nbr_fluid_count(packed); k++) {
         let j = nbrs[nbr_fluid_slot(i, k)];
         let sj = src[j];
-        let a = (params.mass / rho[j]) * 4.0 * si.y * sj.y / (si.y + sj.y) * pair_weight(kr, xi - pos[j].xyz);
+        let a = (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(kr, xi - pos[j].xyz);
         sum += a * sj.x;
     }
     let cf = coeff[i];

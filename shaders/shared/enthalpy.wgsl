@@ -4,12 +4,11 @@
 // stage that includes this declares `enthalpy_table: array<vec4<f32>>`.
 // Keep in step with ThermalCount in src/sim/thermal/enthalpy.rs.
 struct ThermalCount {
-    // materials (header rows of the table buffer)
-    materials: u32,
     // workgroups of enthalpy_temperature's `temperature` (partials to reduce)
     groups: u32,
     _pad0: u32,
     _pad1: u32,
+    _pad2: u32,
 };
 
 struct TableInterval {

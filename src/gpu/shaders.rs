@@ -5,6 +5,10 @@ use super::GpuContext;
 
 /// Shared definitions in shaders/shared/.
 const SHARED: &[(&str, &str)] = &[
+    (
+        "conduction",
+        include_str!("../../shaders/shared/conduction.wgsl"),
+    ),
     ("dfsph", include_str!("../../shaders/shared/dfsph.wgsl")),
     (
         "dfsph_divergence",

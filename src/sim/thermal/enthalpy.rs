@@ -25,9 +25,8 @@ use bytemuck::{Pod, Zeroable};
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct ThermalCount {
-    pub materials: u32,
     pub groups: u32,
-    pub pad: [u32; 2],
+    pub pad: [u32; 3],
 }
 
 /// shaders/enthalpy_sources.wgsl `HeatParams`.
@@ -148,9 +147,8 @@ impl Enthalpy {
             ctx,
             "enthalpy.count",
             &ThermalCount {
-                materials: tables.len() as u32,
                 groups: wg,
-                pad: [0; 2],
+                pad: [0; 3],
             },
         );
         let partials = buffers::storage_zeroed(ctx, "enthalpy.partials", wg as u64 * 32);
