@@ -4,8 +4,9 @@
 // Cleary & Monaghan 1999 (J. Comput. Phys. 148, doi 10.1006/jcph.1998.6118):
 // (div lambda grad T)_i = sum_j V_j 4 lambda_i lambda_j / (lambda_i + lambda_j) (T_i - T_j)
 //                         (x_ij . grad W_ij) / (|x_ij|^2 + 0.01 h^2),     V_j = m / rho_j
-// plus the same sum over the particles of fixed-temperature walls (V_b their Akinci volume,
-// lambda_b = lambda_i, so the pair factor is 2 lambda_i); insulated walls take no part.
+// plus the same sum over wall particles (V_b their Akinci volume): a held wall's with
+// lambda_b = lambda_i (pair factor 2 lambda_i), a conducting wall's with its own lambda_b
+// (enthalpy_wall.wgsl updates the wall with the opposite flux); insulated walls take no part.
 // h_i += dt / rho_i (div lambda grad T)_i; particles of a held body keep their h.
 // Keep in step with src/cpu/enthalpy.rs.
 @group(0) @binding(0) var<uniform> params: SimParams;
@@ -16,8 +17,8 @@
 // (T in K, lambda in W/(m K), liquid fraction, 1 if held), from the end of the last step
 @group(0) @binding(5) var<storage, read> thermal: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read> bpos: array<vec4<f32>>;
-// the wall temperature per boundary particle (K); <= 0: an insulated wall
-@group(0) @binding(7) var<storage, read> btemp: array<f32>;
+// per wall particle: (T in K, lambda, liquid fraction, tag) (shared/thermal.wgsl)
+@group(0) @binding(7) var<storage, read> bthermal: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read_write> enthalpy: array<f32>;
 
 @compute @workgroup_size(WG_SIZE)
@@ -42,12 +43,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];
-        let tb = btemp[b];
-        if (tb <= 0.0) {
+        let sb = bthermal[b];
+        if (sb.x <= 0.0) {
             continue;
         }
         let p = bpos[b];
-        sum += p.w * 2.0 * si.y * conduction_weight(kr, xi - p.xyz) * (tb - si.x);
+        sum += p.w * wall_pair(si.y, sb) * conduction_weight(kr, xi - p.xyz) * (sb.x - si.x);
     }
     enthalpy[i] += params.dt * sum / rho[i];
 }

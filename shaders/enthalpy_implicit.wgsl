@@ -4,12 +4,14 @@
 // (the slope of the enthalpy table's interval, latent heat included), conductivities at T^n:
 //   c_i (T_i - T_i^n) = dt/rho_i (sum_j a_ij (T_j - T_i) + sum_b a_ib (T_b - T_i)),
 //   a_ij = -V_j 4 l_i l_j / (l_i + l_j) (x_ij . grad W_ij) / (r^2 + 0.01 h^2) >= 0,
-// the same pair term as enthalpy_conduction.wgsl (walls: V_b, 2 l_i). Jacobi:
+// the same pair term as enthalpy_conduction.wgsl (walls: V_b, wall_pair). Jacobi:
 //   T_i <- (c_i T_i^n + dt/rho_i (sum_j a_ij T_j + sum_b a_ib T_b)) / (c_i + dt/rho_i (sum_j a_ij + sum_b a_ib)).
-// `setup` computes the constant part (numerator without the fluid sum) and the diagonal;
+// `setup` computes the constant part (c_i T_i^n and the held walls' terms) and the diagonal;
 // `jacobi` runs one iteration from `src` into `dst`, both (T, lambda, liquid fraction, held)
-// per particle, and records the largest change. enthalpy_conduction.wgsl then applies the
-// conservative flux with the final temperatures, so the energy balance holds at any residual.
+// per particle, with the conducting walls' temperatures of the same iteration from `bsrc`
+// (enthalpy_wall.wgsl iterates those), and records the largest change.
+// enthalpy_conduction.wgsl then applies the conservative flux with the final temperatures, so
+// the energy balance holds at any residual.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
@@ -18,8 +20,9 @@
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> enthalpy: array<f32>;
 @group(0) @binding(8) var<storage, read> bpos: array<vec4<f32>>;
-// the wall temperature per boundary particle (K); <= 0: an insulated wall
-@group(0) @binding(9) var<storage, read> btemp: array<f32>;
+// per wall particle: (T in K, lambda, liquid fraction, tag) at the step's start (setup) or of
+// the iteration (jacobi) (shared/thermal.wgsl)
+@group(0) @binding(9) var<storage, read> bsrc: array<vec4<f32>>;
 // per particle: (constant part of the numerator, diagonal)
 @group(0) @binding(10) var<storage, read_write> coeff: array<vec2<f32>>;
 @group(0) @binding(11) var<storage, read> src: array<vec4<f32>>;
@@ -39,8 +42,7 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
         coeff[i] = vec2<f32>(si.x, 1.0);
         return;
     }
-    let r = enthalpy_interval(enthalpy[i], tag_material(si.w));
-    let c = (r.b.y - r.a.y) / (r.b.x - r.a.x);
+    let c = enthalpy_slope(enthalpy[i], tag_material(si.w));
     let kr = kernel_for(params.h, params.dim);
     let xi = pos[i].xyz;
     let packed = nbr_count[i];
@@ -54,14 +56,16 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
     var wall = 0.0;
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];
-        let tb = btemp[b];
-        if (tb <= 0.0) {
+        let sb = bsrc[b];
+        if (sb.x <= 0.0) {
             continue;
         }
         let p = bpos[b];
-        let a = p.w * 2.0 * si.y * conduction_weight(kr, xi - p.xyz);
+        let a = p.w * wall_pair(si.y, sb) * conduction_weight(kr, xi - p.xyz);
         a_sum += a;
-        wall += a * tb;
+        if (!wall_conducts(sb.w)) {
+            wall += a * sb.x;
+        }
     }
     let s = params.dt / rho[i];
     coeff[i] = vec2<f32>(c * si.x + s * wall, c + s * a_sum);
@@ -87,6 +91,14 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
         let sj = src[j];
         let a = (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(kr, xi - pos[j].xyz);
         sum += a * sj.x;
+    }
+    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
+        let b = nbrs[nbr_boundary_slot(i, k)];
+        let sb = bsrc[b];
+        if (sb.x > 0.0 && wall_conducts(sb.w)) {
+            let p = bpos[b];
+            sum += p.w * wall_pair(si.y, sb) * conduction_weight(kr, xi - p.xyz) * sb.x;
+        }
     }
     let cf = coeff[i];
     let t = (cf.x + params.dt / rho[i] * sum) / cf.y;

@@ -1,8 +1,7 @@
 //! include params enthalpy thermal
 // Temperature, conductivity and liquid fraction from specific enthalpy, by the material's
-// enthalpy table (shared/enthalpy.wgsl): linear in h inside the interval (exact at the rows),
-// extended beyond the ends with the end interval's slope (lambda and f held). With the per-workgroup statistics of the
-// thermal state and their one-workgroup reduction. Keep in step with EnthalpyTable::state.
+// enthalpy table (shared/enthalpy.wgsl enthalpy_state). With the per-workgroup statistics of
+// the thermal state and their one-workgroup reduction.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<uniform> tc: ThermalCount;
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
@@ -14,13 +13,6 @@
 @group(0) @binding(6) var<storage, read_write> partials: array<vec4<f32>>;
 // the same for all particles
 @group(0) @binding(7) var<storage, read_write> totals: array<vec4<f32>, 2>;
-
-fn enthalpy_state(h: f32, m: u32) -> vec3<f32> {
-    let r = enthalpy_interval(h, m);
-    let f = (h - r.a.y) / (r.b.y - r.a.y);
-    let fc = clamp(f, 0.0, 1.0);
-    return vec3<f32>(r.a.x + (r.b.x - r.a.x) * f, mix(r.a.z, r.b.z, fc), mix(r.a.w, r.b.w, fc));
-}
 
 var<workgroup> t_min: array<f32, WG_SIZE>;
 var<workgroup> t_max: array<f32, WG_SIZE>;

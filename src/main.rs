@@ -679,18 +679,21 @@ fn print_check(s: &scene::Setup) {
         let last = rows.last().map_or(0.0, |r| r[0]);
         let total_rows: usize = t.tables.iter().map(|t| t.rows.len()).sum();
         let held = t.held.iter().filter(|h| **h).count();
-        let walls = t
+        let conducting = t.boundary_material.iter().filter(|m| m.is_some()).count();
+        let held_walls = t
             .boundary_temperature
             .iter()
             .filter(|x| x.is_finite())
-            .count();
+            .count()
+            - conducting;
         let solver = match sc.heat.as_ref().map(|h| h.solver) {
             Some(scene::HeatSolver::Implicit) => "implicit (Jacobi), no step limit".to_string(),
             _ => format!("explicit, stable dt <= {:.3e} s", t.dt_limit),
         };
         println!(
             "heat:               {solver}; {} material table(s), {total_rows} rows over {first:.1}..{last:.1} K; \
-             {held} held particles, {walls} boundary particles at a fixed temperature, {} heat source(s)",
+             {held} held particles, {held_walls} boundary particles at a fixed temperature, \
+             {conducting} in conducting walls, {} heat source(s)",
             t.tables.len(),
             t.sources.len()
         );

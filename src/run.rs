@@ -288,6 +288,34 @@ fn write_boundary(sim: &mut Simulation, frames_dir: &Path) -> Result<(), Error> 
     Ok(())
 }
 
+/// With conducting walls, each frame's wall particles (grid order) with their temperature (K;
+/// -1 on an insulated wall), specific enthalpy (J/kg; 0 unless the wall conducts) and liquid
+/// fraction, beside the fluid's frame.
+fn write_walls(sim: &mut Simulation, frames_dir: &Path, name: &str) -> Result<(), Error> {
+    let n = sim.boundary.n as u64;
+    let pos = sim.boundary.pos.clone();
+    let thermal = sim.boundary.thermal.as_ref().expect("walls with heat");
+    let (state, enthalpy) = (thermal.state.clone(), thermal.enthalpy.clone());
+    let p: Vec<[f32; 4]> = sim.read_buffer(&pos, n * 16)?;
+    let s: Vec<[f32; 4]> = sim.read_buffer(&state, n * 16)?;
+    let h: Vec<f32> = sim.read_buffer(&enthalpy, n * 4)?;
+    let points: Vec<[f32; 3]> = p.iter().map(|p| [p[0], p[1], p[2]]).collect();
+    let column = |k: usize| s.iter().map(|s| s[k]).collect::<Vec<f32>>();
+    let (t, f) = (column(0), column(2));
+    let volume: Vec<f32> = p.iter().map(|p| p[3]).collect();
+    vtk::write_points(
+        &frames_dir.join(name),
+        &points,
+        &[
+            ("volume", "Float32", 1, bytemuck::cast_slice(&volume)),
+            ("temperature", "Float32", 1, bytemuck::cast_slice(&t)),
+            ("enthalpy", "Float32", 1, bytemuck::cast_slice(&h)),
+            ("liquid_fraction", "Float32", 1, bytemuck::cast_slice(&f)),
+        ],
+    )?;
+    Ok(())
+}
+
 /// Where and how often frames are written, and their pictures.
 struct Frames {
     dir: PathBuf,
@@ -314,6 +342,16 @@ fn output_time(
         if let Some(live) = &mut frames.live {
             let png = frames.dir.join(name.replace(".vtp", ".png"));
             crate::render::write_png(&png, &live.render(sim.ctx(), frame.time)?)?;
+        }
+        if sim.boundary.conducting_enthalpy().is_some() {
+            write_walls(sim, &frames.dir, &name.replace("frame_", "walls_"))?;
+            let walls: Vec<(f64, String)> = o
+                .frames
+                .iter()
+                .chain(std::iter::once(&(frame.time, name.clone())))
+                .map(|(t, f)| (*t, f.replace("frame_", "walls_")))
+                .collect();
+            vtk::write_collection(&frames.dir.join(vtk::WALLS_COLLECTION), &walls)?;
         }
         o.frames.push((frame.time, name));
         vtk::write_collection(&frames.dir.join("frames.pvd"), &o.frames)?;
@@ -352,6 +390,7 @@ fn write_checkpoint(
         frames: o.frames.clone(),
         stage_ms: sim.timer.totals_ms.clone(),
         wall_s,
+        wall_particles: state.wall_enthalpy.len() as u32,
     };
     checkpoint::write(path, &header, &state)?;
     Ok(())

@@ -5,15 +5,18 @@ mod common;
 
 use glam::DVec3;
 use smelt::bench::metrics;
-use smelt::cpu::enthalpy::{conduction, implicit_temperatures, HeatParticles, Thermal};
+use smelt::cpu::enthalpy::{
+    conduction, implicit_temperatures, wall_conduction, walls_at, HeatParticles, Thermal, Wall,
+};
 use smelt::cpu::kernel::Kernel;
 use smelt::scene;
 use smelt::sim::Simulation;
 
 /// Two touching blocks at 293.15 K and 353.15 K in a tank with room above them (a free
-/// surface: lower density there), its walls at `wall` or insulated; no flow. A good conductor (alpha = 5e-4 m^2/s) so that heat moves within a few hundred steps;
-/// `material` names the blocks' material (`conductor` is defined here).
-fn two_blocks(dim: u32, wall: Option<f64>, material: &str) -> String {
+/// surface: lower density there), its walls as `wall` sets them (INSULATED, HELD_WALL or
+/// CONDUCTING_WALL); no flow. A good conductor (alpha = 5e-4 m^2/s) so that heat moves within a
+/// few hundred steps; `material` names the blocks' material (`conductor` is defined here).
+fn two_blocks(dim: u32, wall: &str, material: &str) -> String {
     let v = |x: f64, y: f64, z: f64| {
         if dim == 3 {
             format!("[{x}, {y}, {z}]")
@@ -21,12 +24,12 @@ fn two_blocks(dim: u32, wall: Option<f64>, material: &str) -> String {
             format!("[{x}, {y}]")
         }
     };
-    let wall = wall.map_or(String::new(), |t| format!("temperature = {t}\n"));
     format!(
         "dimension = {dim}\nparticle_radius = 0.01\nend_time = 1.0\n\
          [domain]\nmin = {}\nmax = {}\n\
          [flow]\nenabled = false\n[heat]\n[time]\ndt_max = 1.0\ndt_initial = 0.02\n\
          [materials.conductor]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 500.0\n\
+         [materials.wall]\ndensity = 3000.0\nheat_capacity = 500.0\nconductivity = 200.0\n\
          [[fluid]]\nmaterial = \"{material}\"\nshape = {{ type = \"box\", min = {}, max = {} }}\ntemperature = 293.15\n\
          [[fluid]]\nmaterial = \"{material}\"\nshape = {{ type = \"box\", min = {}, max = {} }}\ntemperature = 353.15\n\
          [[boundary]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n{wall}",
@@ -40,6 +43,11 @@ fn two_blocks(dim: u32, wall: Option<f64>, material: &str) -> String {
         v(0.2, 0.2, 0.08),
     )
 }
+
+/// Walls of two_blocks: insulated, held at 400 K, or two layers of their own material at 400 K.
+const INSULATED: &str = "";
+const HELD_WALL: &str = "temperature = 400.0\n";
+const CONDUCTING_WALL: &str = "temperature = 400.0\nmaterial = \"wall\"\nlayers = 2\n";
 
 /// A scene's text without [heat] and its temperatures.
 fn without_heat(text: &str) -> String {
@@ -55,8 +63,9 @@ fn d3(p: &[f32]) -> DVec3 {
 }
 
 /// One step: the GPU's change of enthalpy equals the CPU's, in 2D and 3D, with a wall at a
-/// third temperature (fluid-fluid and fluid-wall exchange): explicit to 1e-5 of the largest
-/// change; implicit (the CPU runs as many Jacobi sweeps in f64 as the GPU did) to 1e-4.
+/// third temperature, held or conducting (fluid-fluid, fluid-wall and wall-wall exchange):
+/// explicit to 1e-5 of the largest change; implicit (the CPU runs as many Jacobi sweeps in f64
+/// as the GPU did) to 1e-4. Fluid and conducting walls alike.
 #[test]
 fn gpu_conduction_matches_cpu_reference() {
     let Some(ctx) = common::gpu() else { return };
@@ -68,29 +77,53 @@ fn gpu_conduction_matches_cpu_reference() {
     ]
     .map(String::from)
     .to_vec();
-    for (dim, overrides, limit) in [
-        (2u32, vec![], 1e-5),
-        (3, vec![], 1e-5),
-        (2, implicit.clone(), 1e-4),
-        (3, implicit, 1e-4),
+    for (dim, overrides, limit, wall) in [
+        (2u32, vec![], 1e-5, HELD_WALL),
+        (3, vec![], 1e-5, HELD_WALL),
+        (2, implicit.clone(), 1e-4, HELD_WALL),
+        (3, implicit.clone(), 1e-4, HELD_WALL),
+        (2, vec![], 1e-5, CONDUCTING_WALL),
+        (3, vec![], 1e-5, CONDUCTING_WALL),
+        (2, implicit.clone(), 1e-4, CONDUCTING_WALL),
+        (3, implicit, 1e-4, CONDUCTING_WALL),
     ] {
+        let conducting = wall == CONDUCTING_WALL;
+        let case = format!(
+            "{dim}D {} wall{}",
+            if conducting { "conducting" } else { "held" },
+            if overrides.is_empty() {
+                ""
+            } else {
+                ", implicit"
+            }
+        );
         let file = common::scene_file(
             &format!("heat-ref{dim}"),
-            &two_blocks(dim, Some(400.0), "conductor"),
+            &two_blocks(dim, wall, "conductor"),
         );
         let setup = scene::load(&file, &overrides).unwrap();
-        let table = &setup.thermal.as_ref().unwrap().tables[0];
+        let th = setup.thermal.as_ref().unwrap();
+        let table = &th.tables[0];
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let before = sim.read_frame(false).unwrap();
         let n_b = sim.boundary.n as u64;
+        let (wall_state, wall_h) = {
+            let w = sim.boundary.thermal.as_ref().unwrap();
+            (w.state.clone(), w.enthalpy.clone())
+        };
+        let read_walls = |sim: &mut Simulation| {
+            let state: Vec<[f32; 4]> = sim.read_buffer(&wall_state, n_b * 16).unwrap();
+            let h: Vec<f32> = sim.read_buffer(&wall_h, n_b * 4).unwrap();
+            (state, h)
+        };
+        let before = sim.read_frame(false).unwrap();
         let bpos: Vec<[f32; 4]> = sim
             .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
             .unwrap();
-        let btemp_buf = sim.boundary.temperature.clone().unwrap();
-        let btemp: Vec<f32> = sim.read_buffer(&btemp_buf, n_b * 4).unwrap();
+        let (bstate, bh0) = read_walls(&mut sim);
         let report = sim.step().unwrap();
         let after = sim.read_frame(false).unwrap();
+        let (bstate1, bh1) = read_walls(&mut sim);
 
         let x: Vec<DVec3> = before.pos.iter().map(|p| d3(p)).collect();
         let rho: Vec<f64> = before.rho.iter().map(|&r| r as f64).collect();
@@ -108,11 +141,33 @@ fn gpu_conduction_matches_cpu_reference() {
             .collect();
         let bx: Vec<DVec3> = bpos.iter().map(|p| d3(p)).collect();
         let bvol: Vec<f64> = bpos.iter().map(|p| p[3] as f64).collect();
-        let bt: Vec<Option<f64>> = btemp
+        let walls: Vec<Wall> = bstate
             .iter()
-            .map(|&t| (t > 0.0).then_some(t as f64))
+            .zip(&bh0)
+            .map(|(s, &h)| {
+                if s[0] <= 0.0 {
+                    Wall::Insulated
+                } else if s[3] as u32 & 1 == 1 {
+                    let m = s[3] as usize >> 1;
+                    let [t, lambda, _] = th.tables[m].state(h as f64);
+                    Wall::Conducting {
+                        t,
+                        lambda,
+                        density: th.densities[m],
+                    }
+                } else {
+                    Wall::Held(s[0] as f64)
+                }
+            })
             .collect();
-        assert!(bt.iter().all(|t| *t == Some(400.0)));
+        let n_conducting = walls
+            .iter()
+            .filter(|w| matches!(w, Wall::Conducting { .. }))
+            .count();
+        assert_eq!(n_conducting > 0, conducting, "{case}");
+        if !conducting {
+            assert!(walls.iter().all(|w| *w == Wall::Held(400.0)));
+        }
         let kernel = Kernel::new(setup.h, dim);
         let mut particles = HeatParticles {
             x: &x,
@@ -121,47 +176,73 @@ fn gpu_conduction_matches_cpu_reference() {
             mass: setup.mass,
             bx: &bx,
             bvol: &bvol,
-            btemp: &bt,
+            walls: &walls,
         };
         let iterations = report.thermal.unwrap().iterations;
         let solved: Vec<Thermal>;
+        let solved_walls: Vec<Wall>;
         if !overrides.is_empty() {
-            assert!(
-                iterations > 1,
-                "{dim}D implicit: {iterations} Jacobi iterations"
-            );
+            assert!(iterations > 1, "{case}: {iterations} Jacobi iterations");
             let c: Vec<f64> = before
                 .enthalpy
                 .iter()
                 .map(|&h| table.slope(h as f64))
                 .collect();
-            let t = implicit_temperatures(&particles, &kernel, &c, report.dt, iterations);
+            let c_wall: Vec<f64> = bstate
+                .iter()
+                .zip(&bh0)
+                .map(|(s, &h)| th.tables[s[3] as usize >> 1].slope(h as f64))
+                .collect();
+            let (t, tb) =
+                implicit_temperatures(&particles, &kernel, &c, &c_wall, report.dt, iterations);
             solved = thermal
                 .iter()
                 .zip(t)
                 .map(|(s, t)| Thermal { t, ..*s })
                 .collect();
+            solved_walls = walls_at(&walls, &tb);
             particles.thermal = &solved;
+            particles.walls = &solved_walls;
         }
-        let rate = conduction(&particles, &kernel);
-        let expect: Vec<f64> = rate.iter().map(|r| r * report.dt).collect();
-        let largest = expect.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        // f32 enthalpy: its last bit, on top of the tolerance
+        let worst_of = |h0: &[f32], h1: &[f32], rate: &[f64]| {
+            let expect: Vec<f64> = rate.iter().map(|r| r * report.dt).collect();
+            let largest = expect.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+            let mut worst = 0.0f64;
+            for ((&a, &b), &e) in h0.iter().zip(h1).zip(&expect) {
+                let ulp = (a.abs() as f64).max(1.0) * f32::EPSILON as f64;
+                worst = worst.max(((b as f64 - a as f64 - e).abs() - ulp) / largest);
+            }
+            (worst, largest)
+        };
+        let (worst, largest) = worst_of(
+            &before.enthalpy,
+            &after.enthalpy,
+            &conduction(&particles, &kernel),
+        );
         assert!(
             largest > 100.0,
-            "{dim}D: the step changes h by {largest} J/kg only"
+            "{case}: the step changes h by {largest} J/kg only"
         );
-        let mut worst = 0.0f64;
-        for ((&h0, &h1), &e) in before.enthalpy.iter().zip(&after.enthalpy).zip(&expect) {
-            let got = h1 as f64 - h0 as f64;
-            // f32 enthalpy: its last bit, on top of the tolerance
-            let ulp = (h0.abs() as f64).max(1.0) * f32::EPSILON as f64;
-            worst = worst.max(((got - e).abs() - ulp) / largest);
-        }
-        eprintln!("{dim}D, {iterations} iterations: GPU vs CPU {worst:e} of the largest change");
+        eprintln!("{case}, {iterations} iterations: GPU vs CPU {worst:e} of the largest change");
         assert!(
             worst < limit,
-            "{dim}D ({overrides:?}): GPU vs CPU enthalpy change {worst:e} of the largest"
+            "{case} ({overrides:?}): GPU vs CPU enthalpy change {worst:e} of the largest"
         );
+        if conducting {
+            let (worst, largest) = worst_of(&bh0, &bh1, &wall_conduction(&particles, &kernel));
+            eprintln!("{case}: walls GPU vs CPU {worst:e} of the largest change {largest} J/kg");
+            assert!(
+                largest > 100.0,
+                "{case}: walls change by {largest} J/kg only"
+            );
+            assert!(worst < limit, "{case}: walls GPU vs CPU {worst:e}");
+            // the walls' temperature written back follows their table
+            for (s, &h) in bstate1.iter().zip(&bh1) {
+                let t = th.tables[s[3] as usize >> 1].state(h as f64)[0];
+                assert!((s[0] as f64 - t).abs() < 1e-3, "wall {} vs {t}", s[0]);
+            }
+        }
         // the temperature written back follows the table
         for i in 0..x.len() {
             let t = table.state(after.enthalpy[i] as f64)[0];
@@ -177,45 +258,96 @@ fn gpu_conduction_matches_cpu_reference() {
 /// Insulated walls, no source: the total enthalpy sum m h stays constant over 1000 steps to
 /// float round-off (the pairwise term is conservative), while heat flows; explicit, and
 /// implicit at a loose tolerance and ten times the step (the final update is the same
-/// conservative flux, whatever the residual).
+/// conservative flux, whatever the residual). The same with conducting walls (two layers, at
+/// 400 K) exchanging heat with the blocks, their heat sum rho_b V_b h_b included.
 #[test]
 fn insulated_body_conserves_enthalpy() {
     let Some(ctx) = common::gpu() else { return };
-    let file = common::scene_file("heat-energy", &two_blocks(2, None, "conductor"));
     let implicit = [
         "heat.solver=\"implicit\"",
         "heat.tolerance=0.5",
         "time.dt_initial=0.8",
-    ];
-    for overrides in [vec![], implicit.map(String::from).to_vec()] {
+    ]
+    .map(String::from)
+    .to_vec();
+    for (wall, overrides) in [
+        (INSULATED, vec![]),
+        (INSULATED, implicit.clone()),
+        (CONDUCTING_WALL, vec![]),
+        (CONDUCTING_WALL, implicit),
+    ] {
+        let file = common::scene_file("heat-energy", &two_blocks(2, wall, "conductor"));
         let setup = scene::load(&file, &overrides).unwrap();
+        let th = setup.thermal.as_ref().unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let total = |f: &smelt::sim::FrameData| {
-            f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass
+        let n_b = sim.boundary.n as u64;
+        let bpos: Vec<[f32; 4]> = sim
+            .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
+            .unwrap();
+        let walls = sim.boundary.thermal.as_ref().unwrap();
+        let (wall_state, wall_h) = (walls.state.clone(), walls.enthalpy.clone());
+        let state: Vec<[f32; 4]> = sim.read_buffer(&wall_state, n_b * 16).unwrap();
+        // per wall particle: rho_b V_b, 0 unless it conducts
+        let wall_mass: Vec<f64> = bpos
+            .iter()
+            .zip(&state)
+            .map(|(p, s)| {
+                let conducts = s[3] as u32 & 1 == 1;
+                let m = s[3] as usize >> 1;
+                if conducts {
+                    th.densities[m] * p[3] as f64
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let total = |sim: &mut Simulation| {
+            let f = sim.read_frame(false).unwrap();
+            let h: Vec<f32> = sim.read_buffer(&wall_h, n_b * 4).unwrap();
+            let fluid = f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass;
+            let walls = h
+                .iter()
+                .zip(&wall_mass)
+                .map(|(&h, m)| h as f64 * m)
+                .sum::<f64>();
+            (fluid + walls, walls, f)
         };
-        let start = sim.read_frame(false).unwrap();
-        let e0 = total(&start);
+        let (e0, w0, start) = total(&mut sim);
         for _ in 0..1000 {
             sim.step().unwrap();
         }
-        let end = sim.read_frame(false).unwrap();
-        let e1 = total(&end);
+        let (e1, w1, end) = total(&mut sim);
         let spread = |f: &smelt::sim::FrameData| {
             let t = &f.temperature;
             t.iter().copied().fold(f32::MIN, f32::max) - t.iter().copied().fold(f32::MAX, f32::min)
         };
-        assert!(
-            spread(&end) < 0.9 * spread(&start),
-            "{overrides:?}: heat did not flow: spread {} K -> {} K",
-            spread(&start),
-            spread(&end)
+        let case = format!(
+            "{} walls {overrides:?}",
+            if wall.is_empty() {
+                "insulated"
+            } else {
+                "conducting"
+            }
         );
+        if wall.is_empty() {
+            assert!(
+                spread(&end) < 0.9 * spread(&start),
+                "{case}: heat did not flow: spread {} K -> {} K",
+                spread(&start),
+                spread(&end)
+            );
+        } else {
+            // the warmer walls gave heat to the blocks
+            assert!(w1 < w0 - 0.01 * w0.abs(), "{case}: walls {w0} J -> {w1} J");
+        }
         let rel = (e1 - e0).abs() / e0.abs();
-        eprintln!("{overrides:?}: total enthalpy {e0} J -> {e1} J ({rel:e} relative)");
+        eprintln!(
+            "{case}: total enthalpy {e0} J -> {e1} J ({rel:e} relative), walls {w0} J -> {w1} J"
+        );
         assert!(
             rel < 1e-5,
-            "{overrides:?}: total enthalpy {e0} J -> {e1} J ({rel:e} relative)"
+            "{case}: total enthalpy {e0} J -> {e1} J ({rel:e} relative)"
         );
     }
 }
@@ -303,7 +435,7 @@ fn heat_outputs_and_temperature_pictures() {
     let Some(ctx) = common::gpu() else { return };
     let text = format!(
         "{}[output]\ninterval = 0.5\n[render]\nfield = \"temperature\"\nsize = [240, 160]\n",
-        two_blocks(2, Some(400.0), "conductor")
+        two_blocks(2, HELD_WALL, "conductor")
     );
     let file = common::scene_file("heat-run", &text);
     let setup = scene::load(&file, &[]).unwrap();
@@ -350,7 +482,7 @@ fn heat_outputs_and_temperature_pictures() {
             "heat-no",
             &format!(
                 "{}[render]\nfield = \"temperature\"\n",
-                without_heat(&two_blocks(2, None, "conductor"))
+                without_heat(&two_blocks(2, INSULATED, "conductor"))
             ),
         ),
         &[],
@@ -367,7 +499,7 @@ fn heat_outputs_and_temperature_pictures() {
             &format!(
                 "{}[[probe]]\nname = \"front\"\ntype = \"crossing\"\nfield = \"liquid_fraction\"\n\
                  value = 0.5\nfrom = [0.0, 0.05]\nto = [0.2, 0.05]\n",
-                without_heat(&two_blocks(2, None, "conductor"))
+                without_heat(&two_blocks(2, INSULATED, "conductor"))
             ),
         ),
         &[],
@@ -380,15 +512,16 @@ fn heat_outputs_and_temperature_pictures() {
     );
 }
 
-/// With flow and heat (the sort permutes the thermal arrays) and a held body, a run resumed
-/// from a checkpoint gives the same stats, bit for bit, as an uninterrupted one.
+/// With flow and heat (the sort permutes the thermal arrays), a held body and conducting walls
+/// (their enthalpy checkpointed), a run resumed from a checkpoint gives the same stats, bit for
+/// bit, as an uninterrupted one.
 #[test]
 fn heat_run_resumes_bitwise() {
     use smelt::run::{run, RunOptions};
     let Some(ctx) = common::gpu() else { return };
     let text = format!(
         "{}[output]\ninterval = 0.1\ncheckpoint_every = 10\n",
-        two_blocks(2, Some(400.0), "conductor")
+        two_blocks(2, CONDUCTING_WALL, "conductor")
             .replace("[flow]\nenabled = false\n", "")
             .replace("[time]\ndt_max = 1.0\n", "[time]\ndt_max = 0.005\n")
             .replace(
@@ -414,6 +547,11 @@ fn heat_run_resumes_bitwise() {
     };
     let full = common::temp_dir("heat-resume-full");
     run(&ctx, &setup, &opts(&full, Some(0.3), false)).unwrap();
+    // the walls' thermal frames beside the fluid's: 0, 0.1, 0.2, 0.3 s
+    let walls = std::fs::read_to_string(full.join("frames/walls.pvd")).unwrap();
+    assert_eq!(walls.matches("walls_0000").count(), 4, "{walls}");
+    let last = std::fs::read(full.join("frames/walls_00003.vtp")).unwrap();
+    assert!(String::from_utf8_lossy(&last).contains("Name=\"temperature\""));
     let a = rows(&full);
     let wall = a[0].iter().position(|c| c == "wall_ms").unwrap();
     let stop: f64 = a[35][1].parse().unwrap();
@@ -479,6 +617,78 @@ fn two_materials_in_contact_match_the_analytic_solution() {
             100.0 * worst
         );
         assert!(worst < 0.01, "{solver}: worst error {:.3} %", 100.0 * worst);
+    }
+}
+
+/// A body on a conducting wall of its own material: the fluid block (T_1 = 400 K, lambda 1,
+/// alpha 1e-6) rests on a wall of 40 particle layers (T_2 = 300 K, lambda 4, alpha 4e-6), both
+/// semi-infinite over the 100 s run; the same contact solution as above, along y, with the
+/// interface midway between the lowest fluid row (y = R) and the top wall layer (y = -1.2 R).
+/// Within 1 % of T_1 - T_2 in the middle columns, fluid and wall, both solvers (R = 1 mm).
+#[test]
+fn body_on_a_conducting_wall_matches_the_contact_solution() {
+    let Some(ctx) = common::gpu() else { return };
+    let r = 0.001;
+    let text = "dimension = 2\nparticle_radius = 0.001\nend_time = 100.0\n\
+        [domain]\nmin = [-0.01, -0.1]\nmax = [0.11, 0.06]\n[flow]\nenabled = false\n[heat]\n\
+        [time]\ndt_max = 0.5\n\
+        [materials.a]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+        [materials.b]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 4.0\n\
+        [[fluid]]\nmaterial = \"a\"\ntemperature = 400.0\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.05] }\n\
+        [[boundary]]\nmaterial = \"b\"\ntemperature = 300.0\nlayers = 40\n\
+        shape = { type = \"plane\", point = [0.05, 0.0], normal = [0.0, 1.0], size = [0.1] }\n";
+    let file = common::scene_file("heat-wall-contact", text);
+    let (t1, t2) = (400.0, 300.0);
+    let (e1, e2) = (1e3, 2e3);
+    let tc = (e1 * t1 + e2 * t2) / (e1 + e2);
+    let y0 = -0.1 * r;
+    let exact = |y: f64, tk: f64, alpha: f64, time: f64| {
+        tc + (tk - tc) * (1.0 - metrics::erfc((y - y0).abs() / (2.0 * (alpha * time).sqrt())))
+    };
+    for solver in ["explicit", "implicit"] {
+        let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let n_b = sim.boundary.n as u64;
+        let bpos: Vec<[f32; 4]> = sim
+            .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
+            .unwrap();
+        let state = sim.boundary.thermal.as_ref().unwrap().state.clone();
+        let mut time = 0.0;
+        while time < 100.0 - 1e-9 {
+            time = sim.step().unwrap().time;
+        }
+        let f = sim.read_frame(false).unwrap();
+        let walls: Vec<[f32; 4]> = sim.read_buffer(&state, n_b * 16).unwrap();
+        let middle = |x: f32| (0.04..0.06).contains(&(x as f64));
+        let mut worst = [0.0f64; 2];
+        for (p, &t) in f.pos.iter().zip(&f.temperature) {
+            if middle(p[0]) {
+                let e = exact(p[1] as f64, t1, 1e-6, time);
+                worst[0] = worst[0].max((t as f64 - e).abs() / (t1 - t2));
+            }
+        }
+        let mut wall_rows = 0;
+        for (p, s) in bpos.iter().zip(&walls) {
+            if middle(p[0]) {
+                let e = exact(p[1] as f64, t2, 4e-6, time);
+                worst[1] = worst[1].max((s[0] as f64 - e).abs() / (t1 - t2));
+                wall_rows += 1;
+            }
+        }
+        assert!(
+            wall_rows >= 40,
+            "{wall_rows} wall particles in the middle columns"
+        );
+        eprintln!(
+            "{solver}: worst error {:.3} % (fluid), {:.3} % (wall) of T_1 - T_2 (T_c = {tc:.2} K)",
+            100.0 * worst[0],
+            100.0 * worst[1]
+        );
+        assert!(
+            worst[0] < 0.01 && worst[1] < 0.01,
+            "{solver}: worst errors {worst:?}"
+        );
     }
 }
 
@@ -658,7 +868,7 @@ fn surface_losses_follow_the_perimeter() {
 /// Thermal input errors name the file, the key and the reason.
 #[test]
 fn bad_thermal_input_names_file_and_key() {
-    let base = two_blocks(2, None, "m");
+    let base = two_blocks(2, INSULATED, "m");
     let cases = [
         (
             "[materials.m]\ndensity = 1000.0\nheat_capacity = [[400.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0\n",
@@ -689,7 +899,7 @@ fn bad_thermal_input_names_file_and_key() {
     // a Goldak source travelling along y, and temperatures in a scene without heat
     let goldak = "[[heat_source]]\ntype = \"goldak\"\npower = 500.0\nposition = [0.0, 0.01, 0.0]\n\
         velocity = [0.0, 0.01, 0.0]\na_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002\n";
-    let three_d = two_blocks(3, None, "conductor");
+    let three_d = two_blocks(3, INSULATED, "conductor");
     for (k, (text, key, reason)) in [
         (
             format!("{three_d}{goldak}"),
@@ -697,9 +907,42 @@ fn bad_thermal_input_names_file_and_key() {
             "travel along +x",
         ),
         (
-            two_blocks(2, None, "conductor").replace("[heat]\n", ""),
+            two_blocks(2, INSULATED, "conductor").replace("[heat]\n", ""),
             "fluid[0].temperature",
             "need [heat]",
+        ),
+        // conducting walls: an unknown material, one without thermal properties, no heat,
+        // layers through an obstacle, no layers
+        (
+            two_blocks(2, "material = \"brass\"\n", "conductor"),
+            "boundary[0].material",
+            "no material named `brass`",
+        ),
+        (
+            format!(
+                "{}[materials.bare]\ndensity = 2000.0\n",
+                two_blocks(2, "material = \"bare\"\n", "conductor")
+            ),
+            "materials.bare.heat_capacity",
+            "required",
+        ),
+        (
+            without_heat(&two_blocks(2, "material = \"wall\"\n", "conductor")),
+            "boundary[0].material",
+            "needs [heat]",
+        ),
+        (
+            two_blocks(2, INSULATED, "conductor").replace(
+                "max = [0.2, 0.2] }",
+                "max = [0.2, 0.2], inside = false }\nlayers = 30",
+            ),
+            "boundary[0].layers",
+            "through the body",
+        ),
+        (
+            two_blocks(2, "layers = 0\n", "conductor"),
+            "boundary[0].layers",
+            "at least 1",
         ),
     ]
     .iter()
@@ -707,7 +950,10 @@ fn bad_thermal_input_names_file_and_key() {
     {
         let file = common::scene_file(&format!("heat-bad-extra{k}"), text);
         let err = scene::load(&file, &[]).expect_err("an error").to_string();
-        assert!(err.contains(key) && err.contains(reason), "{err}");
+        assert!(
+            err.contains(file.to_str().unwrap()) && err.contains(key) && err.contains(reason),
+            "case {k}: {err}"
+        );
     }
     for (k, (material, key, reason)) in cases.iter().enumerate() {
         // both bodies of the two-block scene made of material m

@@ -1,6 +1,7 @@
 // The enthalpy tables (src/scene/materials.rs EnthalpyTable), one per material: rows (T in K,
 // h in J/kg, lambda in W/(m K), liquid fraction) with h increasing. The buffer begins with one
-// header row per material, (index of its first row, its row count, 0, 0), then the rows. A
+// header row per material, (index of its first row, its row count, density in kg/m^3, 0), then
+// the rows. A
 // stage that includes this declares `enthalpy_table: array<vec4<f32>>`.
 // Keep in step with ThermalCount in src/sim/thermal/enthalpy.rs.
 struct ThermalCount {
@@ -31,4 +32,25 @@ fn enthalpy_interval(h: f32, m: u32) -> TableInterval {
         }
     }
     return TableInterval(enthalpy_table[lo], enthalpy_table[hi]);
+}
+
+// (T, lambda, liquid fraction) at specific enthalpy h of material m: linear in h inside the
+// interval (exact at the rows), extended beyond the ends with the end interval's slope (lambda
+// and f held). Keep in step with EnthalpyTable::state.
+fn enthalpy_state(h: f32, m: u32) -> vec3<f32> {
+    let r = enthalpy_interval(h, m);
+    let f = (h - r.a.y) / (r.b.y - r.a.y);
+    let fc = clamp(f, 0.0, 1.0);
+    return vec3<f32>(r.a.x + (r.b.x - r.a.x) * f, mix(r.a.z, r.b.z, fc), mix(r.a.w, r.b.w, fc));
+}
+
+// dh/dT of material m at h (J/(kg K)), latent heat included: the slope of h's table interval.
+fn enthalpy_slope(h: f32, m: u32) -> f32 {
+    let r = enthalpy_interval(h, m);
+    return (r.b.y - r.a.y) / (r.b.x - r.a.x);
+}
+
+// The density of material m (kg/m^3), from its header row.
+fn material_density(m: u32) -> f32 {
+    return enthalpy_table[m].z;
 }

@@ -82,6 +82,10 @@ pub const STAGES: &[(&str, &str)] = &[
         include_str!("../../shaders/enthalpy_temperature.wgsl"),
     ),
     (
+        "enthalpy_wall",
+        include_str!("../../shaders/enthalpy_wall.wgsl"),
+    ),
+    (
         "freeze_hold",
         include_str!("../../shaders/freeze_hold.wgsl"),
     ),

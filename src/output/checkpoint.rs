@@ -1,6 +1,8 @@
 //! Checkpoints: the persistent particle state and the run's counters, so that `--resume`
 //! continues exactly where the run stopped. Layout: b"SMELTCK1", u64 length of a JSON header,
-//! the header, then the raw arrays pos, vel (16 B each), ids, kappa, kappa_v (4 B each).
+//! the header, then the raw arrays pos, vel (16 B each), ids, kappa, kappa_v (4 B each), with
+//! heat the enthalpy (4 B each), then with conducting walls the walls' enthalpy (4 B per wall
+//! particle, in the walls' fixed order).
 
 use super::write_atomic;
 use crate::error::OutputError;
@@ -28,6 +30,9 @@ pub struct Header {
     /// Accumulated per-stage GPU milliseconds and wall seconds, for run.json.
     pub stage_ms: std::collections::BTreeMap<String, f64>,
     pub wall_s: f64,
+    /// Wall particles whose enthalpy follows the particle data (conducting walls).
+    #[serde(default)]
+    pub wall_particles: u32,
 }
 
 pub fn write(path: &Path, header: &Header, state: &StateArrays) -> Result<(), OutputError> {
@@ -42,6 +47,7 @@ pub fn write(path: &Path, header: &Header, state: &StateArrays) -> Result<(), Ou
     bytes.extend_from_slice(bytemuck::cast_slice(&state.kappa));
     bytes.extend_from_slice(bytemuck::cast_slice(&state.kappa_v));
     bytes.extend_from_slice(bytemuck::cast_slice(&state.enthalpy));
+    bytes.extend_from_slice(bytemuck::cast_slice(&state.wall_enthalpy));
     write_atomic(path, &bytes)
 }
 
@@ -60,7 +66,12 @@ pub fn read(path: &Path) -> Result<(Header, StateArrays), OutputError> {
         .and_then(|h| serde_json::from_slice(h).ok())
         .ok_or_else(|| bad("unreadable header"))?;
     let n = header.particles as usize;
-    let body = &bytes[16 + len..];
+    let walls = header.wall_particles as usize * 4;
+    let all = &bytes[16 + len..];
+    if all.len() < walls {
+        return Err(bad("truncated wall data"));
+    }
+    let (body, wall_enthalpy) = all.split_at(all.len() - walls);
     // 44 bytes per particle, 48 with heat (the enthalpy)
     if body.len() != n * 44 && body.len() != n * 48 {
         return Err(bad("truncated particle data"));
@@ -77,6 +88,7 @@ pub fn read(path: &Path) -> Result<(Header, StateArrays), OutputError> {
         kappa: bytemuck::pod_collect_to_vec(kappa),
         kappa_v: bytemuck::pod_collect_to_vec(kappa_v),
         enthalpy: bytemuck::pod_collect_to_vec(enthalpy),
+        wall_enthalpy: bytemuck::pod_collect_to_vec(wall_enthalpy),
     };
     Ok((header, state))
 }

@@ -8,6 +8,8 @@ use std::path::Path;
 
 /// The boundary particles of a run, written once beside the frames.
 pub const BOUNDARY_FILE: &str = "boundary.vtp";
+/// With conducting walls: the collection of the walls' thermal frames (walls_NNNNN.vtp).
+pub const WALLS_COLLECTION: &str = "walls.pvd";
 
 /// Writes one frame with the point fields id, velocity (m/s), density (kg/m^3), pressure (Pa).
 pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {

@@ -50,7 +50,8 @@ pub struct Setup {
 /// The heat stage's inputs, resolved from the scene.
 #[derive(Clone, Debug)]
 pub struct ThermalSetup {
-    /// The enthalpy table of each fluid material, in order of first use by the bodies.
+    /// The enthalpy table of each material, in order of first use by the fluid bodies, then
+    /// by the conducting walls.
     pub tables: Vec<EnthalpyTable>,
     /// Per fluid particle (id order): its material, an index into `tables`.
     pub material: Vec<u32>,
@@ -58,8 +59,18 @@ pub struct ThermalSetup {
     pub enthalpy: Vec<f64>,
     /// Per fluid particle: held at its initial temperature (prescribed-temperature body).
     pub held: Vec<bool>,
-    /// Per boundary particle: its wall's fixed temperature (K), NaN for an insulated wall.
+    /// Per boundary particle: its wall's fixed temperature (K), NaN for an insulated wall; a
+    /// conducting wall's initial temperature.
     pub boundary_temperature: Vec<f64>,
+    /// Per boundary particle: the index into `tables` of its wall's material if the wall
+    /// conducts, None for a held or insulated wall.
+    pub boundary_material: Vec<Option<u32>>,
+    /// Per boundary particle of a conducting wall: its initial specific enthalpy (J/kg); 0
+    /// for the others.
+    pub boundary_enthalpy: Vec<f64>,
+    /// The density of each table's material (kg/m^3): a conducting wall's particle holds the
+    /// heat rho V_b h in its Akinci volume V_b.
+    pub densities: Vec<f64>,
     /// The explicit solver's largest stable step (s).
     pub dt_limit: f64,
     /// The heat sources, resolved.
@@ -449,7 +460,8 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
     }
     let (_, material) = material.expect("at least one fluid");
     let mut boundary_positions = Vec::new();
-    let mut boundary_temperature = Vec::new();
+    // per boundary particle: the index of its body
+    let mut boundary_body = Vec::new();
     for (i, body) in scene.boundaries.iter_mut().enumerate() {
         let key = format!("boundary[{i}]");
         if body.name.is_empty() {
@@ -471,17 +483,34 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             );
         }
         boundary_bounds(&c, &key, &body.shape, dim)?;
-        let pts = sampling::sample_boundary(&body.shape, dim, spacing, offset);
+        if body.layers == 0 {
+            return c.fail(format!("{key}.layers"), "must be at least 1");
+        }
+        let depth = offset + (body.layers - 1) as f64 * spacing;
+        if let Some(room) = inward_room(&body.shape, dim) {
+            if depth >= room {
+                return c.fail(
+                    format!("{key}.layers"),
+                    format!(
+                        "{} layers reach {depth} m behind the surface, through the body \
+                         ({room} m to its middle)",
+                        body.layers
+                    ),
+                );
+            }
+        }
+        let pts: Vec<DVec3> = (0..body.layers)
+            .flat_map(|k| {
+                sampling::sample_boundary(&body.shape, dim, spacing, offset + k as f64 * spacing)
+            })
+            .collect();
         let (lo, hi) = pts
             .iter()
             .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(a, b), p| {
                 (a.min(*p), b.max(*p))
             });
         c.inside(&format!("{key}.shape"), lo, hi, dmin, dmax, dim)?;
-        boundary_temperature.extend(std::iter::repeat_n(
-            body.temperature.unwrap_or(f64::NAN),
-            pts.len(),
-        ));
+        boundary_body.extend(std::iter::repeat_n(i, pts.len()));
         boundary_positions.extend(pts);
     }
     let p = &scene.pressure;
@@ -600,17 +629,16 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
                     "temperatures need [heat]",
                 );
             }
+            if b.material.is_some() {
+                return c.fail(
+                    format!("boundary[{i}].material"),
+                    "a wall's material is for heat conduction: it needs [heat]",
+                );
+            }
         }
     }
     let thermal = match &scene.heat {
-        Some(heat) => Some(thermal_setup(
-            &c,
-            &scene,
-            heat,
-            &bodies,
-            boundary_temperature,
-            h,
-        )?),
+        Some(heat) => Some(thermal_setup(&c, &scene, heat, &bodies, &boundary_body, h)?),
         None => None,
     };
     let cells = |a: usize| (((dmax[a] - dmin[a]) / h).ceil() as u32).max(1);
@@ -689,14 +717,27 @@ fn thermal_setup(
     scene: &Scene,
     heat: &Heat,
     bodies: &[BodyRange],
-    boundary_temperature: Vec<f64>,
+    boundary_body: &[usize],
     h: f64,
 ) -> Result<ThermalSetup, SceneError> {
-    // the fluid bodies' materials, in order of first use
+    // the materials of the fluid bodies, then of the conducting walls, in order of first use
     let mut names: Vec<&str> = Vec::new();
     for body in &scene.fluids {
         if !names.contains(&body.material.as_str()) {
             names.push(&body.material);
+        }
+    }
+    for (i, body) in scene.boundaries.iter().enumerate() {
+        if let Some(m) = &body.material {
+            if !scene.materials.contains_key(m) {
+                return c.fail(
+                    format!("boundary[{i}].material"),
+                    format!("no material named `{m}`"),
+                );
+            }
+            if !names.contains(&m.as_str()) {
+                names.push(m);
+            }
         }
     }
     for name in &names {
@@ -716,11 +757,23 @@ fn thermal_setup(
         c.positive(&format!("fluid[{i}].temperature"), t)?;
         temps.push(t);
     }
+    // per wall: its temperature (NaN: insulated) and the table of its material if it conducts
+    let mut walls = Vec::new();
     for (i, body) in scene.boundaries.iter().enumerate() {
-        if let Some(t) = body.temperature {
+        let t = match (&body.material, body.temperature) {
+            (Some(_), t) => t.unwrap_or(DEFAULT_TEMPERATURE),
+            (None, Some(t)) => t,
+            (None, None) => f64::NAN,
+        };
+        if t.is_finite() || body.temperature.is_some() {
             c.positive(&format!("boundary[{i}].temperature"), t)?;
             temps.push(t);
         }
+        let table = body
+            .material
+            .as_ref()
+            .map(|m| names.iter().position(|n| n == m).expect("listed") as u32);
+        walls.push((t, table));
     }
     let lo = temps.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = temps.iter().copied().fold(0.0, f64::max);
@@ -742,6 +795,16 @@ fn thermal_setup(
         held.extend(std::iter::repeat_n(body.hold_temperature, n));
         material.extend(std::iter::repeat_n(k as u32, n));
     }
+    let boundary_temperature: Vec<f64> = boundary_body.iter().map(|&b| walls[b].0).collect();
+    let boundary_material: Vec<Option<u32>> = boundary_body.iter().map(|&b| walls[b].1).collect();
+    let boundary_enthalpy = boundary_body
+        .iter()
+        .map(|&b| match walls[b] {
+            (t, Some(k)) => tables[k as usize].enthalpy(t),
+            _ => 0.0,
+        })
+        .collect();
+    let densities = names.iter().map(|n| scene.materials[*n].density).collect();
     // the most restrictive material sets the explicit step
     let dt_limit = match heat.solver {
         HeatSolver::Explicit => names
@@ -880,9 +943,39 @@ fn thermal_setup(
         enthalpy,
         held,
         boundary_temperature,
+        boundary_material,
+        boundary_enthalpy,
+        densities,
         dt_limit,
         sources,
     })
+}
+
+/// How far a wall's layers may reach behind its surface before they meet or pass its middle
+/// (m): obstacles and containers grow their layers inward and outward; None where nothing
+/// bounds them.
+fn inward_room(shape: &BoundaryShape, dim: u32) -> Option<f64> {
+    match shape {
+        BoundaryShape::Box {
+            min,
+            max,
+            inside: false,
+            ..
+        } => (0..dim as usize)
+            .map(|a| 0.5 * (max[a] - min[a]))
+            .reduce(f64::min),
+        BoundaryShape::Sphere {
+            radius,
+            inside: false,
+            ..
+        }
+        | BoundaryShape::Cylinder {
+            radius,
+            inside: false,
+            ..
+        } => Some(*radius),
+        _ => None,
+    }
 }
 
 fn fluid_bounds(

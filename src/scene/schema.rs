@@ -297,11 +297,25 @@ pub struct BoundaryBody {
     /// in front of the wall has rest density there (within 1.5 % in 2D and 3D).
     #[serde(default)]
     pub offset: Option<f64>,
-    /// With [heat]: the wall's temperature (K), held fixed; the fluid exchanges heat with its
-    /// particles (harmonic mean of the fluid's conductivity with itself, i.e. the fluid's).
-    /// Default: none, an insulated wall.
+    /// Layers of boundary particles, each `spacing` further behind the surface than the last
+    /// (a thick wall: a substrate that stores and conducts heat). Default 1.
+    #[serde(default = "one")]
+    pub layers: u32,
+    /// With [heat] and no `material`: the wall's temperature (K), held fixed; the fluid
+    /// exchanges heat with its particles (pair conductivity: the fluid's). With `material`:
+    /// the wall's initial temperature, default 293.15 K. Default: none, an insulated wall.
     #[serde(default)]
     pub temperature: Option<f64>,
+    /// With [heat]: the wall conducts heat as this material (its density, heat capacity,
+    /// conductivity, latent heat), in itself and with the fluid (harmonic mean of the two
+    /// conductivities); each particle stores heat in its Akinci volume. The wall stays rigid
+    /// whatever its temperature. Default: none (held at `temperature`, or insulated).
+    #[serde(default)]
+    pub material: Option<String>,
+}
+
+fn one() -> u32 {
+    1
 }
 
 /// Wall surfaces, sampled with one layer of boundary particles.

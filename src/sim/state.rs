@@ -68,6 +68,12 @@ pub fn thermal_tag(material: u32, held: bool) -> u32 {
     (material << 1) | held as u32
 }
 
+/// The tag of a wall particle (shared/thermal.wgsl): bit 0 set for a conducting wall, its
+/// material (an index into the enthalpy tables) above; 0 for a held or insulated wall.
+pub fn wall_tag(material: Option<u32>) -> u32 {
+    material.map_or(0, |m| (m << 1) | 1)
+}
+
 impl ThermalState {
     pub fn new(ctx: &GpuContext, enthalpy: &[f32], tag: &[u32]) -> ThermalState {
         let n = enthalpy.len() as u64;

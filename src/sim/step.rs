@@ -4,26 +4,27 @@
 //! 2. density, DFSPH factor, divergence source            (dfsph.factor)
 //! 3. divergence-free solve; non-pressure forces; v* = v + dt (g + a)
 //! 4. constant-density solve
-//! 5. advect (symplectic Euler) with the statistics reduction; CFL time step for the next step
-//! 6. with heat: conduction in enthalpy, then temperature from enthalpy (thermal/enthalpy.rs)
+//! 5. with heat: conduction in enthalpy, then temperature from enthalpy (thermal/enthalpy.rs),
+//!    at the positions of the neighbour lists; the freezing surrogate (solid/freeze.rs)
+//! 6. advect (symplectic Euler) with the statistics reduction; CFL time step for the next step
 //!
 //! With `flow.enabled = false` steps 3 and 4 are left out and velocities stay zero.
 //! The host reads back a 16-byte control block per solver chunk and 40 bytes of statistics per
 //! step (72 with heat).
 
-use super::boundary::akinci2012::Akinci2012Boundary;
+use super::boundary::akinci2012::{Akinci2012Boundary, WallThermalInit};
 use super::grid::{CellGrid, GridPipelines, NeighbourLists};
 use super::params::{vec4, SimParams};
 use super::pressure::dfsph::{Dfsph, DfsphSettings, Solver, SolverControl};
 use super::solid::freeze::Freeze;
-use super::state::{thermal_tag, FluidState, ThermalState};
+use super::state::{thermal_tag, wall_tag, FluidState, ThermalState};
 use super::stats::{GpuStats, StepReport};
 use super::thermal::enthalpy::{Enthalpy, ThermalStats};
 use super::viscosity::monaghan2005::Monaghan2005Viscosity;
 use crate::error::{GpuError, SimError};
 use crate::gpu::buffers::{self, cast_vec, Readback};
 use crate::gpu::{groups, shaders, timing::StageTimer, GpuContext};
-use crate::scene::{Setup, ViscosityMethod};
+use crate::scene::{Setup, ThermalSetup, ViscosityMethod};
 use std::time::Instant;
 
 /// GPU memory the simulation allocates.
@@ -37,22 +38,22 @@ pub struct MemoryEstimate {
 }
 
 impl MemoryEstimate {
-    /// `thermal`: the heat stage's bytes per fluid particle (thermal_bytes_per_particle).
+    /// `thermal`: the heat stage's bytes per fluid and per boundary particle
+    /// (thermal_bytes_per_particle).
     pub fn new(
         n_fluid: u64,
         n_boundary: u64,
         cells: u64,
         capacity: u32,
-        thermal: u64,
+        (thermal, wall_thermal): (u64, u64),
     ) -> MemoryEstimate {
-        let heat = thermal > 0;
         let per = FluidState::BYTES_PER_PARTICLE
             + thermal
             + NeighbourLists::bytes_per_particle(capacity)
             + CellGrid::BYTES_PER_PARTICLE
             + 2;
         let fluid = per * n_fluid;
-        let boundary = (16 + if heat { 8 } else { 0 }) * n_boundary;
+        let boundary = (16 + wall_thermal) * n_boundary;
         let grid =
             2 * 4 * (cells + 1) + 4 * (cells + 1).div_ceil(super::grid::SCAN_BLOCK as u64) * 2;
         MemoryEstimate {
@@ -65,11 +66,13 @@ impl MemoryEstimate {
     }
 }
 
-/// The heat stage's GPU bytes per fluid particle: 0 without heat; the thermal state, plus the
-/// implicit solver's iterates and coefficients, plus the sources' power buffer.
-pub fn thermal_bytes_per_particle(setup: &Setup) -> u64 {
+/// The heat stage's GPU bytes per fluid particle and per boundary particle; 0 without heat.
+/// Fluid: the thermal state, plus the implicit solver's iterates and coefficients, plus the
+/// sources' power buffer. Boundary: the walls' state and enthalpy with their sort copies, plus
+/// with conducting walls and the implicit solver their iterates and coefficients.
+pub fn thermal_bytes_per_particle(setup: &Setup) -> (u64, u64) {
     let (Some(heat), Some(t)) = (&setup.scene.heat, &setup.thermal) else {
-        return 0;
+        return (0, 0);
     };
     let implicit = if heat.solver == crate::scene::HeatSolver::Implicit {
         2 * 16 + 8
@@ -82,7 +85,9 @@ pub fn thermal_bytes_per_particle(setup: &Setup) -> u64 {
     } else {
         0
     };
-    ThermalState::BYTES_PER_PARTICLE + implicit + sources
+    let conducting = t.boundary_material.iter().any(Option::is_some);
+    let walls = 2 * 16 + 2 * 4 + if conducting { implicit } else { 0 };
+    (ThermalState::BYTES_PER_PARTICLE + implicit + sources, walls)
 }
 
 /// Particle fields read back for output, in id order.
@@ -111,6 +116,8 @@ pub struct StateArrays {
     pub kappa_v: Vec<f32>,
     /// With heat (empty without): specific enthalpy (J/kg).
     pub enthalpy: Vec<f32>,
+    /// With conducting walls (empty without): the wall particles' specific enthalpy (J/kg).
+    pub wall_enthalpy: Vec<f32>,
 }
 
 pub struct Simulation<'a> {
@@ -223,20 +230,14 @@ impl<'a> Simulation<'a> {
             .iter()
             .map(|p| vec4(*p, 0.0))
             .collect();
-        // insulated walls carry -1
-        let btemp: Option<Vec<f32>> = setup.thermal.as_ref().map(|t| {
-            t.boundary_temperature
-                .iter()
-                .map(|&x| if x.is_finite() { x as f32 } else { -1.0 })
-                .collect()
-        });
+        let wall_thermal = setup.thermal.as_ref().map(wall_thermal_init);
         let boundary = Akinci2012Boundary::new(
             ctx,
             &grid_pipelines,
             &params_buf,
             cells,
             &bpos,
-            btemp.as_deref(),
+            wall_thermal.as_ref(),
         );
         let fluid_grid = CellGrid::new(
             ctx,
@@ -261,10 +262,17 @@ impl<'a> Simulation<'a> {
         let dfsph = Dfsph::new(ctx, &params_buf, &fluid, &lists, &boundary.pos, &settings);
         let viscosity = (scene.viscosity.method == ViscosityMethod::Monaghan2005)
             .then(|| Monaghan2005Viscosity::new(ctx, &params_buf, &fluid, &lists));
-        let heat = setup
-            .thermal
-            .is_some()
-            .then(|| Enthalpy::new(ctx, &params_buf, &fluid, &lists, &boundary, setup));
+        let heat = setup.thermal.is_some().then(|| {
+            Enthalpy::new(
+                ctx,
+                &params_buf,
+                &fluid,
+                &fluid_grid,
+                &lists,
+                &boundary,
+                setup,
+            )
+        });
         let melts = setup
             .thermal
             .as_ref()
@@ -423,6 +431,19 @@ impl<'a> Simulation<'a> {
         } else {
             (SolverControl::default(), SolverControl::default(), enc)
         };
+        // heat at the positions of this step's neighbour lists (the wall passes find the same
+        // pairs through the grid)
+        let mut heat_solve = (0, 0.0);
+        if let Some(heat) = &mut self.heat {
+            heat.set_time(self.ctx, self.time);
+        }
+        if let Some(heat) = &self.heat {
+            let (e, iterations, residual) =
+                heat.encode_step(self.ctx, enc, &mut self.timer, &mut self.readback)?;
+            enc = e;
+            heat_solve = (iterations, residual);
+            heat.encode_temperature(&mut enc, &mut self.timer);
+        }
         if let Some(f) = &self.freeze {
             f.encode(&mut enc, &mut self.timer);
         }
@@ -434,17 +455,6 @@ impl<'a> Simulation<'a> {
             pass.set_pipeline(&self.reduce.0);
             pass.set_bind_group(0, &self.reduce.1, &[]);
             pass.dispatch_workgroups(1, 1, 1);
-        }
-        let mut heat_solve = (0, 0.0);
-        if let Some(heat) = &mut self.heat {
-            heat.set_time(self.ctx, self.time);
-        }
-        if let Some(heat) = &self.heat {
-            let (e, iterations, residual) =
-                heat.encode_step(self.ctx, enc, &mut self.timer, &mut self.readback)?;
-            enc = e;
-            heat_solve = (iterations, residual);
-            heat.encode_temperature(&mut enc, &mut self.timer);
         }
         let mut parts = vec![(&self.stats, 32), (&self.lists.status, 8)];
         if let Some(heat) = &self.heat {
@@ -754,6 +764,10 @@ impl<'a> Simulation<'a> {
         if let Some(t) = &f.thermal {
             parts.push((&t.enthalpy.main, n * 4));
         }
+        let walls = self.boundary.conducting_enthalpy();
+        if let Some(w) = walls {
+            parts.push((w, self.boundary.n as u64 * 4));
+        }
         let enc = self.encoder();
         let b = self.readback.read(self.ctx, enc, &parts)?;
         Ok(StateArrays {
@@ -763,6 +777,7 @@ impl<'a> Simulation<'a> {
             kappa: cast_vec(&b[3]),
             kappa_v: cast_vec(&b[4]),
             enthalpy: b.get(5).map(|e| cast_vec(e)).unwrap_or_default(),
+            wall_enthalpy: b.get(6).map(|e| cast_vec(e)).unwrap_or_default(),
         })
     }
 
@@ -783,6 +798,9 @@ impl<'a> Simulation<'a> {
                 .map(|&id| self.tags.get(id as usize).copied().unwrap_or(0))
                 .collect();
             q.write_buffer(&t.tag.main, 0, bytemuck::cast_slice(&tags));
+            if let Some(w) = self.boundary.conducting_enthalpy() {
+                q.write_buffer(w, 0, bytemuck::cast_slice(&s.wall_enthalpy));
+            }
             // the thermal state follows from the enthalpy
             let mut enc = self.ctx.device.create_command_encoder(&Default::default());
             heat.encode_temperature(&mut enc, &mut StageTimer::disabled(self.ctx));
@@ -793,6 +811,32 @@ impl<'a> Simulation<'a> {
         self.dt = dt;
         self.dt_prev = dt_prev;
     }
+}
+
+/// The walls' initial thermal state: insulated walls carry T = -1, held ones their
+/// temperature, conducting ones (T, lambda, f) from their enthalpy.
+fn wall_thermal_init(t: &ThermalSetup) -> WallThermalInit {
+    let state = t
+        .boundary_temperature
+        .iter()
+        .zip(&t.boundary_material)
+        .zip(&t.boundary_enthalpy)
+        .map(|((&temp, &m), &h)| match m {
+            Some(m) => {
+                let [temp, lambda, f] = t.tables[m as usize].state(h);
+                [
+                    temp as f32,
+                    lambda as f32,
+                    f as f32,
+                    wall_tag(Some(m)) as f32,
+                ]
+            }
+            None if temp.is_finite() => [temp as f32, 0.0, 0.0, 0.0],
+            None => [-1.0, 0.0, 0.0, 0.0],
+        })
+        .collect();
+    let enthalpy = t.boundary_enthalpy.iter().map(|&h| h as f32).collect();
+    WallThermalInit { state, enthalpy }
 }
 
 /// The thermal tag of every particle, in id order.

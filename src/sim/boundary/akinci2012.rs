@@ -14,12 +14,29 @@ pub struct Akinci2012Boundary {
     pub n: u32,
     pub pos: wgpu::Buffer,
     pub cell_start: wgpu::Buffer,
-    /// With heat: the wall temperature per particle (K), <= 0 for an insulated wall.
-    pub temperature: Option<wgpu::Buffer>,
+    /// With heat: the walls' thermal state.
+    pub thermal: Option<WallThermal>,
+}
+
+/// The thermal state of the wall particles, in cell order (shaders/shared/thermal.wgsl).
+pub struct WallThermal {
+    /// (T in K, lambda in W/(m K), liquid fraction, tag) per particle; T <= 0: insulated.
+    pub state: wgpu::Buffer,
+    /// Specific enthalpy (J/kg) of a conducting wall's particle; 0 for the others.
+    pub enthalpy: wgpu::Buffer,
+    /// Particles of conducting walls (0: every wall is held or insulated).
+    pub conducting: u32,
+}
+
+/// The walls' initial thermal state, per particle in scene order: (T, lambda, liquid fraction,
+/// tag) and specific enthalpy.
+pub struct WallThermalInit {
+    pub state: Vec<[f32; 4]>,
+    pub enthalpy: Vec<f32>,
 }
 
 impl Akinci2012Boundary {
-    /// Sorts the boundary particles (and their wall temperatures, with heat) into the grid and
+    /// Sorts the boundary particles (and their thermal state, with heat) into the grid and
     /// computes their volumes (one submission).
     pub fn new(
         ctx: &GpuContext,
@@ -27,7 +44,7 @@ impl Akinci2012Boundary {
         params: &wgpu::Buffer,
         cells: u32,
         positions: &[[f32; 4]],
-        temperature: Option<&[f32]>,
+        thermal: Option<&WallThermalInit>,
     ) -> Akinci2012Boundary {
         let n = positions.len() as u32;
         let raw = Persistent {
@@ -37,10 +54,19 @@ impl Akinci2012Boundary {
             stride: 16,
         };
         let pos = buffers::storage_zeroed(ctx, "boundary.pos", n as u64 * 16);
-        let temperature = temperature
-            .map(|t| Persistent::new(ctx, "boundary.temperature", bytemuck::cast_slice(t), 4));
+        let thermal_fields = thermal.map(|t| {
+            [
+                Persistent::new(ctx, "boundary.thermal", bytemuck::cast_slice(&t.state), 16),
+                Persistent::new(
+                    ctx,
+                    "boundary.enthalpy",
+                    bytemuck::cast_slice(&t.enthalpy),
+                    4,
+                ),
+            ]
+        });
         let mut fields = vec![&raw];
-        fields.extend(temperature.as_ref());
+        fields.extend(thermal_fields.iter().flatten());
         let cells_grid = CellGrid::new(ctx, grid, params, cells, n, &raw.main, &fields);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         let mut timer = StageTimer::disabled(ctx);
@@ -68,7 +94,21 @@ impl Akinci2012Boundary {
             n,
             pos,
             cell_start: cells_grid.cell_start.clone(),
-            temperature: temperature.map(|t| t.main),
+            thermal: thermal
+                .zip(thermal_fields)
+                .map(|(t, [state, enthalpy])| WallThermal {
+                    state: state.main,
+                    enthalpy: enthalpy.main,
+                    conducting: t.state.iter().filter(|s| s[3] as u32 & 1 == 1).count() as u32,
+                }),
         }
+    }
+
+    /// The conducting walls' enthalpy buffer (wall order), None without conducting walls.
+    pub fn conducting_enthalpy(&self) -> Option<&wgpu::Buffer> {
+        self.thermal
+            .as_ref()
+            .filter(|w| w.conducting > 0)
+            .map(|w| &w.enthalpy)
     }
 }

@@ -1,23 +1,27 @@
 //! Heat conduction in specific enthalpy (Jeske et al. 2022, "Quantitative evaluation of SPH in
 //! TIG spot welding", Comput. Part. Mech., doi 10.1007/s40571-022-00465-x), with the
 //! pairwise-conservative Cleary & Monaghan 1999 Laplacian and the harmonic mean of the
-//! conductivities. Per step, after advection:
+//! conductivities. Walls are insulated, held at a temperature, or conduct with a material of
+//! their own (`enthalpy.wall_*`, the wall particles' enthalpy in their Akinci volume). Per
+//! step, after the pressure solve and before advection (the positions of the neighbour lists):
 //! - explicit (forward Euler, its step capped at the stable limit by the host):
-//!   `enthalpy.conduction` updates h from the temperatures at the end of the last step;
+//!   `enthalpy.conduction` (and `enthalpy.wall_conduction`) update h from the temperatures at
+//!   the end of the last step;
 //! - implicit (backward Euler): `enthalpy.implicit_setup`, then `enthalpy.jacobi` iterations
-//!   for the new temperatures (the host reads the largest change every `check_every`), then
-//!   `enthalpy.conduction` with those temperatures (conservative at any residual);
+//!   for the new temperatures of fluid and conducting walls (the host reads the largest change
+//!   every `check_every`), then the conduction passes with those temperatures (conservative at
+//!   any residual);
 //!
-//! then `enthalpy.temperature` takes T, lambda and the liquid fraction from the new h by the
-//! material's enthalpy table, with the thermal statistics.
+//! then `enthalpy.temperature` (and `enthalpy.wall_temperature`) take T, lambda and the liquid
+//! fraction from the new h by the material's enthalpy table, with the thermal statistics.
 //!
-//! Shaders: enthalpy_conduction.wgsl, enthalpy_implicit.wgsl, enthalpy_temperature.wgsl;
-//! CPU reference: src/cpu/enthalpy.rs.
+//! Shaders: enthalpy_conduction.wgsl, enthalpy_implicit.wgsl, enthalpy_temperature.wgsl,
+//! enthalpy_wall.wgsl; CPU reference: src/cpu/enthalpy.rs.
 
 use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
 use crate::scene::{HeatSolver, Setup};
 use crate::sim::boundary::akinci2012::Akinci2012Boundary;
-use crate::sim::grid::NeighbourLists;
+use crate::sim::grid::{CellGrid, NeighbourLists};
 use crate::sim::state::FluidState;
 use bytemuck::{Pod, Zeroable};
 
@@ -79,6 +83,22 @@ pub struct ThermalStats {
     pub residual: f64,
 }
 
+/// Conducting walls (enthalpy_wall.wgsl), built when a scene has one.
+struct Walls {
+    n: u32,
+    conduction: wgpu::ComputePipeline,
+    /// Conduction with the start-of-step temperatures (explicit), or with those of iterate 0
+    /// or 1 (implicit).
+    conduction_bg: wgpu::BindGroup,
+    final_bg: [wgpu::BindGroup; 2],
+    temperature: (wgpu::ComputePipeline, wgpu::BindGroup),
+    setup: (wgpu::ComputePipeline, wgpu::BindGroup),
+    jacobi: wgpu::ComputePipeline,
+    /// As Implicit::jacobi_bg: [parity][residual slot].
+    jacobi_bg: [[wgpu::BindGroup; 2]; 2],
+    _keep: Vec<wgpu::Buffer>,
+}
+
 /// The implicit solver's passes and iterates (two ping-pong buffers).
 struct Implicit {
     setup: (wgpu::ComputePipeline, wgpu::BindGroup),
@@ -89,6 +109,8 @@ struct Implicit {
     /// Conduction with the temperatures of iterate 0 or 1.
     conduction_bg: [wgpu::BindGroup; 2],
     iterates: [wgpu::Buffer; 2],
+    /// The walls' iterates, (T, lambda, liquid fraction, tag) per wall particle.
+    wall_iterates: [wgpu::Buffer; 2],
     /// The largest change of a chunk's second-to-last and last sweep (f32 bits).
     residual: [wgpu::Buffer; 2],
     /// Sweeps to record first in the next step: what this step needed, estimated from the
@@ -110,7 +132,10 @@ pub struct Enthalpy {
     pub totals: wgpu::Buffer,
     implicit: Option<Implicit>,
     sources: Option<Sources>,
+    walls: Option<Walls>,
     state: wgpu::Buffer,
+    wall_state: wgpu::Buffer,
+    n_boundary: u32,
     _keep: Vec<wgpu::Buffer>,
 }
 
@@ -119,23 +144,25 @@ impl Enthalpy {
         ctx: &GpuContext,
         params: &wgpu::Buffer,
         fluid: &FluidState,
+        grid: &CellGrid,
         lists: &NeighbourLists,
         boundary: &Akinci2012Boundary,
         setup: &Setup,
     ) -> Enthalpy {
-        let tables = &setup.thermal.as_ref().expect("a scene with heat").tables;
+        let th = setup.thermal.as_ref().expect("a scene with heat");
+        let tables = &th.tables;
         let settings = setup.scene.heat.as_ref().expect("a scene with heat");
         let mass = setup.mass;
         let t = fluid.thermal.as_ref().expect("a fluid with thermal state");
-        let btemp = boundary
-            .temperature
-            .clone()
-            .expect("boundary temperatures with heat");
-        // one header row per material (first row, row count), then every material's rows
+        let wall = boundary
+            .thermal
+            .as_ref()
+            .expect("wall thermal state with heat");
+        // one header row per material (first row, row count, density), then every material's rows
         let mut rows: Vec<[f32; 4]> = Vec::new();
         let mut first = tables.len();
-        for t in tables {
-            rows.push([first as f32, t.rows.len() as f32, 0.0, 0.0]);
+        for (t, rho) in tables.iter().zip(&th.densities) {
+            rows.push([first as f32, t.rows.len() as f32, *rho as f32, 0.0]);
             first += t.rows.len();
         }
         for t in tables {
@@ -154,8 +181,9 @@ impl Enthalpy {
         let partials = buffers::storage_zeroed(ctx, "enthalpy.partials", wg as u64 * 32);
         let totals = buffers::storage_zeroed(ctx, "enthalpy.totals", 32);
         let conduction = shaders::pipeline(ctx, "enthalpy_conduction", "main");
-        // conduction from the temperatures in `temps` (T in x, lambda in y, held in w)
-        let conduction_with = |temps: &wgpu::Buffer| {
+        // conduction from the temperatures in `temps` (T in x, lambda in y, held in w) and
+        // `btemps` (the walls')
+        let conduction_with = |temps: &wgpu::Buffer, btemps: &wgpu::Buffer| {
             buffers::bind(
                 ctx,
                 &conduction,
@@ -168,13 +196,13 @@ impl Enthalpy {
                     (4, &lists.nbr_count),
                     (5, temps),
                     (6, &boundary.pos),
-                    (7, &btemp),
+                    (7, btemps),
                     (8, &t.enthalpy.main),
                 ],
             )
         };
-        let conduction_bg = conduction_with(&t.state.main);
-        let th = setup.thermal.as_ref().expect("a scene with heat");
+        let conduction_bg = conduction_with(&t.state.main, &wall.state);
+        let n_boundary = boundary.n;
         let losses = settings.convection > 0.0 || settings.emissivity > 0.0;
         let sources = (!th.sources.is_empty() || losses).then(|| {
             let mut list: Vec<GpuHeatSource> = th
@@ -238,6 +266,18 @@ impl Enthalpy {
             let iterates = [0, 1].map(|k| {
                 buffers::storage_zeroed(ctx, &format!("enthalpy.iterate{k}"), fluid.n as u64 * 16)
             });
+            // without conducting walls the fluid's iterations read the fixed wall state
+            let wall_iterates = if wall.conducting > 0 {
+                [0, 1].map(|k| {
+                    buffers::storage_zeroed(
+                        ctx,
+                        &format!("enthalpy.wall_iterate{k}"),
+                        n_boundary as u64 * 16,
+                    )
+                })
+            } else {
+                [wall.state.clone(), wall.state.clone()]
+            };
             let coeff = buffers::storage_zeroed(ctx, "enthalpy.coeff", fluid.n as u64 * 8);
             let residual =
                 [0, 1].map(|k| buffers::storage_zeroed(ctx, &format!("enthalpy.residual{k}"), 4));
@@ -255,7 +295,7 @@ impl Enthalpy {
                     (6, &lists.nbr_count),
                     (7, &t.enthalpy.main),
                     (8, &boundary.pos),
-                    (9, &btemp),
+                    (9, &wall.state),
                     (10, &coeff),
                     (11, &iterates[0]),
                 ],
@@ -273,6 +313,8 @@ impl Enthalpy {
                             (4, &fluid.rho),
                             (5, &lists.nbrs),
                             (6, &lists.nbr_count),
+                            (8, &boundary.pos),
+                            (9, &wall_iterates[a]),
                             (10, &coeff),
                             (11, &iterates[a]),
                             (12, &iterates[b]),
@@ -281,13 +323,14 @@ impl Enthalpy {
                     )
                 })
             });
-            let conduction_bg = [0, 1].map(|k| conduction_with(&iterates[k]));
+            let conduction_bg = [0, 1].map(|k| conduction_with(&iterates[k], &wall_iterates[k]));
             Implicit {
                 setup: (setup, setup_bg),
                 jacobi,
                 jacobi_bg,
                 conduction_bg,
                 iterates,
+                wall_iterates,
                 residual,
                 first_chunk: std::cell::Cell::new(settings.check_every),
                 tolerance: settings.tolerance,
@@ -310,6 +353,88 @@ impl Enthalpy {
                 (6, &partials),
             ],
         );
+        let walls = (wall.conducting > 0).then(|| {
+            let bcoeff = buffers::storage_zeroed(ctx, "enthalpy.wall_coeff", n_boundary as u64 * 8);
+            let spare = buffers::storage_zeroed(ctx, "enthalpy.wall_residual (explicit)", 4);
+            // the bindings of every wall pass but the temperature pass, and (6) the fluid's and
+            // (9) the walls' temperatures
+            let common = [
+                (0, params),
+                (2, &table_buf),
+                (3, &fluid.pos.main),
+                (4, &fluid.rho),
+                (5, &grid.cell_start),
+                (7, &boundary.pos),
+                (8, &boundary.cell_start),
+            ];
+            let conduction = shaders::pipeline(ctx, "enthalpy_wall", "conduction");
+            let conduction_at = |temps: &wgpu::Buffer, btemps: &wgpu::Buffer| {
+                let mut e = common.to_vec();
+                e.extend([(6, temps), (9, btemps), (10, &wall.enthalpy)]);
+                buffers::bind(ctx, &conduction, "enthalpy.wall_conduction", &e)
+            };
+            let conduction_bg = conduction_at(&t.state.main, &wall.state);
+            let final_bg = [0, 1].map(|k| match &implicit {
+                Some(im) => conduction_at(&im.iterates[k], &im.wall_iterates[k]),
+                None => conduction_at(&t.state.main, &wall.state),
+            });
+            let temperature = shaders::pipeline(ctx, "enthalpy_wall", "temperature");
+            let temperature_bg = buffers::bind(
+                ctx,
+                &temperature,
+                "enthalpy.wall_temperature",
+                &[
+                    (0, params),
+                    (2, &table_buf),
+                    (10, &wall.enthalpy),
+                    (11, &wall.state),
+                ],
+            );
+            let setup_p = shaders::pipeline(ctx, "enthalpy_wall", "setup");
+            let mut e = common.to_vec();
+            e.extend([
+                (6, &t.state.main),
+                (9, &wall.state),
+                (10, &wall.enthalpy),
+                (12, &bcoeff),
+            ]);
+            let setup_bg = buffers::bind(ctx, &setup_p, "enthalpy.wall_setup", &e);
+            let jacobi = shaders::pipeline(ctx, "enthalpy_wall", "jacobi");
+            let jacobi_bg = [(0, 1), (1, 0)].map(|(a, b)| {
+                [0, 1].map(|slot| {
+                    let (temps, btemps, out, residual) = match &implicit {
+                        Some(im) => (
+                            &im.iterates[a],
+                            &im.wall_iterates[a],
+                            &im.wall_iterates[b],
+                            &im.residual[slot],
+                        ),
+                        // never dispatched: the explicit solver has no iterations
+                        None => (&t.state.main, &wall.state, &wall.state, &spare),
+                    };
+                    let mut e = common.to_vec();
+                    e.extend([
+                        (6, temps),
+                        (9, btemps),
+                        (11, out),
+                        (12, &bcoeff),
+                        (13, residual),
+                    ]);
+                    buffers::bind(ctx, &jacobi, "enthalpy.wall_jacobi", &e)
+                })
+            });
+            Walls {
+                n: n_boundary,
+                conduction,
+                conduction_bg,
+                final_bg,
+                temperature: (temperature, temperature_bg),
+                setup: (setup_p, setup_bg),
+                jacobi,
+                jacobi_bg,
+                _keep: vec![bcoeff, spare],
+            }
+        });
         let reduce = shaders::pipeline(ctx, "enthalpy_temperature", "reduce");
         let reduce_bg = buffers::bind(
             ctx,
@@ -326,8 +451,11 @@ impl Enthalpy {
             totals,
             implicit,
             sources,
+            walls,
             state: t.state.main.clone(),
-            _keep: vec![table_buf, count, partials, btemp],
+            wall_state: wall.state.clone(),
+            n_boundary,
+            _keep: vec![table_buf, count, partials],
         }
     }
 
@@ -347,15 +475,25 @@ impl Enthalpy {
             pass.dispatch_workgroups(groups(self.n), 1, 1);
         }
         let Some(im) = &self.implicit else {
-            self.encode_conduction(&mut enc, timer, &self.conduction.1);
+            let walls = self.walls.as_ref().map(|w| &w.conduction_bg);
+            self.encode_conduction(&mut enc, timer, &self.conduction.1, walls);
             return Ok((enc, 0, 0.0));
         };
         enc.copy_buffer_to_buffer(&self.state, 0, &im.iterates[0], 0, self.n as u64 * 16);
+        if self.walls.is_some() {
+            let bytes = self.n_boundary as u64 * 16;
+            enc.copy_buffer_to_buffer(&self.wall_state, 0, &im.wall_iterates[0], 0, bytes);
+        }
         {
             let mut pass = timer.pass(&mut enc, "enthalpy.implicit_setup");
             pass.set_pipeline(&im.setup.0);
             pass.set_bind_group(0, &im.setup.1, &[]);
             pass.dispatch_workgroups(groups(self.n), 1, 1);
+            if let Some(w) = &self.walls {
+                pass.set_pipeline(&w.setup.0);
+                pass.set_bind_group(0, &w.setup.1, &[]);
+                pass.dispatch_workgroups(groups(w.n), 1, 1);
+            }
         }
         let mut done = 0u32;
         let mut chunk = im.first_chunk.get();
@@ -367,10 +505,16 @@ impl Enthalpy {
             let bulk = chunk_now.saturating_sub(2);
             let mut pass_of = |enc: &mut wgpu::CommandEncoder, sweeps: u32, slot: usize| {
                 let mut pass = timer.pass(enc, "enthalpy.jacobi");
-                pass.set_pipeline(&im.jacobi);
                 for _ in 0..sweeps {
-                    pass.set_bind_group(0, &im.jacobi_bg[(done % 2) as usize][slot], &[]);
+                    let parity = (done % 2) as usize;
+                    pass.set_pipeline(&im.jacobi);
+                    pass.set_bind_group(0, &im.jacobi_bg[parity][slot], &[]);
                     pass.dispatch_workgroups(groups(self.n), 1, 1);
+                    if let Some(w) = &self.walls {
+                        pass.set_pipeline(&w.jacobi);
+                        pass.set_bind_group(0, &w.jacobi_bg[parity][slot], &[]);
+                        pass.dispatch_workgroups(groups(w.n), 1, 1);
+                    }
                     done += 1;
                 }
             };
@@ -419,21 +563,29 @@ impl Enthalpy {
         }
         // after an odd count the last iterate is in buffer 1
         let last = (done % 2) as usize;
-        self.encode_conduction(&mut enc, timer, &im.conduction_bg[last]);
+        let walls = self.walls.as_ref().map(|w| &w.final_bg[last]);
+        self.encode_conduction(&mut enc, timer, &im.conduction_bg[last], walls);
         Ok((enc, done, residual))
     }
 
-    /// h += dt / rho div(lambda grad T), with the temperatures bound in `bg`.
+    /// h += dt / rho div(lambda grad T), with the temperatures bound in `bg`, and the same for
+    /// the conducting walls (`walls`) with the opposite flux.
     fn encode_conduction(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         timer: &mut StageTimer,
         bg: &wgpu::BindGroup,
+        walls: Option<&wgpu::BindGroup>,
     ) {
         let mut pass = timer.pass(encoder, "enthalpy.conduction");
         pass.set_pipeline(&self.conduction.0);
         pass.set_bind_group(0, bg, &[]);
         pass.dispatch_workgroups(groups(self.n), 1, 1);
+        if let (Some(w), Some(bg)) = (&self.walls, walls) {
+            pass.set_pipeline(&w.conduction);
+            pass.set_bind_group(0, bg, &[]);
+            pass.dispatch_workgroups(groups(w.n), 1, 1);
+        }
     }
 
     /// T, lambda, liquid fraction from h, and the reduced statistics in `totals`.
@@ -445,6 +597,11 @@ impl Enthalpy {
         pass.set_pipeline(&self.reduce.0);
         pass.set_bind_group(0, &self.reduce.1, &[]);
         pass.dispatch_workgroups(1, 1, 1);
+        if let Some(w) = &self.walls {
+            pass.set_pipeline(&w.temperature.0);
+            pass.set_bind_group(0, &w.temperature.1, &[]);
+            pass.dispatch_workgroups(groups(w.n), 1, 1);
+        }
     }
 
     /// Sets the sources' time for the coming step (s): they move.

@@ -1,0 +1,148 @@
+//! include params kernel grid enthalpy thermal conduction
+// Conducting walls: boundary particles with a material of their own store heat in their Akinci
+// volume V_b (mass rho_b V_b, rho_b the material's density) and conduct it with the
+// Cleary-Monaghan pair term (shared/conduction.wgsl), with the fluid and among themselves:
+//   rho_b dh_b/dt = sum_j V_j K_bj w_bj (T_j - T_b) + sum_c V_c K_bc w_bc (T_c - T_b)
+// over fluid particles j (V_j = m / rho_j) and wall particles c (held walls: K = 2 lambda_b;
+// insulated ones take no part). The fluid side (enthalpy_conduction.wgsl) takes the same pair
+// with the opposite sign, so the wall-fluid exchange conserves sum m h + sum rho_b V_b h_b.
+// A wall particle finds its neighbours through the 3^d cells of the fluid grid (sorted this
+// step, before advection: the pairs of the fluid's neighbour lists) and of the static boundary
+// grid. Entry points:
+// - `conduction`: h_b += dt / rho_b (...) with the temperatures in `temps` and `btemps`;
+// - `temperature`: (T, lambda, f) from h_b by the material's table into `bout`;
+// - `setup`, `jacobi`: the implicit solve's wall unknowns, as enthalpy_implicit.wgsl does the
+//   fluid's: one Jacobi iteration reads `temps` and `btemps` of the last and writes `bout`.
+// Keep in step with src/cpu/enthalpy.rs (wall_conduction, implicit_temperatures).
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rho: array<f32>;
+@group(0) @binding(5) var<storage, read> cell_start: array<u32>;
+// per fluid particle: (T, lambda, liquid fraction, tag)
+@group(0) @binding(6) var<storage, read> temps: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read> bpos: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read> bcell_start: array<u32>;
+// per wall particle: (T, lambda, liquid fraction, tag) (shared/thermal.wgsl)
+@group(0) @binding(9) var<storage, read> btemps: array<vec4<f32>>;
+@group(0) @binding(10) var<storage, read_write> benthalpy: array<f32>;
+@group(0) @binding(11) var<storage, read_write> bout: array<vec4<f32>>;
+// per wall particle: (constant part of the numerator, diagonal)
+@group(0) @binding(12) var<storage, read_write> bcoeff: array<vec2<f32>>;
+// the largest |T change| of the iteration (f32 bits), shared with the fluid's
+@group(0) @binding(13) var<storage, read_write> residual: atomic<u32>;
+
+struct WallSums {
+    // sum a over the pairs (the diagonal without c_b)
+    a: f32,
+    // sum a T over the fluid and conducting walls, and over held walls
+    at_free: f32,
+    at_held: f32,
+    // sum a (T - T_b)
+    flux: f32,
+};
+
+// The pair sums of wall particle b (state sb), a = V K w >= 0.
+fn wall_sums(b: u32, sb: vec4<f32>) -> WallSums {
+    let kr = kernel_for(params.h, params.dim);
+    let xb = bpos[b].xyz;
+    let h2 = params.h * params.h;
+    let c = cell_coord(xb);
+    let span = row_span(c);
+    let zr = rows_z(c);
+    let yr = rows_y(c);
+    var s = WallSums(0.0, 0.0, 0.0, 0.0);
+    for (var z = zr.x; z <= zr.y; z++) {
+        for (var y = yr.x; y <= yr.y; y++) {
+            let first = cell_index(vec3<i32>(span.x, y, z));
+            let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
+            for (var j = cell_start[first]; j < cell_start[last]; j++) {
+                let d = xb - pos[j].xyz;
+                if (dot(d, d) < h2) {
+                    let sj = temps[j];
+                    let a = (params.mass / rho[j]) * conduction_pair(sb.y, sj.y) * conduction_weight(kr, d);
+                    s.a += a;
+                    s.at_free += a * sj.x;
+                    s.flux += a * (sj.x - sb.x);
+                }
+            }
+            for (var k = bcell_start[first]; k < bcell_start[last]; k++) {
+                let d = xb - bpos[k].xyz;
+                let sk = btemps[k];
+                if (k == b || dot(d, d) >= h2 || sk.x <= 0.0) {
+                    continue;
+                }
+                let a = bpos[k].w * wall_pair(sb.y, sk) * conduction_weight(kr, d);
+                s.a += a;
+                if (wall_conducts(sk.w)) {
+                    s.at_free += a * sk.x;
+                } else {
+                    s.at_held += a * sk.x;
+                }
+                s.flux += a * (sk.x - sb.x);
+            }
+        }
+    }
+    return s;
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn conduction(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let b = gid.x;
+    if (b >= params.n_boundary) {
+        return;
+    }
+    let sb = btemps[b];
+    if (!wall_conducts(sb.w)) {
+        return;
+    }
+    let s = wall_sums(b, sb);
+    benthalpy[b] += params.dt * s.flux / material_density(tag_material(sb.w));
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let b = gid.x;
+    if (b >= params.n_boundary) {
+        return;
+    }
+    let sb = bout[b];
+    if (wall_conducts(sb.w)) {
+        bout[b] = vec4<f32>(enthalpy_state(benthalpy[b], tag_material(sb.w)), sb.w);
+    }
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let b = gid.x;
+    if (b >= params.n_boundary) {
+        return;
+    }
+    let sb = btemps[b];
+    if (!wall_conducts(sb.w)) {
+        return;
+    }
+    let m = tag_material(sb.w);
+    let c = enthalpy_slope(benthalpy[b], m);
+    let s = wall_sums(b, sb);
+    let q = params.dt / material_density(m);
+    bcoeff[b] = vec2<f32>(c * sb.x + q * s.at_held, c + q * s.a);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let b = gid.x;
+    if (b >= params.n_boundary) {
+        return;
+    }
+    let sb = btemps[b];
+    if (!wall_conducts(sb.w)) {
+        bout[b] = sb;
+        return;
+    }
+    let s = wall_sums(b, sb);
+    let cf = bcoeff[b];
+    let t = (cf.x + params.dt / material_density(tag_material(sb.w)) * s.at_free) / cf.y;
+    bout[b] = vec4<f32>(t, sb.y, sb.z, sb.w);
+    atomicMax(&residual, bitcast<u32>(abs(t - sb.x)));
+}
