@@ -1,8 +1,13 @@
-//! include params kernel neighbours
+//! include params kernel neighbours enthalpy
 // Explicit SPH viscosity (Monaghan 2005, "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68,
 // doi 10.1088/0034-4885/68/8/R01; the Laplacian that Weiler et al. 2018 make implicit):
 // a_i += nu 2(d+2) sum_j (m_j / rho_j) (v_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 // Stable while nu dt / h^2 stays small; the implicit Weiler 2018 solver is its replacement.
+// `main`: one nu for all (params.viscosity). With mu(T) from the material tables:
+// `nu_of_temperature` takes nu_i = mu(T_i) / rho0 from each particle's enthalpy (the viscosity
+// per row of the enthalpy table, interpolated as T is), and `main_nu` weighs each pair by the
+// mean (nu_i + nu_j) / 2, which keeps the pair forces equal and opposite.
+// Keep in step with src/cpu/viscosity.rs.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
@@ -10,6 +15,22 @@
 @group(0) @binding(4) var<storage, read> nbrs: array<u32>;
 @group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(6) var<storage, read_write> accel: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read> enthalpy_table: array<vec4<f32>>;
+// dynamic viscosity (Pa s) per row of enthalpy_table (0 on the header rows)
+@group(0) @binding(8) var<storage, read> viscosity_rows: array<f32>;
+@group(0) @binding(9) var<storage, read> enthalpy: array<f32>;
+// per particle: its thermal tag (shared/thermal.wgsl: the material above bit 0)
+@group(0) @binding(10) var<storage, read> tags: array<u32>;
+// per particle: nu = mu(T) / rho0 (m^2/s)
+@group(0) @binding(11) var<storage, read_write> nu: array<f32>;
+
+// One pair's term of the Laplacian without nu and the constant factor.
+fn pair_term(kr: Kernel, xi: vec3<f32>, vi: vec3<f32>, j: u32) -> vec3<f32> {
+    let x = xi - pos[j].xyz;
+    let r2 = dot(x, x);
+    let eta = 0.01 * params.h * params.h;
+    return (dot(vi - vel[j].xyz, x) / (rho[j] * (r2 + eta))) * kernel_grad(kr, x, sqrt(r2));
+}
 
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -20,15 +41,44 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let kr = kernel_for(params.h, params.dim);
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
-    let eta = 0.01 * params.h * params.h;
+    let packed = nbr_count[i];
+    var lap = vec3<f32>(0.0);
+    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
+        lap += pair_term(kr, xi, vi, nbrs[nbr_fluid_slot(i, k)]);
+    }
+    let c = 2.0 * f32(params.dim + 2u) * params.viscosity * params.mass;
+    accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn nu_of_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let h = enthalpy[i];
+    let r = enthalpy_interval(h, tags[i] >> 1u);
+    let f = clamp((h - r.a.y) / (r.b.y - r.a.y), 0.0, 1.0);
+    let mu = viscosity_rows[r.lo] + (viscosity_rows[r.lo + 1u] - viscosity_rows[r.lo]) * f;
+    nu[i] = mu / params.rest_density;
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn main_nu(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let kr = kernel_for(params.h, params.dim);
+    let xi = pos[i].xyz;
+    let vi = vel[i].xyz;
+    let nu_i = nu[i];
     let packed = nbr_count[i];
     var lap = vec3<f32>(0.0);
     for (var k = 0u; k < nbr_fluid_count(packed); k++) {
         let j = nbrs[nbr_fluid_slot(i, k)];
-        let x = xi - pos[j].xyz;
-        let r2 = dot(x, x);
-        lap += (dot(vi - vel[j].xyz, x) / (rho[j] * (r2 + eta))) * kernel_grad(kr, x, sqrt(r2));
+        lap += (0.5 * (nu_i + nu[j])) * pair_term(kr, xi, vi, j);
     }
-    let c = 2.0 * f32(params.dim + 2u) * params.viscosity * params.mass;
+    let c = 2.0 * f32(params.dim + 2u) * params.mass;
     accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
 }

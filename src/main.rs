@@ -651,10 +651,17 @@ fn print_check(s: &scene::Setup) {
         "rest density:       {} kg/m^3, particle mass {:.6e} kg",
         s.rest_density, s.mass
     );
-    println!(
-        "viscosity:          {:?}, nu = {:.3e} m^2/s",
-        sc.viscosity.method, s.kinematic_viscosity
-    );
+    if s.viscosity_from_temperature {
+        println!(
+            "viscosity:          {:?}, nu = mu(T) / rho0 from the material tables",
+            sc.viscosity.method
+        );
+    } else {
+        println!(
+            "viscosity:          {:?}, nu = {:.3e} m^2/s",
+            sc.viscosity.method, s.kinematic_viscosity
+        );
+    }
     println!(
         "grid:               {} x {} x {} cells of {} m",
         s.grid_dims[0], s.grid_dims[1], s.grid_dims[2], s.h

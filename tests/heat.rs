@@ -895,6 +895,16 @@ fn bad_thermal_input_names_file_and_key() {
             "materials.m.heat_capacity",
             "required",
         ),
+        (
+            "[materials.m]\ndensity = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nviscosity = [[400.0, 1.0], [300.0, 2.0]]\n",
+            "materials.m.viscosity",
+            "strictly increasing",
+        ),
+        (
+            "[materials.m]\ndensity = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nsurface_tension = -0.1\n",
+            "materials.m.surface_tension",
+            "must be > 0",
+        ),
     ];
     // a Goldak source travelling along y, and temperatures in a scene without heat
     let goldak = "[[heat_source]]\ntype = \"goldak\"\npower = 500.0\nposition = [0.0, 0.01, 0.0]\n\
@@ -944,6 +954,15 @@ fn bad_thermal_input_names_file_and_key() {
             "boundary[0].layers",
             "at least 1",
         ),
+        // mu(T) without temperatures
+        (
+            format!(
+                "{}[viscosity]\nmethod = \"monaghan2005\"\n",
+                without_heat(&two_blocks(2, INSULATED, "316L"))
+            ),
+            "materials.316L.viscosity",
+            "needs [heat]",
+        ),
     ]
     .iter()
     .enumerate()
@@ -964,5 +983,90 @@ fn bad_thermal_input_names_file_and_key() {
             err.contains(file.to_str().unwrap()) && err.contains(key) && err.contains(reason),
             "case {k}: {err}"
         );
+    }
+}
+
+/// Viscosity (Monaghan 2005) on the GPU against the CPU reference, in 2D and 3D: two blocks in
+/// shear (different velocities), with one nu, and with [heat] and mu(T) from a table (the
+/// blocks at 320 K and 380 K: mu 0.42 and 0.18 Pa s, the pair mean of nu). The acceleration
+/// within 1e-4 of the largest.
+#[test]
+fn viscosity_follows_the_temperature_table() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        let v = |x: f64, y: f64, z: f64| {
+            if dim == 3 {
+                format!("[{x}, {y}, {z}]")
+            } else {
+                format!("[{x}, {y}]")
+            }
+        };
+        let body = |min: String, max: String, t: f64, vel: String| {
+            format!(
+                "[[fluid]]\nmaterial = \"melt\"\ntemperature = {t}\nvelocity = {vel}\n\
+                 shape = {{ type = \"box\", min = {min}, max = {max} }}\n"
+            )
+        };
+        let heated = format!(
+            "dimension = {dim}\nparticle_radius = 0.01\nend_time = 1.0\n\
+             [domain]\nmin = {}\nmax = {}\n[heat]\n[viscosity]\nmethod = \"monaghan2005\"\n\
+             [materials.melt]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+             viscosity = [[300.0, 0.5], [400.0, 0.1]]\n{}{}",
+            v(-0.1, -0.1, -0.1),
+            v(0.3, 0.25, 0.2),
+            body(v(0.0, 0.0, 0.0), v(0.1, 0.1, 0.08), 320.0, v(0.1, 0.0, 0.0)),
+            body(
+                v(0.1, 0.0, 0.0),
+                v(0.2, 0.1, 0.08),
+                380.0,
+                v(0.0, -0.1, 0.05)
+            ),
+        );
+        let constant = without_heat(&heated).replace(
+            "viscosity = [[300.0, 0.5], [400.0, 0.1]]",
+            "viscosity = 0.25",
+        );
+        for (name, text) in [("one nu", constant), ("mu(T)", heated)] {
+            let file = common::scene_file(&format!("visc{dim}"), &text);
+            let setup = scene::load(&file, &[]).unwrap();
+            assert_eq!(setup.viscosity_from_temperature, name == "mu(T)");
+            let mut sim = Simulation::new(&ctx, &setup).unwrap();
+            sim.prepare().unwrap();
+            let accel = sim.viscous_acceleration().unwrap().unwrap();
+            let f = sim.read_frame(false).unwrap();
+            let x: Vec<DVec3> = f.pos.iter().map(|p| d3(p)).collect();
+            let vel: Vec<DVec3> = f.vel.iter().map(|p| d3(p)).collect();
+            let rho: Vec<f64> = f.rho.iter().map(|&r| r as f64).collect();
+            let nu: Vec<f64> = match &setup.thermal {
+                Some(th) => f
+                    .enthalpy
+                    .iter()
+                    .map(|&h| th.tables[0].viscosity_at(h as f64) / setup.rest_density)
+                    .collect(),
+                None => vec![setup.kinematic_viscosity; x.len()],
+            };
+            if name == "mu(T)" {
+                let (lo, hi) = nu
+                    .iter()
+                    .fold((f64::MAX, 0.0f64), |(a, b), &n| (a.min(n), b.max(n)));
+                assert!(
+                    (lo - 1.8e-4).abs() < 1e-9 && (hi - 4.2e-4).abs() < 1e-9,
+                    "nu {lo}..{hi}"
+                );
+            }
+            let kernel = Kernel::new(setup.h, dim);
+            let expect =
+                smelt::cpu::viscosity::monaghan2005(&x, &vel, &rho, &nu, setup.mass, &kernel, dim);
+            let largest = expect.iter().fold(0.0f64, |m, a| m.max(a.length()));
+            let worst = expect
+                .iter()
+                .zip(&accel)
+                .map(|(e, a)| (*e - d3(a)).length())
+                .fold(0.0f64, f64::max)
+                / largest;
+            eprintln!("{dim}D {name}: GPU vs CPU {worst:e} of the largest acceleration {largest:.3e} m/s^2");
+            assert!(largest > 1e-3, "{dim}D {name}: no shear ({largest})");
+            assert!(worst < 1e-4, "{dim}D {name}: GPU vs CPU {worst:e}");
+        }
     }
 }

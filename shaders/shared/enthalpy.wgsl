@@ -15,6 +15,8 @@ struct ThermalCount {
 struct TableInterval {
     a: vec4<f32>,
     b: vec4<f32>,
+    // the buffer index of row a (b follows it)
+    lo: u32,
 };
 
 // The rows of material m around h by binary search: the last row with h_row <= h and the next
@@ -31,7 +33,7 @@ fn enthalpy_interval(h: f32, m: u32) -> TableInterval {
             hi = mid;
         }
     }
-    return TableInterval(enthalpy_table[lo], enthalpy_table[hi]);
+    return TableInterval(enthalpy_table[lo], enthalpy_table[hi], lo);
 }
 
 // (T, lambda, liquid fraction) at specific enthalpy h of material m: linear in h inside the

@@ -6,3 +6,4 @@ pub mod dfsph;
 pub mod enthalpy;
 pub mod kernel;
 pub mod neighbours;
+pub mod viscosity;

@@ -9,26 +9,32 @@ pub const T_REFERENCE: f64 = 293.15;
 /// linearly between rows; 32 keep that error under 1e-4 of an interval's enthalpy step.
 const SUBDIVISIONS: usize = 32;
 
-/// The built-in water: rho0 = 1000 kg/m^3, mu = 1.0e-3 Pa s, cp 4182 J/(kg K), lambda 0.6 W/(m K).
+/// The built-in water: rho0 = 1000 kg/m^3, mu = 1.0e-3 Pa s, cp 4182 J/(kg K), lambda 0.6 W/(m K),
+/// sigma 0.0728 N/m (20 C).
 pub fn water() -> Material {
     Material {
         density: 1000.0,
-        viscosity: 1.0e-3,
+        viscosity: Property::Constant(1.0e-3),
         heat_capacity: Some(Property::Constant(4182.0)),
         conductivity: Some(Property::Constant(0.6)),
+        surface_tension: Some(Property::Constant(0.0728)),
         ..Default::default()
     }
 }
 
 /// Built-in materials from ../shared/VALIDATION.md, usable by name from any scene:
 /// `316L` (Kim 1975, ANL-75-55) and `AlSi10Mg`. Density: the liquid's at the liquidus
-/// (rest density is constant until volume change is modelled); viscosity of the liquid.
+/// (rest density is constant until volume change is modelled); viscosity of the liquid (316L:
+/// mu(T), so a scene with 316L and flow needs [heat] or a constant viscosity of its own).
 pub fn builtin() -> Vec<(&'static str, Material)> {
     let table = |rows: &[[f64; 2]]| Some(Property::Table(rows.to_vec()));
+    // mu = exp(2385.2 / T - 0.5958) mPa s from the liquidus up, held below it
+    let steel_viscosity = [1708.0, 1800.0, 2000.0, 2200.0, 2500.0, 3000.0]
+        .map(|t: f64| [t, 1e-3 * (2385.2 / t - 0.5958).exp()]);
     let steel = Material {
         // 7432.7 + 0.039338 T - 1.8007e-4 T^2 at 1708 K
         density: 6974.6,
-        viscosity: 2.23e-3,
+        viscosity: Property::Table(steel_viscosity.to_vec()),
         // solid 459.29 + 0.1329 T to the solidus, liquid 795.49
         heat_capacity: table(&[[293.15, 498.25], [1675.0, 681.90], [1708.0, 795.49]]),
         // solid 9.248 + 0.01571 T, liquid 12.41 + 0.003279 T
@@ -41,10 +47,12 @@ pub fn builtin() -> Vec<(&'static str, Material)> {
         latent_heat: 2.68e5,
         solidus: Some(1675.0),
         liquidus: Some(1708.0),
+        // 1.6 N/m at the liquidus, -3.6e-4 N/(m K)
+        surface_tension: table(&[[1708.0, 1.6], [3000.0, 1.6 - 3.6e-4 * 1292.0]]),
     };
     let alsi = Material {
         density: 2670.0,
-        viscosity: 1.3e-3,
+        viscosity: Property::Constant(1.3e-3),
         // solid 780 + 0.40 T, liquid 1150
         heat_capacity: table(&[[293.15, 897.26], [850.0, 1120.0], [870.0, 1150.0]]),
         // solid 78 + 0.108 T, liquid 66.6 + 0.026 T
@@ -57,6 +65,8 @@ pub fn builtin() -> Vec<(&'static str, Material)> {
         latent_heat: 3.9e5,
         solidus: Some(850.0),
         liquidus: Some(870.0),
+        // ../shared/VALIDATION.md gives only d sigma / dT (-3e-4 N/(m K)), not sigma itself
+        surface_tension: None,
     };
     vec![("water", water()), ("316L", steel), ("AlSi10Mg", alsi)]
 }
@@ -130,6 +140,10 @@ impl Property {
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnthalpyTable {
     pub rows: Vec<[f64; 4]>,
+    /// The dynamic viscosity mu (Pa s) at each row's temperature: the viscosity stage takes
+    /// mu(T) by the same interpolation in h (exact at the rows; the material's viscosity table
+    /// temperatures are rows).
+    pub viscosity: Vec<f64>,
 }
 
 impl EnthalpyTable {
@@ -139,6 +153,7 @@ impl EnthalpyTable {
         let lambda = m.conductivity.clone().expect("checked: conductivity");
         let mut knots: Vec<f64> = cp.temperatures();
         knots.extend(lambda.temperatures());
+        knots.extend(m.viscosity.temperatures());
         knots.extend(m.solidus);
         knots.extend(m.liquidus);
         knots.extend([t_low, t_high, T_REFERENCE]);
@@ -172,7 +187,8 @@ impl EnthalpyTable {
             .zip(&h)
             .map(|(&t, &hc)| [t, hc + latent(t) - h_ref, lambda.at(t), fraction(t)])
             .collect();
-        EnthalpyTable { rows }
+        let viscosity = temps.iter().map(|&t| m.viscosity.at(t)).collect();
+        EnthalpyTable { rows, viscosity }
     }
 
     /// h(T) (J/kg): linear in T between rows, extended beyond the ends with the end slopes.
@@ -196,6 +212,15 @@ impl EnthalpyTable {
             a[2] + (b[2] - a[2]) * fc,
             a[3] + (b[3] - a[3]) * fc,
         ]
+    }
+
+    /// The dynamic viscosity (Pa s) at specific enthalpy h: linear in h between rows (by the
+    /// interval's fraction, held beyond the ends), as the viscosity stage takes it.
+    pub fn viscosity_at(&self, h: f64) -> f64 {
+        let r = &self.rows;
+        let k = r.partition_point(|row| row[1] <= h).clamp(1, r.len() - 1);
+        let f = ((h - r[k - 1][1]) / (r[k][1] - r[k - 1][1])).clamp(0.0, 1.0);
+        self.viscosity[k - 1] + (self.viscosity[k] - self.viscosity[k - 1]) * f
     }
 
     /// dh/dT (J/(kg K)) of the interval that holds h, as the implicit solver linearises.
@@ -301,5 +326,31 @@ mod tests {
         assert!(negative.problem().unwrap().contains("must be > 0"));
         assert!(Property::Constant(0.0).problem().is_some());
         assert!(Property::Table(vec![]).problem().is_some());
+    }
+
+    #[test]
+    fn viscosity_follows_the_table_in_enthalpy() {
+        let (_, steel) = builtin().into_iter().find(|(n, _)| *n == "316L").unwrap();
+        let t = EnthalpyTable::new(&steel, 300.0, 3000.0);
+        let Property::Table(rows) = &steel.viscosity else {
+            panic!("316L has mu(T)")
+        };
+        // exact at the viscosity table's rows, 2.23 mPa s at the liquidus, held below it
+        for r in rows {
+            let mu = t.viscosity_at(t.enthalpy(r[0]));
+            assert!(
+                (mu - r[1]).abs() < 1e-12 * r[1].max(1.0),
+                "{} K: {mu}",
+                r[0]
+            );
+        }
+        assert!((t.viscosity_at(t.enthalpy(1708.0)) - 2.227e-3).abs() < 1e-6);
+        assert_eq!(t.viscosity_at(t.enthalpy(1000.0)), rows[0][1]);
+        // linear in T between rows
+        let mid = t.viscosity_at(t.enthalpy(1900.0));
+        assert!(
+            (mid - 0.5 * (rows[1][1] + rows[2][1])).abs() < 1e-9,
+            "{mid}"
+        );
     }
 }

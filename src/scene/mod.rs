@@ -32,8 +32,12 @@ pub struct Setup {
     pub rest_density: f64,
     /// Fluid particle mass rho0 (2R)^d (kg).
     pub mass: f64,
-    /// Kinematic viscosity mu / rho0 (m^2/s).
+    /// Kinematic viscosity mu / rho0 (m^2/s) of the first fluid body's material (a table's
+    /// first row); with `viscosity_from_temperature` the viscosity stage takes mu(T) instead.
     pub kinematic_viscosity: f64,
+    /// The viscosity stage takes each particle's mu(T) from its material's table (with [heat]:
+    /// some fluid material has a viscosity table, or the fluid materials' viscosities differ).
+    pub viscosity_from_temperature: bool,
     pub gravity: DVec3,
     pub domain_min: DVec3,
     pub domain_max: DVec3,
@@ -401,11 +405,21 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
     }
     for (name, m) in &scene.materials {
         c.positive(&format!("materials.{name}.density"), m.density)?;
-        if !(m.viscosity.is_finite() && m.viscosity >= 0.0) {
-            return c.fail(
-                format!("materials.{name}.viscosity"),
-                format!("must be >= 0 Pa s (got {})", m.viscosity),
-            );
+        match &m.viscosity {
+            Property::Constant(v) if !(v.is_finite() && *v >= 0.0) => {
+                return c.fail(
+                    format!("materials.{name}.viscosity"),
+                    format!("must be >= 0 Pa s (got {v})"),
+                );
+            }
+            p => {
+                if let (Property::Table(_), Some(problem)) = (p, p.problem()) {
+                    return c.fail(format!("materials.{name}.viscosity"), problem);
+                }
+            }
+        }
+        if let Some(problem) = m.surface_tension.as_ref().and_then(Property::problem) {
+            return c.fail(format!("materials.{name}.surface_tension"), problem);
         }
     }
     if scene.fluids.is_empty() {
@@ -427,10 +441,13 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             );
         };
         match &material {
-            Some((first, fm)) if fm.density != m.density || fm.viscosity != m.viscosity => {
+            Some((first, fm))
+                if fm.density != m.density
+                    || (scene.heat.is_none() && fm.viscosity != m.viscosity) =>
+            {
                 return c.fail(
                     format!("{key}.material"),
-                    format!("all fluid bodies must share one density and viscosity in this version (`{first}` and `{}`); their thermal properties may differ", body.material),
+                    format!("all fluid bodies must share one density (and without [heat] one viscosity) in this version (`{first}` and `{}`); their thermal properties may differ", body.material),
                 );
             }
             None => material = Some((body.material.clone(), m.clone())),
@@ -458,7 +475,28 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             end: fluid_positions.len() as u32,
         });
     }
-    let (_, material) = material.expect("at least one fluid");
+    let (material_name, material) = material.expect("at least one fluid");
+    let viscous = scene.viscosity.method == ViscosityMethod::Monaghan2005;
+    let fluid_viscosities: Vec<&Property> = scene
+        .fluids
+        .iter()
+        .map(|b| &scene.materials[&b.material].viscosity)
+        .collect();
+    let varies = fluid_viscosities
+        .iter()
+        .any(|v| matches!(v, Property::Table(_)) || *v != fluid_viscosities[0]);
+    if viscous && varies && scene.heat.is_none() {
+        return c.fail(
+            format!("materials.{material_name}.viscosity"),
+            "a table over temperature needs [heat] (the particles' temperatures); without heat \
+             give a constant, e.g. --set materials.<name>.viscosity=2.23e-3",
+        );
+    }
+    let viscosity_from_temperature = viscous && varies;
+    let first_viscosity = match &material.viscosity {
+        Property::Constant(v) => *v,
+        Property::Table(rows) => rows[0][1],
+    };
     let mut boundary_positions = Vec::new();
     // per boundary particle: the index of its body
     let mut boundary_body = Vec::new();
@@ -650,7 +688,8 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         h,
         rest_density: material.density,
         mass: material.density * (2.0 * radius).powi(dim as i32),
-        kinematic_viscosity: material.viscosity / material.density,
+        kinematic_viscosity: first_viscosity / material.density,
+        viscosity_from_temperature,
         gravity,
         domain_min: dmin,
         domain_max: dmax,

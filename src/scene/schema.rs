@@ -202,6 +202,12 @@ pub enum Property {
     Table(Vec<[f64; 2]>),
 }
 
+impl Default for Property {
+    fn default() -> Self {
+        Property::Constant(0.0)
+    }
+}
+
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Domain {
@@ -211,16 +217,18 @@ pub struct Domain {
     pub max: Vec<f64>,
 }
 
-/// A material. Density and viscosity are constants in this version; the thermal properties
-/// (needed when the scene has [heat]) are constants or tables over temperature.
+/// A material. Density is a constant in this version (rho(T) comes with volume contraction);
+/// the viscosity, and the thermal properties (needed when the scene has [heat]), are constants
+/// or tables over temperature.
 #[derive(Clone, Debug, Deserialize, Serialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Rest density rho0 (kg/m^3). Required.
     pub density: f64,
-    /// Dynamic viscosity mu (Pa s). Default: 0.
+    /// Dynamic viscosity mu (Pa s), >= 0: a constant, or a table over temperature (then the
+    /// scene needs [heat], and the viscosity stage takes mu(T) of each particle). Default: 0.
     #[serde(default)]
-    pub viscosity: f64,
+    pub viscosity: Property,
     /// Specific heat capacity cp (J/(kg K)), > 0. Required with [heat].
     #[serde(default)]
     pub heat_capacity: Option<Property>,
@@ -236,6 +244,11 @@ pub struct Material {
     pub solidus: Option<f64>,
     #[serde(default)]
     pub liquidus: Option<f64>,
+    /// Surface tension coefficient sigma (N/m), > 0: a constant or a table over temperature.
+    /// Material data for the surface-tension stage, which this version does not have yet: not
+    /// used. Default: none.
+    #[serde(default)]
+    pub surface_tension: Option<Property>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

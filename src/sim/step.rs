@@ -20,7 +20,7 @@ use super::solid::freeze::Freeze;
 use super::state::{thermal_tag, wall_tag, FluidState, ThermalState};
 use super::stats::{GpuStats, StepReport};
 use super::thermal::enthalpy::{Enthalpy, ThermalStats};
-use super::viscosity::monaghan2005::Monaghan2005Viscosity;
+use super::viscosity::monaghan2005::{Monaghan2005Viscosity, ViscosityTables};
 use crate::error::{GpuError, SimError};
 use crate::gpu::buffers::{self, cast_vec, Readback};
 use crate::gpu::{groups, shaders, timing::StageTimer, GpuContext};
@@ -68,7 +68,7 @@ impl MemoryEstimate {
 
 /// The heat stage's GPU bytes per fluid particle and per boundary particle; 0 without heat.
 /// Fluid: the thermal state, plus the implicit solver's iterates and coefficients, plus the
-/// sources' power buffer. Boundary: the walls' state and enthalpy with their sort copies, plus
+/// sources' power buffer, plus nu with mu(T). Boundary: the walls' state and enthalpy with their sort copies, plus
 /// with conducting walls and the implicit solver their iterates and coefficients.
 pub fn thermal_bytes_per_particle(setup: &Setup) -> (u64, u64) {
     let (Some(heat), Some(t)) = (&setup.scene.heat, &setup.thermal) else {
@@ -85,9 +85,17 @@ pub fn thermal_bytes_per_particle(setup: &Setup) -> (u64, u64) {
     } else {
         0
     };
+    let nu = if setup.viscosity_from_temperature {
+        4
+    } else {
+        0
+    };
     let conducting = t.boundary_material.iter().any(Option::is_some);
     let walls = 2 * 16 + 2 * 4 + if conducting { implicit } else { 0 };
-    (ThermalState::BYTES_PER_PARTICLE + implicit + sources, walls)
+    (
+        ThermalState::BYTES_PER_PARTICLE + implicit + sources + nu,
+        walls,
+    )
 }
 
 /// Particle fields read back for output, in id order.
@@ -260,8 +268,6 @@ impl<'a> Simulation<'a> {
         );
         let settings = DfsphSettings::from_scene(&scene.pressure, setup.dim);
         let dfsph = Dfsph::new(ctx, &params_buf, &fluid, &lists, &boundary.pos, &settings);
-        let viscosity = (scene.viscosity.method == ViscosityMethod::Monaghan2005)
-            .then(|| Monaghan2005Viscosity::new(ctx, &params_buf, &fluid, &lists));
         let heat = setup.thermal.is_some().then(|| {
             Enthalpy::new(
                 ctx,
@@ -272,6 +278,16 @@ impl<'a> Simulation<'a> {
                 &boundary,
                 setup,
             )
+        });
+        let viscosity = (scene.viscosity.method == ViscosityMethod::Monaghan2005).then(|| {
+            let tables = heat
+                .as_ref()
+                .filter(|_| setup.viscosity_from_temperature)
+                .map(|h| ViscosityTables {
+                    table: &h.table,
+                    viscosity_rows: &h.viscosity_rows,
+                });
+            Monaghan2005Viscosity::new(ctx, &params_buf, &fluid, &lists, tables)
         });
         let melts = setup
             .thermal
@@ -649,6 +665,36 @@ impl<'a> Simulation<'a> {
         };
         let n = self.fluid.n as u64;
         Ok(Some(self.read_buffer(&buffer, n * 8)?))
+    }
+
+    /// The viscous acceleration of every particle (m/s^2, id order) at the current state, as
+    /// the step's viscosity stage computes it (sort, neighbour lists, density, viscosity);
+    /// None without viscosity. For tests.
+    pub fn viscous_acceleration(&mut self) -> Result<Option<Vec<[f32; 4]>>, GpuError> {
+        if self.viscosity.is_none() {
+            return Ok(None);
+        }
+        self.write_params();
+        let mut enc = self.encoder();
+        self.fluid_grid
+            .encode_sort(&mut enc, &self.grid_pipelines, &mut self.timer);
+        self.lists
+            .encode(&mut enc, &self.grid_pipelines, &mut self.timer);
+        self.dfsph.encode_factor(&mut enc, &mut self.timer);
+        enc.clear_buffer(&self.fluid.accel, 0, None);
+        if let Some(v) = &self.viscosity {
+            v.encode(&mut enc, &mut self.timer);
+        }
+        let n = self.fluid.n as u64;
+        let parts = [(&self.fluid.accel, n * 16), (&self.fluid.ids.main, n * 4)];
+        let b = self.readback.read(self.ctx, enc, &parts)?;
+        let accel: Vec<[f32; 4]> = cast_vec(&b[0]);
+        let ids: Vec<u32> = cast_vec(&b[1]);
+        let mut out = vec![[0.0; 4]; n as usize];
+        for (slot, &id) in ids.iter().enumerate() {
+            out[id as usize] = accel[slot];
+        }
+        Ok(Some(out))
     }
 
     /// The first `bytes` of a buffer as Pod values (tests and diagnostics).

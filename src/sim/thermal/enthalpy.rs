@@ -136,6 +136,9 @@ pub struct Enthalpy {
     state: wgpu::Buffer,
     wall_state: wgpu::Buffer,
     n_boundary: u32,
+    /// The enthalpy tables, and the dynamic viscosity per row (read by the viscosity stage).
+    pub table: wgpu::Buffer,
+    pub viscosity_rows: wgpu::Buffer,
     _keep: Vec<wgpu::Buffer>,
 }
 
@@ -169,6 +172,12 @@ impl Enthalpy {
             rows.extend(t.rows.iter().map(|r| r.map(|v| v as f32)));
         }
         let table_buf = buffers::storage(ctx, "enthalpy.table", &rows);
+        // mu per row, for the viscosity stage's mu(T); 0 on the header rows
+        let mut mu = vec![0f32; tables.len()];
+        for t in tables {
+            mu.extend(t.viscosity.iter().map(|&v| v as f32));
+        }
+        let viscosity_rows = buffers::storage(ctx, "enthalpy.viscosity_rows", &mu);
         let wg = groups(fluid.n);
         let count = buffers::uniform(
             ctx,
@@ -455,7 +464,9 @@ impl Enthalpy {
             state: t.state.main.clone(),
             wall_state: wall.state.clone(),
             n_boundary,
-            _keep: vec![table_buf, count, partials],
+            table: table_buf,
+            viscosity_rows,
+            _keep: vec![count, partials],
         }
     }
 
