@@ -901,6 +901,11 @@ fn bad_thermal_input_names_file_and_key() {
             "strictly increasing",
         ),
         (
+            "[materials.m]\ndensity = [[300.0, 1000.0], [400.0, 990.0]]\nheat_capacity = 1.0\nconductivity = 1.0\n",
+            "materials.m.density",
+            "volume contraction",
+        ),
+        (
             "[materials.m]\ndensity = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nsurface_tension = -0.1\n",
             "materials.m.surface_tension",
             "must be > 0",

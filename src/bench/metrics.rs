@@ -217,7 +217,7 @@ fn constants(setup: &Setup) -> Result<(f64, f64, f64, Option<f64>), String> {
     let m = &setup.scene.materials[&body.material];
     match (&m.heat_capacity, &m.conductivity) {
         (Some(Property::Constant(cp)), Some(Property::Constant(l))) => {
-            Ok((m.density * cp, *l, m.latent_heat, m.solidus))
+            Ok((m.rest_density() * cp, *l, m.latent_heat, m.solidus))
         }
         _ => Err("the case needs a constant heat capacity and conductivity".into()),
     }
@@ -257,7 +257,7 @@ pub fn stefan_error(setup: &Setup, frame: &FrameData, time: f64) -> Result<f64, 
     let t_w = setup.scene.fluids[0]
         .temperature
         .ok_or("the held body needs a temperature")?;
-    let cp = rho_cp / setup.scene.materials[&setup.scene.fluids[0].material].density;
+    let cp = rho_cp / setup.scene.materials[&setup.scene.fluids[0].material].rest_density();
     let st = cp * (t_w - t_m) / latent;
     let ls = stefan_lambda(st);
     let mut line: Vec<(f64, f64)> = middle_rows(setup, frame, 1)?

@@ -13,7 +13,7 @@ const SUBDIVISIONS: usize = 32;
 /// sigma 0.0728 N/m (20 C).
 pub fn water() -> Material {
     Material {
-        density: 1000.0,
+        density: Property::Constant(1000.0),
         viscosity: Property::Constant(1.0e-3),
         heat_capacity: Some(Property::Constant(4182.0)),
         conductivity: Some(Property::Constant(0.6)),
@@ -33,7 +33,7 @@ pub fn builtin() -> Vec<(&'static str, Material)> {
         .map(|t: f64| [t, 1e-3 * (2385.2 / t - 0.5958).exp()]);
     let steel = Material {
         // 7432.7 + 0.039338 T - 1.8007e-4 T^2 at 1708 K
-        density: 6974.6,
+        density: Property::Constant(6974.6),
         viscosity: Property::Table(steel_viscosity.to_vec()),
         // solid 459.29 + 0.1329 T to the solidus, liquid 795.49
         heat_capacity: table(&[[293.15, 498.25], [1675.0, 681.90], [1708.0, 795.49]]),
@@ -51,7 +51,7 @@ pub fn builtin() -> Vec<(&'static str, Material)> {
         surface_tension: table(&[[1708.0, 1.6], [3000.0, 1.6 - 3.6e-4 * 1292.0]]),
     };
     let alsi = Material {
-        density: 2670.0,
+        density: Property::Constant(2670.0),
         viscosity: Property::Constant(1.3e-3),
         // solid 780 + 0.40 T, liquid 1150
         heat_capacity: table(&[[293.15, 897.26], [850.0, 1120.0], [870.0, 1150.0]]),
@@ -69,6 +69,17 @@ pub fn builtin() -> Vec<(&'static str, Material)> {
         surface_tension: None,
     };
     vec![("water", water()), ("316L", steel), ("AlSi10Mg", alsi)]
+}
+
+impl Material {
+    /// The rest density (kg/m^3): the constant (a table is refused by the scene checks; its
+    /// first row here).
+    pub fn rest_density(&self) -> f64 {
+        match &self.density {
+            Property::Constant(v) => *v,
+            Property::Table(rows) => rows.first().map_or(f64::NAN, |r| r[1]),
+        }
+    }
 }
 
 impl Property {
@@ -249,7 +260,7 @@ mod tests {
 
     fn constant(cp: f64, lambda: f64) -> Material {
         Material {
-            density: 1000.0,
+            density: Property::Constant(1000.0),
             heat_capacity: Some(Property::Constant(cp)),
             conductivity: Some(Property::Constant(lambda)),
             ..Default::default()

@@ -404,7 +404,15 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         scene.materials.entry(name.into()).or_insert(m);
     }
     for (name, m) in &scene.materials {
-        c.positive(&format!("materials.{name}.density"), m.density)?;
+        let key = format!("materials.{name}.density");
+        if let Property::Table(_) = m.density {
+            return c.fail(
+                key,
+                "a table over temperature needs volume contraction (rho(T)), which this \
+                 version does not model; give a constant (kg/m^3)",
+            );
+        }
+        c.positive(&key, m.rest_density())?;
         match &m.viscosity {
             Property::Constant(v) if !(v.is_finite() && *v >= 0.0) => {
                 return c.fail(
@@ -442,7 +450,7 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         };
         match &material {
             Some((first, fm))
-                if fm.density != m.density
+                if fm.rest_density() != m.rest_density()
                     || (scene.heat.is_none() && fm.viscosity != m.viscosity) =>
             {
                 return c.fail(
@@ -686,9 +694,9 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         dim,
         radius,
         h,
-        rest_density: material.density,
-        mass: material.density * (2.0 * radius).powi(dim as i32),
-        kinematic_viscosity: first_viscosity / material.density,
+        rest_density: material.rest_density(),
+        mass: material.rest_density() * (2.0 * radius).powi(dim as i32),
+        kinematic_viscosity: first_viscosity / material.rest_density(),
         viscosity_from_temperature,
         gravity,
         domain_min: dmin,
@@ -843,7 +851,10 @@ fn thermal_setup(
             _ => 0.0,
         })
         .collect();
-    let densities = names.iter().map(|n| scene.materials[*n].density).collect();
+    let densities = names
+        .iter()
+        .map(|n| scene.materials[*n].rest_density())
+        .collect();
     // the most restrictive material sets the explicit step
     let dt_limit = match heat.solver {
         HeatSolver::Explicit => names
@@ -852,7 +863,7 @@ fn thermal_setup(
             .map(|(n, t)| {
                 let m = &scene.materials[*n];
                 let (cp_min, lambda_max) = t.extremes(m);
-                heat.explicit_dt_factor * m.density * cp_min * h * h / lambda_max
+                heat.explicit_dt_factor * m.rest_density() * cp_min * h * h / lambda_max
             })
             .fold(f64::INFINITY, f64::min),
         HeatSolver::Implicit => f64::INFINITY,

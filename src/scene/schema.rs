@@ -223,8 +223,9 @@ pub struct Domain {
 #[derive(Clone, Debug, Deserialize, Serialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
-    /// Rest density rho0 (kg/m^3). Required.
-    pub density: f64,
+    /// Rest density rho0 (kg/m^3), > 0. Required. A constant: a table over temperature is
+    /// refused until volume contraction (rho(T)) is modelled.
+    pub density: Property,
     /// Dynamic viscosity mu (Pa s), >= 0: a constant, or a table over temperature (then the
     /// scene needs [heat], and the viscosity stage takes mu(T) of each particle). Default: 0.
     #[serde(default)]
