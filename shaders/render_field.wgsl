@@ -1,6 +1,7 @@
 //! include params
 // Offscreen pictures, from the live simulation buffers: the field that colours each fluid
-// particle (with its radius), and the colour range as the set's minimum and maximum.
+// particle (with its radius), the conducting walls' temperature or liquid fraction, and the
+// colour range as the fluid's minimum and maximum.
 // Keep `field` in step with FrameData in src/sim/step.rs (what the frames hold).
 struct FieldParams {
     n: u32,
@@ -46,6 +47,25 @@ fn field(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
     }
     values[i] = vec2<f32>(value, fp.radius);
+}
+
+// The walls' picture values: with heat, `thermal` bound to the wall particles' state (T,
+// lambda, liquid fraction, tag; shared/thermal.wgsl). A conducting wall's particle gets its
+// temperature or liquid fraction and the radius in `values`, the others radius 0 there (not
+// drawn); `grey`, the grey boundary set's values, the opposite.
+@group(0) @binding(8) var<storage, read_write> grey: array<vec2<f32>>;
+
+@compute @workgroup_size(WG_SIZE)
+fn wall_field(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let b = gid.x;
+    if (b >= fp.n) {
+        return;
+    }
+    let s = thermal[b];
+    let conducts = (u32(s.w) & 1u) == 1u;
+    let value = select(s.z, s.x, fp.field == 3u);
+    values[b] = vec2<f32>(value, select(0.0, fp.radius, conducts));
+    grey[b] = vec2<f32>(0.0, select(fp.radius, 0.0, conducts));
 }
 
 const RANGE_WG: u32 = 256u;

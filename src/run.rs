@@ -289,8 +289,8 @@ fn write_boundary(sim: &mut Simulation, frames_dir: &Path) -> Result<(), Error> 
 }
 
 /// With conducting walls, each frame's wall particles (grid order) with their temperature (K;
-/// -1 on an insulated wall), specific enthalpy (J/kg; 0 unless the wall conducts) and liquid
-/// fraction, beside the fluid's frame.
+/// -1 on an insulated wall), specific enthalpy (J/kg; 0 unless the wall conducts), liquid
+/// fraction and whether it conducts (1 or 0), beside the fluid's frame.
 fn write_walls(sim: &mut Simulation, frames_dir: &Path, name: &str) -> Result<(), Error> {
     let n = sim.boundary.n as u64;
     let pos = sim.boundary.pos.clone();
@@ -302,6 +302,7 @@ fn write_walls(sim: &mut Simulation, frames_dir: &Path, name: &str) -> Result<()
     let points: Vec<[f32; 3]> = p.iter().map(|p| [p[0], p[1], p[2]]).collect();
     let column = |k: usize| s.iter().map(|s| s[k]).collect::<Vec<f32>>();
     let (t, f) = (column(0), column(2));
+    let conducts: Vec<f32> = s.iter().map(|s| (s[3] as u32 & 1) as f32).collect();
     let volume: Vec<f32> = p.iter().map(|p| p[3]).collect();
     vtk::write_points(
         &frames_dir.join(name),
@@ -311,6 +312,7 @@ fn write_walls(sim: &mut Simulation, frames_dir: &Path, name: &str) -> Result<()
             ("temperature", "Float32", 1, bytemuck::cast_slice(&t)),
             ("enthalpy", "Float32", 1, bytemuck::cast_slice(&h)),
             ("liquid_fraction", "Float32", 1, bytemuck::cast_slice(&f)),
+            ("conducts", "Float32", 1, bytemuck::cast_slice(&conducts)),
         ],
     )?;
     Ok(())

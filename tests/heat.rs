@@ -427,15 +427,17 @@ fn stefan_interface_matches_the_analytic_solution() {
 }
 
 /// A run with heat writes temperature, enthalpy and liquid fraction into its frames and
-/// stats.csv, and its live temperature picture equals the one rendered from the saved frame.
+/// stats.csv, and its live temperature picture equals the one rendered from the saved frame;
+/// conducting walls are coloured by their temperature in both.
 #[test]
 fn heat_outputs_and_temperature_pictures() {
-    use smelt::render::SavedRun;
+    use smelt::render::{colormap, SavedRun};
     use smelt::run::{run, RunOptions};
     let Some(ctx) = common::gpu() else { return };
     let text = format!(
-        "{}[output]\ninterval = 0.5\n[render]\nfield = \"temperature\"\nsize = [240, 160]\n",
-        two_blocks(2, HELD_WALL, "conductor")
+        "{}[output]\ninterval = 0.5\n[render]\nfield = \"temperature\"\nsize = [240, 160]\n\
+         range = [290.0, 410.0]\n",
+        two_blocks(2, CONDUCTING_WALL, "conductor")
     );
     let file = common::scene_file("heat-run", &text);
     let setup = scene::load(&file, &[]).unwrap();
@@ -476,6 +478,29 @@ fn heat_outputs_and_temperature_pictures() {
         worst <= 1,
         "live and saved temperature pictures differ by {worst} levels"
     );
+    // the bottom wall's particles, at their centres, in their temperature's colour
+    let walls = out
+        .join("frames")
+        .join(saved.frames[last].1.replace("frame_", "walls_"));
+    let (wpos, wt) = smelt::output::vtk::read_frame(&walls, "temperature").unwrap();
+    let mut checked = 0;
+    for (p, &t) in wpos.iter().zip(&wt) {
+        if !(0.05..0.15).contains(&p[0]) || p[1] > -0.01 || p[1] < -0.02 {
+            continue;
+        }
+        let (x, y, _) = r.view.project(glam::Vec3::from(*p), 240, 160);
+        let got = live.get_pixel(x as u32, y as u32).0;
+        let c = colormap::lookup(&r.table, (t - 290.0) / 120.0);
+        for k in 0..3 {
+            let want = colormap::to_u8(c[k]) as i32;
+            assert!(
+                (got[k] as i32 - want).abs() <= 2,
+                "wall particle at {p:?} ({t} K): pixel {got:?}, colour map {c:?}"
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 5, "{checked} wall particles checked");
     // a field that needs heat is refused without it
     let err = scene::load(
         &common::scene_file(

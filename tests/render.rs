@@ -82,7 +82,7 @@ fn known_spheres_colours_depth_and_background() {
             &[a, near, far],
             &[[0.0, 0.2], [0.5, 0.1], [1.0, 0.3]],
         );
-        let raw = r.draw(&ctx, &set, None).unwrap();
+        let raw = r.draw(&ctx, &set, None, None).unwrap();
         assert_eq!(raw.range, [0.0, 1.0]);
         let px = &raw.pixels;
         let at = |p: [f32; 3]| {
@@ -110,7 +110,7 @@ fn shaded_sphere_is_lit_towards_the_light() {
     let s = settings(ortho(), true);
     let mut r = renderer(&ctx, &s);
     let set = r.upload(&ctx, SetKind::Fluid, &[[0.0; 3]], &[[1.0, 0.8]]);
-    let raw = r.draw(&ctx, &set, None).unwrap();
+    let raw = r.draw(&ctx, &set, None, None).unwrap();
     let lum = |p: [u8; 3]| p.iter().map(|&c| c as u32).sum::<u32>();
     let (cx, cy, _) = r.view.project(Vec3::ZERO, W, H);
     // the light comes from above right: the upper-right rim is brighter than the lower-left
@@ -205,10 +205,10 @@ fn culling_leaves_the_picture_unchanged() {
         let mut r = renderer(&ctx, &s);
         let fluid = r.upload(&ctx, SetKind::Fluid, &pos, &values);
         let walls = r.upload(&ctx, SetKind::Boundary, &wall, &wall_values);
-        let culled = r.draw(&ctx, &fluid, Some(&walls)).unwrap().pixels;
+        let culled = r.draw(&ctx, &fluid, None, Some(&walls)).unwrap().pixels;
         let drawn = r.drawn(&ctx, &fluid).unwrap();
         r.culling = false;
-        let all = r.draw(&ctx, &fluid, Some(&walls)).unwrap().pixels;
+        let all = r.draw(&ctx, &fluid, None, Some(&walls)).unwrap().pixels;
         let all_drawn = r.drawn(&ctx, &fluid).unwrap();
         let differ = culled
             .chunks_exact(4)
@@ -241,7 +241,7 @@ fn colour_bar_ends_match_the_colour_map() {
         s.size = [640, 360];
         let mut r = Renderer::new(&ctx, &s, 3, DVec3::splat(-1.0), DVec3::splat(1.0)).unwrap();
         let set = r.upload(&ctx, SetKind::Fluid, &[[0.0; 3]], &[[0.5, 0.1]]);
-        let raw = r.draw(&ctx, &set, None).unwrap();
+        let raw = r.draw(&ctx, &set, None, None).unwrap();
         let img = finish(&r, raw, 0.25);
         let (x, y, w, h) = overlay::bar_rect(640, 360);
         let get = |yy: u32| {

@@ -305,12 +305,12 @@ pub fn render(
     let values: Vec<[f32; 2]> = pos.iter().map(|p| [p[1], radius]).collect();
     let set = r.upload(ctx, SetKind::Fluid, &pos, &values);
     // one picture to warm up (pipeline compilation on first use)
-    picture(ctx, &mut r, &set, None, 0.0)?;
+    picture(ctx, &mut r, &set, None, None, 0.0)?;
     let drawn = r.drawn(ctx, &set)?;
     let time = |r: &mut Renderer, png: bool| -> Result<f64, Error> {
         let t = std::time::Instant::now();
         for _ in 0..repeats {
-            let img = picture(ctx, r, &set, None, 0.0)?;
+            let img = picture(ctx, r, &set, None, None, 0.0)?;
             if png {
                 encode_png(&img).expect("PNG into memory");
             }

@@ -75,7 +75,7 @@ pub struct ParticleSet {
     /// 1 per drawn particle, 0 per particle left out.
     visible: wgpu::Buffer,
     /// For a live set: the pass that fills `values` from the simulation's buffers.
-    field: Option<wgpu::BindGroup>,
+    field: Option<(FieldPass, wgpu::BindGroup)>,
     _buffers: Vec<wgpu::Buffer>,
 }
 
@@ -102,6 +102,7 @@ pub struct Renderer {
     draw: wgpu::RenderPipeline,
     draw_faint: wgpu::RenderPipeline,
     field: wgpu::ComputePipeline,
+    wall_field: wgpu::ComputePipeline,
     value_range: wgpu::ComputePipeline,
     resolve: wgpu::ComputePipeline,
     resolve_bg: wgpu::BindGroup,
@@ -121,6 +122,16 @@ pub struct Renderer {
 pub enum SetKind {
     Fluid,
     Boundary,
+}
+
+/// The pass that fills a live set's values (shaders/render_field.wgsl).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FieldPass {
+    /// `field`: the fluid's field.
+    Fluid,
+    /// `wall_field`: the conducting walls' temperature or liquid fraction, and the grey set's
+    /// radii.
+    Walls,
 }
 
 impl Renderer {
@@ -322,6 +333,7 @@ impl Renderer {
             draw,
             draw_faint,
             field: shaders::pipeline(ctx, "render_field", "field"),
+            wall_field: shaders::pipeline(ctx, "render_field", "wall_field"),
             value_range: shaders::pipeline(ctx, "render_field", "value_range"),
             resolve,
             resolve_bg,
@@ -422,7 +434,7 @@ impl Renderer {
             &[(0, &fp), (5, &values), (6, &self.range)],
         );
         let field = field.map(|(_, [vel, rho, kappa, kappa_v, thermal])| {
-            buffers::bind(
+            let bg = buffers::bind(
                 ctx,
                 &self.field,
                 "render.field",
@@ -435,7 +447,8 @@ impl Renderer {
                     (5, &values),
                     (7, thermal),
                 ],
-            )
+            );
+            (FieldPass::Fluid, bg)
         });
         ParticleSet {
             n,
@@ -510,6 +523,46 @@ impl Renderer {
         self.set(ctx, SetKind::Boundary, n, pos, values, None)
     }
 
+    /// The conducting walls of a running simulation coloured by the temperature or liquid
+    /// fraction in `state` (the walls' thermal state), and the other walls as the grey set:
+    /// (walls, grey boundary), both from the boundary's positions.
+    pub fn live_walls(
+        &self,
+        ctx: &GpuContext,
+        pos: &wgpu::Buffer,
+        state: &wgpu::Buffer,
+        n: u32,
+        radius: f32,
+    ) -> (ParticleSet, ParticleSet) {
+        let values = buffers::storage_zeroed(ctx, "render.wall_values", n as u64 * 8);
+        let grey = buffers::storage(ctx, "render.values", &vec![[0.0f32, radius]; n as usize]);
+        let fp = buffers::uniform(
+            ctx,
+            "render.wall_field_params",
+            &FieldParams {
+                n,
+                field: if self.settings.field == RenderField::Temperature {
+                    3
+                } else {
+                    4
+                },
+                rest_density: 1.0,
+                radius,
+            },
+        );
+        let bg = buffers::bind(
+            ctx,
+            &self.wall_field,
+            "render.wall_field",
+            &[(0, &fp), (5, &values), (7, state), (8, &grey)],
+        );
+        let mut walls = self.set(ctx, SetKind::Fluid, n, pos, values, None);
+        walls.field = Some((FieldPass::Walls, bg));
+        walls._buffers.push(fp);
+        let boundary = self.set(ctx, SetKind::Boundary, n, pos, grey, None);
+        (walls, boundary)
+    }
+
     /// Particles from the host: positions (m), the field's value and the radius (m) of each.
     pub fn upload(
         &self,
@@ -524,11 +577,13 @@ impl Renderer {
         self.set(ctx, kind, pos.len() as u32, &pos_buf, values, None)
     }
 
-    /// Draws the fluid (coloured by its field) and, unless hidden, the boundary.
+    /// Draws the fluid (coloured by its field), conducting walls coloured in the fluid's
+    /// range (`walls`), and, unless hidden, the boundary.
     pub fn draw(
         &mut self,
         ctx: &GpuContext,
         fluid: &ParticleSet,
+        walls: Option<&ParticleSet>,
         boundary: Option<&ParticleSet>,
     ) -> Result<RawPicture, GpuError> {
         let mut enc = ctx
@@ -539,23 +594,27 @@ impl Renderer {
         let boundary =
             boundary.filter(|b| b.n > 0 && self.settings.boundary != BoundaryDisplay::Hidden);
         let sets: Vec<&ParticleSet> = std::iter::once(fluid)
+            .chain(walls)
             .chain(boundary)
             .filter(|s| s.n > 0)
             .collect();
         enc.clear_buffer(&self.occluders, 0, None);
         {
             let mut pass = enc.begin_compute_pass(&Default::default());
-            if fluid.n > 0 {
-                if let Some(bg) = &fluid.field {
-                    pass.set_pipeline(&self.field);
+            for s in &sets {
+                if let Some((kind, bg)) = &s.field {
+                    pass.set_pipeline(match kind {
+                        FieldPass::Fluid => &self.field,
+                        FieldPass::Walls => &self.wall_field,
+                    });
                     pass.set_bind_group(0, bg, &[]);
-                    pass.dispatch_workgroups(groups(fluid.n), 1, 1);
+                    pass.dispatch_workgroups(groups(s.n), 1, 1);
                 }
-                if self.settings.range.is_none() {
-                    pass.set_pipeline(&self.value_range);
-                    pass.set_bind_group(0, &fluid.range, &[]);
-                    pass.dispatch_workgroups(1, 1, 1);
-                }
+            }
+            if fluid.n > 0 && self.settings.range.is_none() {
+                pass.set_pipeline(&self.value_range);
+                pass.set_bind_group(0, &fluid.range, &[]);
+                pass.dispatch_workgroups(1, 1, 1);
             }
             // every opaque set marks what it hides before any set is culled
             if self.culling {
@@ -599,9 +658,9 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_pipeline(&self.draw);
-            if fluid.n > 0 {
-                pass.set_bind_group(0, &fluid.draw, &[]);
-                pass.draw(0..6, 0..fluid.n);
+            for s in std::iter::once(fluid).chain(walls).filter(|s| s.n > 0) {
+                pass.set_bind_group(0, &s.draw, &[]);
+                pass.draw(0..6, 0..s.n);
             }
             if let Some(b) = boundary {
                 if self.settings.boundary == BoundaryDisplay::Faint {

@@ -31,15 +31,17 @@ pub fn finish(renderer: &Renderer, raw: RawPicture, time: f64) -> RgbaImage {
     img
 }
 
-/// Draws a picture: the fluid coloured by its field, the boundary, the overlay.
+/// Draws a picture: the fluid coloured by its field, conducting walls coloured alike
+/// (`walls`), the boundary, the overlay.
 pub fn picture(
     ctx: &GpuContext,
     renderer: &mut Renderer,
     fluid: &ParticleSet,
+    walls: Option<&ParticleSet>,
     boundary: Option<&ParticleSet>,
     time: f64,
 ) -> Result<RgbaImage, GpuError> {
-    let raw = renderer.draw(ctx, fluid, boundary)?;
+    let raw = renderer.draw(ctx, fluid, walls, boundary)?;
     Ok(finish(renderer, raw, time))
 }
 
@@ -181,7 +183,30 @@ impl SavedRun {
         )
     }
 
-    /// The boundary particles, if the run wrote them.
+    /// The walls' thermal frame beside frame `index` (walls_NNNNN.vtp) when the picture is
+    /// coloured by temperature or liquid fraction and the run has conducting walls.
+    fn walls_file(&self, index: usize) -> Option<PathBuf> {
+        let thermal = matches!(
+            self.scene.render.field,
+            RenderField::Temperature | RenderField::LiquidFraction
+        );
+        let file = self.frames.get(index)?.1.replace("frame_", "walls_");
+        let path = self.dir.join("frames").join(file);
+        (thermal && path.exists()).then_some(path)
+    }
+
+    /// Per wall particle: 1 if its wall conducts (from a walls_NNNNN.vtp).
+    fn conducting(path: &Path) -> Result<Vec<f32>, OutputError> {
+        let (_, flags) =
+            vtk::read_frame(path, "conducts").map_err(|reason| OutputError::Saved {
+                path: path.to_path_buf(),
+                reason,
+            })?;
+        Ok(flags)
+    }
+
+    /// The boundary particles drawn grey, if the run wrote them (without the conducting
+    /// walls where those are coloured).
     pub fn boundary(
         &self,
         ctx: &GpuContext,
@@ -196,7 +221,14 @@ impl SavedRun {
             reason,
         })?;
         let r = self.scene.particle_radius as f32;
-        let values = vec![[0.0, r]; pos.len()];
+        let mut values = vec![[0.0, r]; pos.len()];
+        if let Some(walls) = self.walls_file(0) {
+            for (v, c) in values.iter_mut().zip(Self::conducting(&walls)?) {
+                if c > 0.0 {
+                    v[1] = 0.0;
+                }
+            }
+        }
         Ok(Some(renderer.upload(ctx, SetKind::Boundary, &pos, &values)))
     }
 
@@ -216,7 +248,27 @@ impl SavedRun {
             self.scene.particle_radius as f32,
         )?;
         let fluid = renderer.upload(ctx, SetKind::Fluid, &pos, &values);
-        Ok(picture(ctx, renderer, &fluid, boundary, *time)?)
+        let walls = match self.walls_file(index) {
+            Some(path) => {
+                let r = self.scene.particle_radius as f32;
+                let (pos, mut values) = frame_values(&path, renderer.settings.field, r)?;
+                for (v, c) in values.iter_mut().zip(Self::conducting(&path)?) {
+                    if c == 0.0 {
+                        v[1] = 0.0;
+                    }
+                }
+                Some(renderer.upload(ctx, SetKind::Fluid, &pos, &values))
+            }
+            None => None,
+        };
+        Ok(picture(
+            ctx,
+            renderer,
+            &fluid,
+            walls.as_ref(),
+            boundary,
+            *time,
+        )?)
     }
 }
 
@@ -257,6 +309,8 @@ pub fn montage(tiles: &[(RgbaImage, String)], columns: u32, background: [f64; 3]
 pub struct LiveRender {
     renderer: Renderer,
     fluid: ParticleSet,
+    /// Conducting walls, coloured with a thermal field.
+    walls: Option<ParticleSet>,
     boundary: ParticleSet,
 }
 
@@ -275,10 +329,22 @@ impl LiveRender {
         )?;
         let r = setup.radius as f32;
         let fluid = renderer.live_fluid(ctx, &sim.fluid, setup.rest_density as f32, r);
-        let boundary = renderer.live_boundary(ctx, &sim.boundary.pos, sim.boundary.n, r);
+        let thermal = matches!(
+            setup.scene.render.field,
+            RenderField::Temperature | RenderField::LiquidFraction
+        );
+        let b = &sim.boundary;
+        let (walls, boundary) = match (&b.thermal, b.conducting_enthalpy()) {
+            (Some(w), Some(_)) if thermal => {
+                let (walls, grey) = renderer.live_walls(ctx, &b.pos, &w.state, b.n, r);
+                (Some(walls), grey)
+            }
+            _ => (None, renderer.live_boundary(ctx, &b.pos, b.n, r)),
+        };
         Ok(LiveRender {
             renderer,
             fluid,
+            walls,
             boundary,
         })
     }
@@ -288,6 +354,7 @@ impl LiveRender {
             ctx,
             &mut self.renderer,
             &self.fluid,
+            self.walls.as_ref(),
             Some(&self.boundary),
             time,
         )
