@@ -44,7 +44,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];
         let sb = bthermal[b];
-        if (sb.x <= 0.0) {
+        if (wall_insulated(sb)) {
             continue;
         }
         let p = bpos[b];

@@ -57,7 +57,7 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];
         let sb = bsrc[b];
-        if (sb.x <= 0.0) {
+        if (wall_insulated(sb)) {
             continue;
         }
         let p = bpos[b];
@@ -95,7 +95,7 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];
         let sb = bsrc[b];
-        if (sb.x > 0.0 && wall_conducts(sb.w)) {
+        if (wall_conducts(sb.w)) {
             let p = bpos[b];
             sum += p.w * wall_pair(si.y, sb) * conduction_weight(kr, xi - p.xyz) * sb.x;
         }

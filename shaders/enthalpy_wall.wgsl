@@ -69,7 +69,7 @@ fn wall_sums(b: u32, sb: vec4<f32>) -> WallSums {
             for (var k = bcell_start[first]; k < bcell_start[last]; k++) {
                 let d = xb - bpos[k].xyz;
                 let sk = btemps[k];
-                if (k == b || dot(d, d) >= h2 || sk.x <= 0.0) {
+                if (k == b || dot(d, d) >= h2 || wall_insulated(sk)) {
                     continue;
                 }
                 let a = bpos[k].w * wall_pair(sb.y, sk) * conduction_weight(kr, d);

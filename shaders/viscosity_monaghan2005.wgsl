@@ -6,7 +6,7 @@
 // `main`: one nu for all (params.viscosity). With mu(T) from the material tables:
 // `nu_of_temperature` takes nu_i = mu(T_i) / rho0 from each particle's enthalpy (the viscosity
 // per row of the enthalpy table, interpolated as T is), and `main_nu` weighs each pair by the
-// mean (nu_i + nu_j) / 2, which keeps the pair forces equal and opposite.
+// mean (nu_i + nu_j) / 2, symmetric in the pair.
 // Keep in step with src/cpu/viscosity.rs.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;

@@ -166,6 +166,21 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             }
             .into());
         }
+        let walls = sim
+            .boundary
+            .conducting_enthalpy()
+            .map_or(0, |_| sim.boundary.n as usize);
+        if state.wall_enthalpy.len() != walls {
+            return Err(OutputError::Checkpoint {
+                path: ck_path,
+                reason: format!(
+                    "holds {} wall enthalpies where the scene's conducting walls have {walls} \
+                     particles; run without --resume",
+                    state.wall_enthalpy.len()
+                ),
+            }
+            .into());
+        }
         sim.restore_state(&state, header.step, header.time, header.dt, header.dt_prev);
         sim.timer.totals_ms = header.stage_ms.clone();
         wall_before = header.wall_s;

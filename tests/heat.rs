@@ -63,9 +63,10 @@ fn d3(p: &[f32]) -> DVec3 {
 }
 
 /// One step: the GPU's change of enthalpy equals the CPU's, in 2D and 3D, with a wall at a
-/// third temperature, held or conducting (fluid-fluid, fluid-wall and wall-wall exchange):
-/// explicit to 1e-5 of the largest change; implicit (the CPU runs as many Jacobi sweeps in f64
-/// as the GPU did) to 1e-4. Fluid and conducting walls alike.
+/// third temperature, held or conducting (fluid-fluid, fluid-wall and wall-wall exchange; the
+/// conducting tank also touches a held wall at 350 K): explicit to 1e-5 of the largest
+/// change; implicit (the CPU runs as many Jacobi sweeps in f64 as the GPU did) to 1e-4, also
+/// stopped after 3 sweeps, far from converged. Fluid and conducting walls alike.
 #[test]
 fn gpu_conduction_matches_cpu_reference() {
     let Some(ctx) = common::gpu() else { return };
@@ -74,6 +75,13 @@ fn gpu_conduction_matches_cpu_reference() {
         "heat.tolerance=1e-4",
         "heat.check_every=20",
         "heat.max_iterations=400",
+    ]
+    .map(String::from)
+    .to_vec();
+    let three_sweeps: Vec<String> = [
+        "heat.solver=\"implicit\"",
+        "heat.tolerance=1e-30",
+        "heat.max_iterations=3",
     ]
     .map(String::from)
     .to_vec();
@@ -86,6 +94,8 @@ fn gpu_conduction_matches_cpu_reference() {
         (3, vec![], 1e-5, CONDUCTING_WALL),
         (2, implicit.clone(), 1e-4, CONDUCTING_WALL),
         (3, implicit, 1e-4, CONDUCTING_WALL),
+        (2, three_sweeps.clone(), 1e-4, CONDUCTING_WALL),
+        (3, three_sweeps, 1e-4, CONDUCTING_WALL),
     ] {
         let conducting = wall == CONDUCTING_WALL;
         let case = format!(
@@ -97,10 +107,16 @@ fn gpu_conduction_matches_cpu_reference() {
                 ", implicit"
             }
         );
-        let file = common::scene_file(
-            &format!("heat-ref{dim}"),
-            &two_blocks(dim, wall, "conductor"),
-        );
+        // beside the conducting tank's outer layer (x = 0.232 m), a held wall
+        let held = if dim == 3 {
+            "[[boundary]]\ntemperature = 350.0\nshape = { type = \"plane\", point = [0.24, 0.1, 0.04], \
+             normal = [-1.0, 0.0, 0.0], size = [0.2, 0.08] }\n"
+        } else {
+            "[[boundary]]\ntemperature = 350.0\nshape = { type = \"plane\", point = [0.24, 0.1], \
+             normal = [-1.0, 0.0], size = [0.2] }\n"
+        };
+        let text = two_blocks(dim, wall, "conductor") + if conducting { held } else { "" };
+        let file = common::scene_file(&format!("heat-ref{dim}"), &text);
         let setup = scene::load(&file, &overrides).unwrap();
         let th = setup.thermal.as_ref().unwrap();
         let table = &th.tables[0];
@@ -165,7 +181,9 @@ fn gpu_conduction_matches_cpu_reference() {
             .filter(|w| matches!(w, Wall::Conducting { .. }))
             .count();
         assert_eq!(n_conducting > 0, conducting, "{case}");
-        if !conducting {
+        if conducting {
+            assert!(walls.contains(&Wall::Held(350.0)));
+        } else {
             assert!(walls.iter().all(|w| *w == Wall::Held(400.0)));
         }
         let kernel = Kernel::new(setup.h, dim);
@@ -238,7 +256,11 @@ fn gpu_conduction_matches_cpu_reference() {
             );
             assert!(worst < limit, "{case}: walls GPU vs CPU {worst:e}");
             // the walls' temperature written back follows their table
-            for (s, &h) in bstate1.iter().zip(&bh1) {
+            for (s, &h) in bstate1
+                .iter()
+                .zip(&bh1)
+                .filter(|(s, _)| s[3] as u32 & 1 == 1)
+            {
                 let t = th.tables[s[3] as usize >> 1].state(h as f64)[0];
                 assert!((s[0] as f64 - t).abs() < 1e-3, "wall {} vs {t}", s[0]);
             }

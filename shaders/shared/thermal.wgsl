@@ -9,9 +9,16 @@ fn tag_material(tag: f32) -> u32 {
     return u32(tag) >> 1u;
 }
 
-// A wall particle's thermal state is (T in K, lambda in W/(m K), liquid fraction, tag), T <= 0
-// for an insulated wall; its tag holds bit 0 for a conducting wall (one with a material) and
-// the material above (src/sim/state.rs wall_tag). A held wall has the temperature only.
+// A wall particle's thermal state is (T in K, lambda in W/(m K), liquid fraction, tag); its tag
+// holds bit 0 for a conducting wall (one with a material) and the material above
+// (src/sim/state.rs wall_tag). A held wall has tag 0 and its temperature only, an insulated
+// one tag 0 and T = -1.
 fn wall_conducts(tag: f32) -> bool {
     return (u32(tag) & 1u) == 1u;
+}
+
+// An insulated wall takes no part in conduction. Decided by the tag first, so that a
+// conducting wall stays one at any temperature.
+fn wall_insulated(wall: vec4<f32>) -> bool {
+    return !wall_conducts(wall.w) && wall.x <= 0.0;
 }

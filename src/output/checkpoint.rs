@@ -30,7 +30,8 @@ pub struct Header {
     /// Accumulated per-stage GPU milliseconds and wall seconds, for run.json.
     pub stage_ms: std::collections::BTreeMap<String, f64>,
     pub wall_s: f64,
-    /// Wall particles whose enthalpy follows the particle data (conducting walls).
+    /// Wall particles whose enthalpy follows the particle data: every boundary particle when
+    /// some wall conducts, else 0.
     #[serde(default)]
     pub wall_particles: u32,
 }

@@ -210,11 +210,18 @@ impl EnthalpyTable {
         a[1] + (b[1] - a[1]) * (t - a[0]) / (b[0] - a[0])
     }
 
+    /// The row k whose interval [k - 1, k] holds specific enthalpy h (the first or last
+    /// interval beyond the ends), as shared/enthalpy.wgsl enthalpy_interval finds it.
+    fn interval(&self, h: f64) -> usize {
+        let r = &self.rows;
+        r.partition_point(|row| row[1] <= h).clamp(1, r.len() - 1)
+    }
+
     /// (T, lambda, liquid fraction) at specific enthalpy h: linear in h between rows, extended
     /// beyond the ends with the end rows' slopes (lambda and fraction held).
     pub fn state(&self, h: f64) -> [f64; 3] {
         let r = &self.rows;
-        let k = r.partition_point(|row| row[1] <= h).clamp(1, r.len() - 1);
+        let k = self.interval(h);
         let (a, b) = (r[k - 1], r[k]);
         let f = (h - a[1]) / (b[1] - a[1]);
         let fc = f.clamp(0.0, 1.0);
@@ -229,7 +236,7 @@ impl EnthalpyTable {
     /// interval's fraction, held beyond the ends), as the viscosity stage takes it.
     pub fn viscosity_at(&self, h: f64) -> f64 {
         let r = &self.rows;
-        let k = r.partition_point(|row| row[1] <= h).clamp(1, r.len() - 1);
+        let k = self.interval(h);
         let f = ((h - r[k - 1][1]) / (r[k][1] - r[k - 1][1])).clamp(0.0, 1.0);
         self.viscosity[k - 1] + (self.viscosity[k] - self.viscosity[k - 1]) * f
     }
@@ -237,7 +244,7 @@ impl EnthalpyTable {
     /// dh/dT (J/(kg K)) of the interval that holds h, as the implicit solver linearises.
     pub fn slope(&self, h: f64) -> f64 {
         let r = &self.rows;
-        let k = r.partition_point(|row| row[1] <= h).clamp(1, r.len() - 1);
+        let k = self.interval(h);
         (r[k][1] - r[k - 1][1]) / (r[k][0] - r[k - 1][0])
     }
 

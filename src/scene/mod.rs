@@ -1018,12 +1018,21 @@ fn inward_room(shape: &BoundaryShape, dim: u32) -> Option<f64> {
             radius,
             inside: false,
             ..
-        }
-        | BoundaryShape::Cylinder {
+        } => Some(*radius),
+        BoundaryShape::Cylinder {
+            axis,
             radius,
+            caps,
             inside: false,
             ..
-        } => Some(*radius),
+        } => {
+            let length = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+            Some(if *caps {
+                radius.min(0.5 * length)
+            } else {
+                *radius
+            })
+        }
         _ => None,
     }
 }

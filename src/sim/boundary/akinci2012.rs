@@ -20,7 +20,8 @@ pub struct Akinci2012Boundary {
 
 /// The thermal state of the wall particles, in cell order (shaders/shared/thermal.wgsl).
 pub struct WallThermal {
-    /// (T in K, lambda in W/(m K), liquid fraction, tag) per particle; T <= 0: insulated.
+    /// (T in K, lambda in W/(m K), liquid fraction, tag) per particle; tag 0 and T = -1:
+    /// insulated.
     pub state: wgpu::Buffer,
     /// Specific enthalpy (J/kg) of a conducting wall's particle; 0 for the others.
     pub enthalpy: wgpu::Buffer,

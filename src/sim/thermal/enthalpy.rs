@@ -87,16 +87,21 @@ pub struct ThermalStats {
 struct Walls {
     n: u32,
     conduction: wgpu::ComputePipeline,
-    /// Conduction with the start-of-step temperatures (explicit), or with those of iterate 0
-    /// or 1 (implicit).
+    /// Conduction with the start-of-step temperatures (explicit solver).
     conduction_bg: wgpu::BindGroup,
-    final_bg: [wgpu::BindGroup; 2],
     temperature: (wgpu::ComputePipeline, wgpu::BindGroup),
+    implicit: Option<WallsImplicit>,
+}
+
+/// The walls' part of the implicit solve.
+struct WallsImplicit {
     setup: (wgpu::ComputePipeline, wgpu::BindGroup),
     jacobi: wgpu::ComputePipeline,
     /// As Implicit::jacobi_bg: [parity][residual slot].
     jacobi_bg: [[wgpu::BindGroup; 2]; 2],
-    _keep: Vec<wgpu::Buffer>,
+    /// Conduction with the temperatures of iterate 0 or 1.
+    final_bg: [wgpu::BindGroup; 2],
+    _coeff: wgpu::Buffer,
 }
 
 /// The implicit solver's passes and iterates (two ping-pong buffers).
@@ -363,8 +368,6 @@ impl Enthalpy {
             ],
         );
         let walls = (wall.conducting > 0).then(|| {
-            let bcoeff = buffers::storage_zeroed(ctx, "enthalpy.wall_coeff", n_boundary as u64 * 8);
-            let spare = buffers::storage_zeroed(ctx, "enthalpy.wall_residual (explicit)", 4);
             // the bindings of every wall pass but the temperature pass, and (6) the fluid's and
             // (9) the walls' temperatures
             let common = [
@@ -383,10 +386,6 @@ impl Enthalpy {
                 buffers::bind(ctx, &conduction, "enthalpy.wall_conduction", &e)
             };
             let conduction_bg = conduction_at(&t.state.main, &wall.state);
-            let final_bg = [0, 1].map(|k| match &implicit {
-                Some(im) => conduction_at(&im.iterates[k], &im.wall_iterates[k]),
-                None => conduction_at(&t.state.main, &wall.state),
-            });
             let temperature = shaders::pipeline(ctx, "enthalpy_wall", "temperature");
             let temperature_bg = buffers::bind(
                 ctx,
@@ -399,49 +398,47 @@ impl Enthalpy {
                     (11, &wall.state),
                 ],
             );
-            let setup_p = shaders::pipeline(ctx, "enthalpy_wall", "setup");
-            let mut e = common.to_vec();
-            e.extend([
-                (6, &t.state.main),
-                (9, &wall.state),
-                (10, &wall.enthalpy),
-                (12, &bcoeff),
-            ]);
-            let setup_bg = buffers::bind(ctx, &setup_p, "enthalpy.wall_setup", &e);
-            let jacobi = shaders::pipeline(ctx, "enthalpy_wall", "jacobi");
-            let jacobi_bg = [(0, 1), (1, 0)].map(|(a, b)| {
-                [0, 1].map(|slot| {
-                    let (temps, btemps, out, residual) = match &implicit {
-                        Some(im) => (
-                            &im.iterates[a],
-                            &im.wall_iterates[a],
-                            &im.wall_iterates[b],
-                            &im.residual[slot],
-                        ),
-                        // never dispatched: the explicit solver has no iterations
-                        None => (&t.state.main, &wall.state, &wall.state, &spare),
-                    };
-                    let mut e = common.to_vec();
-                    e.extend([
-                        (6, temps),
-                        (9, btemps),
-                        (11, out),
-                        (12, &bcoeff),
-                        (13, residual),
-                    ]);
-                    buffers::bind(ctx, &jacobi, "enthalpy.wall_jacobi", &e)
-                })
+            let implicit = implicit.as_ref().map(|im| {
+                let bcoeff =
+                    buffers::storage_zeroed(ctx, "enthalpy.wall_coeff", n_boundary as u64 * 8);
+                let setup_p = shaders::pipeline(ctx, "enthalpy_wall", "setup");
+                let mut e = common.to_vec();
+                e.extend([
+                    (6, &t.state.main),
+                    (9, &wall.state),
+                    (10, &wall.enthalpy),
+                    (12, &bcoeff),
+                ]);
+                let setup_bg = buffers::bind(ctx, &setup_p, "enthalpy.wall_setup", &e);
+                let jacobi = shaders::pipeline(ctx, "enthalpy_wall", "jacobi");
+                let jacobi_bg = [(0, 1), (1, 0)].map(|(a, b)| {
+                    [0, 1].map(|slot| {
+                        let mut e = common.to_vec();
+                        e.extend([
+                            (6, &im.iterates[a]),
+                            (9, &im.wall_iterates[a]),
+                            (11, &im.wall_iterates[b]),
+                            (12, &bcoeff),
+                            (13, &im.residual[slot]),
+                        ]);
+                        buffers::bind(ctx, &jacobi, "enthalpy.wall_jacobi", &e)
+                    })
+                });
+                let final_bg = [0, 1].map(|k| conduction_at(&im.iterates[k], &im.wall_iterates[k]));
+                WallsImplicit {
+                    setup: (setup_p, setup_bg),
+                    jacobi,
+                    jacobi_bg,
+                    final_bg,
+                    _coeff: bcoeff,
+                }
             });
             Walls {
                 n: n_boundary,
                 conduction,
                 conduction_bg,
-                final_bg,
                 temperature: (temperature, temperature_bg),
-                setup: (setup_p, setup_bg),
-                jacobi,
-                jacobi_bg,
-                _keep: vec![bcoeff, spare],
+                implicit,
             }
         });
         let reduce = shaders::pipeline(ctx, "enthalpy_temperature", "reduce");
@@ -491,7 +488,11 @@ impl Enthalpy {
             return Ok((enc, 0, 0.0));
         };
         enc.copy_buffer_to_buffer(&self.state, 0, &im.iterates[0], 0, self.n as u64 * 16);
-        if self.walls.is_some() {
+        let walls = self
+            .walls
+            .as_ref()
+            .and_then(|w| w.implicit.as_ref().map(|i| (w.n, i)));
+        if walls.is_some() {
             let bytes = self.n_boundary as u64 * 16;
             enc.copy_buffer_to_buffer(&self.wall_state, 0, &im.wall_iterates[0], 0, bytes);
         }
@@ -500,10 +501,10 @@ impl Enthalpy {
             pass.set_pipeline(&im.setup.0);
             pass.set_bind_group(0, &im.setup.1, &[]);
             pass.dispatch_workgroups(groups(self.n), 1, 1);
-            if let Some(w) = &self.walls {
+            if let Some((n, w)) = walls {
                 pass.set_pipeline(&w.setup.0);
                 pass.set_bind_group(0, &w.setup.1, &[]);
-                pass.dispatch_workgroups(groups(w.n), 1, 1);
+                pass.dispatch_workgroups(groups(n), 1, 1);
             }
         }
         let mut done = 0u32;
@@ -521,10 +522,10 @@ impl Enthalpy {
                     pass.set_pipeline(&im.jacobi);
                     pass.set_bind_group(0, &im.jacobi_bg[parity][slot], &[]);
                     pass.dispatch_workgroups(groups(self.n), 1, 1);
-                    if let Some(w) = &self.walls {
+                    if let Some((n, w)) = walls {
                         pass.set_pipeline(&w.jacobi);
                         pass.set_bind_group(0, &w.jacobi_bg[parity][slot], &[]);
-                        pass.dispatch_workgroups(groups(w.n), 1, 1);
+                        pass.dispatch_workgroups(groups(n), 1, 1);
                     }
                     done += 1;
                 }
@@ -574,7 +575,7 @@ impl Enthalpy {
         }
         // after an odd count the last iterate is in buffer 1
         let last = (done % 2) as usize;
-        let walls = self.walls.as_ref().map(|w| &w.final_bg[last]);
+        let walls = walls.map(|(_, w)| &w.final_bg[last]);
         self.encode_conduction(&mut enc, timer, &im.conduction_bg[last], walls);
         Ok((enc, done, residual))
     }
