@@ -1,4 +1,4 @@
-//! include params enthalpy thermal
+//! include params enthalpy thermal thermal_stats
 // Temperature, conductivity and liquid fraction from specific enthalpy, by the material's
 // enthalpy table (shared/enthalpy.wgsl enthalpy_state). With the per-workgroup statistics of
 // the thermal state and their one-workgroup reduction.
@@ -13,26 +13,6 @@
 @group(0) @binding(6) var<storage, read_write> partials: array<vec4<f32>>;
 // the same for all particles
 @group(0) @binding(7) var<storage, read_write> totals: array<vec4<f32>, 2>;
-
-var<workgroup> t_min: array<f32, WG_SIZE>;
-var<workgroup> t_max: array<f32, WG_SIZE>;
-var<workgroup> t_sum: array<f32, WG_SIZE>;
-var<workgroup> h_sum: array<f32, WG_SIZE>;
-var<workgroup> f_sum: array<f32, WG_SIZE>;
-
-fn reduce_shared(t: u32) {
-    workgroupBarrier();
-    for (var s = WG_SIZE / 2u; s > 0u; s >>= 1u) {
-        if (t < s) {
-            t_min[t] = min(t_min[t], t_min[t + s]);
-            t_max[t] = max(t_max[t], t_max[t + s]);
-            t_sum[t] += t_sum[t + s];
-            h_sum[t] += h_sum[t + s];
-            f_sum[t] += f_sum[t + s];
-        }
-        workgroupBarrier();
-    }
-}
 
 @compute @workgroup_size(WG_SIZE)
 fn temperature(

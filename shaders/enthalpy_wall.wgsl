@@ -1,4 +1,4 @@
-//! include params kernel grid enthalpy thermal conduction
+//! include params kernel grid enthalpy thermal conduction thermal_stats
 // Conducting walls: boundary particles with a material of their own store heat in their Akinci
 // volume V_b (mass rho_b V_b, rho_b the material's density) and conduct it with the
 // Cleary-Monaghan pair term (shared/conduction.wgsl), with the fluid and among themselves:
@@ -10,7 +10,9 @@
 // step, before advection: the pairs of the fluid's neighbour lists) and of the static boundary
 // grid. Entry points:
 // - `conduction`: h_b += dt / rho_b (...) with the temperatures in `temps` and `btemps`;
-// - `temperature`: (T, lambda, f) from h_b by the material's table into `bout`;
+// - `temperature`: (T, lambda, f) from h_b by the material's table into `bout`, with the
+//   per-workgroup statistics of the conducting walls (T min, T max, sum rho_b V_b h_b) that
+//   enthalpy_temperature.wgsl `reduce` sums;
 // - `setup`, `jacobi`: the implicit solve's wall unknowns, as enthalpy_implicit.wgsl does the
 //   fluid's: one Jacobi iteration reads `temps` and `btemps` of the last and writes `bout`.
 // Keep in step with src/cpu/enthalpy.rs (wall_conduction, implicit_temperatures).
@@ -31,6 +33,8 @@
 @group(0) @binding(12) var<storage, read_write> bcoeff: array<vec2<f32>>;
 // the largest |T change| of the iteration (f32 bits), shared with the fluid's
 @group(0) @binding(13) var<storage, read_write> residual: atomic<u32>;
+// per workgroup: (T min, T max, 0, sum rho_b V_b h_b), (0, 0, 0, 0), as enthalpy_temperature.wgsl
+@group(0) @binding(14) var<storage, read_write> partials: array<vec4<f32>>;
 
 struct WallSums {
     // sum a over the pairs (the diagonal without c_b)
@@ -101,14 +105,33 @@ fn conduction(@builtin(global_invocation_id) gid: vec3<u32>) {
 }
 
 @compute @workgroup_size(WG_SIZE)
-fn temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
+fn temperature(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(local_invocation_index) t: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+) {
     let b = gid.x;
-    if (b >= params.n_boundary) {
-        return;
+    t_min[t] = 3.0e38;
+    t_max[t] = -3.0e38;
+    t_sum[t] = 0.0;
+    h_sum[t] = 0.0;
+    f_sum[t] = 0.0;
+    if (b < params.n_boundary) {
+        let sb = bout[b];
+        if (wall_conducts(sb.w)) {
+            let m = tag_material(sb.w);
+            let h = benthalpy[b];
+            let s = enthalpy_state(h, m);
+            bout[b] = vec4<f32>(s, sb.w);
+            t_min[t] = s.x;
+            t_max[t] = s.x;
+            h_sum[t] = material_density(m) * bpos[b].w * h;
+        }
     }
-    let sb = bout[b];
-    if (wall_conducts(sb.w)) {
-        bout[b] = vec4<f32>(enthalpy_state(benthalpy[b], tag_material(sb.w)), sb.w);
+    reduce_shared(t);
+    if (t == 0u) {
+        partials[2u * wid.x] = vec4<f32>(t_min[0], t_max[0], 0.0, h_sum[0]);
+        partials[2u * wid.x + 1u] = vec4<f32>(0.0);
     }
 }
 

@@ -74,6 +74,13 @@ pub const THERMAL_HEADER: &[&str] = &[
     "heat_iterations",
 ];
 
+/// The stats.csv columns conducting walls add (after the thermal ones).
+pub const WALL_HEADER: &[&str] = &[
+    "wall_temperature_min_K",
+    "wall_temperature_max_K",
+    "wall_enthalpy_J",
+];
+
 fn stats_row(r: &StepReport) -> Vec<String> {
     let mut row = vec![
         r.step.to_string(),
@@ -99,6 +106,9 @@ fn stats_row(r: &StepReport) -> Vec<String> {
             num(t.liquid_fraction),
             t.iterations.to_string(),
         ]);
+        if let Some(w) = &t.walls {
+            row.extend([num(w.t_min), num(w.t_max), num(w.enthalpy)]);
+        }
     }
     row
 }
@@ -143,8 +153,11 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         .chain(setup.scene.probes.iter().map(|p| p.name().to_string()))
         .collect();
     let mut stats_header: Vec<String> = STATS_HEADER.iter().map(|s| s.to_string()).collect();
-    if setup.thermal.is_some() {
+    if let Some(t) = &setup.thermal {
         stats_header.extend(THERMAL_HEADER.iter().map(|s| s.to_string()));
+        if t.boundary_material.iter().any(Option::is_some) {
+            stats_header.extend(WALL_HEADER.iter().map(|s| s.to_string()));
+        }
     }
     let ck_path = out.join("checkpoint.bin");
     let mut wall_before = 0.0;

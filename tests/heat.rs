@@ -336,10 +336,21 @@ fn insulated_body_conserves_enthalpy() {
             (fluid + walls, walls, f)
         };
         let (e0, w0, start) = total(&mut sim);
+        let mut last = None;
         for _ in 0..1000 {
-            sim.step().unwrap();
+            last = sim.step().unwrap().thermal;
         }
         let (e1, w1, end) = total(&mut sim);
+        // the step's statistics (stats.csv) sum the same heat, the walls' apart
+        let last = last.unwrap();
+        let walls_stat = last.walls.map_or(0.0, |w| w.enthalpy);
+        assert_eq!(last.walls.is_some(), !wall.is_empty());
+        assert!(
+            ((last.enthalpy + walls_stat) - e1).abs() < 1e-5 * e1.abs()
+                && (walls_stat - w1).abs() <= 1e-5 * e1.abs(),
+            "stats {} + {walls_stat} J against {e1} J (walls {w1} J)",
+            last.enthalpy
+        );
         let spread = |f: &smelt::sim::FrameData| {
             let t = &f.temperature;
             t.iter().copied().fold(f32::MIN, f32::max) - t.iter().copied().fold(f32::MAX, f32::min)
@@ -479,8 +490,23 @@ fn heat_outputs_and_temperature_pictures() {
     let stats = std::fs::read_to_string(out.join("stats.csv")).unwrap();
     let header = stats.lines().next().unwrap();
     assert!(header.ends_with(
-        "temperature_min_K,temperature_mean_K,temperature_max_K,enthalpy_J,liquid_fraction,heat_iterations"
+        "temperature_min_K,temperature_mean_K,temperature_max_K,enthalpy_J,liquid_fraction,heat_iterations,\
+         wall_temperature_min_K,wall_temperature_max_K,wall_enthalpy_J"
     ));
+    // the walls start at 400 K and give heat to the blocks (those far from them keep 400 K)
+    let last_row: Vec<f64> = stats
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let n = last_row.len();
+    assert!(
+        last_row[n - 3] > 293.0 && last_row[n - 3] < 399.0 && last_row[n - 2] <= 400.001,
+        "wall temperatures {:?}",
+        &last_row[n - 3..]
+    );
     let saved = SavedRun::open(&out, &[]).unwrap();
     let last = saved.frames.len() - 1;
     let frame = out.join("frames").join(&saved.frames[last].1);

@@ -32,6 +32,10 @@ const SHARED: &[(&str, &str)] = &[
     ("render", include_str!("../../shaders/shared/render.wgsl")),
     ("stats", include_str!("../../shaders/shared/stats.wgsl")),
     ("thermal", include_str!("../../shaders/shared/thermal.wgsl")),
+    (
+        "thermal_stats",
+        include_str!("../../shaders/shared/thermal_stats.wgsl"),
+    ),
 ];
 
 /// One compute stage per file in shaders/.

@@ -10,7 +10,7 @@
 //!
 //! With `flow.enabled = false` steps 3 and 4 are left out and velocities stay zero.
 //! The host reads back a 16-byte control block per solver chunk and 40 bytes of statistics per
-//! step (72 with heat).
+//! step (72 with heat, 104 with conducting walls).
 
 use super::boundary::akinci2012::{Akinci2012Boundary, WallThermalInit};
 use super::grid::{CellGrid, GridPipelines, NeighbourLists};
@@ -475,7 +475,11 @@ impl<'a> Simulation<'a> {
         let mut parts = vec![(&self.stats, 32), (&self.lists.status, 8)];
         if let Some(heat) = &self.heat {
             parts.push((&heat.totals, 32));
+            if let Some(w) = heat.wall_totals() {
+                parts.push((w, 32));
+            }
         }
+        let has_walls = self.heat.as_ref().and_then(|h| h.wall_totals()).is_some();
         let timed = self.timer.resolve(&mut enc);
         if let Some(t) = timed {
             parts.push(t);
@@ -487,7 +491,7 @@ impl<'a> Simulation<'a> {
         let thermal = self.heat.as_ref().map(|h| ThermalStats {
             iterations: heat_solve.0,
             residual: heat_solve.1,
-            ..h.stats(&bytes[2])
+            ..h.stats(&bytes[2], has_walls.then(|| &bytes[3][..]))
         });
         let s: GpuStats = bytemuck::pod_read_unaligned(&bytes[0]);
         let status: [u32; 2] = bytemuck::pod_read_unaligned(&bytes[1]);

@@ -81,6 +81,17 @@ pub struct ThermalStats {
     pub iterations: u32,
     /// The implicit solver's last change (K).
     pub residual: f64,
+    /// With conducting walls: theirs.
+    pub walls: Option<WallStats>,
+}
+
+/// The conducting walls' thermal statistics of a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WallStats {
+    pub t_min: f64,
+    pub t_max: f64,
+    /// Total enthalpy sum rho_b V_b h_b (J, relative to 293.15 K).
+    pub enthalpy: f64,
 }
 
 /// Conducting walls (enthalpy_wall.wgsl), built when a scene has one.
@@ -90,7 +101,12 @@ struct Walls {
     /// Conduction with the start-of-step temperatures (explicit solver).
     conduction_bg: wgpu::BindGroup,
     temperature: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// The statistics' reduction (enthalpy_temperature.wgsl `reduce` over the walls' partials).
+    reduce_bg: wgpu::BindGroup,
+    /// The reduced statistics: 32 bytes.
+    totals: wgpu::Buffer,
     implicit: Option<WallsImplicit>,
+    _keep: [wgpu::Buffer; 2],
 }
 
 /// The walls' part of the implicit solve.
@@ -367,6 +383,7 @@ impl Enthalpy {
                 (6, &partials),
             ],
         );
+        let reduce = shaders::pipeline(ctx, "enthalpy_temperature", "reduce");
         let walls = (wall.conducting > 0).then(|| {
             // the bindings of every wall pass but the temperature pass, and (6) the fluid's and
             // (9) the walls' temperatures
@@ -387,6 +404,18 @@ impl Enthalpy {
             };
             let conduction_bg = conduction_at(&t.state.main, &wall.state);
             let temperature = shaders::pipeline(ctx, "enthalpy_wall", "temperature");
+            let wall_groups = groups(n_boundary);
+            let wall_partials =
+                buffers::storage_zeroed(ctx, "enthalpy.wall_partials", wall_groups as u64 * 32);
+            let wall_count = buffers::uniform(
+                ctx,
+                "enthalpy.wall_count",
+                &ThermalCount {
+                    groups: wall_groups,
+                    pad: [0; 3],
+                },
+            );
+            let wall_totals = buffers::storage_zeroed(ctx, "enthalpy.wall_totals", 32);
             let temperature_bg = buffers::bind(
                 ctx,
                 &temperature,
@@ -394,9 +423,17 @@ impl Enthalpy {
                 &[
                     (0, params),
                     (2, &table_buf),
+                    (7, &boundary.pos),
                     (10, &wall.enthalpy),
                     (11, &wall.state),
+                    (14, &wall_partials),
                 ],
+            );
+            let reduce_bg = buffers::bind(
+                ctx,
+                &reduce,
+                "enthalpy.wall_reduce",
+                &[(1, &wall_count), (6, &wall_partials), (7, &wall_totals)],
             );
             let implicit = implicit.as_ref().map(|im| {
                 let bcoeff =
@@ -438,10 +475,12 @@ impl Enthalpy {
                 conduction,
                 conduction_bg,
                 temperature: (temperature, temperature_bg),
+                reduce_bg,
+                totals: wall_totals,
                 implicit,
+                _keep: [wall_partials, wall_count],
             }
         });
-        let reduce = shaders::pipeline(ctx, "enthalpy_temperature", "reduce");
         let reduce_bg = buffers::bind(
             ctx,
             &reduce,
@@ -613,6 +652,9 @@ impl Enthalpy {
             pass.set_pipeline(&w.temperature.0);
             pass.set_bind_group(0, &w.temperature.1, &[]);
             pass.dispatch_workgroups(groups(w.n), 1, 1);
+            pass.set_pipeline(&self.reduce.0);
+            pass.set_bind_group(0, &w.reduce_bg, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
         }
     }
 
@@ -631,8 +673,13 @@ impl Enthalpy {
         self.sources.as_ref().map(|s| &s.power)
     }
 
-    /// The statistics from the 32 bytes of `totals`.
-    pub fn stats(&self, bytes: &[u8]) -> ThermalStats {
+    /// The conducting walls' reduced statistics (32 bytes), None without conducting walls.
+    pub fn wall_totals(&self) -> Option<&wgpu::Buffer> {
+        self.walls.as_ref().map(|w| &w.totals)
+    }
+
+    /// The statistics from the 32 bytes of `totals` (and of `wall_totals`, with walls).
+    pub fn stats(&self, bytes: &[u8], walls: Option<&[u8]>) -> ThermalStats {
         let v: [f32; 8] = bytemuck::pod_read_unaligned(&bytes[..32]);
         let n = self.n.max(1) as f64;
         ThermalStats {
@@ -643,6 +690,14 @@ impl Enthalpy {
             liquid_fraction: v[4] as f64 / n,
             iterations: 0,
             residual: 0.0,
+            walls: walls.map(|b| {
+                let v: [f32; 8] = bytemuck::pod_read_unaligned(&b[..32]);
+                WallStats {
+                    t_min: v[0] as f64,
+                    t_max: v[1] as f64,
+                    enthalpy: v[3] as f64,
+                }
+            }),
         }
     }
 }
