@@ -67,8 +67,8 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
         &acc.join("accuracy.csv"),
         "case,method,resolution_m,tolerance,tolerance_key,particles,steps,wall_s,gpu_s,error,error_metric",
     );
-    // 3 fluid cases x 3 resolutions x 2 tolerances; 2 heat cases x 2 solvers x 3 x 2
-    assert_eq!(rows.len(), 18 + 24);
+    // 3 fluid cases x 3 resolutions x 2 tolerances; 3 heat cases x 2 solvers x 3 x 2
+    assert_eq!(rows.len(), 18 + 36);
     for r in &rows {
         let e: f64 = r["error"].parse().unwrap();
         assert!(e.is_finite() && e > 0.0, "{r:?}");
@@ -81,6 +81,7 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
         ("dam_break_2d", 6),
         ("semi_infinite_conduction_2d", 12),
         ("stefan_2d", 12),
+        ("wall_contact_2d", 12),
     ] {
         chart(&acc.join(format!("accuracy_{case}.png")));
         assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), runs);

@@ -693,31 +693,15 @@ fn two_materials_in_contact_match_the_analytic_solution() {
     }
 }
 
-/// A body on a conducting wall of its own material: the fluid block (T_1 = 400 K, lambda 1,
-/// alpha 1e-6) rests on a wall of 40 particle layers (T_2 = 300 K, lambda 4, alpha 4e-6), both
-/// semi-infinite over the 100 s run; the same contact solution as above, along y, with the
-/// interface midway between the lowest fluid row (y = R) and the top wall layer (y = -1.2 R).
-/// Within 1 % of T_1 - T_2 in the middle columns, fluid and wall, both solvers (R = 1 mm).
+/// A body on a conducting wall (scenes/validation/wall_contact_2d.toml): a fluid block
+/// (T_1 = 400 K, lambda 1, alpha 1e-6) on a wall of 40 particle layers (T_2 = 300 K, lambda 4,
+/// alpha 4e-6), both semi-infinite over the 100 s run, against the contact solution
+/// (metrics::wall_contact_error). Within 1 % of T_1 - T_2 in the middle columns, fluid and
+/// wall, both solvers (R = 1 mm).
 #[test]
 fn body_on_a_conducting_wall_matches_the_contact_solution() {
     let Some(ctx) = common::gpu() else { return };
-    let r = 0.001;
-    let text = "dimension = 2\nparticle_radius = 0.001\nend_time = 100.0\n\
-        [domain]\nmin = [-0.01, -0.1]\nmax = [0.11, 0.06]\n[flow]\nenabled = false\n[heat]\n\
-        [time]\ndt_max = 0.5\n\
-        [materials.a]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
-        [materials.b]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 4.0\n\
-        [[fluid]]\nmaterial = \"a\"\ntemperature = 400.0\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.05] }\n\
-        [[boundary]]\nmaterial = \"b\"\ntemperature = 300.0\nlayers = 40\n\
-        shape = { type = \"plane\", point = [0.05, 0.0], normal = [0.0, 1.0], size = [0.1] }\n";
-    let file = common::scene_file("heat-wall-contact", text);
-    let (t1, t2) = (400.0, 300.0);
-    let (e1, e2) = (1e3, 2e3);
-    let tc = (e1 * t1 + e2 * t2) / (e1 + e2);
-    let y0 = -0.1 * r;
-    let exact = |y: f64, tk: f64, alpha: f64, time: f64| {
-        tc + (tk - tc) * (1.0 - metrics::erfc((y - y0).abs() / (2.0 * (alpha * time).sqrt())))
-    };
+    let file = common::repo_file("scenes/validation/wall_contact_2d.toml");
     for solver in ["explicit", "implicit"] {
         let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
@@ -732,36 +716,24 @@ fn body_on_a_conducting_wall_matches_the_contact_solution() {
             time = sim.step().unwrap().time;
         }
         let f = sim.read_frame(false).unwrap();
-        let walls: Vec<[f32; 4]> = sim.read_buffer(&state, n_b * 16).unwrap();
-        let middle = |x: f32| (0.04..0.06).contains(&(x as f64));
-        let mut worst = [0.0f64; 2];
-        for (p, &t) in f.pos.iter().zip(&f.temperature) {
-            if middle(p[0]) {
-                let e = exact(p[1] as f64, t1, 1e-6, time);
-                worst[0] = worst[0].max((t as f64 - e).abs() / (t1 - t2));
-            }
-        }
-        let mut wall_rows = 0;
-        for (p, s) in bpos.iter().zip(&walls) {
-            if middle(p[0]) {
-                let e = exact(p[1] as f64, t2, 4e-6, time);
-                worst[1] = worst[1].max((s[0] as f64 - e).abs() / (t1 - t2));
-                wall_rows += 1;
-            }
-        }
-        assert!(
-            wall_rows >= 40,
-            "{wall_rows} wall particles in the middle columns"
-        );
+        let s: Vec<[f32; 4]> = sim.read_buffer(&state, n_b * 16).unwrap();
+        let walls = metrics::WallFrame {
+            pos: bpos.iter().map(|p| [p[0], p[1], p[2]]).collect(),
+            temperature: s.iter().map(|s| s[0]).collect(),
+            conducts: s.iter().map(|s| (s[3] as u32 & 1) as f32).collect(),
+        };
+        assert_eq!(walls.conducts.iter().filter(|&&c| c > 0.0).count(), 40 * 51);
+        let (fluid, wall) = metrics::wall_contact_error(&setup, &f, &walls, time).unwrap();
         eprintln!(
-            "{solver}: worst error {:.3} % (fluid), {:.3} % (wall) of T_1 - T_2 (T_c = {tc:.2} K)",
-            100.0 * worst[0],
-            100.0 * worst[1]
+            "{solver}: worst error {:.3} % (fluid), {:.3} % (wall) of T_1 - T_2",
+            100.0 * fluid,
+            100.0 * wall
         );
         assert!(
-            worst[0] < 0.01 && worst[1] < 0.01,
-            "{solver}: worst errors {worst:?}"
+            fluid < 0.01 && wall < 0.01,
+            "{solver}: worst errors {fluid}, {wall}"
         );
+        assert!(fluid > 0.0 && wall > 0.0, "{solver}: nothing compared");
     }
 }
 

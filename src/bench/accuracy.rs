@@ -27,6 +27,9 @@ pub enum Metric {
     /// Relative error of the melt front against the one-phase Stefan solution
     /// (metrics::stefan_error).
     StefanFront,
+    /// Largest error of T in the body and its conducting wall against the contact solution,
+    /// a fraction of T_1 - T_2 (metrics::wall_contact_error).
+    WallContact,
 }
 
 /// A method of a case: its label and the scene settings that select it.
@@ -110,6 +113,12 @@ pub const CASES: &[Case] = &[
         name: "stefan_2d",
         metric: Metric::StefanFront,
         error_name: "melt front (relative)",
+        ..HEAT_CASE
+    },
+    Case {
+        name: "wall_contact_2d",
+        metric: Metric::WallContact,
+        error_name: "T error, body and wall (of T_1 - T_2)",
         ..HEAT_CASE
     },
 ];
@@ -258,7 +267,29 @@ pub fn measure(
         }
         Metric::SemiInfiniteErfc => metrics::semi_infinite_error(setup, &last_frame(dir)?, time),
         Metric::StefanFront => metrics::stefan_error(setup, &last_frame(dir)?, time),
+        Metric::WallContact => {
+            let (fluid, wall) =
+                metrics::wall_contact_error(setup, &last_frame(dir)?, &last_walls(dir)?, time)?;
+            Ok(fluid.max(wall))
+        }
     }
+}
+
+/// The walls' frame beside the last frame a run wrote (walls_NNNNN.vtp).
+pub fn last_walls(dir: &Path) -> Result<metrics::WallFrame, String> {
+    let pvd = dir
+        .join("frames")
+        .join(crate::output::vtk::WALLS_COLLECTION);
+    let frames = crate::output::vtk::read_collection(&pvd)?;
+    let (_, file) = frames.last().ok_or("the run wrote no wall frames")?;
+    let path = dir.join("frames").join(file);
+    let (pos, temperature) = crate::output::vtk::read_frame(&path, "temperature")?;
+    let (_, conducts) = crate::output::vtk::read_frame(&path, "conducts")?;
+    Ok(metrics::WallFrame {
+        pos,
+        temperature,
+        conducts,
+    })
 }
 
 /// The last frame a run wrote, with its temperatures.
