@@ -9,6 +9,11 @@ struct FieldParams {
     field: u32,
     rest_density: f32,
     radius: f32,
+    // value_range: the share of particles left out at each end (0: min..max)
+    clip: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 };
 
 @group(0) @binding(0) var<uniform> fp: FieldParams;
@@ -71,8 +76,15 @@ fn wall_field(@builtin(global_invocation_id) gid: vec3<u32>) {
 const RANGE_WG: u32 = 256u;
 var<workgroup> lo: array<f32, RANGE_WG>;
 var<workgroup> hi: array<f32, RANGE_WG>;
+var<workgroup> hist: array<atomic<u32>, RANGE_WG>;
+// (low, high, 1 while a further round is wanted)
+var<workgroup> edges: vec3<f32>;
 
-// One workgroup: min and max of values[..n].x.
+// One workgroup: the colour range of values[..n].x. Its min and max; with fp.clip > 0 the
+// range that leaves out the fraction clip of the values at each end, from a 256-bin histogram
+// over the current range, refined once within the edges found (values outside fall into the
+// end bins) when those span fewer than 32 bins. An end stays the exact min or max when its cut falls into the end bin (so a
+// handful of values keeps min..max). Keep in step with src/render/mod.rs clipped_range.
 @compute @workgroup_size(RANGE_WG)
 fn value_range(@builtin(local_invocation_index) t: u32) {
     var a = 3.0e38;
@@ -93,7 +105,48 @@ fn value_range(@builtin(local_invocation_index) t: u32) {
         workgroupBarrier();
     }
     if (t == 0u) {
-        range[0] = lo[0];
-        range[1] = hi[0];
+        edges = vec3<f32>(lo[0], hi[0], 1.0);
+    }
+    let cut = u32(floor(fp.clip * f32(fp.n)));
+    for (var round = 0u; round < 2u; round++) {
+        let e = workgroupUniformLoad(&edges);
+        if (cut == 0u || !(e.y > e.x) || e.z == 0.0) {
+            break;
+        }
+        atomicStore(&hist[t], 0u);
+        workgroupBarrier();
+        let w = (e.y - e.x) / f32(RANGE_WG);
+        for (var i = t; i < fp.n; i += RANGE_WG) {
+            let k = clamp(i32(floor((values[i].x - e.x) / w)), 0, i32(RANGE_WG) - 1);
+            atomicAdd(&hist[k], 1u);
+        }
+        workgroupBarrier();
+        if (t == 0u) {
+            // the lowest bin whose count from below passes the cut, and the highest from above
+            var below = 0u;
+            var k0 = 0u;
+            for (; k0 < RANGE_WG - 1u; k0++) {
+                below += atomicLoad(&hist[k0]);
+                if (below > cut) {
+                    break;
+                }
+            }
+            var above = 0u;
+            var k1 = RANGE_WG - 1u;
+            for (; k1 > 0u; k1--) {
+                above += atomicLoad(&hist[k1]);
+                if (above > cut) {
+                    break;
+                }
+            }
+            let low = select(e.x + f32(k0) * w, e.x, k0 == 0u);
+            let high = select(e.x + f32(k1 + 1u) * w, e.y, k1 == RANGE_WG - 1u);
+            let again = select(0.0, 1.0, k1 < k0 + 32u);
+            edges = vec3<f32>(select(e.xy, vec2<f32>(low, high), high > low), again);
+        }
+    }
+    if (t == 0u) {
+        range[0] = edges.x;
+        range[1] = edges.y;
     }
 }

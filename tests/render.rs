@@ -5,7 +5,9 @@
 mod common;
 
 use glam::{DVec3, Vec3};
-use smelt::render::{colormap, finish, overlay, Particles, Renderer, SavedRun, SetKind};
+use smelt::render::{
+    clipped_range, colormap, finish, overlay, Particles, Renderer, SavedRun, SetKind,
+};
 use smelt::run::{run, RunOptions};
 use smelt::scene::{self, BoundaryDisplay, Camera, ClipPlane, ColormapName, Render};
 
@@ -251,6 +253,40 @@ fn colour_bar_ends_match_the_colour_map() {
         close(get(y), expect(&r.table, 1.0), 0, "bar top = max");
         close(get(y + h - 1), expect(&r.table, 0.0), 0, "bar bottom = min");
     }
+}
+
+/// The automatic range: min..max without a clip; with the default 1 % clip a few spikes (a
+/// pressure peak 50 times the rest) no longer set it, while a handful of values keeps min..max.
+/// The GPU's range equals the CPU twin's (render::clipped_range) to the last bit.
+#[test]
+fn automatic_range_leaves_out_the_outliers() {
+    let Some(ctx) = common::gpu() else { return };
+    // 10 000 values spread over 0..1 (a fixed pseudo-random sequence), 20 spikes at 50
+    let mut values: Vec<f32> = (0..10_000u32)
+        .map(|k| (k.wrapping_mul(2_654_435_761) >> 8) as f32 / (1u32 << 24) as f32)
+        .collect();
+    values.extend([50.0; 20]);
+    let pos: Vec<[f32; 3]> = (0..values.len())
+        .map(|k| [k as f32 * 1e-4, 0.0, 0.0])
+        .collect();
+    let pairs: Vec<[f32; 2]> = values.iter().map(|&v| [v, 1e-5]).collect();
+    for (clip, lo_max, hi_range) in [(0.0, 1e-3, (50.0, 50.0)), (1.0, 0.02, (0.98, 1.0))] {
+        let mut s = settings(ortho(), false);
+        s.range = None;
+        s.range_clip_percent = clip;
+        let mut r = renderer(&ctx, &s);
+        let set = r.upload(&ctx, SetKind::Fluid, &pos, &pairs);
+        let raw = r.draw(&ctx, &set, None, None).unwrap();
+        let cpu = clipped_range(&values, (clip / 100.0) as f32);
+        assert_eq!(raw.range, cpu, "clip {clip} %: GPU vs CPU");
+        let [lo, hi] = raw.range;
+        assert!(
+            lo >= 0.0 && lo < lo_max && hi >= hi_range.0 && hi <= hi_range.1,
+            "clip {clip} %: range {lo}..{hi}"
+        );
+    }
+    // three values: their min and max, clipped or not
+    assert_eq!(clipped_range(&[0.0, 0.5, 1.0], 0.01), [0.0, 1.0]);
 }
 
 const SCENE: &str = r#"

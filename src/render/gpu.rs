@@ -51,6 +51,9 @@ pub struct FieldParams {
     pub field: u32,
     pub rest_density: f32,
     pub radius: f32,
+    /// The automatic range's cut at each end, a fraction of n.
+    pub clip: f32,
+    pub pad: [f32; 3],
 }
 
 /// shaders/render_resolve.wgsl `ResolveParams`.
@@ -425,7 +428,13 @@ impl Renderer {
             field: 0,
             rest_density: 1.0,
             radius: 0.0,
+            clip: 0.0,
+            pad: [0.0; 3],
         });
+        let fp = FieldParams {
+            clip: (self.settings.range_clip_percent / 100.0) as f32,
+            ..fp
+        };
         let fp = buffers::uniform(ctx, "render.field_params", &fp);
         let range = buffers::bind(
             ctx,
@@ -491,6 +500,8 @@ impl Renderer {
             },
             rest_density,
             radius,
+            clip: 0.0,
+            pad: [0.0; 3],
         };
         self.set(
             ctx,
@@ -548,6 +559,8 @@ impl Renderer {
                 },
                 rest_density: 1.0,
                 radius,
+                clip: 0.0,
+                pad: [0.0; 3],
             },
         );
         let bg = buffers::bind(

@@ -45,6 +45,60 @@ pub fn picture(
     Ok(finish(renderer, raw, time))
 }
 
+/// The automatic colour range as shaders/render_field.wgsl `value_range` takes it, on the CPU
+/// (for tests): min..max, or with `clip` > 0 the range that leaves out that fraction of the
+/// values at each end, by a 256-bin histogram, refined once if the edges found span fewer than
+/// 32 bins; an end stays the exact min or max when its cut falls into the end bin.
+pub fn clipped_range(values: &[f32], clip: f32) -> [f32; 2] {
+    const BINS: usize = 256;
+    let mut e = values
+        .iter()
+        .fold([f32::MAX, f32::MIN], |[a, b], &x| [a.min(x), b.max(x)]);
+    let cut = (clip * values.len() as f32).floor() as u32;
+    for _ in 0..2 {
+        if cut == 0 || e[1] <= e[0] {
+            break;
+        }
+        let w = (e[1] - e[0]) / BINS as f32;
+        let mut hist = [0u32; BINS];
+        for &x in values {
+            let k = (((x - e[0]) / w).floor() as i32).clamp(0, BINS as i32 - 1);
+            hist[k as usize] += 1;
+        }
+        let mut below = 0;
+        let mut k0 = 0;
+        while k0 < BINS - 1 {
+            below += hist[k0];
+            if below > cut {
+                break;
+            }
+            k0 += 1;
+        }
+        let mut above = 0;
+        let mut k1 = BINS - 1;
+        while k1 > 0 {
+            above += hist[k1];
+            if above > cut {
+                break;
+            }
+            k1 -= 1;
+        }
+        let low = if k0 == 0 { e[0] } else { e[0] + k0 as f32 * w };
+        let high = if k1 == BINS - 1 {
+            e[1]
+        } else {
+            e[0] + (k1 + 1) as f32 * w
+        };
+        if high > low {
+            e = [low, high];
+        }
+        if k1 >= k0 + 32 {
+            break;
+        }
+    }
+    e
+}
+
 /// A picture as PNG bytes.
 pub fn encode_png(img: &RgbaImage) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();

@@ -260,6 +260,12 @@ pub fn check_render(file: &Path, r: &Render, heat: bool) -> Result<(), SceneErro
             );
         }
     }
+    if !(0.0..=25.0).contains(&r.range_clip_percent) {
+        return c.fail(
+            "render.range_clip_percent",
+            format!("must be 0 to 25 % (got {})", r.range_clip_percent),
+        );
+    }
     if r.background.iter().any(|x| !(0.0..=1.0).contains(x)) {
         return c.fail("render.background", "components must be in 0..1");
     }

@@ -604,8 +604,13 @@ pub struct Render {
     pub field: RenderField,
     /// Colour map: viridis, inferno, or coolwarm (diverging, for signed fields). Default viridis.
     pub colormap: ColormapName,
-    /// Colour range [min, max] in the field's unit. Default: the frame's smallest and largest value.
+    /// Colour range [min, max] in the field's unit. Default: taken from each frame's fluid
+    /// (see `range_clip_percent`).
     pub range: Option<[f64; 2]>,
+    /// The automatic range leaves out this share of the fluid particles (percent, 0 to 25) at
+    /// each end, so that a few outliers (a pressure spike) do not wash out the picture; beyond
+    /// it the colour map's end colours. 0: the frame's smallest and largest value. Default 1.
+    pub range_clip_percent: f64,
     /// Background colour, sRGB components in 0..1. Default [1, 1, 1] (white).
     pub background: [f64; 3],
     /// Boundary particles: hidden, shown (grey), or faint (grey, close to the background).
@@ -629,6 +634,7 @@ impl Default for Render {
             field: RenderField::Velocity,
             colormap: ColormapName::Viridis,
             range: None,
+            range_clip_percent: 1.0,
             background: [1.0, 1.0, 1.0],
             boundary: BoundaryDisplay::Faint,
             shading: true,
