@@ -1120,3 +1120,32 @@ fn viscosity_follows_the_temperature_table() {
         }
     }
 }
+
+/// A conducting wall that diverges (the explicit step 40 times over its limit, the slow fluid
+/// beside it stable) stops the run with a diagnosis naming the wall temperature.
+#[test]
+fn diverging_wall_is_diagnosed() {
+    let Some(ctx) = common::gpu() else { return };
+    let text = "dimension = 2\nparticle_radius = 0.01\nend_time = 100.0\n\
+        [domain]\nmin = [-0.1, -0.1]\nmax = [0.3, 0.3]\n[flow]\nenabled = false\n\
+        [heat]\nexplicit_dt_factor = 1.0\n[time]\ndt_max = 10.0\n\
+        [materials.slow]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 0.01\n\
+        [materials.fast]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1000.0\n\
+        [[fluid]]\nmaterial = \"slow\"\ntemperature = 350.0\n\
+        shape = { type = \"box\", min = [0.0, 0.0], max = [0.2, 0.1] }\n\
+        [[boundary]]\nmaterial = \"fast\"\ntemperature = 300.0\nlayers = 3\n\
+        shape = { type = \"box\", min = [0.0, 0.0], max = [0.2, 0.2] }\n";
+    let file = common::scene_file("heat-wall-diverges", text);
+    let setup = scene::load(&file, &[]).unwrap();
+    let mut sim = Simulation::new(&ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let err = (0..2000)
+        .find_map(|_| sim.step().err())
+        .expect("the wall diverges")
+        .to_string();
+    assert!(
+        err.contains("conducting wall temperature out of range")
+            && err.contains("explicit_dt_factor"),
+        "{err}"
+    );
+}

@@ -524,15 +524,22 @@ impl<'a> Simulation<'a> {
             self.diagnose_static(&s, status)?;
         }
         if let Some(t) = &report.thermal {
-            if !(t.t_min.is_finite() && t.t_max.is_finite()) || t.t_min <= 0.0 {
-                let hint = if self.dt_heat.is_finite() {
-                    "the explicit heat solver diverges above its stable step; lower heat.explicit_dt_factor"
-                } else {
-                    "a heat source or loss too strong for the step, or a diverging implicit solve"
-                };
+            let bad = |lo: f64, hi: f64| !(lo.is_finite() && hi.is_finite()) || lo <= 0.0;
+            let hint = if self.dt_heat.is_finite() {
+                "the explicit heat solver diverges above its stable step; lower heat.explicit_dt_factor"
+            } else {
+                "a heat source or loss too strong for the step, or a diverging implicit solve"
+            };
+            if bad(t.t_min, t.t_max) {
                 return Err(self.unstable(format!(
                     "temperature out of range: min {:.4e} K, max {:.4e} K ({hint})",
                     t.t_min, t.t_max
+                )));
+            }
+            if let Some(w) = t.walls.filter(|w| bad(w.t_min, w.t_max)) {
+                return Err(self.unstable(format!(
+                    "conducting wall temperature out of range: min {:.4e} K, max {:.4e} K ({hint})",
+                    w.t_min, w.t_max
                 )));
             }
         }
