@@ -68,10 +68,10 @@ pub fn thermal_tag(material: u32, held: bool) -> u32 {
     (material << 1) | held as u32
 }
 
-/// The tag of a wall particle (shared/thermal.wgsl): bit 0 set for a conducting wall, its
-/// material (an index into the enthalpy tables) above; 0 for a held or insulated wall.
-pub fn wall_tag(material: Option<u32>) -> u32 {
-    material.map_or(0, |m| (m << 1) | 1)
+/// The tag of a conducting wall's particle (shared/thermal.wgsl): bit 0 set, its material (an
+/// index into the enthalpy tables) above; held and insulated walls have tag 0.
+pub fn wall_tag(material: u32) -> u32 {
+    (material << 1) | 1
 }
 
 impl ThermalState {

@@ -881,12 +881,7 @@ fn wall_thermal_init(t: &ThermalSetup) -> WallThermalInit {
         .map(|((&temp, &m), &h)| match m {
             Some(m) => {
                 let [temp, lambda, f] = t.tables[m as usize].state(h);
-                [
-                    temp as f32,
-                    lambda as f32,
-                    f as f32,
-                    wall_tag(Some(m)) as f32,
-                ]
+                [temp as f32, lambda as f32, f as f32, wall_tag(m) as f32]
             }
             None if temp.is_finite() => [temp as f32, 0.0, 0.0, 0.0],
             None => [-1.0, 0.0, 0.0, 0.0],
