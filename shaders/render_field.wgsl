@@ -1,7 +1,7 @@
 //! include params
 // Offscreen pictures, from the live simulation buffers: the field that colours each fluid
 // particle (with its radius), the conducting walls' temperature or liquid fraction, and the
-// colour range as the fluid's minimum and maximum.
+// automatic colour range from the fluid's values (value_range).
 // Keep `field` in step with FrameData in src/sim/step.rs (what the frames hold).
 struct FieldParams {
     n: u32,
@@ -83,8 +83,9 @@ var<workgroup> edges: vec3<f32>;
 // One workgroup: the colour range of values[..n].x. Its min and max; with fp.clip > 0 the
 // range that leaves out the fraction clip of the values at each end, from a 256-bin histogram
 // over the current range, refined once within the edges found (values outside fall into the
-// end bins) when those span fewer than 32 bins. An end stays the exact min or max when its cut falls into the end bin (so a
-// handful of values keeps min..max). Keep in step with src/render/mod.rs clipped_range.
+// end bins) when those span fewer than 32 bins. An end stays where it was (the min or max, or
+// the first round's edge) when its cut falls into the end bin, so a handful of values keeps
+// min..max. Keep in step with src/render/mod.rs clipped_range.
 @compute @workgroup_size(RANGE_WG)
 fn value_range(@builtin(local_invocation_index) t: u32) {
     var a = 3.0e38;

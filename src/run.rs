@@ -153,9 +153,10 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         .chain(setup.scene.probes.iter().map(|p| p.name().to_string()))
         .collect();
     let mut stats_header: Vec<String> = STATS_HEADER.iter().map(|s| s.to_string()).collect();
-    if let Some(t) = &setup.thermal {
+    if setup.thermal.is_some() {
         stats_header.extend(THERMAL_HEADER.iter().map(|s| s.to_string()));
-        if t.boundary_material.iter().any(Option::is_some) {
+        // the rows carry the wall columns exactly when the simulation has conducting walls
+        if sim.boundary.conducting_enthalpy().is_some() {
             stats_header.extend(WALL_HEADER.iter().map(|s| s.to_string()));
         }
     }

@@ -257,7 +257,9 @@ fn colour_bar_ends_match_the_colour_map() {
 
 /// The automatic range: min..max without a clip; with the default 1 % clip a few spikes (a
 /// pressure peak 50 times the rest) no longer set it, while a handful of values keeps min..max.
-/// The GPU's range equals the CPU twin's (render::clipped_range) to the last bit.
+/// The GPU's range equals the CPU twin's (render::clipped_range) within one bin of the final
+/// histogram (GPU division and fused multiply-adds may round differently), also for values
+/// whose range is not a binary fraction (temperatures 290..410 K with hot outliers).
 #[test]
 fn automatic_range_leaves_out_the_outliers() {
     let Some(ctx) = common::gpu() else { return };
@@ -266,25 +268,46 @@ fn automatic_range_leaves_out_the_outliers() {
         .map(|k| (k.wrapping_mul(2_654_435_761) >> 8) as f32 / (1u32 << 24) as f32)
         .collect();
     values.extend([50.0; 20]);
-    let pos: Vec<[f32; 3]> = (0..values.len())
-        .map(|k| [k as f32 * 1e-4, 0.0, 0.0])
-        .collect();
-    let pairs: Vec<[f32; 2]> = values.iter().map(|&v| [v, 1e-5]).collect();
-    for (clip, lo_max, hi_range) in [(0.0, 1e-3, (50.0, 50.0)), (1.0, 0.02, (0.98, 1.0))] {
+    let gpu_range = |values: &[f32], clip: f64| {
+        let pos: Vec<[f32; 3]> = (0..values.len())
+            .map(|k| [k as f32 * 1e-4, 0.0, 0.0])
+            .collect();
+        let pairs: Vec<[f32; 2]> = values.iter().map(|&v| [v, 1e-5]).collect();
         let mut s = settings(ortho(), false);
         s.range = None;
         s.range_clip_percent = clip;
         let mut r = renderer(&ctx, &s);
         let set = r.upload(&ctx, SetKind::Fluid, &pos, &pairs);
         let raw = r.draw(&ctx, &set, None, None).unwrap();
-        let cpu = clipped_range(&values, (clip / 100.0) as f32);
-        assert_eq!(raw.range, cpu, "clip {clip} %: GPU vs CPU");
-        let [lo, hi] = raw.range;
+        let cpu = clipped_range(values, (clip / 100.0) as f32);
+        let bin = (cpu[1] - cpu[0]) / 256.0;
+        for k in 0..2 {
+            assert!(
+                (raw.range[k] - cpu[k]).abs() <= bin,
+                "clip {clip} %: GPU {:?} vs CPU {cpu:?}",
+                raw.range
+            );
+        }
+        raw.range
+    };
+    for (clip, lo_max, hi_range) in [(0.0, 1e-3, (50.0, 50.0)), (1.0, 0.02, (0.98, 1.0))] {
+        let [lo, hi] = gpu_range(&values, clip);
         assert!(
             lo >= 0.0 && lo < lo_max && hi >= hi_range.0 && hi <= hi_range.1,
             "clip {clip} %: range {lo}..{hi}"
         );
     }
+    // temperatures 290..410 K, 30 outliers at 2000 K
+    let mut temps: Vec<f32> = values[..10_000]
+        .iter()
+        .map(|&v| 290.0 + 120.0 * v)
+        .collect();
+    temps.extend([2000.0; 30]);
+    let [lo, hi] = gpu_range(&temps, 1.0);
+    assert!(
+        (290.0..292.0).contains(&lo) && (407.0..411.0).contains(&hi),
+        "{lo}..{hi}"
+    );
     // three values: their min and max, clipped or not
     assert_eq!(clipped_range(&[0.0, 0.5, 1.0], 0.01), [0.0, 1.0]);
 }

@@ -123,7 +123,8 @@ pub const CASES: &[Case] = &[
     },
 ];
 
-/// What the heat cases share: R = 2, 1.5, 1 times the scene's (0.5 mm), both solvers, the
+/// What the heat cases share: R = 2, 1.5, 1 times the scene's (0.5 mm; 1 mm for
+/// wall_contact_2d), both solvers, the
 /// implicit tolerance 0.1 and 0.001 K.
 const HEAT_CASE: Case = Case {
     name: "",

@@ -305,6 +305,9 @@ pub fn wall_contact_error(
     let top = conducting()
         .map(|(p, _)| p[1] as f64)
         .fold(f64::NEG_INFINITY, f64::max);
+    if !top.is_finite() {
+        return Err("the frame has no conducting wall particle".into());
+    }
     let bottom = frame
         .pos
         .iter()
@@ -325,13 +328,18 @@ pub fn wall_contact_error(
         tc + (tk - tc) * (1.0 - erfc((y - y0).abs() / (2.0 * (alpha * time).sqrt())))
     };
     let worst = |pts: &mut dyn Iterator<Item = (&[f32; 3], &f32)>, tk: f64, alpha: f64| {
-        pts.filter(|(p, _)| middle(p[0]))
+        let errors: Vec<f64> = pts
+            .filter(|(p, _)| middle(p[0]))
             .map(|(p, &t)| (t as f64 - exact(p[1] as f64, tk, alpha)).abs() / (t1 - t2).abs())
-            .fold(0.0, f64::max)
+            .collect();
+        (!errors.is_empty()).then(|| errors.into_iter().fold(0.0, f64::max))
     };
     let fluid = worst(&mut frame.pos.iter().zip(&frame.temperature), t1, l1 / rc1);
     let wall = worst(&mut conducting(), t2, l2 / rc2);
-    Ok((fluid, wall))
+    match (fluid, wall) {
+        (Some(f), Some(w)) => Ok((f, w)),
+        _ => Err("no fluid or no conducting wall particle in the middle columns".into()),
+    }
 }
 
 /// The one-phase Stefan problem: the first fluid body is held at T_w, the second starts at its
@@ -535,5 +543,8 @@ mod tests {
         walls.conducts[5 * 5 + 1] = 0.0;
         let (_, w) = wall_contact_error(&setup, &frame, &walls, time).unwrap();
         assert!(w < 1e-6, "{w}");
+        // no conducting wall: an error, not a zero
+        walls.conducts.fill(0.0);
+        assert!(wall_contact_error(&setup, &frame, &walls, time).is_err());
     }
 }

@@ -604,8 +604,10 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("render"),
             });
-        let boundary =
-            boundary.filter(|b| b.n > 0 && self.settings.boundary != BoundaryDisplay::Hidden);
+        let shown = self.settings.boundary != BoundaryDisplay::Hidden;
+        let boundary = boundary.filter(|b| b.n > 0 && shown);
+        // coloured walls are boundary too
+        let walls = walls.filter(|_| shown);
         let sets: Vec<&ParticleSet> = std::iter::once(fluid)
             .chain(walls)
             .chain(boundary)

@@ -48,7 +48,8 @@ pub fn picture(
 /// The automatic colour range as shaders/render_field.wgsl `value_range` takes it, on the CPU
 /// (for tests): min..max, or with `clip` > 0 the range that leaves out that fraction of the
 /// values at each end, by a 256-bin histogram, refined once if the edges found span fewer than
-/// 32 bins; an end stays the exact min or max when its cut falls into the end bin.
+/// 32 bins; an end stays where it was (the min or max, or the first round's edge) when its cut
+/// falls into the end bin.
 pub fn clipped_range(values: &[f32], clip: f32) -> [f32; 2] {
     const BINS: usize = 256;
     let mut e = values
@@ -238,7 +239,9 @@ impl SavedRun {
     }
 
     /// The walls' thermal frame beside frame `index` (walls_NNNNN.vtp) when the picture is
-    /// coloured by temperature or liquid fraction and the run has conducting walls.
+    /// coloured by temperature or liquid fraction and the run has conducting walls. Runs
+    /// whose wall frames have no `conducts` flag (written before walls were coloured) draw
+    /// their walls grey.
     fn walls_file(&self, index: usize) -> Option<PathBuf> {
         let thermal = matches!(
             self.scene.render.field,
@@ -246,16 +249,24 @@ impl SavedRun {
         );
         let file = self.frames.get(index)?.1.replace("frame_", "walls_");
         let path = self.dir.join("frames").join(file);
-        (thermal && path.exists()).then_some(path)
+        let tag = b"Name=\"conducts\"";
+        let flagged = || std::fs::read(&path).is_ok_and(|b| b.windows(tag.len()).any(|w| w == tag));
+        (thermal && path.exists() && flagged()).then_some(path)
     }
 
-    /// Per wall particle: 1 if its wall conducts (from a walls_NNNNN.vtp).
-    fn conducting(path: &Path) -> Result<Vec<f32>, OutputError> {
-        let (_, flags) =
-            vtk::read_frame(path, "conducts").map_err(|reason| OutputError::Saved {
-                path: path.to_path_buf(),
-                reason,
-            })?;
+    /// Per wall particle: 1 if its wall conducts (from a walls_NNNNN.vtp), `n` of them.
+    fn conducting(path: &Path, n: usize) -> Result<Vec<f32>, OutputError> {
+        let saved = |reason: String| OutputError::Saved {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let (_, flags) = vtk::read_frame(path, "conducts").map_err(saved)?;
+        if flags.len() != n {
+            return Err(saved(format!(
+                "{} wall particles where boundary.vtp has {n}",
+                flags.len()
+            )));
+        }
         Ok(flags)
     }
 
@@ -277,7 +288,7 @@ impl SavedRun {
         let r = self.scene.particle_radius as f32;
         let mut values = vec![[0.0, r]; pos.len()];
         if let Some(walls) = self.walls_file(0) {
-            for (v, c) in values.iter_mut().zip(Self::conducting(&walls)?) {
+            for (v, c) in values.iter_mut().zip(Self::conducting(&walls, pos.len())?) {
                 if c > 0.0 {
                     v[1] = 0.0;
                 }
@@ -306,7 +317,7 @@ impl SavedRun {
             Some(path) => {
                 let r = self.scene.particle_radius as f32;
                 let (pos, mut values) = frame_values(&path, renderer.settings.field, r)?;
-                for (v, c) in values.iter_mut().zip(Self::conducting(&path)?) {
+                for (v, c) in values.iter_mut().zip(Self::conducting(&path, pos.len())?) {
                     if c == 0.0 {
                         v[1] = 0.0;
                     }
