@@ -21,11 +21,7 @@ fn temperature(
     @builtin(workgroup_id) wid: vec3<u32>,
 ) {
     let i = gid.x;
-    t_min[t] = 3.0e38;
-    t_max[t] = -3.0e38;
-    t_sum[t] = 0.0;
-    h_sum[t] = 0.0;
-    f_sum[t] = 0.0;
+    clear_shared(t);
     if (i < params.n_fluid) {
         let h = enthalpy[i];
         let tag = tags[i];
@@ -38,19 +34,12 @@ fn temperature(
         f_sum[t] = s.z;
     }
     reduce_shared(t);
-    if (t == 0u) {
-        partials[2u * wid.x] = vec4<f32>(t_min[0], t_max[0], t_sum[0], h_sum[0]);
-        partials[2u * wid.x + 1u] = vec4<f32>(f_sum[0], 0.0, 0.0, 0.0);
-    }
+    store_partials(t, wid.x);
 }
 
 @compute @workgroup_size(WG_SIZE)
 fn reduce(@builtin(local_invocation_index) t: u32) {
-    t_min[t] = 3.0e38;
-    t_max[t] = -3.0e38;
-    t_sum[t] = 0.0;
-    h_sum[t] = 0.0;
-    f_sum[t] = 0.0;
+    clear_shared(t);
     for (var g = t; g < tc.groups; g += WG_SIZE) {
         let a = partials[2u * g];
         t_min[t] = min(t_min[t], a.x);

@@ -33,7 +33,7 @@
 @group(0) @binding(12) var<storage, read_write> bcoeff: array<vec2<f32>>;
 // the largest |T change| of the iteration (f32 bits), shared with the fluid's
 @group(0) @binding(13) var<storage, read_write> residual: atomic<u32>;
-// per workgroup: (T min, T max, 0, sum rho_b V_b h_b), (0, 0, 0, 0), as enthalpy_temperature.wgsl
+// per workgroup: (T min, T max, 0, sum rho_b V_b h_b), (0, 0, 0, 0) (shared/thermal_stats.wgsl)
 @group(0) @binding(14) var<storage, read_write> partials: array<vec4<f32>>;
 
 struct WallSums {
@@ -111,11 +111,7 @@ fn temperature(
     @builtin(workgroup_id) wid: vec3<u32>,
 ) {
     let b = gid.x;
-    t_min[t] = 3.0e38;
-    t_max[t] = -3.0e38;
-    t_sum[t] = 0.0;
-    h_sum[t] = 0.0;
-    f_sum[t] = 0.0;
+    clear_shared(t);
     if (b < params.n_boundary) {
         let sb = bout[b];
         if (wall_conducts(sb.w)) {
@@ -129,10 +125,7 @@ fn temperature(
         }
     }
     reduce_shared(t);
-    if (t == 0u) {
-        partials[2u * wid.x] = vec4<f32>(t_min[0], t_max[0], 0.0, h_sum[0]);
-        partials[2u * wid.x + 1u] = vec4<f32>(0.0);
-    }
+    store_partials(t, wid.x);
 }
 
 @compute @workgroup_size(WG_SIZE)

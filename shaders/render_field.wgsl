@@ -1,4 +1,4 @@
-//! include params
+//! include params thermal
 // Offscreen pictures, from the live simulation buffers: the field that colours each fluid
 // particle (with its radius), the conducting walls' temperature or liquid fraction, and the
 // automatic colour range from the fluid's values (value_range).
@@ -67,7 +67,7 @@ fn wall_field(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let s = thermal[b];
-    let conducts = (u32(s.w) & 1u) == 1u;
+    let conducts = wall_conducts(s.w);
     let value = select(s.z, s.x, fp.field == 3u);
     values[b] = vec2<f32>(value, select(0.0, fp.radius, conducts));
     grey[b] = vec2<f32>(0.0, select(fp.radius, 0.0, conducts));

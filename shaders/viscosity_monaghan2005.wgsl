@@ -58,7 +58,7 @@ fn nu_of_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let h = enthalpy[i];
     let r = enthalpy_interval(h, tags[i] >> 1u);
-    let f = clamp((h - r.a.y) / (r.b.y - r.a.y), 0.0, 1.0);
+    let f = clamp(interval_fraction(r, h), 0.0, 1.0);
     let mu = viscosity_rows[r.lo] + (viscosity_rows[r.lo + 1u] - viscosity_rows[r.lo]) * f;
     nu[i] = mu / params.rest_density;
 }

@@ -375,12 +375,12 @@ fn output_time(
             crate::render::write_png(&png, &live.render(sim.ctx(), frame.time)?)?;
         }
         if sim.boundary.conducting_enthalpy().is_some() {
-            write_walls(sim, &frames.dir, &name.replace("frame_", "walls_"))?;
+            write_walls(sim, &frames.dir, &vtk::walls_name(&name))?;
             let walls: Vec<(f64, String)> = o
                 .frames
                 .iter()
                 .chain(std::iter::once(&(frame.time, name.clone())))
-                .map(|(t, f)| (*t, f.replace("frame_", "walls_")))
+                .map(|(t, f)| (*t, vtk::walls_name(f)))
                 .collect();
             vtk::write_collection(&frames.dir.join(vtk::WALLS_COLLECTION), &walls)?;
         }

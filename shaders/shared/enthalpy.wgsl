@@ -36,12 +36,18 @@ fn enthalpy_interval(h: f32, m: u32) -> TableInterval {
     return TableInterval(enthalpy_table[lo], enthalpy_table[hi], lo);
 }
 
+// Where h lies in its interval: 0 at row a, 1 at row b (beyond the table's ends below 0 or
+// above 1).
+fn interval_fraction(r: TableInterval, h: f32) -> f32 {
+    return (h - r.a.y) / (r.b.y - r.a.y);
+}
+
 // (T, lambda, liquid fraction) at specific enthalpy h of material m: linear in h inside the
 // interval (exact at the rows), extended beyond the ends with the end interval's slope (lambda
 // and f held). Keep in step with EnthalpyTable::state.
 fn enthalpy_state(h: f32, m: u32) -> vec3<f32> {
     let r = enthalpy_interval(h, m);
-    let f = (h - r.a.y) / (r.b.y - r.a.y);
+    let f = interval_fraction(r, h);
     let fc = clamp(f, 0.0, 1.0);
     return vec3<f32>(r.a.x + (r.b.x - r.a.x) * f, mix(r.a.z, r.b.z, fc), mix(r.a.w, r.b.w, fc));
 }

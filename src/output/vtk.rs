@@ -11,6 +11,11 @@ pub const BOUNDARY_FILE: &str = "boundary.vtp";
 /// With conducting walls: the collection of the walls' thermal frames (walls_NNNNN.vtp).
 pub const WALLS_COLLECTION: &str = "walls.pvd";
 
+/// The walls' thermal frame written beside fluid frame `frame` (frame_NNNNN.vtp -> walls_NNNNN.vtp).
+pub fn walls_name(frame: &str) -> String {
+    frame.replace("frame_", "walls_")
+}
+
 /// Writes one frame with the point fields id, velocity (m/s), density (kg/m^3), pressure (Pa).
 pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
     let mut fields: Vec<PointArray> = vec![

@@ -193,6 +193,9 @@ pub struct SavedRun {
     pub scene: Scene,
     /// (time in s, file name in frames/)
     pub frames: Vec<(f64, String)>,
+    /// The picture colours the conducting walls: a thermal field, and wall frames with their
+    /// `conducts` flag (runs written before walls were coloured draw them grey).
+    coloured_walls: bool,
 }
 
 impl SavedRun {
@@ -218,10 +221,19 @@ impl SavedRun {
         if frames.is_empty() {
             return Err(saved(&pvd, "the run wrote no frames".into()).into());
         }
+        let thermal = matches!(
+            scene.render.field,
+            RenderField::Temperature | RenderField::LiquidFraction
+        );
+        let first = dir.join("frames").join(vtk::walls_name(&frames[0].1));
+        let tag = b"Name=\"conducts\"";
+        let coloured_walls =
+            thermal && std::fs::read(&first).is_ok_and(|b| b.windows(tag.len()).any(|w| w == tag));
         Ok(SavedRun {
             dir: dir.to_path_buf(),
             scene,
             frames,
+            coloured_walls,
         })
     }
 
@@ -238,20 +250,12 @@ impl SavedRun {
         )
     }
 
-    /// The walls' thermal frame beside frame `index` (walls_NNNNN.vtp) when the picture is
-    /// coloured by temperature or liquid fraction and the run has conducting walls. Runs
-    /// whose wall frames have no `conducts` flag (written before walls were coloured) draw
-    /// their walls grey.
+    /// The walls' thermal frame beside frame `index` (walls_NNNNN.vtp) when the picture
+    /// colours the conducting walls.
     fn walls_file(&self, index: usize) -> Option<PathBuf> {
-        let thermal = matches!(
-            self.scene.render.field,
-            RenderField::Temperature | RenderField::LiquidFraction
-        );
-        let file = self.frames.get(index)?.1.replace("frame_", "walls_");
-        let path = self.dir.join("frames").join(file);
-        let tag = b"Name=\"conducts\"";
-        let flagged = || std::fs::read(&path).is_ok_and(|b| b.windows(tag.len()).any(|w| w == tag));
-        (thermal && path.exists() && flagged()).then_some(path)
+        let file = vtk::walls_name(&self.frames.get(index)?.1);
+        self.coloured_walls
+            .then(|| self.dir.join("frames").join(file))
     }
 
     /// Per wall particle: 1 if its wall conducts (from a walls_NNNNN.vtp), `n` of them.

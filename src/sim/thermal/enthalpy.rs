@@ -156,7 +156,6 @@ pub struct Enthalpy {
     walls: Option<Walls>,
     state: wgpu::Buffer,
     wall_state: wgpu::Buffer,
-    n_boundary: u32,
     /// The enthalpy tables, and the dynamic viscosity per row (read by the viscosity stage).
     pub table: wgpu::Buffer,
     pub viscosity_rows: wgpu::Buffer,
@@ -499,7 +498,6 @@ impl Enthalpy {
             walls,
             state: t.state.main.clone(),
             wall_state: wall.state.clone(),
-            n_boundary,
             table: table_buf,
             viscosity_rows,
             _keep: vec![count, partials],
@@ -531,8 +529,8 @@ impl Enthalpy {
             .walls
             .as_ref()
             .and_then(|w| w.implicit.as_ref().map(|i| (w.n, i)));
-        if walls.is_some() {
-            let bytes = self.n_boundary as u64 * 16;
+        if let Some((n, _)) = walls {
+            let bytes = n as u64 * 16;
             enc.copy_buffer_to_buffer(&self.wall_state, 0, &im.wall_iterates[0], 0, bytes);
         }
         {
