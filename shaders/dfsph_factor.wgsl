@@ -1,4 +1,4 @@
-//! include params kernel neighbours dfsph dfsph_divergence
+//! include params kernel neighbours dfsph
 // DFSPH, per step: density, the factor alpha_i and the source of the divergence-free solver
 // (Bender & Koschier 2017, "Divergence-free SPH for incompressible and viscous fluids",
 // IEEE TVCG 23(3), doi 10.1109/TVCG.2016.2578335; eqs. 9 and 11; Alg. 2 lines 1-4).
@@ -34,16 +34,22 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let kr = kernel_for(params.h, params.dim);
     let xi = pos[i].xyz;
+    let vi = vel[i].xyz;
     let packed = nbr_count[i];
     var w_fluid = kernel_w(kr, 0.0);
     var grad_sum = vec3<f32>(0.0);
     var grad_sq = 0.0;
+    // the fluid part of D_i (velocity_divergence in shared/dfsph_divergence.wgsl, same terms in
+    // the same order), summed here so that the neighbours are read once
+    var div_fluid = 0.0;
     for (var k = 0u; k < nbr_fluid_count(packed); k++) {
         let j = nbrs[nbr_fluid_slot(i, k)];
         let x = xi - pos[j].xyz;
         let r = length(x);
         w_fluid += kernel_w(kr, r);
-        let g = params.volume * kernel_grad(kr, x, r);
+        let grad = kernel_grad(kr, x, r);
+        div_fluid += dot(vi - vel[j].xyz, grad);
+        let g = params.volume * grad;
         grad_sum += g;
         grad_sq += dot(g, g);
     }
@@ -65,7 +71,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let s = grad_sq + dot(grad_sum, grad_sum);
     alpha[i] = select(0.0, 1.0 / s, s > 1.0e-5);
 
-    let d = velocity_divergence(i, grad_boundary);
+    let d = params.volume * div_fluid + dot(vi, grad_boundary);
     source[i] = -d;
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     if (enough && d > 0.0) {
