@@ -51,6 +51,16 @@ pub fn list_adapters() -> Vec<wgpu::Adapter> {
     pollster::block_on(instance().enumerate_adapters(wgpu::Backends::all()))
 }
 
+/// The adapter's name with its driver version where the driver reports one
+/// ("llvmpipe (LLVM 15.0.6, 256 bits), Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)").
+fn name_and_driver(info: &wgpu::AdapterInfo) -> String {
+    if info.driver_info.is_empty() {
+        info.name.clone()
+    } else {
+        format!("{}, {}", info.name, info.driver_info)
+    }
+}
+
 fn is_software(info: &wgpu::AdapterInfo) -> bool {
     info.device_type == wgpu::DeviceType::Cpu
 }
@@ -97,7 +107,7 @@ impl GpuContext {
         if choice == AdapterChoice::Auto && is_software(&info) {
             eprintln!(
                 "smelt: no GPU found, running on the software adapter {} (slower)",
-                info.name
+                name_and_driver(&info)
             );
         }
         let limits = adapter.limits();
@@ -129,11 +139,15 @@ impl GpuContext {
         })
     }
 
-    /// "name (backend, type)", for logs and run.json.
+    /// "name, driver (backend, type)", for logs, run.json and benchmark tables: the driver's
+    /// version is part of a timing's provenance (two Mesa versions of the same llvmpipe differ
+    /// by 1.4x, README "Speed").
     pub fn describe(&self) -> String {
         format!(
             "{} ({:?}, {:?})",
-            self.info.name, self.info.backend, self.info.device_type
+            name_and_driver(&self.info),
+            self.info.backend,
+            self.info.device_type
         )
     }
 
