@@ -61,6 +61,23 @@ fn name_and_driver(info: &wgpu::AdapterInfo) -> String {
     }
 }
 
+/// The Mesa release of a driver string ("Mesa 22.3.6 (LLVM 15.0.6)" -> 22), if it names one.
+fn mesa_major(driver_info: &str) -> Option<u32> {
+    let rest = &driver_info[driver_info.find("Mesa ")? + 5..];
+    rest.split('.').next()?.parse().ok()
+}
+
+/// For the notice on a software adapter: lavapipe (Vulkan) before Mesa 25 runs smelt's step
+/// 1.3-1.5x slower than Mesa 25.0 on the same machine (README, Speed).
+fn older_mesa_hint(info: &wgpu::AdapterInfo) -> &'static str {
+    match mesa_major(&info.driver_info) {
+        Some(major) if major < 25 && info.backend == wgpu::Backend::Vulkan => {
+            "; Mesa 25 runs smelt 1.3-1.5x faster, see the README"
+        }
+        _ => "",
+    }
+}
+
 fn is_software(info: &wgpu::AdapterInfo) -> bool {
     info.device_type == wgpu::DeviceType::Cpu
 }
@@ -106,8 +123,9 @@ impl GpuContext {
         let info = adapter.get_info();
         if choice == AdapterChoice::Auto && is_software(&info) {
             eprintln!(
-                "smelt: no GPU found, running on the software adapter {} (slower)",
-                name_and_driver(&info)
+                "smelt: no GPU found, running on the software adapter {} (slower{})",
+                name_and_driver(&info),
+                older_mesa_hint(&info)
             );
         }
         let limits = adapter.limits();
@@ -176,5 +194,19 @@ impl GpuContext {
             .poll(wgpu::PollType::wait_indefinitely())
             .map(|_| ())
             .map_err(|e| GpuError::Readback(e.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mesa_major;
+
+    #[test]
+    fn mesa_release_is_read_from_the_driver_string() {
+        assert_eq!(mesa_major("Mesa 22.3.6 (LLVM 15.0.6)"), Some(22));
+        assert_eq!(mesa_major("Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"), Some(25));
+        assert_eq!(mesa_major("4.5 (Core Profile) Mesa 22.3.6"), Some(22));
+        assert_eq!(mesa_major("535.104.05"), None);
+        assert_eq!(mesa_major(""), None);
     }
 }
