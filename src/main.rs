@@ -127,8 +127,15 @@ enum BenchSuite {
         #[command(flatten)]
         common: SuiteArgs,
     },
-    /// accuracy, scaling and stability in turn, into DIR/accuracy, DIR/scaling, DIR/stability
-    /// (the README's figures: `smelt bench all --out benches/results`).
+    /// One pass over the neighbours (a DFSPH Jacobi-type sum, 8000 particles on a jittered
+    /// lattice) read five ways: per-particle lists, indices only, vec4 lists, union lists per
+    /// 8 particles, textures; each checked against a CPU sum. Writes pairs.csv and pairs.md.
+    Pairs {
+        #[command(flatten)]
+        common: SuiteArgs,
+    },
+    /// accuracy, scaling, stability and pairs in turn, into DIR/accuracy, DIR/scaling,
+    /// DIR/stability, DIR/pairs (the README's figures: `smelt bench all --out benches/results`).
     All {
         #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
         scene: PathBuf,
@@ -243,6 +250,27 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
                 sweeps: Vec::new(),
                 common: inside("stability"),
             })?;
+            bench_suite(BenchSuite::Pairs {
+                common: inside("pairs"),
+            })?;
+        }
+        BenchSuite::Pairs { common } => {
+            use smelt::bench::pairs;
+            let ctx = common.adapter.context()?;
+            let out = common.out("pairs")?;
+            // 10^3 or 20^3 particles, 3 or 15 timed submissions of 20 passes
+            let (side, repeats) = if common.quick { (10, 3) } else { (20, 15) };
+            let rows = pairs::run(&ctx, side, repeats)?;
+            println!("{}", pairs::table(&rows, &ctx.describe()));
+            written.extend(pairs::write(&out, &rows, &ctx.describe())?);
+            if let Some(bad) = rows.iter().find(|r| r.max_error > pairs::TOLERANCE) {
+                anyhow::bail!(
+                    "bench pairs: variant {} deviates from the CPU sum by {:.2e} (tolerance {:.0e})",
+                    bad.variant,
+                    bad.max_error,
+                    pairs::TOLERANCE
+                );
+            }
         }
         BenchSuite::Stability { sweeps, common } => {
             let picked = pick(stability::SWEEPS, &sweeps, |s| s.name, "sweep")?;

@@ -1,5 +1,6 @@
-//! `smelt bench all --quick` (accuracy, scaling, stability), as a user runs it: the files each
-//! writes and their columns (not the timings), and the one verdict a quick sweep can check.
+//! `smelt bench all --quick` (accuracy, scaling, stability, pairs), as a user runs it: the
+//! files each writes and their columns (not the timings), and the one verdict a quick sweep
+//! can check.
 
 mod common;
 
@@ -53,7 +54,7 @@ fn chart(path: &Path) {
 }
 
 #[test]
-fn quick_accuracy_scaling_and_stability_write_their_files() {
+fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
     if common::gpu().is_none() {
         return;
     }
@@ -160,4 +161,35 @@ fn quick_accuracy_scaling_and_stability_write_their_files() {
     ] {
         chart(&st.join(f));
     }
+
+    // one pass over the neighbours, five ways, each checked against the CPU sum
+    let rows = csv(
+        &dir.join("pairs").join("pairs.csv"),
+        "variant,particles,neighbours,loop_length,ms_per_pass_best,ms_per_pass_median,max_error",
+    );
+    let variants: Vec<&str> = rows.iter().map(|r| r["variant"].as_str()).collect();
+    assert_eq!(
+        variants,
+        [
+            "list",
+            "indices_only",
+            "list_vec4",
+            "block_union",
+            "textures"
+        ]
+    );
+    let num =
+        |r: &std::collections::HashMap<String, String>, k: &str| -> f64 { r[k].parse().unwrap() };
+    for r in &rows {
+        assert_eq!(r["particles"], "1000", "{r:?}");
+        // interior particles of the jittered lattice have 26 neighbours, surface ones fewer
+        assert!((10.0..=26.0).contains(&num(r, "neighbours")), "{r:?}");
+        assert!(
+            num(r, "max_error") <= smelt::bench::pairs::TOLERANCE,
+            "{r:?}"
+        );
+        assert!(num(r, "ms_per_pass_best") > 0.0, "{r:?}");
+    }
+    // a block of 8 visits the union of its members' neighbours: more than each one's own
+    assert!(num(&rows[3], "loop_length") > num(&rows[0], "loop_length"));
 }

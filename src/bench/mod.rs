@@ -4,11 +4,13 @@
 //! its growth with the particle count (`smelt bench scaling`).
 //!
 //! accuracy.rs: error against cost over the validation cases; stability.rs: stable/unstable
-//! maps; metrics.rs: error metrics and fits; chart.rs: the PNG charts.
+//! maps; pairs.rs: the cost of one pass over the neighbours, read five ways; metrics.rs: error
+//! metrics and fits; chart.rs: the PNG charts.
 
 pub mod accuracy;
 pub mod chart;
 pub mod metrics;
+pub mod pairs;
 pub mod stability;
 
 use crate::error::Error;

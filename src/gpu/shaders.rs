@@ -42,6 +42,10 @@ const SHARED: &[(&str, &str)] = &[
 pub const STAGES: &[(&str, &str)] = &[
     ("advect", include_str!("../../shaders/advect.wgsl")),
     (
+        "bench_pairs",
+        include_str!("../../shaders/bench_pairs.wgsl"),
+    ),
+    (
         "akinci2012_force",
         include_str!("../../shaders/akinci2012_force.wgsl"),
     ),
