@@ -10,13 +10,19 @@
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> accel: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> boundary_grad: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> control: SolverControl;
 @group(0) @binding(8) var<storage, read> source: array<f32>;
 @group(0) @binding(9) var<storage, read> alpha: array<f32>;
 @group(0) @binding(10) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(11) var<storage, read_write> residual: array<f32>;
+
+// (a_i - a_j) . grad W_ij; 0 for the padding j = i
+fn jacobi_pair(kr: Kernel, xi: vec3<f32>, ai: vec3<f32>, j: u32) -> f32 {
+    let x = xi - pos[j].xyz;
+    return dot(ai - accel[j].xyz, kernel_grad(kr, x, length(x)));
+}
 
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -29,10 +35,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ai = accel[i].xyz;
     let packed = nbr_count[i];
     var fluid = 0.0;
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        let j = nbrs[nbr_fluid_slot(i, k)];
-        let x = xi - pos[j].xyz;
-        fluid += dot(ai - accel[j].xyz, kernel_grad(kr, x, length(x)));
+    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
+        let q = nbrs[nbr_fluid_group(i, g)];
+        fluid += jacobi_pair(kr, xi, ai, q.x);
+        fluid += jacobi_pair(kr, xi, ai, q.y);
+        fluid += jacobi_pair(kr, xi, ai, q.z);
+        fluid += jacobi_pair(kr, xi, ai, q.w);
     }
     let boundary = dot(ai, boundary_grad[i].xyz);
     let c = solver_scale();

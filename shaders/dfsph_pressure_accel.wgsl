@@ -6,7 +6,7 @@
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> kappa: array<f32>;
 @group(0) @binding(4) var<storage, read> boundary_grad: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> control: SolverControl;
 @group(0) @binding(8) var<storage, read_write> accel: array<vec4<f32>>;

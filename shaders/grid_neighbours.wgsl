@@ -9,7 +9,7 @@
 @group(0) @binding(4) var<storage, read> bcell_start: array<u32>;
 @group(0) @binding(5) var<storage, read_write> nbrs: array<u32>;
 @group(0) @binding(6) var<storage, read_write> nbr_count: array<u32>;
-// [0]: largest neighbour count seen, [1]: a particle (sorted index) whose list overflowed
+// [0]: most list slots a row needed, [1]: a particle (sorted index) whose list overflowed
 @group(0) @binding(7) var<storage, read_write> status: array<atomic<u32>>;
 
 @compute @workgroup_size(WG_SIZE)
@@ -55,7 +55,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    let total = nf + nb;
+    // pad the fluid part with i to a multiple of 4 (shared/neighbours.wgsl)
+    let padded = (wf + 3u) & ~3u;
+    if (padded + wb <= cap) {
+        for (var k = wf; k < padded; k++) {
+            nbrs[i * cap + k] = i;
+        }
+    }
+    // slots the row needs: its fluid neighbours rounded up to 4, then its boundary neighbours
+    let total = ((nf + 3u) & ~3u) + nb;
     atomicMax(&status[0], total);
     if (total > cap) {
         atomicMax(&status[1], i);

@@ -174,6 +174,31 @@ fn warm_start_outside_zero_one_is_rejected() {
     }
 }
 
+/// The solver passes read the lists four slots at a time: the capacity must be a multiple
+/// of 4 (and within 8..=4096).
+#[test]
+fn neighbour_capacity_must_be_a_multiple_of_four() {
+    for bad in ["62", "4", "8192"] {
+        let msg = error_of(
+            "capacity",
+            &format!("{BASE}[neighbours]\ncapacity = {bad}\n"),
+            &[],
+        );
+        assert!(
+            msg.contains("`neighbours.capacity`") && msg.contains("multiple of 4"),
+            "{msg}"
+        );
+    }
+    let file = common::scene_file(
+        "capacity_ok",
+        &format!("{BASE}[neighbours]\ncapacity = 68\n"),
+    );
+    assert_eq!(
+        scene::load(&file, &[]).unwrap().scene.neighbours.capacity,
+        68
+    );
+}
+
 /// pressure.boundary_volume_scale: outside (0, 20] it is refused, and with [heat] anything
 /// but 1; a scale too small for any offset to reach rest density names the scale and the
 /// body. A larger scale moves the

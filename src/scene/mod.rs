@@ -651,10 +651,10 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         );
     }
     let cap = scene.neighbours.capacity;
-    if !(8..=4096).contains(&cap) {
+    if !(8..=4096).contains(&cap) || !cap.is_multiple_of(4) {
         return c.fail(
             "neighbours.capacity",
-            format!("must be between 8 and 4096 (got {cap})"),
+            format!("must be a multiple of 4 between 8 and 4096 (got {cap})"),
         );
     }
     check_render(file, &scene.render, scene.heat.is_some())?;

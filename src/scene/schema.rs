@@ -485,7 +485,8 @@ impl Default for TimeStep {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Neighbours {
-    /// Neighbour-list slots per fluid particle (fluid + boundary neighbours). Default 64.
+    /// Neighbour-list slots per fluid particle (fluid neighbours rounded up to a multiple of
+    /// 4, plus boundary neighbours), a multiple of 4 from 8 to 4096. Default 64.
     pub capacity: u32,
 }
 

@@ -787,7 +787,8 @@ impl<'a> Simulation<'a> {
         if status[0] > self.lists.capacity {
             let id = self.read_id(status[1])?;
             return Err(self.unstable(format!(
-                "neighbour list overflow: particle {id} has {} neighbours, more than neighbours.capacity = {} \
+                "neighbour list overflow: particle {id} needs {} list slots (its fluid neighbours rounded \
+                 up to 4, plus its boundary neighbours), more than neighbours.capacity = {} \
                  (strong compression: the run went unstable, or raise the capacity)",
                 status[0], self.lists.capacity
             )));
