@@ -22,6 +22,8 @@
 @group(0) @binding(10) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(11) var<storage, read_write> control: SolverControl;
 @group(0) @binding(12) var<storage, read_write> boundary_grad: array<vec4<f32>>;
+// (x_i, kappa_v,i) for the divergence solver's pressure accelerations (shared/dfsph_pressure_accel)
+@group(0) @binding(13) var<storage, read_write> pos_kappa: array<vec4<f32>>;
 
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -74,9 +76,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let d = params.volume * div_fluid + dot(vi, grad_boundary);
     source[i] = -d;
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
+    var k = 0.0;
     if (enough && d > 0.0) {
-        kappa[i] = solver.warm_start * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
-    } else {
-        kappa[i] = 0.0;
+        k = solver.warm_start * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
     }
+    kappa[i] = k;
+    pos_kappa[i] = vec4<f32>(xi, k);
 }

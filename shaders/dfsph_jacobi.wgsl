@@ -17,6 +17,8 @@
 @group(0) @binding(9) var<storage, read> alpha: array<f32>;
 @group(0) @binding(10) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(11) var<storage, read_write> residual: array<f32>;
+// (x_i, kappa_i) for the next iteration's pressure acceleration (shared/dfsph_pressure_accel)
+@group(0) @binding(12) var<storage, read_write> pos_kappa: array<vec4<f32>>;
 
 // (a_i - a_j) . grad W_ij; 0 for the padding j = i
 fn jacobi_pair(kr: Kernel, xi: vec3<f32>, ai: vec3<f32>, j: u32) -> f32 {
@@ -45,7 +47,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let boundary = dot(ai, boundary_grad[i].xyz);
     let c = solver_scale();
     let e = source[i] - c * (params.volume * fluid + boundary);
-    kappa[i] = max(kappa[i] - 0.5 * e * alpha[i] / c, 0.0);
+    let k = max(kappa[i] - 0.5 * e * alpha[i] / c, 0.0);
+    kappa[i] = k;
+    pos_kappa[i] = vec4<f32>(xi, k);
     let counted = solver.mode == 1u
         || nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     residual[i] = select(0.0, max(-e, 0.0), counted);

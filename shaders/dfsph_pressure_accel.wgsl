@@ -3,8 +3,7 @@
 // (shared/dfsph_pressure_accel.wgsl). Does nothing once the solver has converged.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<uniform> solver: SolverParams;
-@group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> kappa: array<f32>;
+@group(0) @binding(2) var<storage, read> pos_kappa: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> boundary_grad: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;

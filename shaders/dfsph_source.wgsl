@@ -14,6 +14,8 @@
 @group(0) @binding(8) var<storage, read_write> source: array<f32>;
 @group(0) @binding(9) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(10) var<storage, read_write> control: SolverControl;
+// (x_i, kappa_i) for the solver's pressure accelerations (shared/dfsph_pressure_accel)
+@group(0) @binding(11) var<storage, read_write> pos_kappa: array<vec4<f32>>;
 
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -26,9 +28,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let predicted = rho[i] / params.rest_density + params.dt * velocity_divergence(i, boundary_grad[i].xyz);
     source[i] = 1.0 - predicted;
+    var k = 0.0;
     if (predicted > 1.0) {
-        kappa[i] = solver.warm_start * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
-    } else {
-        kappa[i] = 0.0;
+        k = solver.warm_start * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
     }
+    kappa[i] = k;
+    pos_kappa[i] = vec4<f32>(pos[i].xyz, k);
 }

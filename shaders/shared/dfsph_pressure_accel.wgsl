@@ -4,17 +4,21 @@
 // a_i = -sum_j V_j (kappa_i + kappa_j) grad W_ij - [|kappa_i| > 1e-5] kappa_i gb_i
 // with the boundary sum gb_i = gamma sum_b V_b grad W_ib of this step from dfsph_factor
 // (boundary_grad; gamma = pressure.boundary_volume_scale).
-// Needs globals: params, pos, kappa, boundary_grad, nbrs (array<vec4<u32>>, four neighbours at
-// a time; shared/neighbours.wgsl), nbr_count.
+// Needs globals: params, pos_kappa (x_i, kappa_i of the solver running: one vec4 load per
+// neighbour instead of two; written by the solver's initialisation and its Jacobi passes),
+// boundary_grad, nbrs (array<vec4<u32>>, four neighbours at a time; shared/neighbours.wgsl),
+// nbr_count.
 fn pressure_pair(kr: Kernel, xi: vec3<f32>, ki: f32, j: u32) -> vec3<f32> {
-    let x = xi - pos[j].xyz;
-    return (ki + kappa[j]) * kernel_grad(kr, x, length(x));
+    let pj = pos_kappa[j];
+    let x = xi - pj.xyz;
+    return (ki + pj.w) * kernel_grad(kr, x, length(x));
 }
 
 fn pressure_accel(i: u32) -> vec3<f32> {
     let kr = kernel_for(params.h, params.dim);
-    let xi = pos[i].xyz;
-    let ki = kappa[i];
+    let pi = pos_kappa[i];
+    let xi = pi.xyz;
+    let ki = pi.w;
     let packed = nbr_count[i];
     var a = vec3<f32>(0.0);
     for (var g = 0u; g < nbr_fluid_groups(packed); g++) {

@@ -71,6 +71,7 @@ pub struct Dfsph {
     density: SolverBindings,
     n: u32,
     _residual: wgpu::Buffer,
+    _pos_kappa: wgpu::Buffer,
 }
 
 /// Settings of both solvers, from the scene.
@@ -109,8 +110,9 @@ impl DfsphSettings {
 }
 
 impl Dfsph {
-    /// Bytes per fluid particle: the Jacobi residual the convergence check sums.
-    pub const BYTES_PER_PARTICLE: u64 = 4;
+    /// Bytes per fluid particle: the Jacobi residual the convergence check sums, and
+    /// (x_i, kappa_i) packed for the pressure accelerations.
+    pub const BYTES_PER_PARTICLE: u64 = 4 + 16;
 
     pub fn new(
         ctx: &GpuContext,
@@ -127,6 +129,10 @@ impl Dfsph {
         let check = shaders::pipeline(ctx, "dfsph_check", "main");
         let apply = shaders::pipeline(ctx, "dfsph_apply", "main");
         let residual = buffers::storage_zeroed(ctx, "dfsph.residual", fluid.n as u64 * 4);
+        // (x_i, kappa_i) of the solver running, one vec4 per neighbour in the pressure
+        // acceleration (shaders/shared/dfsph_pressure_accel.wgsl): the solver's
+        // initialisation (factor or source pass) and each Jacobi pass write it
+        let pos_kappa = buffers::storage_zeroed(ctx, "dfsph.pos_kappa", fluid.n as u64 * 16);
         let solver = |which: &str, sp: &SolverParams, kappa: &wgpu::Buffer| {
             let uniform = buffers::uniform(ctx, &format!("dfsph.{which}.params"), sp);
             let control = buffers::storage(
@@ -141,8 +147,7 @@ impl Dfsph {
                     "dfsph_pressure_accel",
                     &[
                         (0, params),
-                        (2, &fluid.pos.main),
-                        (3, kappa),
+                        (2, &pos_kappa),
                         (4, &fluid.boundary_grad),
                         (5, &lists.nbrs),
                         (6, &lists.nbr_count),
@@ -167,6 +172,7 @@ impl Dfsph {
                         (9, &fluid.alpha),
                         (10, kappa),
                         (11, &residual),
+                        (12, &pos_kappa),
                     ],
                 ),
                 check: buffers::bind(
@@ -181,8 +187,7 @@ impl Dfsph {
                     "dfsph_apply",
                     &[
                         (0, params),
-                        (1, &fluid.pos.main),
-                        (2, kappa),
+                        (1, &pos_kappa),
                         (3, &fluid.boundary_grad),
                         (4, &lists.nbrs),
                         (5, &lists.nbr_count),
@@ -214,6 +219,7 @@ impl Dfsph {
                 (10, &fluid.kappa_v.main),
                 (11, &divergence.control),
                 (12, &fluid.boundary_grad),
+                (13, &pos_kappa),
             ],
         );
         let source_bg = buffers::bind(
@@ -232,6 +238,7 @@ impl Dfsph {
                 (8, &fluid.source),
                 (9, &fluid.kappa.main),
                 (10, &density.control),
+                (11, &pos_kappa),
             ],
         );
         Dfsph {
@@ -247,6 +254,7 @@ impl Dfsph {
             density,
             n: fluid.n,
             _residual: residual,
+            _pos_kappa: pos_kappa,
         }
     }
 
