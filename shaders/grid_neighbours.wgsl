@@ -61,6 +61,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         for (var k = wf; k < padded; k++) {
             nbrs[i * cap + k] = i;
         }
+    } else {
+        // an overflowing row (the run stops after this step, src/sim/step.rs `diagnose`):
+        // keep whole groups only, so that this step's readers stay on written slots
+        wf &= ~3u;
     }
     // slots the row needs: its fluid neighbours rounded up to 4, then its boundary neighbours
     let total = ((nf + 3u) & ~3u) + nb;

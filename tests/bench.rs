@@ -182,8 +182,9 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         |r: &std::collections::HashMap<String, String>, k: &str| -> f64 { r[k].parse().unwrap() };
     for r in &rows {
         assert_eq!(r["particles"], "1000", "{r:?}");
-        // interior particles of the jittered lattice have 26 neighbours, surface ones fewer
-        assert!((10.0..=26.0).contains(&num(r, "neighbours")), "{r:?}");
+        // particles of the jittered lattice have up to 32 neighbours, 26 on average inside,
+        // fewer at the surface (about 23 on average at 10^3)
+        assert!((10.0..=32.0).contains(&num(r, "neighbours")), "{r:?}");
         assert!(
             num(r, "max_error") <= smelt::bench::pairs::TOLERANCE,
             "{r:?}"

@@ -114,6 +114,13 @@ fn grid_neighbours_match_brute_force() {
                 (counts[slot] >> 16) as usize,
             );
             let row = &nbrs[slot * cap..(slot + 1) * cap];
+            // the fluid part is padded with the particle itself to a multiple of 4
+            assert!(
+                row[nf..nf.next_multiple_of(4)]
+                    .iter()
+                    .all(|&j| j as usize == slot),
+                "{dim}D padding of particle {id}"
+            );
             let mut got_f: Vec<u32> = row[..nf].iter().map(|&j| ids[j as usize]).collect();
             let mut got_b: Vec<u32> = row[cap - nb..].to_vec();
             got_f.sort();

@@ -5,8 +5,9 @@
 //!
 //! The data: a jittered cubic lattice (spacing 2R, R = 25 mm, h = 4R, the bench dam break's),
 //! ordered in 2 x 2 x 2 blocks so that consecutive particles are neighbours, with random
-//! accelerations. Each variant's sums are checked against a CPU sum in f64 before its time
-//! counts; the time is the wall time of submissions of `PASSES` dispatches.
+//! accelerations. Each variant's sums are compared with a CPU sum in f64 (`max_error`; the
+//! command fails beyond `TOLERANCE`, after writing its files); the time is the wall time of
+//! submissions of `PASSES` dispatches.
 
 use crate::cpu::kernel::Kernel;
 use crate::cpu::neighbours::brute_force;
@@ -29,9 +30,15 @@ const TEXTURE_WIDTH: u32 = 256;
 pub const TOLERANCE: f64 = 1e-4;
 
 const VARIANTS: &[(&str, &str)] = &[
-    ("list", "per-particle u32 lists (smelt's pair passes)"),
+    (
+        "list",
+        "per-particle u32 lists, one index per load (the viscosity and heat passes)",
+    ),
     ("indices_only", "the same loop, loading only the indices"),
-    ("list_vec4", "the lists read as vec4<u32>, padded with i"),
+    (
+        "list_vec4",
+        "the lists read as vec4<u32>, padded with i (the solver passes)",
+    ),
     (
         "block_union",
         "one union list per 8 consecutive particles (loads uniform in a workgroup)",

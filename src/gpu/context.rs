@@ -159,7 +159,7 @@ impl GpuContext {
 
     /// "name, driver (backend, type)", for logs, run.json and benchmark tables: the driver's
     /// version is part of a timing's provenance (two Mesa versions of the same llvmpipe differ
-    /// by 1.4x, README "Speed").
+    /// by 1.3-1.5x, README "Speed").
     pub fn describe(&self) -> String {
         format!(
             "{} ({:?}, {:?})",

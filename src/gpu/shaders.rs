@@ -42,16 +42,16 @@ const SHARED: &[(&str, &str)] = &[
 pub const STAGES: &[(&str, &str)] = &[
     ("advect", include_str!("../../shaders/advect.wgsl")),
     (
-        "bench_pairs",
-        include_str!("../../shaders/bench_pairs.wgsl"),
-    ),
-    (
         "akinci2012_force",
         include_str!("../../shaders/akinci2012_force.wgsl"),
     ),
     (
         "akinci2012_volume",
         include_str!("../../shaders/akinci2012_volume.wgsl"),
+    ),
+    (
+        "bench_pairs",
+        include_str!("../../shaders/bench_pairs.wgsl"),
     ),
     (
         "dfsph_apply",

@@ -239,13 +239,16 @@ impl CellGrid {
     pub const BYTES_PER_PARTICLE: u64 = 12;
 }
 
-/// The fluid's neighbour lists: `capacity` slots per particle, fluid neighbours from the front,
-/// boundary neighbours from the back, counts packed as fluid | boundary << 16.
+/// The fluid's neighbour lists: `capacity` slots per particle (a multiple of 4), fluid
+/// neighbours from the front, padded with the particle itself to a multiple of 4 (the solver
+/// passes read them four at a time), boundary neighbours from the back, counts packed as
+/// fluid | boundary << 16 (shaders/shared/neighbours.wgsl).
 pub struct NeighbourLists {
     pub capacity: u32,
     pub nbrs: wgpu::Buffer,
     pub nbr_count: wgpu::Buffer,
-    /// [largest neighbour count, a sorted index whose list overflowed]
+    /// [most slots a row needed (fluid rounded up to 4, plus boundary), a sorted index whose
+    /// list overflowed]
     pub status: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     n: u32,
@@ -263,6 +266,7 @@ impl NeighbourLists {
         bpos: &wgpu::Buffer,
         boundary_cell_start: &wgpu::Buffer,
     ) -> NeighbourLists {
+        debug_assert!(capacity.is_multiple_of(4), "checked with the scene");
         let nbrs =
             buffers::storage_zeroed(ctx, "neighbours.list", fluid.n as u64 * capacity as u64 * 4);
         let nbr_count = buffers::storage_zeroed(ctx, "neighbours.count", fluid.n as u64 * 4);

@@ -1134,11 +1134,14 @@ fn check_limits(
             hint: hint.into(),
         });
     }
+    // the most storage buffers one stage binds: enthalpy_wall (13), dfsph_factor and
+    // enthalpy_implicit (12)
+    let needed = if setup.scene.heat.is_some() { 13 } else { 12 };
     let storage = ctx.limits.max_storage_buffers_per_shader_stage as u64;
-    if storage < 10 {
+    if storage < needed {
         return Err(GpuError::Limit {
-            what: "the DFSPH factor pass".into(),
-            needed: 10,
+            what: "the DFSPH factor and heat passes".into(),
+            needed,
             limit: storage,
             limit_name: "max_storage_buffers_per_shader_stage",
             adapter: ctx.info.name.clone(),

@@ -7,6 +7,9 @@
 //! particle's residual (dfsph_jacobi.wgsl), and a one-workgroup pass sums the residuals and
 //! decides convergence (dfsph_check.wgsl). Passes after convergence return at once, so the host
 //! records a chunk of iterations and reads back one 16-byte control block per chunk.
+//! The pressure acceleration reads (x_j, kappa_j) as one vec4 from `pos_kappa`, which the
+//! solver's initialisation (dfsph_factor, dfsph_source) and each Jacobi pass write; `kappa`
+//! and `kappa_v` stay the solvers' state (warm start, checkpoints, force probes).
 //! CPU reference: src/cpu/dfsph.rs.
 
 use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
@@ -301,7 +304,9 @@ impl Dfsph {
         pass.dispatch_workgroups(groups(self.n), 1, 1);
     }
 
-    /// `count` Jacobi iterations (no-ops once converged).
+    /// `count` Jacobi iterations (no-ops once converged). The solver's initialisation must have
+    /// run earlier in the step (the factor pass for the divergence solver, the density source
+    /// for the constant-density one): it writes the `pos_kappa` these passes read.
     pub fn encode_iterations(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -324,7 +329,7 @@ impl Dfsph {
         }
     }
 
-    /// v += dt a with the final kappa of the solver.
+    /// v += dt a with the final kappa of the solver (from `pos_kappa`; see encode_iterations).
     pub fn encode_apply(
         &self,
         encoder: &mut wgpu::CommandEncoder,
