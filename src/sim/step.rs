@@ -1136,11 +1136,15 @@ fn check_limits(
     }
     // the most storage buffers one stage binds: enthalpy_wall (13), dfsph_factor and
     // enthalpy_implicit (12)
-    let needed = if setup.scene.heat.is_some() { 13 } else { 12 };
+    let (needed, what) = if setup.scene.heat.is_some() {
+        (13, "the heat passes")
+    } else {
+        (12, "the DFSPH factor pass")
+    };
     let storage = ctx.limits.max_storage_buffers_per_shader_stage as u64;
     if storage < needed {
         return Err(GpuError::Limit {
-            what: "the DFSPH factor and heat passes".into(),
+            what: what.into(),
             needed,
             limit: storage,
             limit_name: "max_storage_buffers_per_shader_stage",
