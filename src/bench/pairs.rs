@@ -251,6 +251,10 @@ pub fn run(ctx: &GpuContext, side: usize, repeats: usize) -> Result<Vec<PairRow>
             ctx.wait()?;
             Ok(start.elapsed().as_secs_f64() * 1e3 / passes as f64)
         };
+        // a variant that left a particle unwritten must not pass on the last one's sums
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        enc.clear_buffer(&out, 0, None);
+        ctx.queue.submit([enc.finish()]);
         submit(1)?; // compiles and warms up
         let mut times = (0..repeats)
             .map(|_| submit(PASSES))
