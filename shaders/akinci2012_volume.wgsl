@@ -25,7 +25,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         for (var y = yr.x; y <= yr.y; y++) {
             let first = cell_index(vec3<i32>(span.x, y, z));
             let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
-            for (var k = bcell_start[first]; k < bcell_start[last]; k++) {
+            // loop bounds loaded once (a load in the condition runs every iteration)
+            let end = bcell_start[last];
+            for (var k = bcell_start[first]; k < end; k++) {
                 sum += kernel_w(kr, length(xb - bpos_in[k].xyz));
             }
         }

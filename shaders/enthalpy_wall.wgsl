@@ -60,7 +60,9 @@ fn wall_sums(b: u32, sb: vec4<f32>) -> WallSums {
         for (var y = yr.x; y <= yr.y; y++) {
             let first = cell_index(vec3<i32>(span.x, y, z));
             let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
-            for (var j = cell_start[first]; j < cell_start[last]; j++) {
+            // loop bounds loaded once (a load in the condition runs every iteration)
+            let end = cell_start[last];
+            for (var j = cell_start[first]; j < end; j++) {
                 let d = xb - pos[j].xyz;
                 if (dot(d, d) < h2) {
                     let sj = temps[j];
@@ -70,7 +72,8 @@ fn wall_sums(b: u32, sb: vec4<f32>) -> WallSums {
                     s.flux += a * (sj.x - sb.x);
                 }
             }
-            for (var k = bcell_start[first]; k < bcell_start[last]; k++) {
+            let bend = bcell_start[last];
+            for (var k = bcell_start[first]; k < bend; k++) {
                 let d = xb - bpos[k].xyz;
                 let sk = btemps[k];
                 if (k == b || dot(d, d) >= h2 || wall_insulated(sk)) {
