@@ -21,30 +21,20 @@ fn kernel_for(h: f32, dim: u32) -> Kernel {
     return Kernel(h, 1.0 / h, k);
 }
 
+// Both functions are free of branches: llvmpipe runs a branch that differs between the
+// invocations of a SIMD vector as masked code for both sides anyway.
 fn kernel_w(kr: Kernel, r: f32) -> f32 {
     let q = r * kr.inv_h;
-    if (q <= 0.5) {
-        return kr.k * (6.0 * q * q * (q - 1.0) + 1.0);
-    }
-    if (q <= 1.0) {
-        let a = 1.0 - q;
-        return 2.0 * kr.k * a * a * a;
-    }
-    return 0.0;
+    let a = 1.0 - q;
+    let w = select(2.0 * kr.k * a * a * a, kr.k * (6.0 * q * q * (q - 1.0) + 1.0), q <= 0.5);
+    return select(0.0, w, q <= 1.0);
 }
 
 // Gradient with respect to x_i of W(x_i - x_j); x = x_i - x_j, r = |x|.
 fn kernel_grad(kr: Kernel, x: vec3<f32>, r: f32) -> vec3<f32> {
     let q = r * kr.inv_h;
-    if (q > 1.0 || r <= 1.0e-9) {
-        return vec3<f32>(0.0);
-    }
-    var g: f32;
-    if (q <= 0.5) {
-        g = q * (3.0 * q - 2.0);
-    } else {
-        let a = 1.0 - q;
-        g = -a * a;
-    }
-    return x * (6.0 * kr.k * kr.inv_h * g / r);
+    let a = 1.0 - q;
+    let g = select(-a * a, q * (3.0 * q - 2.0), q <= 0.5);
+    // where the gradient is 0 the factor is selected away before it multiplies x
+    return x * select(0.0, 6.0 * kr.k * kr.inv_h * g / r, q <= 1.0 && r > 1.0e-9);
 }
