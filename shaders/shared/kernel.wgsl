@@ -36,5 +36,5 @@ fn kernel_grad(kr: Kernel, x: vec3<f32>, r: f32) -> vec3<f32> {
     let a = 1.0 - q;
     let g = select(-a * a, q * (3.0 * q - 2.0), q <= 0.5);
     // where the gradient is 0 the factor is selected away before it multiplies x
-    return x * select(0.0, 6.0 * kr.k * kr.inv_h * g / r, q <= 1.0 && r > 1.0e-9);
+    return x * select(0.0, 6.0 * kr.k * kr.inv_h * g / r, (q <= 1.0) & (r > 1.0e-9));
 }
