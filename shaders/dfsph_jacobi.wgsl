@@ -7,7 +7,6 @@
 // Each particle writes its error max(-e_i, 0) (0 where not counted) to residual for dfsph_check.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<uniform> solver: SolverParams;
-@group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> accel: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> boundary_grad: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
@@ -15,10 +14,13 @@
 @group(0) @binding(7) var<storage, read> control: SolverControl;
 @group(0) @binding(8) var<storage, read> source: array<f32>;
 @group(0) @binding(9) var<storage, read> alpha: array<f32>;
-@group(0) @binding(10) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(11) var<storage, read_write> residual: array<f32>;
-// (x_i, kappa_i) for the next iteration's pressure acceleration (shared/dfsph_pressure_accel)
+// (x_i, kappa_i): read for this particle and its neighbours' positions, written for the next
+// iteration's pressure acceleration (shared/dfsph_pressure_accel). The solver state `kappa`
+// gets the final value from dfsph_apply.
 @group(0) @binding(12) var<storage, read_write> pos_kappa: array<vec4<f32>>;
+// positions of the neighbours (pos_kappa[j] is being rewritten by j in this pass)
+@group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 
 // (a_i - a_j) . grad W_ij; 0 for the padding j = i
 fn jacobi_pair(kr: Kernel, xi: vec3<f32>, ai: vec3<f32>, j: u32) -> f32 {
@@ -33,7 +35,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let kr = kernel_for(params.h, params.dim);
-    let xi = pos[i].xyz;
+    let pi = pos_kappa[i];
+    let xi = pi.xyz;
     let ai = accel[i].xyz;
     let packed = nbr_count[i];
     var fluid = 0.0;
@@ -47,8 +50,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let boundary = dot(ai, boundary_grad[i].xyz);
     let c = solver_scale();
     let e = source[i] - c * (params.volume * fluid + boundary);
-    let k = max(kappa[i] - 0.5 * e * alpha[i] / c, 0.0);
-    kappa[i] = k;
+    let k = max(pi.w - 0.5 * e * alpha[i] / c, 0.0);
     pos_kappa[i] = vec4<f32>(xi, k);
     let counted = solver.mode == 1u
         || nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;

@@ -8,8 +8,10 @@
 //! decides convergence (dfsph_check.wgsl). Passes after convergence return at once, so the host
 //! records a chunk of iterations and reads back one 16-byte control block per chunk.
 //! The pressure acceleration reads (x_j, kappa_j) as one vec4 from `pos_kappa`, which the
-//! solver's initialisation (dfsph_factor, dfsph_source) and each Jacobi pass write; `kappa`
-//! and `kappa_v` stay the solvers' state (warm start, checkpoints, force probes).
+//! solver's initialisation (dfsph_factor, dfsph_source) and each Jacobi pass write (the Jacobi
+//! pass reads its own x_i and kappa_i from it too); `kappa` and `kappa_v` stay the solvers'
+//! state (warm start, checkpoints, force probes), written at initialisation and by the
+//! closing dfsph_apply pass.
 //! CPU reference: src/cpu/dfsph.rs.
 
 use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
@@ -173,7 +175,6 @@ impl Dfsph {
                         (7, &control),
                         (8, &fluid.source),
                         (9, &fluid.alpha),
-                        (10, kappa),
                         (11, &residual),
                         (12, &pos_kappa),
                     ],
@@ -191,6 +192,7 @@ impl Dfsph {
                     &[
                         (0, params),
                         (1, &pos_kappa),
+                        (2, kappa),
                         (3, &fluid.boundary_grad),
                         (4, &lists.nbrs),
                         (5, &lists.nbr_count),
