@@ -17,8 +17,8 @@
 @group(0) @binding(5) var<storage, read> nbrs: array<u32>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read_write> rho: array<f32>;
-@group(0) @binding(8) var<storage, read_write> alpha: array<f32>;
-@group(0) @binding(9) var<storage, read_write> source: array<f32>;
+// (alpha_i, source of the divergence-free solver): one load in each Jacobi pass
+@group(0) @binding(8) var<storage, read_write> alpha_source: array<vec2<f32>>;
 @group(0) @binding(10) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(11) var<storage, read_write> control: SolverControl;
 @group(0) @binding(12) var<storage, read_write> boundary_grad: array<vec4<f32>>;
@@ -71,10 +71,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     grad_sum += grad_boundary;
     rho[i] = params.mass * w_fluid + params.rest_density * w_boundary;
     let s = grad_sq + dot(grad_sum, grad_sum);
-    alpha[i] = select(0.0, 1.0 / s, s > 1.0e-5);
 
     let d = params.volume * div_fluid + dot(vi, grad_boundary);
-    source[i] = -d;
+    alpha_source[i] = vec2<f32>(select(0.0, 1.0 / s, s > 1.0e-5), -d);
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     var k = 0.0;
     if (enough && d > 0.0) {

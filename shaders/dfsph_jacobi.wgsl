@@ -12,8 +12,8 @@
 @group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> control: SolverControl;
-@group(0) @binding(8) var<storage, read> source: array<f32>;
-@group(0) @binding(9) var<storage, read> alpha: array<f32>;
+// (alpha_i, source_i of the solver running)
+@group(0) @binding(8) var<storage, read> alpha_source: array<vec2<f32>>;
 @group(0) @binding(11) var<storage, read_write> residual: array<f32>;
 // (x_i, kappa_i): read for this particle and its neighbours' positions, written for the next
 // iteration's pressure acceleration (shared/dfsph_pressure_accel). The solver state `kappa`
@@ -49,8 +49,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let boundary = dot(ai, boundary_grad[i].xyz);
     let c = solver_scale();
-    let e = source[i] - c * (params.volume * fluid + boundary);
-    let k = max(pi.w - 0.5 * e * alpha[i] / c, 0.0);
+    let a_s = alpha_source[i];
+    let e = a_s.y - c * (params.volume * fluid + boundary);
+    let k = max(pi.w - 0.5 * e * a_s.x / c, 0.0);
     pos_kappa[i] = vec4<f32>(xi, k);
     let counted = solver.mode == 1u
         || nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;

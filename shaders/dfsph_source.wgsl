@@ -11,7 +11,8 @@
 @group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> rho: array<f32>;
-@group(0) @binding(8) var<storage, read_write> source: array<f32>;
+// .y: the source of the constant-density solver (.x, alpha_i, from dfsph_factor)
+@group(0) @binding(8) var<storage, read_write> alpha_source: array<vec2<f32>>;
 @group(0) @binding(9) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(10) var<storage, read_write> control: SolverControl;
 // (x_i, kappa_i) for the solver's pressure accelerations (shared/dfsph_pressure_accel)
@@ -27,7 +28,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let predicted = rho[i] / params.rest_density + params.dt * velocity_divergence(i, boundary_grad[i].xyz);
-    source[i] = 1.0 - predicted;
+    alpha_source[i].y = 1.0 - predicted;
     var k = 0.0;
     if (predicted > 1.0) {
         k = solver.warm_start * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();

@@ -208,8 +208,12 @@ fn density_and_factor_match_cpu_reference() {
         );
         let ids: Vec<u32> = sim.read_buffer(&sim.fluid.ids.main.clone(), n * 4).unwrap();
         let rho: Vec<f32> = sim.read_buffer(&sim.fluid.rho.clone(), n * 4).unwrap();
-        let alpha: Vec<f32> = sim.read_buffer(&sim.fluid.alpha.clone(), n * 4).unwrap();
-        let source: Vec<f32> = sim.read_buffer(&sim.fluid.source.clone(), n * 4).unwrap();
+        // (alpha_i, divergence-free source -D_i) per particle
+        let alpha_source: Vec<[f32; 2]> = sim
+            .read_buffer(&sim.fluid.alpha_source.clone(), n * 8)
+            .unwrap();
+        let alpha: Vec<f32> = alpha_source.iter().map(|a| a[0]).collect();
+        let source: Vec<f32> = alpha_source.iter().map(|a| a[1]).collect();
         let bgrad: Vec<[f32; 4]> = sim
             .read_buffer(&sim.fluid.boundary_grad.clone(), n * 16)
             .unwrap();

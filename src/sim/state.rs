@@ -42,10 +42,9 @@ pub struct FluidState {
     pub kappa_v: Persistent,
     /// Density (kg/m^3) at the start of the step.
     pub rho: wgpu::Buffer,
-    /// DFSPH factor alpha_i.
-    pub alpha: wgpu::Buffer,
-    /// Source term of the running DFSPH solver.
-    pub source: wgpu::Buffer,
+    /// vec2 per particle: the DFSPH factor alpha_i and the source term of the running solver
+    /// (one load in each Jacobi pass).
+    pub alpha_source: wgpu::Buffer,
     /// Scratch acceleration (pressure acceleration inside solvers, non-pressure forces between).
     pub accel: wgpu::Buffer,
     /// xyz: the Akinci boundary gradient sum sum_b V_b grad W_ib of this step (dfsph_factor);
@@ -112,8 +111,7 @@ impl FluidState {
             kappa: Persistent::new(ctx, "fluid.kappa", bytemuck::cast_slice(kappa), 4),
             kappa_v: Persistent::new(ctx, "fluid.kappa_v", bytemuck::cast_slice(kappa_v), 4),
             rho: scalar("fluid.rho"),
-            alpha: scalar("fluid.alpha"),
-            source: scalar("fluid.source"),
+            alpha_source: buffers::storage_zeroed(ctx, "fluid.alpha_source", n as u64 * 8),
             accel: buffers::storage_zeroed(ctx, "fluid.accel", n as u64 * 16),
             boundary_grad: buffers::storage_zeroed(ctx, "fluid.boundary_grad", n as u64 * 16),
             thermal,
@@ -130,5 +128,5 @@ impl FluidState {
     }
 
     /// Bytes of fluid state per particle, without the neighbour list and grid.
-    pub const BYTES_PER_PARTICLE: u64 = 2 * (16 + 16 + 4 + 4 + 4) + 4 + 4 + 4 + 16 + 16;
+    pub const BYTES_PER_PARTICLE: u64 = 2 * (16 + 16 + 4 + 4 + 4) + 4 + 8 + 16 + 16;
 }
