@@ -38,24 +38,24 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             let end = cell_start[last];
             for (var j = cell_start[first]; j < end; j++) {
                 let d = xi - pos[j].xyz;
-                let hit = (j != i) & (dot(d, d) < h2);
-                let keep = hit & (wf + wb < cap);
-                if (keep) {
-                    nbrs[i * cap + wf] = j;
+                if (j != i && dot(d, d) < h2) {
+                    if (wf + wb < cap) {
+                        nbrs[i * cap + wf] = j;
+                        wf++;
+                    }
+                    nf++;
                 }
-                wf += u32(keep);
-                nf += u32(hit);
             }
             let bend = bcell_start[last];
             for (var b = bcell_start[first]; b < bend; b++) {
                 let d = xi - bpos[b].xyz;
-                let hit = dot(d, d) < h2;
-                let keep = hit & (wf + wb < cap);
-                if (keep) {
-                    nbrs[i * cap + cap - 1u - wb] = b;
+                if (dot(d, d) < h2) {
+                    if (wf + wb < cap) {
+                        nbrs[i * cap + cap - 1u - wb] = b;
+                        wb++;
+                    }
+                    nb++;
                 }
-                wb += u32(keep);
-                nb += u32(hit);
             }
         }
     }
