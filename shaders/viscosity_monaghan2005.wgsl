@@ -12,7 +12,7 @@
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> rho: array<f32>;
-@group(0) @binding(4) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(4) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
 @group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(6) var<storage, read_write> accel: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> enthalpy_table: array<vec4<f32>>;
@@ -25,6 +25,7 @@
 @group(0) @binding(11) var<storage, read_write> nu: array<f32>;
 
 // One pair's term of the Laplacian without nu and the constant factor.
+// 0 for the padding j = i (x = 0)
 fn pair_term(kr: Kernel, xi: vec3<f32>, vi: vec3<f32>, j: u32) -> vec3<f32> {
     let x = xi - pos[j].xyz;
     let r2 = dot(x, x);
@@ -43,8 +44,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let vi = vel[i].xyz;
     let packed = nbr_count[i];
     var lap = vec3<f32>(0.0);
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        lap += pair_term(kr, xi, vi, nbrs[nbr_fluid_slot(i, k)]);
+    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
+        let q = nbrs[nbr_fluid_group(i, g)];
+        lap += pair_term(kr, xi, vi, q.x);
+        lap += pair_term(kr, xi, vi, q.y);
+        lap += pair_term(kr, xi, vi, q.z);
+        lap += pair_term(kr, xi, vi, q.w);
     }
     let c = 2.0 * f32(params.dim + 2u) * params.viscosity * params.mass;
     accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
@@ -75,9 +80,12 @@ fn main_nu(@builtin(global_invocation_id) gid: vec3<u32>) {
     let nu_i = nu[i];
     let packed = nbr_count[i];
     var lap = vec3<f32>(0.0);
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        let j = nbrs[nbr_fluid_slot(i, k)];
-        lap += (0.5 * (nu_i + nu[j])) * pair_term(kr, xi, vi, j);
+    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
+        let q = nbrs[nbr_fluid_group(i, g)];
+        lap += (0.5 * (nu_i + nu[q.x])) * pair_term(kr, xi, vi, q.x);
+        lap += (0.5 * (nu_i + nu[q.y])) * pair_term(kr, xi, vi, q.y);
+        lap += (0.5 * (nu_i + nu[q.z])) * pair_term(kr, xi, vi, q.z);
+        lap += (0.5 * (nu_i + nu[q.w])) * pair_term(kr, xi, vi, q.w);
     }
     let c = 2.0 * f32(params.dim + 2u) * params.mass;
     accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
