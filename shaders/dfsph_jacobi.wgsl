@@ -15,9 +15,10 @@
 // (alpha_i, source_i of the solver running)
 @group(0) @binding(8) var<storage, read> alpha_source: array<vec2<f32>>;
 @group(0) @binding(11) var<storage, read_write> residual: array<f32>;
-// (x_i, kappa_i): read for this particle and its neighbours' positions, written for the next
-// iteration's pressure acceleration (shared/dfsph_pressure_accel). The solver state `kappa`
-// gets the final value from dfsph_apply.
+// (x_i, kappa_i): this particle's own position and kappa are read from it, and the updated
+// kappa_i written back for the next iteration's pressure acceleration
+// (shared/dfsph_pressure_accel). The solver state `kappa` gets the final value from
+// dfsph_apply.
 @group(0) @binding(12) var<storage, read_write> pos_kappa: array<vec4<f32>>;
 // positions of the neighbours (pos_kappa[j] is being rewritten by j in this pass)
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
