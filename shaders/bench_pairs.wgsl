@@ -3,8 +3,8 @@
 // (dfsph_jacobi.wgsl without the boundary and the update),
 //   out_i = sum_j (a_i - a_j) . grad W_ij,
 // read five ways, to measure what a pass over the neighbours costs on an adapter:
-//   list          per-particle lists of u32 indices, one per load (the heat passes read
-//                 them so; the solver and viscosity passes did)
+//   list          per-particle lists of u32 indices, one per load (the factor and heat
+//                 passes read them so; the solver and viscosity passes did)
 //   indices_only  the same loop, loading only the indices (out_i = sum_j j)
 //   list_vec4     the lists read four indices at a time, rows padded with i itself
 //                 (grad W_ii = 0, so the padding adds exactly 0), as the solver passes do

@@ -32,7 +32,7 @@ pub const TOLERANCE: f64 = 1e-4;
 const VARIANTS: &[(&str, &str)] = &[
     (
         "list",
-        "per-particle u32 lists, one index per load (the heat passes)",
+        "per-particle u32 lists, one index per load (the factor and heat passes)",
     ),
     ("indices_only", "the same loop, loading only the indices"),
     (

@@ -1134,12 +1134,12 @@ fn check_limits(
             hint: hint.into(),
         });
     }
-    // the most storage buffers one stage binds: enthalpy_wall (13), dfsph_factor and
-    // enthalpy_implicit (12)
+    // the most storage buffers one stage binds: enthalpy_wall (13), enthalpy_implicit (12),
+    // dfsph_factor (11)
     let (needed, what) = if setup.scene.heat.is_some() {
         (13, "the heat passes")
     } else {
-        (12, "the DFSPH factor pass")
+        (11, "the DFSPH factor pass")
     };
     let storage = ctx.limits.max_storage_buffers_per_shader_stage as u64;
     if storage < needed {
