@@ -1,9 +1,9 @@
 // Neighbour list layout, built once per step by grid_neighbours.wgsl:
 // row i has nbr_cap slots (a multiple of 4); fluid neighbours fill it from the front, boundary
 // neighbours from the back; nbr_count[i] = n_fluid | (n_boundary << 16). The fluid part is
-// padded with i itself to a multiple of 4, so that the solver passes read it four indices at
-// a time (bound as array<vec4<u32>>; a vec4 load costs llvmpipe one loop over the lanes, four
-// u32 loads four loops; `smelt bench pairs`). The padding adds exactly 0 to every sum of
+// padded with i itself to a multiple of 4, so that the solver and viscosity passes read it
+// four indices at a time (bound as array<vec4<u32>>; a vec4 load costs llvmpipe one loop over
+// the lanes, four u32 loads four loops; `smelt bench pairs`). The padding adds exactly 0 to every sum of
 // kernel-gradient terms (grad W_ii = 0); sums of W must stop at the count.
 // Keep in sync with src/sim/grid.rs.
 

@@ -1,5 +1,5 @@
 //! `smelt bench pairs`: what one pass over the neighbours costs on this adapter, read five ways
-//! (shaders/bench_pairs.wgsl): the per-particle u32 lists every smelt pair pass reads, the same
+//! (shaders/bench_pairs.wgsl): the per-particle lists read one u32 index per load, the same
 //! loop loading only the indices, the lists read as vec4<u32>, one union list per 8
 //! consecutive particles, and positions and accelerations from textures.
 //!
