@@ -6,10 +6,10 @@ use thiserror::Error;
 /// A scene file (or a `--set` override) that cannot be run as written.
 #[derive(Debug, Error)]
 pub enum SceneError {
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read: {cause}")]
     Read {
         file: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// TOML syntax, an unknown key or a wrong type; `message` names the key and line.
     #[error("{file}: {message}")]
@@ -61,10 +61,10 @@ pub enum SimError {
 /// Files the run writes.
 #[derive(Debug, Error)]
 pub enum OutputError {
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     #[error("{path}: {reason}")]
     Checkpoint { path: PathBuf, reason: String },
@@ -76,7 +76,7 @@ pub enum OutputError {
 impl OutputError {
     pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> OutputError {
         let path = path.into();
-        move |source| OutputError::Io { path, source }
+        move |cause| OutputError::Io { path, cause }
     }
 }
 

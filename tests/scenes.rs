@@ -307,3 +307,23 @@ fn boundary_names_are_unique() {
         "{msg}"
     );
 }
+
+#[test]
+fn missing_scene_file_is_reported_once_by_the_cli() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_smelt"))
+        .args(["check", "scenes/no_such_scene.toml"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("scenes/no_such_scene.toml: cannot read:"),
+        "the message names the file: {err}"
+    );
+    // the operating system's reason, once (not repeated by the error chain)
+    let os = std::fs::read_to_string("scenes/no_such_scene.toml")
+        .unwrap_err()
+        .to_string();
+    assert_eq!(err.matches(&os).count(), 1, "{err}");
+}

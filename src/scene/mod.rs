@@ -107,9 +107,9 @@ pub const DEFAULT_TEMPERATURE: f64 = 293.15;
 
 /// Reads a scene file, applies `--set KEY=VALUE` overrides in order and validates the result.
 pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
-    let text = std::fs::read_to_string(file).map_err(|source| SceneError::Read {
+    let text = std::fs::read_to_string(file).map_err(|cause| SceneError::Read {
         file: file.to_path_buf(),
-        source,
+        cause,
     })?;
     let mut scene: Scene = toml::from_str(&text).map_err(|e| SceneError::Parse {
         file: file.to_path_buf(),
