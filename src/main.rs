@@ -82,7 +82,7 @@ enum Command {
         suite: Option<BenchSuite>,
         #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
         scene: PathBuf,
-        /// Particle radii (m).
+        /// Particle radii (m), separated by commas: `--radii 0.025,0.016`.
         #[arg(long, value_delimiter = ',', default_values_t = vec![0.025, 0.016, 0.0125])]
         radii: Vec<f64>,
         /// Simulated time per size (s). Default: the scene's end_time.
