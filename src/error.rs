@@ -66,6 +66,11 @@ pub enum OutputError {
         path: PathBuf,
         cause: std::io::Error,
     },
+    #[error("{path}: cannot create the output folder: {cause}")]
+    Folder {
+        path: PathBuf,
+        cause: std::io::Error,
+    },
     #[error("{path}: {reason}")]
     Checkpoint { path: PathBuf, reason: String },
     /// A saved run's file (run.json, a frame) that cannot be used.

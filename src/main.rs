@@ -548,8 +548,15 @@ fn real_main() -> Result<()> {
                 overrides: set,
                 render,
             };
-            let s = run(&ctx, &setup, &opts)
-                .with_context(|| format!("run stopped; outputs kept in {}", out.display()))?;
+            let s = match run(&ctx, &setup, &opts) {
+                Ok(s) => s,
+                // an unstable run has written its outputs up to the last good state
+                Err(e @ smelt::error::Error::Sim(_)) => {
+                    return Err(e)
+                        .with_context(|| format!("run stopped; outputs kept in {}", out.display()))
+                }
+                Err(e) => return Err(e.into()),
+            };
             if !quiet {
                 eprintln!(
                     "smelt: done: {} steps to t = {:.4} s in {:.1} s ({:.1} ms/step, {:.2} pressure + {:.2} divergence iterations/step)",

@@ -132,12 +132,25 @@ struct Outputs {
     next_output: u64,
     /// Time of the last probes.csv row (s); None before the first in this process.
     last_row: Option<f64>,
+    /// Pressure and divergence iterations summed over the run's steps so far.
+    iterations: [u64; 2],
 }
 
 pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSummary, Error> {
     let out = &opts.out;
+    let ck_path = out.join("checkpoint.bin");
+    if opts.resume && !ck_path.is_file() {
+        return Err(OutputError::Checkpoint {
+            path: ck_path,
+            reason: "not found: there is no run to resume in this folder; run without --resume to start one".into(),
+        }
+        .into());
+    }
     let frames_dir = out.join("frames");
-    std::fs::create_dir_all(&frames_dir).map_err(OutputError::io(&frames_dir))?;
+    std::fs::create_dir_all(&frames_dir).map_err(|cause| OutputError::Folder {
+        path: frames_dir.clone(),
+        cause,
+    })?;
     let mut sim = Simulation::new(ctx, setup)?;
     write_boundary(&mut sim, &frames_dir)?;
     let mut frames = Frames {
@@ -162,7 +175,6 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             stats_header.extend(WALL_HEADER.iter().map(|s| s.to_string()));
         }
     }
-    let ck_path = out.join("checkpoint.bin");
     let mut wall_before = 0.0;
     let mut o = if opts.resume {
         let (header, state) = checkpoint::read(&ck_path)?;
@@ -197,6 +209,29 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             }
             .into());
         }
+        if header.time >= end - 1e-12 {
+            // nothing left to run: leave every output as the finished run wrote it
+            if !opts.quiet {
+                eprintln!(
+                    "smelt: {} already holds the run to t = {} s (end time {end} s); nothing to do, outputs unchanged",
+                    out.display(),
+                    header.time
+                );
+            }
+            let steps = header.step.max(1) as f64;
+            return Ok(RunSummary {
+                status: "completed".into(),
+                diagnosis: None,
+                steps: header.step,
+                time: header.time,
+                wall_s: header.wall_s,
+                fluid_particles: sim.fluid.n,
+                boundary_particles: sim.boundary.n,
+                mean_pressure_iterations: header.iterations[0] as f64 / steps,
+                mean_divergence_iterations: header.iterations[1] as f64 / steps,
+                stage_ms: header.stage_ms,
+            });
+        }
         sim.restore_state(&state, header.step, header.time, header.dt, header.dt_prev);
         sim.timer.totals_ms = header.stage_ms.clone();
         sim.force_mean = header.force_mean.clone();
@@ -216,6 +251,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             frames: header.frames,
             next_output: header.next_output,
             last_row: None,
+            iterations: header.iterations,
         }
     } else {
         let mut o = Outputs {
@@ -224,6 +260,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             frames: Vec::new(),
             next_output: 0,
             last_row: None,
+            iterations: [0, 0],
         };
         sim.prepare()?;
         output_time(&mut sim, setup, &mut o, &mut frames)?;
@@ -231,7 +268,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     };
     let started = Instant::now();
     let progress = Progress::new(opts.quiet, end);
-    let (mut iters_p, mut iters_v, mut steps_run) = (0u64, 0u64, 0u64);
+    let mut steps_run = 0u64;
     let mut failure = None;
     while sim.time < end - 1e-12 {
         let step_started = Instant::now();
@@ -248,8 +285,8 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             *sim.timer.totals_ms.entry(HOST_STAGE.into()).or_default() +=
                 step_started.elapsed().as_secs_f64() * 1e3;
         }
-        iters_p += report.pressure_iterations as u64;
-        iters_v += report.divergence_iterations as u64;
+        o.iterations[0] += report.pressure_iterations as u64;
+        o.iterations[1] += report.divergence_iterations as u64;
         o.stats.row(&stats_row(&report))?;
         if sim.time >= o.next_output as f64 * interval - 1e-12 {
             output_time(&mut sim, setup, &mut o, &mut frames)?;
@@ -290,7 +327,8 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             ("unstable".to_string(), Some(e.to_string()))
         }
     };
-    let n = steps_run.max(1) as f64;
+    // means over the whole run, resumed parts included
+    let n = sim.step.max(1) as f64;
     let summary = RunSummary {
         status,
         diagnosis,
@@ -299,8 +337,8 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         wall_s: wall,
         fluid_particles: sim.fluid.n,
         boundary_particles: sim.boundary.n,
-        mean_pressure_iterations: iters_p as f64 / n,
-        mean_divergence_iterations: iters_v as f64 / n,
+        mean_pressure_iterations: o.iterations[0] as f64 / n,
+        mean_divergence_iterations: o.iterations[1] as f64 / n,
         stage_ms: sim.timer.totals_ms.clone(),
     };
     write_run_json(ctx, setup, opts, &summary, &out.join("run.json"))?;
@@ -442,6 +480,7 @@ fn write_checkpoint(
         wall_particles: state.wall_enthalpy.len() as u32,
         force_mean: sim.force_mean.clone(),
         energy_baseline: sim.energy_baseline,
+        iterations: o.iterations,
     };
     checkpoint::write(path, &header, &state)?;
     Ok(())

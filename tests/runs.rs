@@ -100,17 +100,17 @@ fn outputs_and_resume() {
         },
     )
     .unwrap();
-    run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            out: part.clone(),
-            resume: true,
-            quiet: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let resume = RunOptions {
+        out: part.clone(),
+        resume: true,
+        quiet: true,
+        ..Default::default()
+    };
+    let r = run(&ctx, &setup, &resume).unwrap();
+    // the means of run.json cover the whole run, the part before the checkpoint included
+    assert_eq!(r.steps, s.steps);
+    assert_eq!(r.mean_pressure_iterations, s.mean_pressure_iterations);
+    assert_eq!(r.mean_divergence_iterations, s.mean_divergence_iterations);
     let a = rows(&full.join("stats.csv"));
     let b = rows(&part.join("stats.csv"));
     assert_eq!(a.len(), b.len(), "same number of steps");
@@ -133,6 +133,51 @@ fn outputs_and_resume() {
         rows(&full.join("probes.csv")),
         rows(&part.join("probes.csv")),
         "resumed probes differ"
+    );
+    // resuming a finished run changes nothing: no step, no file rewritten
+    let files = [
+        "stats.csv",
+        "probes.csv",
+        "run.json",
+        "checkpoint.bin",
+        "frames/frames.pvd",
+    ];
+    let read = |d: &std::path::Path| files.map(|f| std::fs::read(d.join(f)).unwrap());
+    let before = read(&part);
+    let again = run(&ctx, &setup, &resume).unwrap();
+    assert_eq!(again.steps, r.steps);
+    assert_eq!(again.mean_pressure_iterations, r.mean_pressure_iterations);
+    assert!(
+        read(&part) == before,
+        "a finished run was rewritten by --resume"
+    );
+}
+
+#[test]
+fn resume_without_checkpoint_says_so_and_creates_nothing() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::scene_file("resume-none", SCENE);
+    let setup = scene::load(&file, &[]).unwrap();
+    let out = common::temp_dir("resume-none-out").join("never-run");
+    let err = run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: out.clone(),
+            resume: true,
+            quiet: true,
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("checkpoint.bin") && err.contains("no run to resume"),
+        "{err}"
+    );
+    assert!(
+        !out.exists(),
+        "nothing is created for a run that did not start"
     );
 }
 

@@ -41,6 +41,10 @@ pub struct Header {
     /// The reference of the energy check (Simulation::energy_baseline).
     #[serde(default)]
     pub energy_baseline: Option<f64>,
+    /// Pressure and divergence iterations summed over the steps so far, for run.json's means
+    /// (0 in checkpoints written before this field).
+    #[serde(default)]
+    pub iterations: [u64; 2],
 }
 
 pub fn write(path: &Path, header: &Header, state: &StateArrays) -> Result<(), OutputError> {
