@@ -44,8 +44,9 @@ enum Command {
         /// Output folder. Default: out/<scene name>.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// End time instead of the scene's end_time (s).
-        #[arg(long)]
+        /// End time instead of the scene's end_time (s, > 0). The run stops after the first
+        /// step that reaches it (the last step is not shortened).
+        #[arg(long, value_parser = positive_time)]
         until: Option<f64>,
         /// Continue from the checkpoint in --out.
         #[arg(long)]
@@ -83,10 +84,10 @@ enum Command {
         #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
         scene: PathBuf,
         /// Particle radii (m), separated by commas: `--radii 0.025,0.016`.
-        #[arg(long, value_delimiter = ',', default_values_t = vec![0.025, 0.016, 0.0125])]
+        #[arg(long, value_delimiter = ',', value_parser = positive_radius, default_values_t = vec![0.025, 0.016, 0.0125])]
         radii: Vec<f64>,
-        /// Simulated time per size (s). Default: the scene's end_time.
-        #[arg(long)]
+        /// Simulated time per size (s, > 0). Default: the scene's end_time.
+        #[arg(long, value_parser = positive_time)]
         until: Option<f64>,
         /// Folder for the runs' outputs and bench.json.
         #[arg(long, default_value = "out/bench")]
@@ -512,6 +513,25 @@ fn main() {
         eprintln!("smelt: error: {e:#}");
         std::process::exit(1);
     }
+}
+
+/// A finite number above 0 on the command line, in the unit named.
+fn positive(s: &str, unit: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be finite and above 0 {unit} (got {v})")),
+        Err(e) => Err(format!("not a number ({unit}): {e}")),
+    }
+}
+
+/// A simulated time (s).
+fn positive_time(s: &str) -> Result<f64, String> {
+    positive(s, "s")
+}
+
+/// A particle radius (m).
+fn positive_radius(s: &str) -> Result<f64, String> {
+    positive(s, "m")
 }
 
 fn real_main() -> Result<()> {

@@ -517,6 +517,8 @@ fn write_run_json(
             "timestamps": ctx.timestamps,
         },
         "overrides": opts.overrides,
+        // --until, when given: the end time of this run instead of the scene's end_time
+        "until_s": opts.until,
         "resumed": opts.resume,
         "summary": s,
         "stage_ms_per_step": per_step,

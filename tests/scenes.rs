@@ -327,3 +327,31 @@ fn missing_scene_file_is_reported_once_by_the_cli() {
         .to_string();
     assert_eq!(err.matches(&os).count(), 1, "{err}");
 }
+
+#[test]
+fn command_line_times_and_radii_must_be_positive_and_finite() {
+    for args in [
+        &["run", "scenes/dam_break.toml", "--until=-1"][..],
+        &["run", "scenes/dam_break.toml", "--until", "nan"],
+        &["run", "scenes/dam_break.toml", "--until", "inf"],
+        &["bench", "--until", "0"],
+        &["bench", "--radii", "0.02,-0.01"],
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_smelt"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} was accepted");
+        let flag = if args.contains(&"--radii") {
+            "--radii"
+        } else {
+            "--until"
+        };
+        assert!(
+            err.contains(flag) && err.contains("must be finite and above 0"),
+            "{args:?}: {err}"
+        );
+    }
+}
