@@ -30,6 +30,8 @@ pub enum SceneError {
 pub enum GpuError {
     #[error("no graphics adapter found{hint}")]
     NoAdapter { hint: String },
+    #[error("environment variable SMELT_ADAPTER={value} is not one of auto, gpu, software")]
+    Choice { value: String },
     #[error("cannot open device on {adapter}: {reason}")]
     Device { adapter: String, reason: String },
     #[error(

@@ -2,6 +2,7 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
+use smelt::error::GpuError;
 use smelt::gpu::{context, AdapterChoice, GpuContext};
 use smelt::run::{run, RunOptions};
 use smelt::scene;
@@ -602,7 +603,11 @@ fn real_main() -> Result<()> {
                     smelt::sim::Simulation::new(&ctx, &setup)?;
                     println!("fits the adapter:   {}", ctx.describe());
                 }
-                Err(e) => println!("adapter check:      skipped ({e})"),
+                // no adapter on this machine: the scene itself was still checked
+                Err(e) if matches!(e.downcast_ref(), Some(GpuError::NoAdapter { .. })) => {
+                    println!("adapter check:      skipped ({e})")
+                }
+                Err(e) => return Err(e),
             }
         }
         Command::Render(args) => render_command(args)?,

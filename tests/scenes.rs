@@ -355,3 +355,23 @@ fn command_line_times_and_radii_must_be_positive_and_finite() {
         );
     }
 }
+
+#[test]
+fn a_bad_smelt_adapter_value_is_an_error_not_a_missing_adapter() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_smelt"))
+        .args(["check", "scenes/dam_break.toml"])
+        .env("SMELT_ADAPTER", "bogus")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success(),
+        "check passed with SMELT_ADAPTER=bogus"
+    );
+    assert!(
+        err.contains("SMELT_ADAPTER=bogus is not one of auto, gpu, software")
+            && !err.contains("no graphics adapter"),
+        "{err}"
+    );
+}

@@ -21,8 +21,8 @@ impl AdapterChoice {
             None | Some("") | Some("auto") => Ok(AdapterChoice::Auto),
             Some("gpu") => Ok(AdapterChoice::Gpu),
             Some("software") => Ok(AdapterChoice::Software),
-            Some(other) => Err(GpuError::NoAdapter {
-                hint: format!(": SMELT_ADAPTER={other} is not one of auto, gpu, software"),
+            Some(other) => Err(GpuError::Choice {
+                value: other.to_string(),
             }),
         }
     }
@@ -111,14 +111,20 @@ impl GpuContext {
             .collect();
         adapters.sort_by_key(|a| rank(&a.get_info()));
         let Some(adapter) = adapters.into_iter().next() else {
-            let what = match choice {
-                AdapterChoice::Auto => "",
-                AdapterChoice::Gpu => " (asked for a GPU)",
-                AdapterChoice::Software => " (asked for the software adapter)",
+            let software_present = list_adapters().iter().any(|a| is_software(&a.get_info()));
+            let hint = match choice {
+                AdapterChoice::Gpu if software_present => {
+                    " (asked for a GPU; only the software adapter is present: \
+                     --adapter software or auto runs on it)"
+                        .to_string()
+                }
+                AdapterChoice::Gpu => format!(" (asked for a GPU){INSTALL_HINT}"),
+                AdapterChoice::Software => {
+                    format!(" (asked for the software adapter){INSTALL_HINT}")
+                }
+                AdapterChoice::Auto => INSTALL_HINT.to_string(),
             };
-            return Err(GpuError::NoAdapter {
-                hint: format!("{what}{INSTALL_HINT}"),
-            });
+            return Err(GpuError::NoAdapter { hint });
         };
         let info = adapter.get_info();
         if choice == AdapterChoice::Auto && is_software(&info) {
