@@ -136,8 +136,21 @@ fn overrides_are_applied_and_checked() {
         msg.contains("--set time.cfl_factr=2") && msg.contains("cfl_factr"),
         "{msg}"
     );
+    // a bad value from the command line is named as coming from there, not from the file
     let msg = error_of("override_neg", BASE, &["particle_radius=-1"]);
-    assert!(msg.contains("`particle_radius`"), "{msg}");
+    assert!(
+        msg.contains("`particle_radius`")
+            && msg.contains("set on the command line by particle_radius=-1"),
+        "{msg}"
+    );
+    let msg = error_of("override_vec", BASE, &["fluid.0.shape.max=[0.2, -5.0]"]);
+    assert!(
+        msg.contains("set on the command line by fluid.0.shape.max=[0.2, -5.0]"),
+        "{msg}"
+    );
+    // the same value written in the file is not
+    let msg = error_of("file_neg", &BASE.replace("0.01", "-1"), &[]);
+    assert!(!msg.contains("command line"), "{msg}");
 }
 
 /// A scene larger than the adapter's buffer limits fails with a message naming the limit.

@@ -124,7 +124,27 @@ pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
     }
-    resolve(file, scene)
+    resolve(file, scene).map_err(|e| from_command_line(e, overrides))
+}
+
+/// A value the file did not set but an assignment on the command line did is named as such:
+/// `key `particle_radius`: must be a positive number (got -1), set on the command line by
+/// particle_radius=-1`.
+fn from_command_line(e: SceneError, overrides: &[String]) -> SceneError {
+    let SceneError::Invalid { file, key, reason } = e else {
+        return e;
+    };
+    // "fluid[0].shape.min" is the assignment path "fluid.0.shape.min"
+    let path = key.replace('[', ".").replace(']', "");
+    let within = |a: &str, b: &str| a == b || a.starts_with(&format!("{b}."));
+    let reason = match overrides.iter().rev().find(|a| {
+        let target = a.split('=').next().unwrap_or("").trim();
+        within(&path, target) || within(target, &path)
+    }) {
+        Some(a) => format!("{reason}, set on the command line by {}", a.trim()),
+        None => reason,
+    };
+    SceneError::Invalid { file, key, reason }
 }
 
 /// The scene with each assignment applied in turn; each is checked as it is applied, so an
@@ -231,7 +251,8 @@ pub fn override_render(
         };
         apply_overrides(table, overrides)?
     };
-    check_render(file, &scene.render, scene.heat.is_some())?;
+    check_render(file, &scene.render, scene.heat.is_some())
+        .map_err(|e| from_command_line(e, overrides))?;
     Ok(scene)
 }
 
