@@ -584,8 +584,8 @@ impl Progress {
         let elapsed = started.elapsed().as_secs_f64();
         let rate = steps as f64 / elapsed.max(1e-9);
         let status = format!(
-            "t {:.4}/{:.4} s  step {}  dt {:.2e} s  iter {}+{}  {:.1} steps/s",
-            r.time, end, r.step, r.dt, r.divergence_iterations, r.pressure_iterations, rate
+            "t {:.4}/{:.4} s  step {}  dt {:.2e} s  iterations {} pressure + {} divergence  {:.1} steps/s",
+            r.time, end, r.step, r.dt, r.pressure_iterations, r.divergence_iterations, rate
         );
         if let Some(bar) = &self.bar {
             bar.set_position((r.time.min(end) * 1e6).round() as u64);
@@ -602,7 +602,8 @@ impl Progress {
 
     fn finish(&self) {
         if let Some(bar) = &self.bar {
-            bar.finish();
+            // the closing "done:" line follows on a line of its own
+            bar.finish_and_clear();
         }
     }
 }

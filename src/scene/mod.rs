@@ -113,7 +113,7 @@ pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
     })?;
     let mut scene: Scene = toml::from_str(&text).map_err(|e| SceneError::Parse {
         file: file.to_path_buf(),
-        message: one_line(&e.to_string()),
+        message: parse_error(&text, &e),
     })?;
     if !overrides.is_empty() {
         scene = apply_overrides(toml::from_str(&text).expect("parsed above"), overrides)?;
@@ -163,7 +163,28 @@ fn apply_overrides(mut table: toml::Table, overrides: &[String]) -> Result<Scene
     Ok(scene.expect("at least one assignment"))
 }
 
-/// toml's messages span several lines (source excerpt with a caret); keep them readable in one.
+/// "line 4, column 12 (`end_time = "soon"`): invalid type: string "soon", expected f64": the
+/// place, the line as written (it names the key) and toml's reason, on one line (toml's own
+/// text spreads a source excerpt with a caret over several).
+fn parse_error(text: &str, e: &toml::de::Error) -> String {
+    let message = one_line(e.message());
+    let Some(span) = e.span() else {
+        return message;
+    };
+    let start = span.start.min(text.len());
+    let line_start = text[..start].rfind('\n').map_or(0, |k| k + 1);
+    let line_end = text[start..].find('\n').map_or(text.len(), |k| start + k);
+    let line = text[..start].matches('\n').count() + 1;
+    let column = start - line_start + 1;
+    let source = text[line_start..line_end].trim();
+    if source.is_empty() {
+        format!("line {line}, column {column}: {message}")
+    } else {
+        format!("line {line}, column {column} (`{source}`): {message}")
+    }
+}
+
+/// toml's messages may span several lines; keep them readable in one.
 fn one_line(msg: &str) -> String {
     msg.lines()
         .map(str::trim)
