@@ -35,12 +35,14 @@ pub enum GpuError {
     #[error("cannot open device on {adapter}: {reason}")]
     Device { adapter: String, reason: String },
     #[error(
-        "{what} needs {needed} but the adapter {adapter} allows {limit} ({limit_name}); {hint}"
+        "{what} needs {needed} {unit} but the adapter {adapter} allows {limit} ({limit_name}); {hint}"
     )]
     Limit {
         what: String,
         needed: u64,
         limit: u64,
+        /// What `needed` and `limit` count ("bytes", "workgroups", ...).
+        unit: &'static str,
         limit_name: &'static str,
         adapter: String,
         hint: String,

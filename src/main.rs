@@ -70,6 +70,7 @@ enum Command {
     /// Validate a scene and print the resolved parameters without running it.
     Check {
         scene: PathBuf,
+        /// Override a scene value by its dotted path, e.g. --set particle_radius=0.016.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
         #[command(flatten)]
@@ -78,7 +79,7 @@ enum Command {
     /// List the adapters wgpu can see and their limits.
     Info,
     /// Run the reference 3D dam break at three sizes and print the speed figures; or a suite:
-    /// accuracy, scaling, stability.
+    /// accuracy, scaling, stability, pairs, or all of them.
     Bench {
         #[command(subcommand)]
         suite: Option<BenchSuite>,
@@ -694,7 +695,11 @@ fn print_check(s: &scene::Setup) {
         .iter()
         .map(|v| v.length())
         .fold(0.0, f64::max);
-    let dt_cfl = sc.time.cfl_factor * 0.4 * 2.0 * s.radius / v0.max(1e-9);
+    let dt_cfl = if v0 > 0.0 {
+        format!("{:.3e} s", sc.time.cfl_factor * 0.4 * 2.0 * s.radius / v0)
+    } else {
+        "no bound, the fluid starts at rest".into()
+    };
     println!("scene:              {} ({})", sc.name, s.file.display());
     println!("dimension:          {}", s.dim);
     println!(
@@ -742,7 +747,7 @@ fn print_check(s: &scene::Setup) {
         s.grid_dims[0], s.grid_dims[1], s.grid_dims[2], s.h
     );
     println!(
-        "time step:          CFL factor {}, dt in [{:.3e}, {:.3e}] s, first dt {:.3e} s (CFL at the initial velocity: {:.3e} s)",
+        "time step:          CFL factor {}, dt in [{:.3e}, {:.3e}] s, first dt {:.3e} s (CFL at the initial velocity: {})",
         sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, sc.time.dt_initial.clamp(sc.time.dt_min, sc.time.dt_max), dt_cfl
     );
     println!(

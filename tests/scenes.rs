@@ -388,3 +388,17 @@ fn a_bad_smelt_adapter_value_is_an_error_not_a_missing_adapter() {
         "{err}"
     );
 }
+
+#[test]
+fn field_probe_point_must_lie_in_the_domain() {
+    let probe = |p: &str| {
+        format!("{BASE}\n[[probe]]\nname = \"p\"\ntype = \"field\"\nfield = \"pressure\"\npoint = {p}\n")
+    };
+    let msg = error_of("probe_out", &probe("[0.5, 2.0]"), &[]);
+    assert!(
+        msg.contains("probe[0].point") && msg.contains("outside the domain"),
+        "{msg}"
+    );
+    let file = common::scene_file("probe_in", &probe("[0.5, 0.5]"));
+    assert!(scene::load(&file, &[]).is_ok());
+}

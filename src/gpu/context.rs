@@ -186,6 +186,7 @@ impl GpuContext {
                 what: what.into(),
                 needed: bytes,
                 limit,
+                unit: "bytes",
                 limit_name: "max_storage_buffer_binding_size",
                 adapter: self.info.name.clone(),
                 hint: hint.into(),

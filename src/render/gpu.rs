@@ -156,6 +156,7 @@ impl Renderer {
                 what: format!("a {width} x {height} picture"),
                 needed: width.max(height) as u64,
                 limit: max as u64,
+                unit: "pixels",
                 limit_name: "max_texture_dimension_2d",
                 adapter: ctx.info.name.clone(),
                 hint: "ask for a smaller render.size".into(),

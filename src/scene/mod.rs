@@ -748,7 +748,20 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
                 &None
             }
             Probe::Field { point, field, .. } => {
-                c.vector(&format!("{key}.point"), point, dim)?;
+                let p = c.vector(&format!("{key}.point"), point, dim)?;
+                let n = dim as usize;
+                if (0..n).any(|a| p[a] < dmin[a] || p[a] > dmax[a]) {
+                    let f = |v: DVec3| format!("{:?}", &v.to_array()[..n]);
+                    return c.fail(
+                        format!("{key}.point"),
+                        format!(
+                            "{} lies outside the domain {} .. {}",
+                            f(p),
+                            f(dmin),
+                            f(dmax)
+                        ),
+                    );
+                }
                 if field.needs_heat() && scene.heat.is_none() {
                     return c.fail(format!("{key}.field"), "exists only in a scene with [heat]");
                 }
