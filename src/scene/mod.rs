@@ -324,7 +324,7 @@ pub fn check_render(file: &Path, r: &Render, heat: bool) -> Result<(), SceneErro
         ("render.camera.up", &cam.up),
     ] {
         if let Some(v) = v {
-            c.vector(key, v, 3)?;
+            c.vector3(key, v)?;
         }
     }
     if let (Some(p), Some(t)) = (&cam.position, &cam.target) {
@@ -352,8 +352,8 @@ pub fn check_render(file: &Path, r: &Render, heat: bool) -> Result<(), SceneErro
         c.positive("render.camera.extent", e)?;
     }
     if let Some(clip) = &r.clip {
-        c.vector("render.clip.point", &clip.point, 3)?;
-        if c.vector("render.clip.normal", &clip.normal, 3)?.length() == 0.0 {
+        c.vector3("render.clip.point", &clip.point)?;
+        if c.vector3("render.clip.normal", &clip.normal)?.length() == 0.0 {
             return c.fail("render.clip.normal", "must not be zero");
         }
     }
@@ -392,6 +392,21 @@ impl Check<'_> {
             return self.fail(key, "components must be finite numbers");
         }
         Ok(sampling::vec(v))
+    }
+
+    /// A point or direction of the pictures' 3D view: three components in every scene (a 2D
+    /// scene lies in the z = 0 plane).
+    fn vector3(&self, key: &str, v: &[f64]) -> Result<DVec3, SceneError> {
+        if v.len() != 3 {
+            return self.fail(
+                key,
+                format!(
+                    "needs 3 components, also in a 2D scene, which lies in the z = 0 plane (got {})",
+                    v.len()
+                ),
+            );
+        }
+        self.vector(key, v, 3)
     }
 
     fn inside(

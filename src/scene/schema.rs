@@ -1,6 +1,7 @@
 //! The scene file format (TOML). Every field states its SI unit and default; unknown keys are
 //! rejected with their name and line. Vectors are written with as many components as the
-//! scene's dimension (`[x, y]` in 2D, `[x, y, z]` in 3D).
+//! scene's dimension (`[x, y]` in 2D, `[x, y, z]` in 3D), except the `[render]` camera and
+//! clip vectors, which are 3D in every scene (a 2D scene lies in the z = 0 plane).
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
