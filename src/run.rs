@@ -151,6 +151,9 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         path: frames_dir.clone(),
         cause,
     })?;
+    if !opts.resume {
+        remove_previous_frames(&frames_dir, opts.quiet)?;
+    }
     let mut sim = Simulation::new(ctx, setup)?;
     write_boundary(&mut sim, &frames_dir)?;
     let mut frames = Frames {
@@ -346,6 +349,40 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         Some(e) => Err(e),
         None => Ok(summary),
     }
+}
+
+/// A fresh run replaces the one before it in the same folder: stats.csv, probes.csv, run.json
+/// and the checkpoint are rewritten anyway, so the frames smelt wrote for the earlier run go
+/// too, or a shorter run would leave a folder that mixes two runs. Only smelt's own names are
+/// touched (frame_NNNNN.vtp/.png, walls_NNNNN.vtp, the .pvd collections, last_good.vtp).
+fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
+    let ours = |name: &str| {
+        let numbered = |prefix: &str, ext: &str| {
+            name.strip_prefix(prefix)
+                .and_then(|r| r.strip_suffix(ext))
+                .is_some_and(|n| n.len() == 5 && n.bytes().all(|b| b.is_ascii_digit()))
+        };
+        numbered("frame_", ".vtp")
+            || numbered("frame_", ".png")
+            || numbered("walls_", ".vtp")
+            || ["frames.pvd", vtk::WALLS_COLLECTION, "last_good.vtp"].contains(&name)
+    };
+    let entries = std::fs::read_dir(dir).map_err(OutputError::io(dir))?;
+    let mut removed = 0;
+    for entry in entries {
+        let path = entry.map_err(OutputError::io(dir))?.path();
+        if path.is_file() && path.file_name().and_then(|n| n.to_str()).is_some_and(ours) {
+            std::fs::remove_file(&path).map_err(OutputError::io(&path))?;
+            removed += 1;
+        }
+    }
+    if removed > 0 && !quiet {
+        eprintln!(
+            "smelt: {} held an earlier run: its {removed} frame files are replaced by this run's",
+            dir.display()
+        );
+    }
+    Ok(())
 }
 
 /// The boundary particles as the GPU holds them (grid order), with their Akinci volume (m^3),

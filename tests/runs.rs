@@ -365,3 +365,43 @@ fn shipped_demo_scenes_run_to_their_end() {
         }
     }
 }
+
+#[test]
+fn a_fresh_run_replaces_the_frames_of_an_earlier_one() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::scene_file("fresh", SCENE);
+    let setup = scene::load(&file, &[]).unwrap();
+    let out = common::temp_dir("fresh-out");
+    let go = |until: f64| {
+        run(
+            &ctx,
+            &setup,
+            &RunOptions {
+                out: out.clone(),
+                until: Some(until),
+                quiet: true,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let frames = |d: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d.join("frames"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with("frame_"))
+            .collect();
+        v.sort();
+        v
+    };
+    go(0.2);
+    assert_eq!(frames(&out).len(), 5, "frames at 0, 0.05, .., 0.2 s");
+    let mine = out.join("frames").join("notes.txt");
+    std::fs::write(&mine, "the user's").unwrap();
+    go(0.05);
+    // the shorter run's frames only, as its frames.pvd lists them; the user's file stays
+    assert_eq!(frames(&out), ["frame_00000.vtp", "frame_00001.vtp"]);
+    let pvd = std::fs::read_to_string(out.join("frames/frames.pvd")).unwrap();
+    assert_eq!(pvd.matches("frame_").count(), 2, "{pvd}");
+    assert!(mine.exists());
+}
