@@ -457,7 +457,8 @@ fn render_command(a: RenderArgs) -> Result<()> {
                     .file_name()
                     .map(|n| n.to_string_lossy().into_owned())
                     .unwrap_or_default();
-                tiles.push((img, format!("{name}  t = {:.4} s", run.frames[k].0)));
+                // each picture carries its time already (render::finish)
+                tiles.push((img, name));
             }
         }
         let columns = a
