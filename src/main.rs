@@ -300,15 +300,16 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
 }
 
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("sequence").args(["montage", "gif"])))]
 struct RenderArgs {
     /// Run folders (several with --montage).
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
     /// Frame index: 0 is the first, -1 (the default) the last.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["all", "montage", "gif"])]
     frame: Option<i64>,
     /// Every frame, into the --out folder.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["montage", "gif"])]
     all: bool,
     /// velocity | pressure | density | temperature | liquid_fraction (default: the scene's
     /// render.field).
@@ -334,10 +335,15 @@ struct RenderArgs {
     #[arg(long)]
     montage: bool,
     /// Frame indices for --montage (default: the last frame of each run) or --gif (default: all).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        requires = "sequence"
+    )]
     frames: Vec<i64>,
     /// Montage columns. Default: about square.
-    #[arg(long)]
+    #[arg(long, requires = "montage")]
     columns: Option<u32>,
     /// An animated GIF of every frame (or of --frames), looping. Default file: DIR/render/run.gif.
     #[arg(long)]
