@@ -421,8 +421,8 @@ fn render_command(a: RenderArgs) -> Result<()> {
     let default_dir = a.dirs[0].join("render");
     let mut written = Vec::new();
     if a.gif {
-        if runs.len() > 1 || a.montage {
-            anyhow::bail!("--gif takes one run folder, without --montage");
+        if runs.len() > 1 {
+            anyhow::bail!("--gif takes one run folder");
         }
         if !(1.0..=100.0).contains(&a.fps) {
             anyhow::bail!("--fps {}: give 1 to 100 frames per second", a.fps);
@@ -557,6 +557,10 @@ fn real_main() -> Result<()> {
         } => {
             let setup = scene::load(&scene, &set)?;
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(&setup.scene.name));
+            if resume {
+                // before the adapter starts: nothing to resume is said at once
+                smelt::run::resume_checkpoint(&out)?;
+            }
             let ctx = adapter.context()?;
             if !quiet {
                 eprintln!(

@@ -138,22 +138,56 @@ struct Outputs {
 
 pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSummary, Error> {
     let out = &opts.out;
+    let end = opts.until.unwrap_or(setup.scene.end_time);
     let ck_path = out.join("checkpoint.bin");
-    if opts.resume && !ck_path.is_file() {
-        return Err(OutputError::Checkpoint {
-            path: ck_path,
-            reason: "not found: there is no run to resume in this folder; run without --resume to start one".into(),
+    let resumed = if opts.resume {
+        let (header, state) = checkpoint::read(&resume_checkpoint(out)?)?;
+        if header.fingerprint != fingerprint(setup)
+            || header.particles as usize != setup.fluid_positions.len()
+        {
+            return Err(OutputError::Checkpoint {
+                path: ck_path,
+                reason: "was written for a different scene (or different --set values); run without --resume".into(),
+            }
+            .into());
         }
-        .into());
-    }
+        if header.time >= end - 1e-12 {
+            // nothing left to run: leave every output as the finished run wrote it
+            if !opts.quiet {
+                eprintln!(
+                    "smelt: {} already holds the run to t = {:.4} s (end time {end} s); nothing to do, outputs unchanged",
+                    out.display(),
+                    header.time
+                );
+            }
+            let sums = match header.iterations {
+                Some(sums) => Some(sums),
+                None => iteration_sums(&out.join("stats.csv"), header.stats_rows),
+            };
+            let steps = header.step.max(1) as f64;
+            let mean = |k: usize| sums.map_or(f64::NAN, |s| s[k] as f64 / steps);
+            return Ok(RunSummary {
+                status: "completed".into(),
+                diagnosis: None,
+                steps: header.step,
+                time: header.time,
+                wall_s: header.wall_s,
+                fluid_particles: header.particles,
+                boundary_particles: setup.boundary_positions.len() as u32,
+                mean_pressure_iterations: mean(0),
+                mean_divergence_iterations: mean(1),
+                stage_ms: header.stage_ms,
+            });
+        }
+        Some((header, state))
+    } else {
+        None
+    };
     let frames_dir = out.join("frames");
     std::fs::create_dir_all(&frames_dir).map_err(|cause| OutputError::Folder {
         path: frames_dir.clone(),
         cause,
     })?;
-    if !opts.resume {
-        remove_previous_frames(&frames_dir, opts.quiet)?;
-    }
     let mut sim = Simulation::new(ctx, setup)?;
     write_boundary(&mut sim, &frames_dir)?;
     let mut frames = Frames {
@@ -165,7 +199,6 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         },
         dir: frames_dir,
     };
-    let end = opts.until.unwrap_or(setup.scene.end_time);
     let interval = setup.scene.output.interval;
     let probe_header: Vec<String> = std::iter::once("time_s".to_string())
         .chain(setup.scene.probes.iter().map(|p| p.name().to_string()))
@@ -179,15 +212,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         }
     }
     let mut wall_before = 0.0;
-    let mut o = if opts.resume {
-        let (header, state) = checkpoint::read(&ck_path)?;
-        if header.fingerprint != fingerprint(setup) || header.particles != sim.fluid.n {
-            return Err(OutputError::Checkpoint {
-                path: ck_path,
-                reason: "was written for a different scene (or different --set values); run without --resume".into(),
-            }
-            .into());
-        }
+    let mut o = if let Some((header, state)) = resumed {
         if state.enthalpy.len() != setup.thermal.as_ref().map_or(0, |t| t.enthalpy.len()) {
             return Err(OutputError::Checkpoint {
                 path: ck_path,
@@ -212,29 +237,6 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             }
             .into());
         }
-        if header.time >= end - 1e-12 {
-            // nothing left to run: leave every output as the finished run wrote it
-            if !opts.quiet {
-                eprintln!(
-                    "smelt: {} already holds the run to t = {} s (end time {end} s); nothing to do, outputs unchanged",
-                    out.display(),
-                    header.time
-                );
-            }
-            let steps = header.step.max(1) as f64;
-            return Ok(RunSummary {
-                status: "completed".into(),
-                diagnosis: None,
-                steps: header.step,
-                time: header.time,
-                wall_s: header.wall_s,
-                fluid_particles: sim.fluid.n,
-                boundary_particles: sim.boundary.n,
-                mean_pressure_iterations: header.iterations[0] as f64 / steps,
-                mean_divergence_iterations: header.iterations[1] as f64 / steps,
-                stage_ms: header.stage_ms,
-            });
-        }
         sim.restore_state(&state, header.step, header.time, header.dt, header.dt_prev);
         sim.timer.totals_ms = header.stage_ms.clone();
         sim.force_mean = header.force_mean.clone();
@@ -254,7 +256,11 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             frames: header.frames,
             next_output: header.next_output,
             last_row: None,
-            iterations: header.iterations,
+            // a checkpoint from before the sums were kept: count them from its stats rows
+            iterations: header
+                .iterations
+                .or_else(|| iteration_sums(&out.join("stats.csv"), header.stats_rows))
+                .unwrap_or_default(),
         }
     } else {
         let mut o = Outputs {
@@ -265,6 +271,9 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             last_row: None,
             iterations: [0, 0],
         };
+        // only once the simulation stands and its files are open: a run that cannot start
+        // leaves the earlier run's frames
+        remove_previous_frames(&frames.dir, opts.quiet)?;
         sim.prepare()?;
         output_time(&mut sim, setup, &mut o, &mut frames)?;
         o
@@ -351,6 +360,41 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     }
 }
 
+/// The checkpoint a `--resume` continues from, or the error that there is none (before
+/// anything is created).
+pub fn resume_checkpoint(out: &Path) -> Result<PathBuf, Error> {
+    let path = out.join("checkpoint.bin");
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(OutputError::Checkpoint {
+            path,
+            reason: "not found: there is no run to resume in this folder; run without --resume to start one".into(),
+        }
+        .into())
+    }
+}
+
+/// Pressure and divergence iterations summed over the first `rows` rows of a stats.csv (for
+/// checkpoints written before they carried the sums); None if the file cannot be read.
+fn iteration_sums(path: &Path, rows: u64) -> Option<[u64; 2]> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next()?.split(',').collect();
+    let column = |name: &str| head.iter().position(|h| *h == name);
+    let (p, d) = (
+        column("pressure_iterations")?,
+        column("divergence_iterations")?,
+    );
+    let mut sums = [0u64; 2];
+    for line in lines.take(rows as usize) {
+        let v: Vec<&str> = line.split(',').collect();
+        sums[0] += v.get(p)?.parse::<u64>().ok()?;
+        sums[1] += v.get(d)?.parse::<u64>().ok()?;
+    }
+    Some(sums)
+}
+
 /// A fresh run replaces the one before it in the same folder: stats.csv, probes.csv, run.json
 /// and the checkpoint are rewritten anyway, so the frames smelt wrote for the earlier run go
 /// too, or a shorter run would leave a folder that mixes two runs. Only smelt's own names are
@@ -360,7 +404,7 @@ fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
         let numbered = |prefix: &str, ext: &str| {
             name.strip_prefix(prefix)
                 .and_then(|r| r.strip_suffix(ext))
-                .is_some_and(|n| n.len() == 5 && n.bytes().all(|b| b.is_ascii_digit()))
+                .is_some_and(|n| n.len() >= 5 && n.bytes().all(|b| b.is_ascii_digit()))
         };
         numbered("frame_", ".vtp")
             || numbered("frame_", ".png")
@@ -378,7 +422,7 @@ fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
     }
     if removed > 0 && !quiet {
         eprintln!(
-            "smelt: {} held an earlier run: its {removed} frame files are replaced by this run's",
+            "smelt: {} held an earlier run: its {removed} frame files are removed",
             dir.display()
         );
     }
@@ -517,7 +561,7 @@ fn write_checkpoint(
         wall_particles: state.wall_enthalpy.len() as u32,
         force_mean: sim.force_mean.clone(),
         energy_baseline: sim.energy_baseline,
-        iterations: o.iterations,
+        iterations: Some(o.iterations),
     };
     checkpoint::write(path, &header, &state)?;
     Ok(())

@@ -141,6 +141,7 @@ fn outputs_and_resume() {
         "run.json",
         "checkpoint.bin",
         "frames/frames.pvd",
+        "frames/boundary.vtp",
     ];
     let read = |d: &std::path::Path| files.map(|f| std::fs::read(d.join(f)).unwrap());
     let before = read(&part);
@@ -404,4 +405,19 @@ fn a_fresh_run_replaces_the_frames_of_an_earlier_one() {
     let pvd = std::fs::read_to_string(out.join("frames/frames.pvd")).unwrap();
     assert_eq!(pvd.matches("frame_").count(), 2, "{pvd}");
     assert!(mine.exists());
+    // a run that cannot start (its stats.csv cannot be written) leaves the earlier run whole
+    let stats = out.join("stats.csv");
+    std::fs::remove_file(&stats).unwrap();
+    std::fs::create_dir(&stats).unwrap();
+    let failed = run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            out: out.clone(),
+            quiet: true,
+            ..Default::default()
+        },
+    );
+    assert!(failed.is_err());
+    assert_eq!(frames(&out), ["frame_00000.vtp", "frame_00001.vtp"]);
 }

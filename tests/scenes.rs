@@ -150,7 +150,20 @@ fn overrides_are_applied_and_checked() {
     );
     // the same value written in the file is not
     let msg = error_of("file_neg", &BASE.replace("0.01", "-1"), &[]);
-    assert!(!msg.contains("command line"), "{msg}");
+    assert!(
+        msg.contains("`particle_radius`") && !msg.contains("command line"),
+        "{msg}"
+    );
+    // nor is an error in a key beside or below the one assigned
+    let msg = error_of(
+        "override_other",
+        BASE,
+        &["fluid.0.velocity=[0.0, 0.0]", "particle_radius=-1"],
+    );
+    assert!(
+        msg.contains("by particle_radius=-1") && !msg.contains("velocity"),
+        "{msg}"
+    );
 }
 
 /// A scene larger than the adapter's buffer limits fails with a message naming the limit.

@@ -42,9 +42,9 @@ pub struct Header {
     #[serde(default)]
     pub energy_baseline: Option<f64>,
     /// Pressure and divergence iterations summed over the steps so far, for run.json's means
-    /// (0 in checkpoints written before this field).
+    /// (None in checkpoints written before this field).
     #[serde(default)]
-    pub iterations: [u64; 2],
+    pub iterations: Option<[u64; 2]>,
 }
 
 pub fn write(path: &Path, header: &Header, state: &StateArrays) -> Result<(), OutputError> {

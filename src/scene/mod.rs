@@ -127,19 +127,18 @@ pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
     resolve(file, scene).map_err(|e| from_command_line(e, overrides))
 }
 
-/// A value the file did not set but an assignment on the command line did is named as such:
-/// `key `particle_radius`: must be a positive number (got -1), set on the command line by
-/// particle_radius=-1`.
+/// A value that an assignment on the command line set (the key itself or a table holding it;
+/// the last such assignment) is named as such: `key `particle_radius`: must be a positive
+/// number (got -1), set on the command line by particle_radius=-1`.
 fn from_command_line(e: SceneError, overrides: &[String]) -> SceneError {
     let SceneError::Invalid { file, key, reason } = e else {
         return e;
     };
     // "fluid[0].shape.min" is the assignment path "fluid.0.shape.min"
     let path = key.replace('[', ".").replace(']', "");
-    let within = |a: &str, b: &str| a == b || a.starts_with(&format!("{b}."));
     let reason = match overrides.iter().rev().find(|a| {
         let target = a.split('=').next().unwrap_or("").trim();
-        within(&path, target) || within(target, &path)
+        path == target || path.starts_with(&format!("{target}."))
     }) {
         Some(a) => format!("{reason}, set on the command line by {}", a.trim()),
         None => reason,
@@ -175,7 +174,7 @@ fn parse_error(text: &str, e: &toml::de::Error) -> String {
     let line_start = text[..start].rfind('\n').map_or(0, |k| k + 1);
     let line_end = text[start..].find('\n').map_or(text.len(), |k| start + k);
     let line = text[..start].matches('\n').count() + 1;
-    let column = start - line_start + 1;
+    let column = text[line_start..start].chars().count() + 1;
     let source = text[line_start..line_end].trim();
     if source.is_empty() {
         format!("line {line}, column {column}: {message}")
