@@ -5,7 +5,7 @@ use crate::error::{Error, OutputError};
 use crate::gpu::GpuContext;
 use crate::output::{
     checkpoint,
-    csv::{num, CsvFile},
+    csv::{self, num, CsvFile},
     probes, vtk, write_atomic,
 };
 use crate::render::LiveRender;
@@ -84,7 +84,7 @@ pub const WALL_HEADER: &[&str] = &[
 fn stats_row(r: &StepReport) -> Vec<String> {
     let mut row = vec![
         r.step.to_string(),
-        num(r.time),
+        csv::time(r.time),
         num(r.dt),
         r.particles.to_string(),
         num(r.kinetic_energy),
@@ -498,7 +498,7 @@ fn output_time(
         // force probes report the mean over each output interval
         sim.force_mean = Default::default();
     }
-    let row: Vec<String> = std::iter::once(num(frame.time))
+    let row: Vec<String> = std::iter::once(csv::time(frame.time))
         .chain(values.into_iter().map(num))
         .collect();
     o.probes.row(&row)?;

@@ -70,3 +70,10 @@ impl CsvFile {
 pub fn num(x: f64) -> String {
     format!("{x}")
 }
+
+/// A simulated time (s) to the nanosecond, without the noise of a sum of steps in binary
+/// floating point: 0.056, not 0.055999999999999994.
+pub fn time(t: f64) -> String {
+    let s = format!("{t:.9}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
