@@ -759,7 +759,7 @@ fn print_check(s: &scene::Setup) {
     );
     println!(
         "time step:          CFL factor {}, dt in [{:.3e}, {:.3e}] s, first dt {:.3e} s (CFL at the initial velocity: {})",
-        sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, sc.time.dt_initial.clamp(sc.time.dt_min, sc.time.dt_max), dt_cfl
+        sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, smelt::sim::step::first_dt(s), dt_cfl
     );
     println!(
         "DFSPH:              density error {} %, divergence error {} %, iterations {}..{}, warm start {}, initial relaxation {}, boundary volume scale {}",

@@ -108,7 +108,8 @@ pub fn write_collection(path: &Path, frames: &[(f64, String)]) -> Result<(), Out
     );
     for (t, file) in frames {
         xml.push_str(&format!(
-            "    <DataSet timestep=\"{t}\" part=\"0\" file=\"{file}\"/>\n"
+            "    <DataSet timestep=\"{}\" part=\"0\" file=\"{file}\"/>\n",
+            super::csv::time(*t)
         ));
     }
     xml.push_str("  </Collection>\n</VTKFile>\n");

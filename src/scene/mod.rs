@@ -680,10 +680,16 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         "pressure.divergence_error_percent",
         p.divergence_error_percent,
     )?;
-    if p.max_iterations == 0 || p.min_iterations > p.max_iterations {
+    if p.max_iterations == 0 {
+        return c.fail("pressure.max_iterations", "must be at least 1");
+    }
+    if p.min_iterations > p.max_iterations {
         return c.fail(
-            "pressure.max_iterations",
-            "must be at least 1 and at least min_iterations",
+            "pressure.min_iterations",
+            format!(
+                "must not exceed pressure.max_iterations = {} (got {})",
+                p.max_iterations, p.min_iterations
+            ),
         );
     }
     if p.divergence_max_iterations == 0 {
@@ -814,10 +820,16 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             return c.fail("heat_source", "heat sources need [heat]");
         }
         for (i, b) in scene.fluids.iter().enumerate() {
-            if b.temperature.is_some() || b.hold_temperature {
+            if b.temperature.is_some() {
                 return c.fail(
                     format!("fluid[{i}].temperature"),
                     "temperatures need [heat]",
+                );
+            }
+            if b.hold_temperature {
+                return c.fail(
+                    format!("fluid[{i}].hold_temperature"),
+                    "holding a temperature needs [heat]",
                 );
             }
         }
@@ -967,11 +979,11 @@ fn thermal_setup(
     }
     c.positive("heat.explicit_dt_factor", heat.explicit_dt_factor)?;
     c.positive("heat.tolerance", heat.tolerance)?;
-    if heat.max_iterations == 0 || heat.check_every == 0 {
-        return c.fail(
-            "heat.max_iterations",
-            "heat.max_iterations and heat.check_every must be at least 1",
-        );
+    if heat.max_iterations == 0 {
+        return c.fail("heat.max_iterations", "must be at least 1");
+    }
+    if heat.check_every == 0 {
+        return c.fail("heat.check_every", "must be at least 1");
     }
     let mut temps = Vec::new();
     for (i, body) in scene.fluids.iter().enumerate() {

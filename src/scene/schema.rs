@@ -468,7 +468,8 @@ pub struct TimeStep {
     pub dt_min: f64,
     /// Largest time step (s). Default 5e-3.
     pub dt_max: f64,
-    /// First time step (s). Default 1e-3 (clamped to [dt_min, dt_max]).
+    /// First time step (s). Default 1e-3; no longer than the CFL bound at the fluid's initial
+    /// velocity, then clamped to [dt_min, dt_max].
     pub dt_initial: f64,
 }
 

@@ -385,7 +385,7 @@ impl<'a> Simulation<'a> {
         );
         let t = &scene.time;
         let dt_heat = setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
-        let dt = t.dt_initial.clamp(t.dt_min, t.dt_max).min(dt_heat);
+        let dt = first_dt(setup).min(dt_heat);
         Ok(Simulation {
             ctx,
             params,
@@ -1063,6 +1063,23 @@ impl<'a> Simulation<'a> {
 
 /// The walls' initial thermal state: insulated walls carry T = -1, held ones their
 /// temperature, conducting ones (T, lambda, f) from their enthalpy.
+/// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
+/// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max].
+pub fn first_dt(setup: &Setup) -> f64 {
+    let t = &setup.scene.time;
+    let v0 = setup
+        .fluid_velocities
+        .iter()
+        .map(|v| v.length())
+        .fold(0.0, f64::max);
+    let cfl = if v0 > 0.0 {
+        t.cfl_factor * 0.4 * 2.0 * setup.radius / v0
+    } else {
+        f64::INFINITY
+    };
+    t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max)
+}
+
 fn wall_thermal_init(t: &ThermalSetup) -> WallThermalInit {
     let state = t
         .boundary_temperature
