@@ -415,3 +415,16 @@ fn field_probe_point_must_lie_in_the_domain() {
     let file = common::scene_file("probe_in", &probe("[0.5, 0.5]"));
     assert!(scene::load(&file, &[]).is_ok());
 }
+
+#[test]
+fn one_property_of_a_builtin_material_can_be_set() {
+    let file = common::scene_file("builtin_override", BASE);
+    let s = scene::load(&file, &["materials.water.viscosity=2e-3".into()]).unwrap();
+    // the built-in water's density stays; only its viscosity changed
+    assert_eq!(s.rest_density, 1000.0);
+    assert!(
+        (s.kinematic_viscosity - 2e-6).abs() < 1e-15,
+        "{}",
+        s.kinematic_viscosity
+    );
+}

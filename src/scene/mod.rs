@@ -211,6 +211,23 @@ fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), Scene
     if parts.iter().any(|p| p.is_empty()) {
         return Err(err(format!("`{key}` is not a dotted key path")));
     }
+    // one property of a built-in material the file does not define
+    // (`--set materials.water.viscosity=2e-3`): start from the built-in's other values
+    if let ["materials", name, _, ..] = parts[..] {
+        let materials = table
+            .entry("materials")
+            .or_insert_with(|| toml::Value::Table(Default::default()));
+        if let toml::Value::Table(m) = materials {
+            if !m.contains_key(name) {
+                if let Some((_, builtin)) =
+                    materials::builtin().into_iter().find(|(n, _)| *n == name)
+                {
+                    let value = toml::Value::try_from(builtin).expect("a material serialises");
+                    m.insert(name.to_string(), value);
+                }
+            }
+        }
+    }
     let mut root = toml::Value::Table(std::mem::take(table));
     let result = set_path(&mut root, &parts, value).map_err(err);
     if let toml::Value::Table(t) = root {
