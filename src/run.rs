@@ -614,6 +614,10 @@ fn write_run_json(
             "particle_mass_kg": setup.mass,
             "rest_density_kg_m3": setup.rest_density,
             "grid_cells": setup.grid_dims,
+            // what optional scene fields left out (null under "scene") came to
+            "gravity_m_s2": &setup.gravity.to_array()[..setup.dim as usize],
+            "first_dt_s": crate::sim::step::first_dt(setup)
+                .min(setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit)),
         },
         "scene": setup.scene,
     });
