@@ -616,8 +616,7 @@ fn write_run_json(
             "grid_cells": setup.grid_dims,
             // what optional scene fields left out (null under "scene") came to
             "gravity_m_s2": &setup.gravity.to_array()[..setup.dim as usize],
-            "first_dt_s": crate::sim::step::first_dt(setup)
-                .min(setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit)),
+            "first_dt_s": crate::sim::step::first_dt(setup),
         },
         "scene": setup.scene,
     });

@@ -384,8 +384,7 @@ impl<'a> Simulation<'a> {
             &[(0, &params_buf), (1, &stat_partials), (2, &stats)],
         );
         let t = &scene.time;
-        let dt_heat = setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
-        let dt = first_dt(setup).min(dt_heat);
+        let dt = first_dt(setup);
         Ok(Simulation {
             ctx,
             params,
@@ -1064,7 +1063,8 @@ impl<'a> Simulation<'a> {
 /// The walls' initial thermal state: insulated walls carry T = -1, held ones their
 /// temperature, conducting ones (T, lambda, f) from their enthalpy.
 /// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
-/// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max].
+/// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max],
+/// and no longer than the explicit heat solver's stable step.
 pub fn first_dt(setup: &Setup) -> f64 {
     let t = &setup.scene.time;
     let v0 = setup
@@ -1077,7 +1077,8 @@ pub fn first_dt(setup: &Setup) -> f64 {
     } else {
         f64::INFINITY
     };
-    t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max)
+    let dt_heat = setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
+    t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(dt_heat)
 }
 
 fn wall_thermal_init(t: &ThermalSetup) -> WallThermalInit {
