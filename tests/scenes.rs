@@ -428,3 +428,33 @@ fn one_property_of_a_builtin_material_can_be_set() {
         s.kinematic_viscosity
     );
 }
+
+#[test]
+fn the_first_step_keeps_to_the_cfl_bound_of_the_initial_velocity() {
+    let file = common::scene_file("first_dt", BASE);
+    // at rest: time.dt_initial (default 1e-3 s)
+    let s = scene::load(&file, &[]).unwrap();
+    assert_eq!(smelt::sim::step::first_dt(&s), 1e-3);
+    // launched at 10 m/s: 0.5 (default CFL factor) * 0.4 * 2R / v = 4e-4 s
+    let s = scene::load(&file, &["fluid.0.velocity=[10.0, 0.0]".into()]).unwrap();
+    let dt = smelt::sim::step::first_dt(&s);
+    assert!((dt - 4e-4).abs() < 1e-12, "{dt}");
+    // and never below time.dt_min
+    let s = scene::load(
+        &file,
+        &[
+            "fluid.0.velocity=[1e4, 0.0]".into(),
+            "time.dt_min=1e-6".into(),
+        ],
+    )
+    .unwrap();
+    assert_eq!(smelt::sim::step::first_dt(&s), 1e-6);
+}
+
+#[test]
+fn solver_and_heat_settings_name_their_own_key() {
+    let msg = error_of("min_it", BASE, &["pressure.min_iterations=200"]);
+    assert!(msg.contains("`pressure.min_iterations`"), "{msg}");
+    let msg = error_of("hold", BASE, &["fluid.0.hold_temperature=true"]);
+    assert!(msg.contains("`fluid[0].hold_temperature`"), "{msg}");
+}
