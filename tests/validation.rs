@@ -267,7 +267,7 @@ fn wall_loads_3d_match_hydrostatics_at_boundary_volume_scale_6() {
 }
 
 /// The surge front against Martin & Moyce. Released at t = 0, the front runs 10-20 % ahead of
-/// the table, by 0.28-0.35 a at every time from T = 0.84 on; it is converged in particle size
+/// the table, by 0.26-0.36 a at every time from T = 1.19 on; it is converged in particle size
 /// and time step (README). The experiment opened a gate: with one start delay fitted (at most
 /// T = 0.35), the front must lie within 5 % of every table point from T = 1.0 on, and its speed
 /// dZ/dT over T = 1.4 .. 2.96 within 5 % of the table's.
