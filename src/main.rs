@@ -556,6 +556,9 @@ fn real_main() -> Result<()> {
             adapter,
         } => {
             let setup = scene::load(&scene, &set)?;
+            for w in scene::warnings(&setup) {
+                eprintln!("smelt: warning: {w}");
+            }
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(&setup.scene.name));
             if resume {
                 // before the adapter starts: nothing to resume is said at once
@@ -609,6 +612,9 @@ fn real_main() -> Result<()> {
         } => {
             let setup = scene::load(&scene, &set)?;
             print_check(&setup);
+            for w in scene::warnings(&setup) {
+                println!("warning:            {w}");
+            }
             match adapter.context() {
                 Ok(ctx) => {
                     // build the simulation's buffers once: proves the scene fits the adapter

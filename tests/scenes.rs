@@ -458,3 +458,24 @@ fn solver_and_heat_settings_name_their_own_key() {
     let msg = error_of("hold", BASE, &["fluid.0.hold_temperature=true"]);
     assert!(msg.contains("`fluid[0].hold_temperature`"), "{msg}");
 }
+
+#[test]
+fn a_heat_source_below_the_particle_spacing_is_warned_of() {
+    let source = |r: f64| {
+        format!(
+            "{BASE}\n[heat]\n[[heat_source]]\ntype = \"gaussian_surface\"\nefficiency = 0.5\n\
+             voltage = 10.0\ncurrent = 100.0\nradius = {r}\nposition = [0.1, 0.5]\n"
+        )
+    };
+    // spacing 2R = 0.02 m
+    let file = common::scene_file("small_source", &source(0.005));
+    let w = scene::warnings(&scene::load(&file, &[]).unwrap());
+    assert!(
+        w.len() == 1
+            && w[0].contains("heat_source[0]")
+            && w[0].contains("below the particle spacing"),
+        "{w:?}"
+    );
+    let file = common::scene_file("wide_source", &source(0.05));
+    assert!(scene::warnings(&scene::load(&file, &[]).unwrap()).is_empty());
+}

@@ -146,6 +146,37 @@ fn from_command_line(e: SceneError, overrides: &[String]) -> SceneError {
     SceneError::Invalid { file, key, reason }
 }
 
+/// What a valid scene may still do other than its user expects, one line each (printed by
+/// `smelt check` and at the start of `smelt run`): a heat source smaller than the particle
+/// spacing is sampled by few particles, which then receive only part of its power.
+pub fn warnings(setup: &Setup) -> Vec<String> {
+    let spacing = 2.0 * setup.radius;
+    let mut out = Vec::new();
+    for (i, source) in setup.scene.heat_sources.iter().enumerate() {
+        let (what, size) = match source {
+            HeatSource::GaussianSurface { radius, .. } => ("its radius r_q", *radius),
+            HeatSource::Goldak {
+                a_front,
+                a_rear,
+                b,
+                c,
+                ..
+            } => (
+                "its smallest semi-axis",
+                a_front.min(*a_rear).min(*b).min(*c),
+            ),
+        };
+        if size < spacing {
+            out.push(format!(
+                "heat_source[{i}]: {what}, {size:.3e} m, is below the particle spacing 2R = \
+                 {spacing:.3e} m: few particles sample it and they receive only part of its \
+                 power; use smaller particles or a wider source"
+            ));
+        }
+    }
+    out
+}
+
 /// The scene with each assignment applied in turn; each is checked as it is applied, so an
 /// error names the assignment that caused it.
 fn apply_overrides(mut table: toml::Table, overrides: &[String]) -> Result<Scene, SceneError> {
