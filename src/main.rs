@@ -707,15 +707,9 @@ fn print_check(s: &scene::Setup) {
         sc.neighbours.capacity,
         smelt::sim::step::stage_bytes_per_particle(s),
     );
-    let v0 = s
-        .fluid_velocities
-        .iter()
-        .map(|v| v.length())
-        .fold(0.0, f64::max);
-    let dt_cfl = if v0 > 0.0 {
-        format!("{:.3e} s", sc.time.cfl_factor * 0.4 * 2.0 * s.radius / v0)
-    } else {
-        "no bound, the fluid starts at rest".into()
+    let dt_cfl = match smelt::sim::step::initial_cfl_dt(s) {
+        Some(dt) => format!("{dt:.3e} s"),
+        None => "no bound, the fluid starts at rest".into(),
     };
     println!("scene:              {} ({})", sc.name, s.file.display());
     println!("dimension:          {}", s.dim);

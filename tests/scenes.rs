@@ -439,16 +439,36 @@ fn the_first_step_keeps_to_the_cfl_bound_of_the_initial_velocity() {
     let s = scene::load(&file, &["fluid.0.velocity=[10.0, 0.0]".into()]).unwrap();
     let dt = smelt::sim::step::first_dt(&s);
     assert!((dt - 4e-4).abs() < 1e-12, "{dt}");
-    // and never below time.dt_min
+    // a velocity whose CFL bound is below time.dt_min would stop the run at step 1: refused
+    let msg = error_of(
+        "first_dt_fast",
+        BASE,
+        &["fluid.0.velocity=[1e4, 0.0]", "time.dt_min=1e-6"],
+    );
+    assert!(
+        msg.contains("`time.dt_min`") && msg.contains("CFL bound"),
+        "{msg}"
+    );
+    // with flow off nothing moves: no CFL bound on the first step
     let s = scene::load(
         &file,
         &[
-            "fluid.0.velocity=[1e4, 0.0]".into(),
-            "time.dt_min=1e-6".into(),
+            "fluid.0.velocity=[10.0, 0.0]".into(),
+            "flow.enabled=false".into(),
         ],
     )
     .unwrap();
-    assert_eq!(smelt::sim::step::first_dt(&s), 1e-6);
+    assert_eq!(smelt::sim::step::first_dt(&s), 1e-3);
+}
+
+#[test]
+fn simulated_times_print_without_float_noise_but_exactly() {
+    use smelt::output::csv::time;
+    assert_eq!(time(0.0), "0");
+    assert_eq!(time(0.055999999999999994), "0.056");
+    assert_eq!(time(1e6 + 0.25), "1000000.25");
+    // a step below a nanosecond keeps every digit
+    assert_eq!(time(1.5e-10), "0.00000000015");
 }
 
 #[test]
@@ -471,9 +491,7 @@ fn a_heat_source_below_the_particle_spacing_is_warned_of() {
     let file = common::scene_file("small_source", &source(0.005));
     let w = scene::warnings(&scene::load(&file, &[]).unwrap());
     assert!(
-        w.len() == 1
-            && w[0].contains("heat_source[0]")
-            && w[0].contains("below the particle spacing"),
+        w.len() == 1 && w[0].contains("heat_source[0]") && w[0].contains("standard deviation"),
         "{w:?}"
     );
     let file = common::scene_file("wide_source", &source(0.05));

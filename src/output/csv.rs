@@ -71,9 +71,14 @@ pub fn num(x: f64) -> String {
     format!("{x}")
 }
 
-/// A simulated time (s) to the nanosecond, without the noise of a sum of steps in binary
-/// floating point: 0.056, not 0.055999999999999994.
+/// A simulated time (s) without the noise of a sum of steps in binary floating point (0.056,
+/// not 0.055999999999999994): nine decimals where they hold it to 1e-12 relative, else every
+/// digit (steps below a nanosecond).
 pub fn time(t: f64) -> String {
     let s = format!("{t:.9}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    let short = s.trim_end_matches('0').trim_end_matches('.');
+    match short.parse::<f64>() {
+        Ok(v) if (v - t).abs() <= 1e-12 * t.abs().max(1.0) => short.to_string(),
+        _ => num(t),
+    }
 }

@@ -147,30 +147,30 @@ fn from_command_line(e: SceneError, overrides: &[String]) -> SceneError {
 }
 
 /// What a valid scene may still do other than its user expects, one line each (printed by
-/// `smelt check` and at the start of `smelt run`): a heat source smaller than the particle
-/// spacing is sampled by few particles, which then receive only part of its power.
+/// `smelt check` and at the start of `smelt run`): a heat source whose Gaussian is narrower
+/// than 1.25 R (its standard deviation: r_q, or a Goldak semi-axis / sqrt 6) is sampled by few
+/// particles, which then receive only part of its power (3D slab at R = 0.5 mm, 500 W: a
+/// Goldak source of 1 mm semi-axes, sigma = 0.8 R, delivered 396 W; 1.25 mm, sigma = 1.02 R,
+/// 483 W; 2 mm, sigma = 1.6 R, 500 W).
 pub fn warnings(setup: &Setup) -> Vec<String> {
-    let spacing = 2.0 * setup.radius;
+    let limit = 1.25 * setup.radius;
     let mut out = Vec::new();
     for (i, source) in setup.scene.heat_sources.iter().enumerate() {
-        let (what, size) = match source {
-            HeatSource::GaussianSurface { radius, .. } => ("its radius r_q", *radius),
+        let sigma = match source {
+            HeatSource::GaussianSurface { radius, .. } => *radius,
             HeatSource::Goldak {
                 a_front,
                 a_rear,
                 b,
                 c,
                 ..
-            } => (
-                "its smallest semi-axis",
-                a_front.min(*a_rear).min(*b).min(*c),
-            ),
+            } => a_front.min(*a_rear).min(*b).min(*c) / 6f64.sqrt(),
         };
-        if size < spacing {
+        if sigma < limit {
             out.push(format!(
-                "heat_source[{i}]: {what}, {size:.3e} m, is below the particle spacing 2R = \
-                 {spacing:.3e} m: few particles sample it and they receive only part of its \
-                 power; use smaller particles or a wider source"
+                "heat_source[{i}]: its Gaussian's standard deviation, {sigma:.3e} m, is below \
+                 1.25 R = {limit:.3e} m: few particles sample it and they receive only part of \
+                 its power; use smaller particles or a wider source"
             ));
         }
     }
@@ -759,6 +759,26 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             "time.dt_min",
             format!("{} s is above time.dt_max = {} s", t.dt_min, t.dt_max),
         );
+    }
+    // a body launched so fast that even dt_min breaks the CFL bound would stop at step 1
+    if scene.flow.enabled {
+        let fastest = scene
+            .fluids
+            .iter()
+            .filter_map(|b| b.velocity.as_ref())
+            .map(|v| v.iter().map(|x| x * x).sum::<f64>().sqrt())
+            .fold(0.0, f64::max);
+        let cfl = t.cfl_factor * 0.4 * 2.0 * scene.particle_radius / fastest;
+        if fastest > 0.0 && cfl < t.dt_min {
+            return c.fail(
+                "time.dt_min",
+                format!(
+                    "{} s is above the CFL bound {cfl:.3e} s of the fastest initial velocity, \
+                     {fastest:.4e} m/s: the run would stop at its first step; lower time.dt_min",
+                    t.dt_min
+                ),
+            );
+        }
     }
     let cap = scene.neighbours.capacity;
     if !(8..=4096).contains(&cap) || !cap.is_multiple_of(4) {

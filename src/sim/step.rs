@@ -1062,21 +1062,27 @@ impl<'a> Simulation<'a> {
 
 /// The walls' initial thermal state: insulated walls carry T = -1, held ones their
 /// temperature, conducting ones (T, lambda, f) from their enthalpy.
-/// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
-/// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max],
-/// and no longer than the explicit heat solver's stable step.
-pub fn first_dt(setup: &Setup) -> f64 {
-    let t = &setup.scene.time;
+/// The CFL bound on the first step (s) at the fluid's initial velocity; None where nothing
+/// moves (at rest, or flow.enabled = false, which holds the fluid still).
+pub fn initial_cfl_dt(setup: &Setup) -> Option<f64> {
+    if !setup.scene.flow.enabled {
+        return None;
+    }
     let v0 = setup
         .fluid_velocities
         .iter()
         .map(|v| v.length())
         .fold(0.0, f64::max);
-    let cfl = if v0 > 0.0 {
-        t.cfl_factor * 0.4 * 2.0 * setup.radius / v0
-    } else {
-        f64::INFINITY
-    };
+    let t = &setup.scene.time;
+    (v0 > 0.0).then(|| t.cfl_factor * 0.4 * 2.0 * setup.radius / v0)
+}
+
+/// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
+/// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max],
+/// and no longer than the explicit heat solver's stable step.
+pub fn first_dt(setup: &Setup) -> f64 {
+    let t = &setup.scene.time;
+    let cfl = initial_cfl_dt(setup).unwrap_or(f64::INFINITY);
     let dt_heat = setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
     t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(dt_heat)
 }
