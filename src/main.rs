@@ -707,7 +707,7 @@ fn print_check(s: &scene::Setup) {
         sc.neighbours.capacity,
         smelt::sim::step::stage_bytes_per_particle(s),
     );
-    let dt_cfl = match smelt::sim::step::initial_cfl_dt(s) {
+    let dt_cfl = match s.initial_cfl_dt() {
         Some(dt) => format!("{dt:.3e} s"),
         None => "no bound, the fluid starts at rest".into(),
     };
@@ -759,7 +759,7 @@ fn print_check(s: &scene::Setup) {
     );
     println!(
         "time step:          CFL factor {}, dt in [{:.3e}, {:.3e}] s, first dt {:.3e} s (CFL at the initial velocity: {})",
-        sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, smelt::sim::step::first_dt(s), dt_cfl
+        sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, s.first_dt(), dt_cfl
     );
     println!(
         "DFSPH:              density error {} %, divergence error {} %, iterations {}..{}, warm start {}, initial relaxation {}, boundary volume scale {}",

@@ -139,7 +139,7 @@ struct Outputs {
 pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSummary, Error> {
     let out = &opts.out;
     let end = opts.until.unwrap_or(setup.scene.end_time);
-    let ck_path = out.join("checkpoint.bin");
+    let ck_path = checkpoint_path(out);
     let resumed = if opts.resume {
         let (header, state) = checkpoint::read(&resume_checkpoint(out)?)?;
         if header.fingerprint != fingerprint(setup)
@@ -151,6 +151,10 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             }
             .into());
         }
+        // a checkpoint from before the sums were kept: count them from its stats rows
+        let sums = header
+            .iterations
+            .or_else(|| iteration_sums(&out.join("stats.csv"), header.stats_rows));
         if header.time >= end - 1e-12 {
             // nothing left to run: leave every output as the finished run wrote it
             if !opts.quiet {
@@ -160,10 +164,6 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
                     header.time
                 );
             }
-            let sums = match header.iterations {
-                Some(sums) => Some(sums),
-                None => iteration_sums(&out.join("stats.csv"), header.stats_rows),
-            };
             let steps = header.step.max(1) as f64;
             let mean = |k: usize| sums.map_or(f64::NAN, |s| s[k] as f64 / steps);
             return Ok(RunSummary {
@@ -179,7 +179,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
                 stage_ms: header.stage_ms,
             });
         }
-        Some((header, state))
+        Some((header, state, sums))
     } else {
         None
     };
@@ -212,7 +212,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         }
     }
     let mut wall_before = 0.0;
-    let mut o = if let Some((header, state)) = resumed {
+    let mut o = if let Some((header, state, sums)) = resumed {
         if state.enthalpy.len() != setup.thermal.as_ref().map_or(0, |t| t.enthalpy.len()) {
             return Err(OutputError::Checkpoint {
                 path: ck_path,
@@ -256,11 +256,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             frames: header.frames,
             next_output: header.next_output,
             last_row: None,
-            // a checkpoint from before the sums were kept: count them from its stats rows
-            iterations: header
-                .iterations
-                .or_else(|| iteration_sums(&out.join("stats.csv"), header.stats_rows))
-                .unwrap_or_default(),
+            iterations: sums.unwrap_or_default(),
         }
     } else {
         let mut o = Outputs {
@@ -333,7 +329,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         Some(e) => {
             // keep the last good state: the start of the failed step
             let frame = sim.read_frame(true)?;
-            vtk::write_frame(&frames.dir.join("last_good.vtp"), &frame)?;
+            vtk::write_frame(&frames.dir.join(vtk::LAST_GOOD_FILE), &frame)?;
             o.stats.flush()?;
             o.probes.flush()?;
             ("unstable".to_string(), Some(e.to_string()))
@@ -360,10 +356,14 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     }
 }
 
+fn checkpoint_path(out: &Path) -> PathBuf {
+    out.join("checkpoint.bin")
+}
+
 /// The checkpoint a `--resume` continues from, or the error that there is none (before
 /// anything is created).
 pub fn resume_checkpoint(out: &Path) -> Result<PathBuf, Error> {
-    let path = out.join("checkpoint.bin");
+    let path = checkpoint_path(out);
     if path.is_file() {
         Ok(path)
     } else {
@@ -409,7 +409,12 @@ fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
         numbered("frame_", ".vtp")
             || numbered("frame_", ".png")
             || numbered("walls_", ".vtp")
-            || ["frames.pvd", vtk::WALLS_COLLECTION, "last_good.vtp"].contains(&name)
+            || [
+                vtk::FRAMES_COLLECTION,
+                vtk::WALLS_COLLECTION,
+                vtk::LAST_GOOD_FILE,
+            ]
+            .contains(&name)
     };
     let entries = std::fs::read_dir(dir).map_err(OutputError::io(dir))?;
     let mut removed = 0;
@@ -521,7 +526,7 @@ fn output_time(
             vtk::write_collection(&frames.dir.join(vtk::WALLS_COLLECTION), &walls)?;
         }
         o.frames.push((frame.time, name));
-        vtk::write_collection(&frames.dir.join("frames.pvd"), &o.frames)?;
+        vtk::write_collection(&frames.dir.join(vtk::FRAMES_COLLECTION), &o.frames)?;
     }
     o.stats.flush()?;
     o.probes.flush()?;
@@ -616,7 +621,7 @@ fn write_run_json(
             "grid_cells": setup.grid_dims,
             // what optional scene fields left out (null under "scene") came to
             "gravity_m_s2": &setup.gravity.to_array()[..setup.dim as usize],
-            "first_dt_s": crate::sim::step::first_dt(setup),
+            "first_dt_s": setup.first_dt(),
         },
         "scene": setup.scene,
     });

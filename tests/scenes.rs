@@ -434,10 +434,10 @@ fn the_first_step_keeps_to_the_cfl_bound_of_the_initial_velocity() {
     let file = common::scene_file("first_dt", BASE);
     // at rest: time.dt_initial (default 1e-3 s)
     let s = scene::load(&file, &[]).unwrap();
-    assert_eq!(smelt::sim::step::first_dt(&s), 1e-3);
+    assert_eq!(s.first_dt(), 1e-3);
     // launched at 10 m/s: 0.5 (default CFL factor) * 0.4 * 2R / v = 4e-4 s
     let s = scene::load(&file, &["fluid.0.velocity=[10.0, 0.0]".into()]).unwrap();
-    let dt = smelt::sim::step::first_dt(&s);
+    let dt = s.first_dt();
     assert!((dt - 4e-4).abs() < 1e-12, "{dt}");
     // a velocity whose CFL bound is below time.dt_min would stop the run at step 1: refused
     let msg = error_of(
@@ -458,7 +458,7 @@ fn the_first_step_keeps_to_the_cfl_bound_of_the_initial_velocity() {
         ],
     )
     .unwrap();
-    assert_eq!(smelt::sim::step::first_dt(&s), 1e-3);
+    assert_eq!(s.first_dt(), 1e-3);
 }
 
 #[test]

@@ -296,7 +296,9 @@ pub fn last_walls(dir: &Path) -> Result<metrics::WallFrame, String> {
 
 /// The last frame a run wrote, with its temperatures.
 fn last_frame(dir: &Path) -> Result<crate::sim::FrameData, String> {
-    let pvd = dir.join("frames").join("frames.pvd");
+    let pvd = dir
+        .join("frames")
+        .join(crate::output::vtk::FRAMES_COLLECTION);
     let frames = crate::output::vtk::read_collection(&pvd)?;
     let (_, file) = frames.last().ok_or("the run wrote no frames")?;
     let path = dir.join("frames").join(file);

@@ -10,6 +10,10 @@ use std::path::Path;
 pub const BOUNDARY_FILE: &str = "boundary.vtp";
 /// With conducting walls: the collection of the walls' thermal frames (walls_NNNNN.vtp).
 pub const WALLS_COLLECTION: &str = "walls.pvd";
+/// The collection of the fluid's frames (frame_NNNNN.vtp), the time series ParaView opens.
+pub const FRAMES_COLLECTION: &str = "frames.pvd";
+/// An unstable run's last good state, the start of the failed step.
+pub const LAST_GOOD_FILE: &str = "last_good.vtp";
 
 /// The walls' thermal frame written beside fluid frame `frame` (frame_NNNNN.vtp -> walls_NNNNN.vtp).
 pub fn walls_name(frame: &str) -> String {

@@ -216,7 +216,9 @@ impl SavedRun {
         let scene: Scene = serde_json::from_value(json["scene"].clone())
             .map_err(|e| saved(&json_path, format!("key `scene`: {e}")))?;
         let scene = scene::override_render(&json_path, &scene, overrides)?;
-        let pvd = dir.join("frames").join("frames.pvd");
+        let pvd = dir
+            .join("frames")
+            .join(crate::output::vtk::FRAMES_COLLECTION);
         let frames = vtk::read_collection(&pvd).map_err(|e| saved(&pvd, e))?;
         if frames.is_empty() {
             return Err(saved(&pvd, "the run wrote no frames".into()).into());

@@ -760,26 +760,6 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
             format!("{} s is above time.dt_max = {} s", t.dt_min, t.dt_max),
         );
     }
-    // a body launched so fast that even dt_min breaks the CFL bound would stop at step 1
-    if scene.flow.enabled {
-        let fastest = scene
-            .fluids
-            .iter()
-            .filter_map(|b| b.velocity.as_ref())
-            .map(|v| v.iter().map(|x| x * x).sum::<f64>().sqrt())
-            .fold(0.0, f64::max);
-        let cfl = t.cfl_factor * 0.4 * 2.0 * scene.particle_radius / fastest;
-        if fastest > 0.0 && cfl < t.dt_min {
-            return c.fail(
-                "time.dt_min",
-                format!(
-                    "{} s is above the CFL bound {cfl:.3e} s of the fastest initial velocity, \
-                     {fastest:.4e} m/s: the run would stop at its first step; lower time.dt_min",
-                    t.dt_min
-                ),
-            );
-        }
-    }
     let cap = scene.neighbours.capacity;
     if !(8..=4096).contains(&cap) || !cap.is_multiple_of(4) {
         return c.fail(
@@ -922,7 +902,7 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
     };
     let cells = |a: usize| (((dmax[a] - dmin[a]) / h).ceil() as u32).max(1);
     let grid_dims = [cells(0), cells(1), if dim == 3 { cells(2) } else { 1 }];
-    Ok(Setup {
+    let setup = Setup {
         file: file.to_path_buf(),
         dim,
         radius,
@@ -955,7 +935,50 @@ fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
         grid_dims,
         thermal,
         scene,
-    })
+    };
+    // a body launched so fast that even dt_min breaks the CFL bound would stop at step 1
+    let dt_min = setup.scene.time.dt_min;
+    if let Some(cfl) = setup.initial_cfl_dt().filter(|&cfl| cfl < dt_min) {
+        return c.fail(
+            "time.dt_min",
+            format!(
+                "{dt_min} s is above the CFL bound {cfl:.3e} s of the fastest initial velocity: \
+                 the run would stop at its first step; lower time.dt_min"
+            ),
+        );
+    }
+    Ok(setup)
+}
+
+/// The CFL bound on a step (s): cfl_factor * 0.4 * 2R / v at the speed v (m/s).
+pub fn cfl_bound(cfl_factor: f64, radius: f64, speed: f64) -> f64 {
+    cfl_factor * 0.4 * 2.0 * radius / speed
+}
+
+impl Setup {
+    /// The CFL bound on the first step (s) at the fluid's initial velocity; None where nothing
+    /// moves (at rest, or flow.enabled = false, which holds the fluid still).
+    pub fn initial_cfl_dt(&self) -> Option<f64> {
+        if !self.scene.flow.enabled {
+            return None;
+        }
+        let v0 = self
+            .fluid_velocities
+            .iter()
+            .map(|v| v.length())
+            .fold(0.0, f64::max);
+        (v0 > 0.0).then(|| cfl_bound(self.scene.time.cfl_factor, self.radius, v0))
+    }
+
+    /// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
+    /// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max],
+    /// and no longer than the explicit heat solver's stable step.
+    pub fn first_dt(&self) -> f64 {
+        let t = &self.scene.time;
+        let cfl = self.initial_cfl_dt().unwrap_or(f64::INFINITY);
+        let dt_heat = self.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
+        t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(dt_heat)
+    }
 }
 
 /// A probe's axis exists in the scene's dimension.

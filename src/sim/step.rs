@@ -384,7 +384,7 @@ impl<'a> Simulation<'a> {
             &[(0, &params_buf), (1, &stat_partials), (2, &stats)],
         );
         let t = &scene.time;
-        let dt = first_dt(setup);
+        let dt = setup.first_dt();
         Ok(Simulation {
             ctx,
             params,
@@ -701,7 +701,8 @@ impl<'a> Simulation<'a> {
         }
         // CFL for the next step, with the speed gained from gravity over it
         let v = report.v_max + self.gravity * dt;
-        let dt_cfl = self.cfl_factor * 0.4 * 2.0 * self.params.radius as f64 / v.max(1e-9);
+        let dt_cfl =
+            crate::scene::cfl_bound(self.cfl_factor, self.params.radius as f64, v.max(1e-9));
         if dt_cfl < self.dt_min {
             return Err(self.unstable(format!(
                 "CFL condition violated at time.dt_min = {:.3e} s: speed {:.4e} m/s at particle {} needs dt <= {:.3e} s",
@@ -1062,31 +1063,6 @@ impl<'a> Simulation<'a> {
 
 /// The walls' initial thermal state: insulated walls carry T = -1, held ones their
 /// temperature, conducting ones (T, lambda, f) from their enthalpy.
-/// The CFL bound on the first step (s) at the fluid's initial velocity; None where nothing
-/// moves (at rest, or flow.enabled = false, which holds the fluid still).
-pub fn initial_cfl_dt(setup: &Setup) -> Option<f64> {
-    if !setup.scene.flow.enabled {
-        return None;
-    }
-    let v0 = setup
-        .fluid_velocities
-        .iter()
-        .map(|v| v.length())
-        .fold(0.0, f64::max);
-    let t = &setup.scene.time;
-    (v0 > 0.0).then(|| t.cfl_factor * 0.4 * 2.0 * setup.radius / v0)
-}
-
-/// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
-/// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max],
-/// and no longer than the explicit heat solver's stable step.
-pub fn first_dt(setup: &Setup) -> f64 {
-    let t = &setup.scene.time;
-    let cfl = initial_cfl_dt(setup).unwrap_or(f64::INFINITY);
-    let dt_heat = setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
-    t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(dt_heat)
-}
-
 fn wall_thermal_init(t: &ThermalSetup) -> WallThermalInit {
     let state = t
         .boundary_temperature
