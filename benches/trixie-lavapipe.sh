@@ -1,0 +1,61 @@
+#!/bin/sh
+# A newer software adapter beside the system's, for the README's speed figures: Mesa's lavapipe
+# from Debian 13's backports (trixie-backports) with the libraries it needs, Debian 13's C
+# library among them, unpacked into DIR. Nothing is installed: apt works from its own lists and
+# state under DIR, and the system's packages stay as they are.
+#
+#   benches/trixie-lavapipe.sh DIR
+#   DIR/run target/release/smelt bench      # any smelt command, on that lavapipe
+#
+# DIR/run starts the program with Debian 13's dynamic loader and libraries (a program built
+# against an older C library runs on a newer one) and points the Vulkan loader at that lavapipe
+# alone. Needs apt-get, dpkg-deb and Debian's archive keyring (Debian or a derivative, amd64).
+set -eu
+
+if [ $# -ne 1 ]; then
+    echo "usage: $0 DIR" >&2
+    exit 2
+fi
+mkdir -p "$1"
+dir=$(cd "$1" && pwd)
+keyring=/usr/share/keyrings/debian-archive-keyring.gpg
+for tool in apt-get dpkg-deb; do
+    command -v "$tool" >/dev/null || { echo "$0: $tool not found" >&2; exit 1; }
+done
+[ -r "$keyring" ] || { echo "$0: $keyring not found (package debian-archive-keyring)" >&2; exit 1; }
+
+mkdir -p "$dir/apt/lists/partial" "$dir/apt/archives/partial" "$dir/debs" "$dir/root"
+cat >"$dir/apt/sources.list" <<EOF
+deb [signed-by=$keyring] http://deb.debian.org/debian trixie main
+deb [signed-by=$keyring] http://deb.debian.org/debian trixie-backports main
+EOF
+: >"$dir/apt/status"
+cat >"$dir/apt/apt.conf" <<EOF
+Dir::Etc::sourcelist "$dir/apt/sources.list";
+Dir::Etc::sourceparts "/nonexistent";
+Dir::State "$dir/apt";
+Dir::State::status "$dir/apt/status";
+Dir::Cache "$dir/apt";
+Dir::Cache::archives "$dir/debs";
+APT::Architecture "amd64";
+EOF
+export APT_CONFIG="$dir/apt/apt.conf"
+apt-get update -qq
+# with an empty status file apt fetches the whole dependency closure, the C library included
+apt-get install -y -qq --download-only -t trixie-backports mesa-vulkan-drivers libvulkan1
+for deb in "$dir"/debs/*.deb; do
+    dpkg-deb -x "$deb" "$dir/root"
+done
+
+lib="$dir/root/usr/lib/x86_64-linux-gnu"
+cat >"$dir/lvp_icd.json" <<EOF
+{ "file_format_version": "1.0.1", "ICD": { "library_path": "$lib/libvulkan_lvp.so", "api_version": "1.4.0" } }
+EOF
+cat >"$dir/run" <<EOF
+#!/bin/sh
+# Runs PROGRAM [ARGS...] on the lavapipe unpacked by benches/trixie-lavapipe.sh.
+exec env VK_ICD_FILENAMES="$dir/lvp_icd.json" "$lib/ld-linux-x86-64.so.2" --library-path "$lib" "\$@"
+EOF
+chmod +x "$dir/run"
+version=$(dpkg-deb -f "$dir"/debs/mesa-vulkan-drivers_*.deb Version)
+echo "lavapipe from mesa-vulkan-drivers $version in $dir; run a program on it with $dir/run PROGRAM [ARGS...]"
