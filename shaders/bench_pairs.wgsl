@@ -3,11 +3,10 @@
 // (dfsph_jacobi.wgsl without the boundary and the update),
 //   out_i = sum_j (a_i - a_j) . grad W_ij,
 // read five ways, to measure what a pass over the neighbours costs on an adapter:
-//   list          per-particle lists of u32 indices, one per load (the factor and heat
-//                 passes read them so; the solver and viscosity passes did)
+//   list          per-particle lists of u32 indices, one per load
 //   indices_only  the same loop, loading only the indices (out_i = sum_j j)
 //   list_vec4     the lists read four indices at a time, rows padded with i itself
-//                 (grad W_ii = 0, so the padding adds exactly 0), as the solver passes do
+//                 (grad W_ii = 0, so the padding adds exactly 0), as the pair passes do
 //   block_union   one list per 8 consecutive particles (the union of their neighbours), so
 //                 that the 8 invocations of a workgroup load the same j at the same time
 //   textures      positions and accelerations read with textureLoad from rgba32float

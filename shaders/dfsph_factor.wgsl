@@ -14,7 +14,10 @@
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> bpos: array<vec4<f32>>;
+// the lists twice: the fluid part four indices at a time (shared/neighbours.wgsl), the
+// boundary part one at a time
 @group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(9) var<storage, read> nbrs4: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read_write> rho: array<f32>;
 // (alpha_i, source of the divergence-free solver): one load in each Jacobi pass
@@ -24,6 +27,35 @@
 @group(0) @binding(12) var<storage, read_write> boundary_grad: array<vec4<f32>>;
 // (x_i, kappa_v,i) for the divergence solver's pressure accelerations (shared/dfsph_pressure_accel)
 @group(0) @binding(13) var<storage, read_write> pos_kappa: array<vec4<f32>>;
+
+// Sums over the fluid neighbours.
+struct FluidSums {
+    w: f32,               // sum_j W_ij, with W(0) for i itself
+    grad_sum: vec3<f32>,  // sum_j V_j grad W_ij
+    grad_sq: f32,         // sum_j |V_j grad W_ij|^2
+    // the fluid part of D_i (velocity_divergence in shared/dfsph_divergence.wgsl, same terms
+    // in the same order), summed here so that the neighbours are read once
+    div: f32,
+}
+
+fn add_fluid(
+    s: ptr<function, FluidSums>,
+    kr: Kernel,
+    i: u32,
+    xi: vec3<f32>,
+    vi: vec3<f32>,
+    j: u32,
+) {
+    let x = xi - pos[j].xyz;
+    let r = length(x);
+    // the padding j = i adds exactly 0 to the gradient sums, but W(0) to the density
+    (*s).w += select(0.0, kernel_w(kr, r), j != i);
+    let grad = kernel_grad(kr, x, r);
+    (*s).div += dot(vi - vel[j].xyz, grad);
+    let g = params.volume * grad;
+    (*s).grad_sum += g;
+    (*s).grad_sq += dot(g, g);
+}
 
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -38,22 +70,13 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
     let packed = nbr_count[i];
-    var w_fluid = kernel_w(kr, 0.0);
-    var grad_sum = vec3<f32>(0.0);
-    var grad_sq = 0.0;
-    // the fluid part of D_i (velocity_divergence in shared/dfsph_divergence.wgsl, same terms in
-    // the same order), summed here so that the neighbours are read once
-    var div_fluid = 0.0;
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        let j = nbrs[nbr_fluid_slot(i, k)];
-        let x = xi - pos[j].xyz;
-        let r = length(x);
-        w_fluid += kernel_w(kr, r);
-        let grad = kernel_grad(kr, x, r);
-        div_fluid += dot(vi - vel[j].xyz, grad);
-        let g = params.volume * grad;
-        grad_sum += g;
-        grad_sq += dot(g, g);
+    var f = FluidSums(kernel_w(kr, 0.0), vec3<f32>(0.0), 0.0, 0.0);
+    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
+        let q = nbrs4[nbr_fluid_group(i, g)];
+        add_fluid(&f, kr, i, xi, vi, q.x);
+        add_fluid(&f, kr, i, xi, vi, q.y);
+        add_fluid(&f, kr, i, xi, vi, q.z);
+        add_fluid(&f, kr, i, xi, vi, q.w);
     }
     var w_boundary = 0.0;
     var grad_boundary = vec3<f32>(0.0);
@@ -68,11 +91,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     w_boundary *= params.boundary_volume_scale;
     grad_boundary *= params.boundary_volume_scale;
     boundary_grad[i] = vec4<f32>(grad_boundary, 0.0);
-    grad_sum += grad_boundary;
-    rho[i] = params.mass * w_fluid + params.rest_density * w_boundary;
-    let s = grad_sq + dot(grad_sum, grad_sum);
+    let grad_sum = f.grad_sum + grad_boundary;
+    rho[i] = params.mass * f.w + params.rest_density * w_boundary;
+    let s = f.grad_sq + dot(grad_sum, grad_sum);
 
-    let d = params.volume * div_fluid + dot(vi, grad_boundary);
+    let d = params.volume * f.div + dot(vi, grad_boundary);
     alpha_source[i] = vec2<f32>(select(0.0, 1.0 / s, s > 1.0e-5), -d);
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     var k = 0.0;

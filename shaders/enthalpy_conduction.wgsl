@@ -12,7 +12,9 @@
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> rho: array<f32>;
+// the lists twice: fluid part four indices at a time, boundary part one at a time
 @group(0) @binding(3) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(9) var<storage, read> nbrs4: array<vec4<u32>>;
 @group(0) @binding(4) var<storage, read> nbr_count: array<u32>;
 // (T in K, lambda in W/(m K), liquid fraction, 1 if held), from the end of the last step
 @group(0) @binding(5) var<storage, read> thermal: array<vec4<f32>>;
@@ -35,11 +37,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let xi = pos[i].xyz;
     let packed = nbr_count[i];
     var sum = 0.0;
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        let j = nbrs[nbr_fluid_slot(i, k)];
-        let sj = thermal[j];
-        let w = conduction_weight(kr, xi - pos[j].xyz);
-        sum += (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * w * (sj.x - si.x);
+    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
+        let q = nbrs4[nbr_fluid_group(i, g)];
+        for (var c = 0u; c < 4u; c++) {
+            let j = q[c];
+            let sj = thermal[j];
+            let w = conduction_weight(kr, xi - pos[j].xyz);
+            sum += (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * w * (sj.x - si.x);
+        }
     }
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];

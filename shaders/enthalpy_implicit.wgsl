@@ -16,7 +16,9 @@
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rho: array<f32>;
+// the lists twice: fluid part four indices at a time, boundary part one at a time
 @group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(14) var<storage, read> nbrs4: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> enthalpy: array<f32>;
 @group(0) @binding(8) var<storage, read> bpos: array<vec4<f32>>;
@@ -47,11 +49,14 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
     let xi = pos[i].xyz;
     let packed = nbr_count[i];
     var a_sum = 0.0;
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        let j = nbrs[nbr_fluid_slot(i, k)];
-        let lj = src[j].y;
-        let a = (params.mass / rho[j]) * conduction_pair(si.y, lj) * conduction_weight(kr, xi - pos[j].xyz);
-        a_sum += a;
+    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
+        let q = nbrs4[nbr_fluid_group(i, g)];
+        for (var c = 0u; c < 4u; c++) {
+            let j = q[c];
+            let lj = src[j].y;
+            let a = (params.mass / rho[j]) * conduction_pair(si.y, lj) * conduction_weight(kr, xi - pos[j].xyz);
+            a_sum += a;
+        }
     }
     var wall = 0.0;
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
@@ -86,11 +91,14 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
     let xi = pos[i].xyz;
     let packed = nbr_count[i];
     var sum = 0.0;
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        let j = nbrs[nbr_fluid_slot(i, k)];
-        let sj = src[j];
-        let a = (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(kr, xi - pos[j].xyz);
-        sum += a * sj.x;
+    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
+        let q = nbrs4[nbr_fluid_group(i, g)];
+        for (var c = 0u; c < 4u; c++) {
+            let j = q[c];
+            let sj = src[j];
+            let a = (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(kr, xi - pos[j].xyz);
+            sum += a * sj.x;
+        }
     }
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = nbrs[nbr_boundary_slot(i, k)];

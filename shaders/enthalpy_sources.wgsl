@@ -44,7 +44,9 @@ struct HeatSource {
 @group(0) @binding(2) var<storage, read> sources: array<HeatSource>;
 @group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rho: array<f32>;
+// the lists twice: fluid part four indices at a time, boundary part one at a time
 @group(0) @binding(5) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(11) var<storage, read> nbrs4: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> bpos: array<vec4<f32>>;
 // (T, lambda, liquid fraction, held) from the end of the last step
@@ -66,10 +68,13 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let xi = pos[i].xyz;
     let packed = nbr_count[i];
     var g = vec3<f32>(0.0);
-    for (var k = 0u; k < nbr_fluid_count(packed); k++) {
-        let j = nbrs[nbr_fluid_slot(i, k)];
-        let x = xi - pos[j].xyz;
-        g += (params.mass / rho[j]) * kernel_grad(kr, x, length(x));
+    for (var n = 0u; n < nbr_fluid_groups(packed); n++) {
+        let q = nbrs4[nbr_fluid_group(i, n)];
+        for (var c = 0u; c < 4u; c++) {
+            let j = q[c];
+            let x = xi - pos[j].xyz;
+            g += (params.mass / rho[j]) * kernel_grad(kr, x, length(x));
+        }
     }
     for (var k = 0u; k < nbr_boundary_count(packed); k++) {
         let b = bpos[nbrs[nbr_boundary_slot(i, k)]];

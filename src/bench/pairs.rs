@@ -30,14 +30,11 @@ const TEXTURE_WIDTH: u32 = 256;
 pub const TOLERANCE: f64 = 1e-4;
 
 const VARIANTS: &[(&str, &str)] = &[
-    (
-        "list",
-        "per-particle u32 lists, one index per load (the factor and heat passes)",
-    ),
+    ("list", "per-particle u32 lists, one index per load"),
     ("indices_only", "the same loop, loading only the indices"),
     (
         "list_vec4",
-        "the lists read as vec4<u32>, padded with i (the solver passes)",
+        "the lists read as vec4<u32>, padded with i (the pair passes)",
     ),
     (
         "block_union",

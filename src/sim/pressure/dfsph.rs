@@ -219,6 +219,7 @@ impl Dfsph {
                 (6, &lists.nbr_count),
                 (7, &fluid.rho),
                 (8, &fluid.alpha_source),
+                (9, &lists.nbrs),
                 (10, &fluid.kappa_v.main),
                 (11, &divergence.control),
                 (12, &fluid.boundary_grad),

@@ -227,6 +227,7 @@ impl Enthalpy {
                     (6, &boundary.pos),
                     (7, btemps),
                     (8, &t.enthalpy.main),
+                    (9, &lists.nbrs),
                 ],
             )
         };
@@ -280,6 +281,7 @@ impl Enthalpy {
                     (8, &t.state.main),
                     (9, &t.enthalpy.main),
                     (10, &power),
+                    (11, &lists.nbrs),
                 ],
             );
             Sources {
@@ -327,6 +329,7 @@ impl Enthalpy {
                     (9, &wall.state),
                     (10, &coeff),
                     (11, &iterates[0]),
+                    (14, &lists.nbrs),
                 ],
             );
             let jacobi = shaders::pipeline(ctx, "enthalpy_implicit", "jacobi");
@@ -348,6 +351,7 @@ impl Enthalpy {
                             (11, &iterates[a]),
                             (12, &iterates[b]),
                             (13, &residual[slot]),
+                            (14, &lists.nbrs),
                         ],
                     )
                 })
