@@ -28,35 +28,6 @@
 // (x_i, kappa_v,i) for the divergence solver's pressure accelerations (shared/dfsph_pressure_accel)
 @group(0) @binding(13) var<storage, read_write> pos_kappa: array<vec4<f32>>;
 
-// Sums over the fluid neighbours.
-struct FluidSums {
-    w: f32,               // sum_j W_ij, with W(0) for i itself
-    grad_sum: vec3<f32>,  // sum_j V_j grad W_ij
-    grad_sq: f32,         // sum_j |V_j grad W_ij|^2
-    // the fluid part of D_i (velocity_divergence in shared/dfsph_divergence.wgsl, same terms
-    // in the same order), summed here so that the neighbours are read once
-    div: f32,
-}
-
-fn add_fluid(
-    s: ptr<function, FluidSums>,
-    kr: Kernel,
-    i: u32,
-    xi: vec3<f32>,
-    vi: vec3<f32>,
-    j: u32,
-) {
-    let x = xi - pos[j].xyz;
-    let r = length(x);
-    // the padding j = i adds exactly 0 to the gradient sums, but W(0) to the density
-    (*s).w += select(0.0, kernel_w(kr, r), j != i);
-    let grad = kernel_grad(kr, x, r);
-    (*s).div += dot(vi - vel[j].xyz, grad);
-    let g = params.volume * grad;
-    (*s).grad_sum += g;
-    (*s).grad_sq += dot(g, g);
-}
-
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -70,13 +41,26 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
     let packed = nbr_count[i];
-    var f = FluidSums(kernel_w(kr, 0.0), vec3<f32>(0.0), 0.0, 0.0);
+    var w_fluid = kernel_w(kr, 0.0);
+    var grad_sum = vec3<f32>(0.0);
+    var grad_sq = 0.0;
+    // the fluid part of D_i (velocity_divergence in shared/dfsph_divergence.wgsl, same terms in
+    // the same order), summed here so that the neighbours are read once
+    var div_fluid = 0.0;
     for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
         let q = nbrs4[nbr_fluid_group(i, g)];
-        add_fluid(&f, kr, i, xi, vi, q.x);
-        add_fluid(&f, kr, i, xi, vi, q.y);
-        add_fluid(&f, kr, i, xi, vi, q.z);
-        add_fluid(&f, kr, i, xi, vi, q.w);
+        for (var c = 0u; c < 4u; c++) {
+            let j = q[c];
+            let x = xi - pos[j].xyz;
+            let r = length(x);
+            // the padding j = i adds exactly 0 to the gradient sums, but W(0) to the density
+            w_fluid += select(0.0, kernel_w(kr, r), j != i);
+            let grad = kernel_grad(kr, x, r);
+            div_fluid += dot(vi - vel[j].xyz, grad);
+            let vg = params.volume * grad;
+            grad_sum += vg;
+            grad_sq += dot(vg, vg);
+        }
     }
     var w_boundary = 0.0;
     var grad_boundary = vec3<f32>(0.0);
@@ -91,11 +75,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     w_boundary *= params.boundary_volume_scale;
     grad_boundary *= params.boundary_volume_scale;
     boundary_grad[i] = vec4<f32>(grad_boundary, 0.0);
-    let grad_sum = f.grad_sum + grad_boundary;
-    rho[i] = params.mass * f.w + params.rest_density * w_boundary;
-    let s = f.grad_sq + dot(grad_sum, grad_sum);
+    grad_sum += grad_boundary;
+    rho[i] = params.mass * w_fluid + params.rest_density * w_boundary;
+    let s = grad_sq + dot(grad_sum, grad_sum);
 
-    let d = params.volume * f.div + dot(vi, grad_boundary);
+    let d = params.volume * div_fluid + dot(vi, grad_boundary);
     alpha_source[i] = vec2<f32>(select(0.0, 1.0 / s, s > 1.0e-5), -d);
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     var k = 0.0;
