@@ -481,11 +481,9 @@ fn heat_outputs_and_temperature_pictures() {
         &ctx,
         &setup,
         &RunOptions {
-            out: out.clone(),
             until: Some(1.0),
-            quiet: true,
             render: true,
-            ..Default::default()
+            ..common::quiet_run(&out)
         },
     )
     .unwrap();
@@ -607,11 +605,9 @@ fn heat_run_resumes_bitwise() {
     let file = common::scene_file("heat-resume", &text);
     let setup = scene::load(&file, &[]).unwrap();
     let opts = |out: &std::path::Path, until: Option<f64>, resume: bool| RunOptions {
-        out: out.to_path_buf(),
         until,
         resume,
-        quiet: true,
-        ..Default::default()
+        ..common::quiet_run(out)
     };
     let rows = |dir: &std::path::Path| -> Vec<Vec<String>> {
         std::fs::read_to_string(dir.join("stats.csv"))

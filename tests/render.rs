@@ -339,10 +339,8 @@ fn live_picture_equals_the_saved_frame_picture() {
         &ctx,
         &setup,
         &RunOptions {
-            out: out.clone(),
-            quiet: true,
             render: true,
-            ..Default::default()
+            ..common::quiet_run(&out)
         },
     )
     .unwrap();

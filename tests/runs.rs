@@ -54,16 +54,7 @@ fn outputs_and_resume() {
     let file = common::scene_file("resume", SCENE);
     let setup = scene::load(&file, &[]).unwrap();
     let full = common::temp_dir("resume-full");
-    let s = run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            out: full.clone(),
-            quiet: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let s = run(&ctx, &setup, &common::quiet_run(&full)).unwrap();
     assert_eq!(s.status, "completed");
     for f in [
         "stats.csv",
@@ -93,18 +84,14 @@ fn outputs_and_resume() {
         &ctx,
         &setup,
         &RunOptions {
-            out: part.clone(),
             until: Some(stop),
-            quiet: true,
-            ..Default::default()
+            ..common::quiet_run(&part)
         },
     )
     .unwrap();
     let resume = RunOptions {
-        out: part.clone(),
         resume: true,
-        quiet: true,
-        ..Default::default()
+        ..common::quiet_run(&part)
     };
     let r = run(&ctx, &setup, &resume).unwrap();
     // the means of run.json cover the whole run, the part before the checkpoint included
@@ -164,10 +151,8 @@ fn resume_without_checkpoint_says_so_and_creates_nothing() {
         &ctx,
         &setup,
         &RunOptions {
-            out: out.clone(),
             resume: true,
-            quiet: true,
-            ..Default::default()
+            ..common::quiet_run(&out)
         },
     )
     .unwrap_err()
@@ -190,16 +175,7 @@ fn unstable_run_stops_with_diagnosis_and_keeps_last_good_frame() {
     let file = common::scene_file("unstable", &text);
     let setup = scene::load(&file, &[]).unwrap();
     let out = common::temp_dir("unstable-out");
-    let err = run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            out: out.clone(),
-            quiet: true,
-            ..Default::default()
-        },
-    )
-    .unwrap_err();
+    let err = run(&ctx, &setup, &common::quiet_run(&out)).unwrap_err();
     let msg = err.to_string();
     assert!(
         msg.contains("unstable at step") && msg.contains("particle"),
@@ -231,10 +207,8 @@ fn energy_growth_stops_the_run() {
         &ctx,
         &setup,
         &RunOptions {
-            out: out.clone(),
             until: Some(0.2),
-            quiet: true,
-            ..Default::default()
+            ..common::quiet_run(&out)
         },
     )
     .unwrap_err();
@@ -274,10 +248,8 @@ fn resting_column_stays_at_rest_at_a_small_step() {
         &ctx,
         &setup,
         &RunOptions {
-            out: out.clone(),
             until: Some(0.01),
-            quiet: true,
-            ..Default::default()
+            ..common::quiet_run(&out)
         },
     )
     .unwrap();
@@ -331,16 +303,8 @@ fn shipped_demo_scenes_run_to_their_end() {
     for name in ["dam_break", "melt_on_cold_plate_2d"] {
         let setup = scene::load(&common::repo_file(&format!("scenes/{name}.toml")), &[]).unwrap();
         let out = common::temp_dir(&format!("demo-{name}"));
-        let s = run(
-            &ctx,
-            &setup,
-            &RunOptions {
-                out: out.clone(),
-                quiet: true,
-                ..Default::default()
-            },
-        )
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let s =
+            run(&ctx, &setup, &common::quiet_run(&out)).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(
             s.time >= setup.scene.end_time,
             "{name}: stopped at {} s",
@@ -378,10 +342,8 @@ fn a_fresh_run_replaces_the_frames_of_an_earlier_one() {
             &ctx,
             &setup,
             &RunOptions {
-                out: out.clone(),
                 until: Some(until),
-                quiet: true,
-                ..Default::default()
+                ..common::quiet_run(&out)
             },
         )
         .unwrap()
@@ -409,15 +371,7 @@ fn a_fresh_run_replaces_the_frames_of_an_earlier_one() {
     let stats = out.join("stats.csv");
     std::fs::remove_file(&stats).unwrap();
     std::fs::create_dir(&stats).unwrap();
-    let failed = run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            out: out.clone(),
-            quiet: true,
-            ..Default::default()
-        },
-    );
+    let failed = run(&ctx, &setup, &common::quiet_run(&out));
     assert!(failed.is_err());
     assert_eq!(frames(&out), ["frame_00000.vtp", "frame_00001.vtp"]);
 }

@@ -10,16 +10,7 @@ use std::path::{Path, PathBuf};
 /// Runs `setup` quietly to its end time into a fresh temporary folder `name`; returns it.
 fn run_to_end(ctx: &smelt::gpu::GpuContext, setup: &scene::Setup, name: &str) -> PathBuf {
     let out = common::temp_dir(name);
-    run(
-        ctx,
-        setup,
-        &RunOptions {
-            out: out.clone(),
-            quiet: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    run(ctx, setup, &common::quiet_run(&out)).unwrap();
     out
 }
 
@@ -286,10 +277,8 @@ fn dam_break_2d_front_matches_martin_moyce() {
         &ctx,
         &setup,
         &RunOptions {
-            out: out.clone(),
             until: Some(t_of(3.0)),
-            quiet: true,
-            ..Default::default()
+            ..common::quiet_run(&out)
         },
     )
     .unwrap();

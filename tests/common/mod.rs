@@ -3,7 +3,8 @@
 #![allow(dead_code)]
 
 use smelt::gpu::{AdapterChoice, GpuContext};
-use std::path::PathBuf;
+use smelt::run::RunOptions;
+use std::path::{Path, PathBuf};
 
 /// The adapter for GPU tests; None (and a printed reason) when the machine has none.
 pub fn gpu() -> Option<GpuContext> {
@@ -33,6 +34,16 @@ pub fn temp_dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// Options of a run into `out` that prints nothing, the rest at their defaults (change
+/// fields with `RunOptions { until: Some(t), ..quiet_run(&out) }`).
+pub fn quiet_run(out: &Path) -> RunOptions {
+    RunOptions {
+        out: out.to_path_buf(),
+        quiet: true,
+        ..Default::default()
+    }
 }
 
 pub fn repo_file(rel: &str) -> PathBuf {
