@@ -1,4 +1,4 @@
-//! include params stats
+//! include particles stats
 // Symplectic Euler, position half: x += dt v; then this workgroup's share of the step statistics.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> vel: array<vec4<f32>>;
@@ -25,15 +25,16 @@ fn main(
         pos[i] = vec4<f32>(x, pos[i].w);
         let id = ids[i];
         let v2 = dot(v, v);
-        s.kinetic_energy = 0.5 * params.mass * v2;
+        let m = fluid_mass(i);
+        s.kinetic_energy = 0.5 * m * v2;
         // measured from the domain's lowest corner, so it is >= 0 and its f32 sum is relative
         let g = params.gravity.xyz;
         let lowest = select(params.domain_max.xyz, params.domain_min.xyz, g < vec3<f32>(0.0));
-        s.potential_energy = -params.mass * dot(g, x - lowest);
-        s.volume = params.mass / rho[i];
+        s.potential_energy = -m * dot(g, x - lowest);
+        s.volume = m / rho[i];
         s.speed2_max = v2;
         s.speed_max_id = id;
-        s.compression_max = rho[i] / params.rest_density - 1.0;
+        s.compression_max = rho[i] / fluid_rest_density(i) - 1.0;
         s.compression_max_id = id;
         let inside = all(x >= params.domain_min.xyz) && all(x <= params.domain_max.xyz);
         let ok = finite(v2) && finite(x.x + x.y + x.z) && finite(rho[i]) && inside;

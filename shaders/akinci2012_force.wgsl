@@ -1,4 +1,4 @@
-//! include params kernel neighbours
+//! include wall_neighbours particles
 // The pressure force the fluid exerts on each boundary body that a force probe reads: the
 // reaction of the boundary term of the DFSPH pressure acceleration (Akinci et al. 2012,
 // "Versatile rigid-fluid coupling for incompressible SPH", ACM TOG 31(4), eq. 11 with the
@@ -25,7 +25,7 @@ struct ForceParams {
 @group(0) @binding(4) var<storage, read> kappa_v: array<f32>;
 @group(0) @binding(5) var<storage, read> bpos: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read> bslot: array<u32>;
-@group(0) @binding(7) var<storage, read> nbrs: array<u32>;
+@group(0) @binding(7) var<storage, read> nbr_slots: array<u32>;
 @group(0) @binding(8) var<storage, read> nbr_count: array<u32>;
 // per fluid particle (slot order) and body slot: F_is (N, or N/m in 2D)
 @group(0) @binding(9) var<storage, read_write> reaction: array<vec4<f32>>;
@@ -43,21 +43,21 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let kd = kappa[i];
     let kv = kappa_v[i];
     let k = select(0.0, kd, abs(kd) > 1.0e-5) + select(0.0, kv, abs(kv) > 1.0e-5);
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
-    let packed = nbr_count[i];
     for (var s = 0u; s < force.slots; s++) {
         var g = vec3<f32>(0.0);
-        for (var n = 0u; n < nbr_boundary_count(packed); n++) {
-            let b = nbrs[nbr_boundary_slot(i, n)];
+        var walls = wall_neighbours(i);
+        while (next_wall(&walls)) {
+            let b = walls.b;
             if (bslot[b] == s) {
                 let p = bpos[b];
                 let x = xi - p.xyz;
-                g += p.w * kernel_grad(kr, x, length(x));
+                g += p.w * wall_grad(ki, b, x, length(x));
             }
         }
         reaction[i * force.slots + s] =
-            vec4<f32>(params.mass * k * params.boundary_volume_scale * g, 0.0);
+            vec4<f32>(fluid_mass(i) * k * params.boundary_volume_scale * g, 0.0);
     }
 }
 

@@ -1,4 +1,4 @@
-//! include params kernel grid
+//! include particles grid
 // Boundary particle volume (Akinci et al. 2012, "Versatile rigid-fluid coupling for
 // incompressible SPH", ACM TOG 31(4), eq. 4): V_b = 1 / sum_k W(x_b - x_k) over all boundary
 // particles k (b included). psi_b = rho0 V_b. Runs once at setup, on the sorted boundary;
@@ -14,22 +14,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (b >= params.n_boundary) {
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let kb = boundary_kernel(b);
     let xb = bpos_in[b].xyz;
-    let c = cell_coord(xb);
-    let span = row_span(c);
-    let zr = rows_z(c);
-    let yr = rows_y(c);
     var sum = 0.0;
-    for (var z = zr.x; z <= zr.y; z++) {
-        for (var y = yr.x; y <= yr.y; y++) {
-            let first = cell_index(vec3<i32>(span.x, y, z));
-            let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
-            // loop bounds loaded once (a load in the condition runs every iteration)
-            let end = bcell_start[last];
-            for (var k = bcell_start[first]; k < end; k++) {
-                sum += kernel_w(kr, length(xb - bpos_in[k].xyz));
-            }
+    var rows = cell_rows(xb);
+    while (next_row(&rows)) {
+        // loop bounds loaded once (a load in the condition runs every iteration)
+        let end = bcell_start[rows.end];
+        for (var k = bcell_start[rows.first]; k < end; k++) {
+            sum += boundary_pair_w(kb, k, length(xb - bpos_in[k].xyz));
         }
     }
     bpos[b] = vec4<f32>(xb, 1.0 / sum);

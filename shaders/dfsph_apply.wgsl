@@ -1,11 +1,11 @@
-//! include params kernel neighbours dfsph_pressure_accel
+//! include dfsph_pressure_accel
 // DFSPH, end of either solver: v_i += dt a_i with the pressure acceleration of the final kappa,
 // and the final kappa into the solver's state (kappa or kappa_v: warm start of the next step,
 // checkpoints, force probes); the Jacobi passes keep it in pos_kappa only.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> pos_kappa: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> boundary_grad: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
+@group(0) @binding(4) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(6) var<storage, read_write> vel: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> kappa: array<f32>;

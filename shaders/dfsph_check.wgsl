@@ -1,4 +1,4 @@
-//! include params dfsph
+//! include dfsph
 // DFSPH convergence test on the GPU: average error = sum of the particles' residuals / n
 // (times dt for the divergence solver, so both compare to a fraction of rho0); counts the
 // iteration and sets `done` at convergence (after min_iterations) or at max_iterations.

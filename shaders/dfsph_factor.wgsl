@@ -1,8 +1,8 @@
-//! include params kernel neighbours dfsph
+//! include fluid_neighbours wall_neighbours particles dfsph
 // DFSPH, per step: density, the factor alpha_i and the source of the divergence-free solver
 // (Bender & Koschier 2017, "Divergence-free SPH for incompressible and viscous fluids",
 // IEEE TVCG 23(3), doi 10.1109/TVCG.2016.2578335; eqs. 9 and 11; Alg. 2 lines 1-4).
-// rho_i   = m (W(0) + sum_j W_ij) + rho0 gamma sum_b V_b W_ib     (Akinci 2012 boundary term)
+// rho_i   = m_i W(0) + sum_j m_j W_ij + rho0_i gamma sum_b V_b W_ib     (Akinci 2012 boundary term)
 // S_i     = sum_j |V_j grad W_ij|^2 + |sum_j V_j grad W_ij + gb_i|^2
 // alpha_i = 1 / S_i if S_i > 1e-5, else 0
 // gb_i    = gamma sum_b V_b grad W_ib, stored for the solver passes (boundaries are static in
@@ -14,10 +14,8 @@
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> bpos: array<vec4<f32>>;
-// the lists twice: the fluid part four indices at a time (shared/neighbours.wgsl), the
-// boundary part one at a time
-@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
-@group(0) @binding(9) var<storage, read> nbrs4: array<vec4<u32>>;
+@group(0) @binding(5) var<storage, read> nbr_slots: array<u32>;
+@group(0) @binding(9) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read_write> rho: array<f32>;
 // (alpha_i, source of the divergence-free solver): one load in each Jacobi pass
@@ -37,50 +35,51 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_fluid) {
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
-    let packed = nbr_count[i];
-    var w_fluid = kernel_w(kr, 0.0);
+    var w_fluid = pair_w(ki, i, 0.0);
     var grad_sum = vec3<f32>(0.0);
     var grad_sq = 0.0;
     // the fluid part of D_i (velocity_divergence in shared/dfsph_divergence.wgsl, same terms in
     // the same order), summed here so that the neighbours are read once
     var div_fluid = 0.0;
-    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
-        let q = nbrs4[nbr_fluid_group(i, g)];
-        for (var c = 0u; c < 4u; c++) {
-            let j = q[c];
-            let x = xi - pos[j].xyz;
-            let r = length(x);
-            // the padding j = i adds exactly 0 to the gradient sums, but W(0) to the density
-            w_fluid += select(0.0, kernel_w(kr, r), j != i);
-            let grad = kernel_grad(kr, x, r);
-            div_fluid += dot(vi - vel[j].xyz, grad);
-            let vg = params.volume * grad;
-            grad_sum += vg;
-            grad_sq += dot(vg, vg);
-        }
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        let j = n.j;
+        let x = xi - pos[j].xyz;
+        let r = length(x);
+        // the padding j = i adds exactly 0 to the gradient sums, but W(0) to the density
+        w_fluid += select(0.0, pair_w(ki, j, r), j != i);
+        let grad = pair_grad(ki, j, x, r);
+        div_fluid += dot(vi - vel[j].xyz, grad);
+        let vg = fluid_volume(j) * grad;
+        grad_sum += vg;
+        grad_sq += dot(vg, vg);
     }
     var w_boundary = 0.0;
     var grad_boundary = vec3<f32>(0.0);
-    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
-        let b = bpos[nbrs[nbr_boundary_slot(i, k)]];
+    var w = wall_neighbours(i);
+    while (next_wall(&w)) {
+        let b = bpos[w.b];
         let x = xi - b.xyz;
         let r = length(x);
-        w_boundary += b.w * kernel_w(kr, r);
-        grad_boundary += b.w * kernel_grad(kr, x, r);
+        w_boundary += b.w * wall_w(ki, w.b, r);
+        grad_boundary += b.w * wall_grad(ki, w.b, x, r);
     }
     // gamma V_b (pressure.boundary_volume_scale): the walls' weight in density and pressure
     w_boundary *= params.boundary_volume_scale;
     grad_boundary *= params.boundary_volume_scale;
     boundary_grad[i] = vec4<f32>(grad_boundary, 0.0);
     grad_sum += grad_boundary;
-    rho[i] = params.mass * w_fluid + params.rest_density * w_boundary;
+    // the one particle mass and rest volume factored out of the sums (with per-particle
+    // values they move inside)
+    rho[i] = fluid_mass(i) * w_fluid + fluid_rest_density(i) * w_boundary;
     let s = grad_sq + dot(grad_sum, grad_sum);
 
-    let d = params.volume * div_fluid + dot(vi, grad_boundary);
+    let d = fluid_volume(i) * div_fluid + dot(vi, grad_boundary);
     alpha_source[i] = vec2<f32>(select(0.0, 1.0 / s, s > 1.0e-5), -d);
+    let packed = nbr_count[i];
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     var k = 0.0;
     if (enough && d > 0.0) {

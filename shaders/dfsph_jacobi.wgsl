@@ -1,4 +1,4 @@
-//! include params kernel neighbours dfsph
+//! include fluid_neighbours particles dfsph
 // DFSPH Jacobi iteration, second half (SPlisHSPlasH 2.16 form of Bender & Koschier 2017, eq. 12):
 // (A kappa)_i = V_i sum_j (a_i - a_j) . grad W_ij + a_i . gb_i,  gb_i = gamma sum_b V_b grad W_ib
 // (boundary_grad from dfsph_factor; gamma = pressure.boundary_volume_scale)
@@ -9,7 +9,7 @@
 @group(0) @binding(1) var<uniform> solver: SolverParams;
 @group(0) @binding(3) var<storage, read> accel: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> boundary_grad: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
+@group(0) @binding(5) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> control: SolverControl;
 // (alpha_i, source_i of the solver running)
@@ -23,37 +23,31 @@
 // positions of the neighbours (pos_kappa[j] is being rewritten by j in this pass)
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 
-// (a_i - a_j) . grad W_ij; 0 for the padding j = i
-fn jacobi_pair(kr: Kernel, xi: vec3<f32>, ai: vec3<f32>, j: u32) -> f32 {
-    let x = xi - pos[j].xyz;
-    return dot(ai - accel[j].xyz, kernel_grad(kr, x, length(x)));
-}
-
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if (solver_is_done() || i >= params.n_fluid) {
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let pi = pos_kappa[i];
     let xi = pi.xyz;
     let ai = accel[i].xyz;
-    let packed = nbr_count[i];
     var fluid = 0.0;
-    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
-        let q = nbrs[nbr_fluid_group(i, g)];
-        fluid += jacobi_pair(kr, xi, ai, q.x);
-        fluid += jacobi_pair(kr, xi, ai, q.y);
-        fluid += jacobi_pair(kr, xi, ai, q.z);
-        fluid += jacobi_pair(kr, xi, ai, q.w);
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        // (a_i - a_j) . grad W_ij; 0 for the padding j = i
+        let x = xi - pos[n.j].xyz;
+        fluid += dot(ai - accel[n.j].xyz, pair_grad(ki, n.j, x, length(x)));
     }
     let boundary = dot(ai, boundary_grad[i].xyz);
     let c = solver_scale();
     let a_s = alpha_source[i];
-    let e = a_s.y - c * (params.volume * fluid + boundary);
+    // the one rest volume factored out of the sum (with per-particle volumes it moves inside)
+    let e = a_s.y - c * (fluid_volume(i) * fluid + boundary);
     let k = max(pi.w - 0.5 * e * a_s.x / c, 0.0);
     pos_kappa[i] = vec4<f32>(xi, k);
+    let packed = nbr_count[i];
     let counted = solver.mode == 1u
         || nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     residual[i] = select(0.0, max(-e, 0.0), counted);

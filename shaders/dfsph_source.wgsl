@@ -1,4 +1,4 @@
-//! include params kernel neighbours dfsph dfsph_divergence
+//! include dfsph dfsph_divergence
 // DFSPH constant-density solver, initialisation (Bender & Koschier 2017, Alg. 3 lines 1-3):
 // predicted density rho*_i / rho0 = rho_i / rho0 + dt D_i(v*), source = 1 - rho*_i / rho0;
 // warm start kappa = w min(kappa_prev dt_prev^2, cap) / dt^2 where rho* > rho0, else 0
@@ -8,7 +8,7 @@
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> boundary_grad: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
+@group(0) @binding(5) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> rho: array<f32>;
 // .y: the source of the constant-density solver (.x, alpha_i, from dfsph_factor)
@@ -27,7 +27,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_fluid) {
         return;
     }
-    let predicted = rho[i] / params.rest_density + params.dt * velocity_divergence(i, boundary_grad[i].xyz);
+    let predicted = rho[i] / fluid_rest_density(i) + params.dt * velocity_divergence(i, boundary_grad[i].xyz);
     alpha_source[i].y = 1.0 - predicted;
     var k = 0.0;
     if (predicted > 1.0) {

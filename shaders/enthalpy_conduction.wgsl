@@ -1,4 +1,4 @@
-//! include params kernel neighbours thermal conduction
+//! include fluid_neighbours wall_neighbours conduction
 // Heat conduction in specific enthalpy h, explicit (forward Euler), after Jeske et al. 2022
 // (TIG spot welding, doi 10.1007/s40571-022-00465-x) with the pairwise-conservative term of
 // Cleary & Monaghan 1999 (J. Comput. Phys. 148, doi 10.1006/jcph.1998.6118):
@@ -12,9 +12,8 @@
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> rho: array<f32>;
-// the lists twice: fluid part four indices at a time, boundary part one at a time
-@group(0) @binding(3) var<storage, read> nbrs: array<u32>;
-@group(0) @binding(9) var<storage, read> nbrs4: array<vec4<u32>>;
+@group(0) @binding(3) var<storage, read> nbr_slots: array<u32>;
+@group(0) @binding(9) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(4) var<storage, read> nbr_count: array<u32>;
 // (T in K, lambda in W/(m K), liquid fraction, 1 if held), from the end of the last step
 @group(0) @binding(5) var<storage, read> thermal: array<vec4<f32>>;
@@ -33,27 +32,25 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (tag_held(si.w)) {
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
-    let packed = nbr_count[i];
     var sum = 0.0;
-    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
-        let q = nbrs4[nbr_fluid_group(i, g)];
-        for (var c = 0u; c < 4u; c++) {
-            let j = q[c];
-            let sj = thermal[j];
-            let w = conduction_weight(kr, xi - pos[j].xyz);
-            sum += (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * w * (sj.x - si.x);
-        }
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        let j = n.j;
+        let sj = thermal[j];
+        let w = conduction_weight(ki, j, xi - pos[j].xyz);
+        sum += (fluid_mass(j) / rho[j]) * conduction_pair(si.y, sj.y) * w * (sj.x - si.x);
     }
-    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
-        let b = nbrs[nbr_boundary_slot(i, k)];
+    var walls = wall_neighbours(i);
+    while (next_wall(&walls)) {
+        let b = walls.b;
         let sb = bthermal[b];
         if (wall_insulated(sb)) {
             continue;
         }
         let p = bpos[b];
-        sum += p.w * wall_pair(si.y, sb) * conduction_weight(kr, xi - p.xyz) * (sb.x - si.x);
+        sum += p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, xi - p.xyz) * (sb.x - si.x);
     }
     enthalpy[i] += params.dt * sum / rho[i];
 }

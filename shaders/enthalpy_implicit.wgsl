@@ -1,4 +1,4 @@
-//! include params kernel neighbours enthalpy thermal conduction
+//! include fluid_neighbours wall_neighbours enthalpy conduction
 // Implicit heat conduction: backward Euler in temperature, matrix-free Jacobi iterations.
 // Linearised about the step's start: h^{n+1} - h^n = c_i (T^{n+1} - T^n), c_i = dh/dT there
 // (the slope of the enthalpy table's interval, latent heat included), conductivities at T^n:
@@ -16,9 +16,8 @@
 @group(0) @binding(2) var<storage, read> enthalpy_table: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rho: array<f32>;
-// the lists twice: fluid part four indices at a time, boundary part one at a time
-@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
-@group(0) @binding(14) var<storage, read> nbrs4: array<vec4<u32>>;
+@group(0) @binding(5) var<storage, read> nbr_slots: array<u32>;
+@group(0) @binding(14) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> enthalpy: array<f32>;
 @group(0) @binding(8) var<storage, read> bpos: array<vec4<f32>>;
@@ -45,28 +44,26 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let c = enthalpy_slope(enthalpy[i], tag_material(si.w));
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
-    let packed = nbr_count[i];
     var a_sum = 0.0;
-    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
-        let q = nbrs4[nbr_fluid_group(i, g)];
-        for (var c = 0u; c < 4u; c++) {
-            let j = q[c];
-            let lj = src[j].y;
-            let a = (params.mass / rho[j]) * conduction_pair(si.y, lj) * conduction_weight(kr, xi - pos[j].xyz);
-            a_sum += a;
-        }
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        let j = n.j;
+        let lj = src[j].y;
+        let a = (fluid_mass(j) / rho[j]) * conduction_pair(si.y, lj) * conduction_weight(ki, j, xi - pos[j].xyz);
+        a_sum += a;
     }
     var wall = 0.0;
-    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
-        let b = nbrs[nbr_boundary_slot(i, k)];
+    var walls = wall_neighbours(i);
+    while (next_wall(&walls)) {
+        let b = walls.b;
         let sb = bsrc[b];
         if (wall_insulated(sb)) {
             continue;
         }
         let p = bpos[b];
-        let a = p.w * wall_pair(si.y, sb) * conduction_weight(kr, xi - p.xyz);
+        let a = p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, xi - p.xyz);
         a_sum += a;
         if (!wall_conducts(sb.w)) {
             wall += a * sb.x;
@@ -87,25 +84,23 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
         dst[i] = si;
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
-    let packed = nbr_count[i];
     var sum = 0.0;
-    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
-        let q = nbrs4[nbr_fluid_group(i, g)];
-        for (var c = 0u; c < 4u; c++) {
-            let j = q[c];
-            let sj = src[j];
-            let a = (params.mass / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(kr, xi - pos[j].xyz);
-            sum += a * sj.x;
-        }
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        let j = n.j;
+        let sj = src[j];
+        let a = (fluid_mass(j) / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(ki, j, xi - pos[j].xyz);
+        sum += a * sj.x;
     }
-    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
-        let b = nbrs[nbr_boundary_slot(i, k)];
+    var walls = wall_neighbours(i);
+    while (next_wall(&walls)) {
+        let b = walls.b;
         let sb = bsrc[b];
         if (wall_conducts(sb.w)) {
             let p = bpos[b];
-            sum += p.w * wall_pair(si.y, sb) * conduction_weight(kr, xi - p.xyz) * sb.x;
+            sum += p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, xi - p.xyz) * sb.x;
         }
     }
     let cf = coeff[i];

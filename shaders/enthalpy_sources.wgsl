@@ -1,4 +1,4 @@
-//! include params kernel neighbours thermal
+//! include fluid_neighbours wall_neighbours particles thermal
 // Heat sources and surface losses, added to the specific enthalpy before conduction:
 // h_i += dt P_i / m, P_i (W; in 2D W/m) the power particle i takes:
 // - free surface: the colour gradient g_i = sum_j V_j grad W_ij + sum_b V_b grad W_ib points
@@ -44,9 +44,8 @@ struct HeatSource {
 @group(0) @binding(2) var<storage, read> sources: array<HeatSource>;
 @group(0) @binding(3) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rho: array<f32>;
-// the lists twice: fluid part four indices at a time, boundary part one at a time
-@group(0) @binding(5) var<storage, read> nbrs: array<u32>;
-@group(0) @binding(11) var<storage, read> nbrs4: array<vec4<u32>>;
+@group(0) @binding(5) var<storage, read> nbr_slots: array<u32>;
+@group(0) @binding(11) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(7) var<storage, read> bpos: array<vec4<f32>>;
 // (T, lambda, liquid fraction, held) from the end of the last step
@@ -64,22 +63,19 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_fluid) {
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
-    let packed = nbr_count[i];
     var g = vec3<f32>(0.0);
-    for (var n = 0u; n < nbr_fluid_groups(packed); n++) {
-        let q = nbrs4[nbr_fluid_group(i, n)];
-        for (var c = 0u; c < 4u; c++) {
-            let j = q[c];
-            let x = xi - pos[j].xyz;
-            g += (params.mass / rho[j]) * kernel_grad(kr, x, length(x));
-        }
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        let x = xi - pos[n.j].xyz;
+        g += (fluid_mass(n.j) / rho[n.j]) * pair_grad(ki, n.j, x, length(x));
     }
-    for (var k = 0u; k < nbr_boundary_count(packed); k++) {
-        let b = bpos[nbrs[nbr_boundary_slot(i, k)]];
+    var walls = wall_neighbours(i);
+    while (next_wall(&walls)) {
+        let b = bpos[walls.b];
         let x = xi - b.xyz;
-        g += b.w * kernel_grad(kr, x, length(x));
+        g += b.w * wall_grad(ki, walls.b, x, length(x));
     }
     let spacing = 2.0 * params.radius;
     let surface = length(g) * spacing > SURFACE;
@@ -87,7 +83,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let area = select(spacing, spacing * spacing, params.dim == 3u);
     // the volume a particle stands for (m / rho0: near the surface the kernel density is
     // lower, and m / rho would overweigh the surface, where the ellipsoid peaks)
-    let volume = params.volume;
+    let volume = fluid_volume(i);
     var p = 0.0;
     for (var s = 0u; s < hp.sources; s++) {
         let src = sources[s];
@@ -126,6 +122,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     power[i] = vec2<f32>(p, f32(surface));
     if (!tag_held(si.w)) {
-        enthalpy[i] += params.dt * p / params.mass;
+        enthalpy[i] += params.dt * p / fluid_mass(i);
     }
 }

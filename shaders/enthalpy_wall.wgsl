@@ -1,4 +1,4 @@
-//! include params kernel grid enthalpy thermal conduction thermal_stats
+//! include grid enthalpy conduction thermal_stats
 // Conducting walls: boundary particles with a material of their own store heat in their Akinci
 // volume V_b (mass rho_b V_b, rho_b the material's density) and conduct it with the
 // Cleary-Monaghan pair term (shared/conduction.wgsl), with the fluid and among themselves:
@@ -48,46 +48,41 @@ struct WallSums {
 
 // The pair sums of wall particle b (state sb), a = V K w >= 0.
 fn wall_sums(b: u32, sb: vec4<f32>) -> WallSums {
-    let kr = kernel_for(params.h, params.dim);
+    let kb = boundary_kernel(b);
     let xb = bpos[b].xyz;
-    let h2 = params.h * params.h;
-    let c = cell_coord(xb);
-    let span = row_span(c);
-    let zr = rows_z(c);
-    let yr = rows_y(c);
+    let h2 = support_radius_max() * support_radius_max();
     var s = WallSums(0.0, 0.0, 0.0, 0.0);
-    for (var z = zr.x; z <= zr.y; z++) {
-        for (var y = yr.x; y <= yr.y; y++) {
-            let first = cell_index(vec3<i32>(span.x, y, z));
-            let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
-            // loop bounds loaded once (a load in the condition runs every iteration)
-            let end = cell_start[last];
-            for (var j = cell_start[first]; j < end; j++) {
-                let d = xb - pos[j].xyz;
-                if (dot(d, d) < h2) {
-                    let sj = temps[j];
-                    let a = (params.mass / rho[j]) * conduction_pair(sb.y, sj.y) * conduction_weight(kr, d);
-                    s.a += a;
-                    s.at_free += a * sj.x;
-                    s.flux += a * (sj.x - sb.x);
-                }
-            }
-            let bend = bcell_start[last];
-            for (var k = bcell_start[first]; k < bend; k++) {
-                let d = xb - bpos[k].xyz;
-                let sk = btemps[k];
-                if (k == b || dot(d, d) >= h2 || wall_insulated(sk)) {
-                    continue;
-                }
-                let a = bpos[k].w * wall_pair(sb.y, sk) * conduction_weight(kr, d);
+    var rows = cell_rows(xb);
+    while (next_row(&rows)) {
+        // loop bounds loaded once (a load in the condition runs every iteration)
+        let end = cell_start[rows.end];
+        for (var j = cell_start[rows.first]; j < end; j++) {
+            let d = xb - pos[j].xyz;
+            if (dot(d, d) < h2) {
+                let sj = temps[j];
+                // the fluid side's pair (enthalpy_conduction.wgsl), so the exchange is conservative
+                let w = wall_conduction_weight(fluid_kernel(j), b, d);
+                let a = (fluid_mass(j) / rho[j]) * conduction_pair(sb.y, sj.y) * w;
                 s.a += a;
-                if (wall_conducts(sk.w)) {
-                    s.at_free += a * sk.x;
-                } else {
-                    s.at_held += a * sk.x;
-                }
-                s.flux += a * (sk.x - sb.x);
+                s.at_free += a * sj.x;
+                s.flux += a * (sj.x - sb.x);
             }
+        }
+        let bend = bcell_start[rows.end];
+        for (var k = bcell_start[rows.first]; k < bend; k++) {
+            let d = xb - bpos[k].xyz;
+            let sk = btemps[k];
+            if (k == b || dot(d, d) >= h2 || wall_insulated(sk)) {
+                continue;
+            }
+            let a = bpos[k].w * wall_pair(sb.y, sk) * boundary_conduction_weight(kb, k, d);
+            s.a += a;
+            if (wall_conducts(sk.w)) {
+                s.at_free += a * sk.x;
+            } else {
+                s.at_held += a * sk.x;
+            }
+            s.flux += a * (sk.x - sb.x);
         }
     }
     return s;

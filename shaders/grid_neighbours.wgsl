@@ -1,4 +1,4 @@
-//! include params kernel grid neighbours
+//! include particles grid neighbours
 // Neighbour grid, step 4: the neighbour list of every (sorted) fluid particle, built once per
 // step and read by every later pair loop. Loops over the 3^d cells around the particle as
 // 3^(d-1) contiguous rows of the fluid grid, then of the static boundary grid.
@@ -7,7 +7,7 @@
 @group(0) @binding(2) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(3) var<storage, read> bpos: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> bcell_start: array<u32>;
-@group(0) @binding(5) var<storage, read_write> nbrs: array<u32>;
+@group(0) @binding(5) var<storage, read_write> nbr_slots: array<u32>;
 @group(0) @binding(6) var<storage, read_write> nbr_count: array<u32>;
 // [0]: most list slots a row needed, [1]: a particle (sorted index) whose list overflowed
 @group(0) @binding(7) var<storage, read_write> status: array<atomic<u32>>;
@@ -19,43 +19,36 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let xi = pos[i].xyz;
-    let h2 = params.h * params.h;
-    let c = cell_coord(xi);
-    let span = row_span(c);
-    let zr = rows_z(c);
-    let yr = rows_y(c);
+    let h2 = support_radius_max() * support_radius_max();
     let cap = params.nbr_cap;
     var nf = 0u;  // neighbours found
     var nb = 0u;
     var wf = 0u;  // neighbours stored (fewer than found only when the row overflows)
     var wb = 0u;
-    for (var z = zr.x; z <= zr.y; z++) {
-        for (var y = yr.x; y <= yr.y; y++) {
-            let first = cell_index(vec3<i32>(span.x, y, z));
-            let last = cell_index(vec3<i32>(span.y, y, z)) + 1u;
-            // the loop bounds are loaded once: a load in the loop condition would run in
-            // every iteration (grid.neighbours 4.1 -> 3.3 ms at 8000 particles on llvmpipe)
-            let end = cell_start[last];
-            for (var j = cell_start[first]; j < end; j++) {
-                let d = xi - pos[j].xyz;
-                if (j != i && dot(d, d) < h2) {
-                    if (wf + wb < cap) {
-                        nbrs[i * cap + wf] = j;
-                        wf++;
-                    }
-                    nf++;
+    var rows = cell_rows(xi);
+    while (next_row(&rows)) {
+        // the loop bounds are loaded once: a load in the loop condition would run in every
+        // iteration (grid.neighbours 4.1 -> 3.3 ms at 8000 particles on llvmpipe)
+        let end = cell_start[rows.end];
+        for (var j = cell_start[rows.first]; j < end; j++) {
+            let d = xi - pos[j].xyz;
+            if (j != i && dot(d, d) < h2) {
+                if (wf + wb < cap) {
+                    nbr_slots[i * cap + wf] = j;
+                    wf++;
                 }
+                nf++;
             }
-            let bend = bcell_start[last];
-            for (var b = bcell_start[first]; b < bend; b++) {
-                let d = xi - bpos[b].xyz;
-                if (dot(d, d) < h2) {
-                    if (wf + wb < cap) {
-                        nbrs[i * cap + cap - 1u - wb] = b;
-                        wb++;
-                    }
-                    nb++;
+        }
+        let bend = bcell_start[rows.end];
+        for (var b = bcell_start[rows.first]; b < bend; b++) {
+            let d = xi - bpos[b].xyz;
+            if (dot(d, d) < h2) {
+                if (wf + wb < cap) {
+                    nbr_slots[i * cap + cap - 1u - wb] = b;
+                    wb++;
                 }
+                nb++;
             }
         }
     }
@@ -63,7 +56,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let padded = (wf + 3u) & ~3u;
     if (padded + wb <= cap) {
         for (var k = wf; k < padded; k++) {
-            nbrs[i * cap + k] = i;
+            nbr_slots[i * cap + k] = i;
         }
     } else {
         // an overflowing row (the run stops after this step, src/sim/step.rs `diagnose`):

@@ -1,4 +1,4 @@
-//! include params kernel neighbours enthalpy
+//! include fluid_neighbours particles enthalpy
 // Explicit SPH viscosity (Monaghan 2005, "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68,
 // doi 10.1088/0034-4885/68/8/R01; the Laplacian that Weiler et al. 2018 make implicit):
 // a_i += nu 2(d+2) sum_j (m_j / rho_j) (v_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
@@ -12,7 +12,7 @@
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> rho: array<f32>;
-@group(0) @binding(4) var<storage, read> nbrs: array<vec4<u32>>;  // four at a time (shared/neighbours.wgsl)
+@group(0) @binding(4) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(6) var<storage, read_write> accel: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> enthalpy_table: array<vec4<f32>>;
@@ -26,11 +26,11 @@
 
 // One pair's term of the Laplacian without nu and the constant factor.
 // 0 for the padding j = i (x = 0)
-fn pair_term(kr: Kernel, xi: vec3<f32>, vi: vec3<f32>, j: u32) -> vec3<f32> {
+fn pair_term(ki: Kernel, xi: vec3<f32>, vi: vec3<f32>, j: u32) -> vec3<f32> {
     let x = xi - pos[j].xyz;
     let r2 = dot(x, x);
-    let eta = 0.01 * params.h * params.h;
-    return (dot(vi - vel[j].xyz, x) / (rho[j] * (r2 + eta))) * kernel_grad(kr, x, sqrt(r2));
+    let eta = 0.01 * ki.h * ki.h;
+    return (dot(vi - vel[j].xyz, x) / (rho[j] * (r2 + eta))) * pair_grad(ki, j, x, sqrt(r2));
 }
 
 @compute @workgroup_size(WG_SIZE)
@@ -39,19 +39,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_fluid) {
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
-    let packed = nbr_count[i];
     var lap = vec3<f32>(0.0);
-    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
-        let q = nbrs[nbr_fluid_group(i, g)];
-        lap += pair_term(kr, xi, vi, q.x);
-        lap += pair_term(kr, xi, vi, q.y);
-        lap += pair_term(kr, xi, vi, q.z);
-        lap += pair_term(kr, xi, vi, q.w);
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        lap += pair_term(ki, xi, vi, n.j);
     }
-    let c = 2.0 * f32(params.dim + 2u) * params.viscosity * params.mass;
+    // the one particle mass factored out of the sum (with per-particle masses it moves inside)
+    let c = 2.0 * f32(params.dim + 2u) * params.viscosity * fluid_mass(i);
     accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
 }
 
@@ -65,7 +62,7 @@ fn nu_of_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
     let r = enthalpy_interval(h, tags[i] >> 1u);
     let f = clamp(interval_fraction(r, h), 0.0, 1.0);
     let mu = viscosity_rows[r.lo] + (viscosity_rows[r.lo + 1u] - viscosity_rows[r.lo]) * f;
-    nu[i] = mu / params.rest_density;
+    nu[i] = mu / fluid_rest_density(i);
 }
 
 @compute @workgroup_size(WG_SIZE)
@@ -74,19 +71,16 @@ fn main_nu(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_fluid) {
         return;
     }
-    let kr = kernel_for(params.h, params.dim);
+    let ki = fluid_kernel(i);
     let xi = pos[i].xyz;
     let vi = vel[i].xyz;
     let nu_i = nu[i];
-    let packed = nbr_count[i];
     var lap = vec3<f32>(0.0);
-    for (var g = 0u; g < nbr_fluid_groups(packed); g++) {
-        let q = nbrs[nbr_fluid_group(i, g)];
-        lap += (0.5 * (nu_i + nu[q.x])) * pair_term(kr, xi, vi, q.x);
-        lap += (0.5 * (nu_i + nu[q.y])) * pair_term(kr, xi, vi, q.y);
-        lap += (0.5 * (nu_i + nu[q.z])) * pair_term(kr, xi, vi, q.z);
-        lap += (0.5 * (nu_i + nu[q.w])) * pair_term(kr, xi, vi, q.w);
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        lap += (0.5 * (nu_i + nu[n.j])) * pair_term(ki, xi, vi, n.j);
     }
-    let c = 2.0 * f32(params.dim + 2u) * params.mass;
+    // the one particle mass factored out of the sum (with per-particle masses it moves inside)
+    let c = 2.0 * f32(params.dim + 2u) * fluid_mass(i);
     accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
 }

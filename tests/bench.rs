@@ -162,7 +162,7 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         chart(&st.join(f));
     }
 
-    // one pass over the neighbours, five ways, each checked against the CPU sum
+    // one pass over the neighbours, six ways, each checked against the CPU sum
     let rows = csv(
         &dir.join("pairs").join("pairs.csv"),
         "variant,particles,neighbours,loop_length,ms_per_pass_best,ms_per_pass_median,max_error",
@@ -174,6 +174,7 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
             "list",
             "indices_only",
             "list_vec4",
+            "fluid_neighbours",
             "block_union",
             "textures"
         ]
@@ -192,5 +193,5 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         assert!(num(r, "ms_per_pass_best") > 0.0, "{r:?}");
     }
     // a block of 8 visits the union of its members' neighbours: more than each one's own
-    assert!(num(&rows[3], "loop_length") > num(&rows[0], "loop_length"));
+    assert!(num(&rows[4], "loop_length") > num(&rows[0], "loop_length"));
 }

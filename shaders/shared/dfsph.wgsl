@@ -1,3 +1,4 @@
+//! include params
 // Parameters and control block of one DFSPH solver (divergence-free or constant-density).
 // Keep in sync with src/sim/pressure/dfsph.rs (`SolverParams`, `SolverControl`).
 struct SolverParams {

@@ -1,3 +1,4 @@
+//! include params
 // The thermal statistics' workgroup reduction, shared by enthalpy_temperature.wgsl (the fluid)
 // and enthalpy_wall.wgsl (conducting walls): per thread T min, T max, sum T, sum of the heat,
 // sum of the liquid fraction, reduced over the workgroup into slot 0, and stored per workgroup

@@ -1,7 +1,8 @@
-//! `smelt bench pairs`: what one pass over the neighbours costs on this adapter, read five ways
+//! `smelt bench pairs`: what one pass over the neighbours costs on this adapter, read six ways
 //! (shaders/bench_pairs.wgsl): the per-particle lists read one u32 index per load, the same
-//! loop loading only the indices, the lists read as vec4<u32>, one union list per 8
-//! consecutive particles, and positions and accelerations from textures.
+//! loop loading only the indices, the lists read as vec4<u32> in nested loops and through
+//! the pair passes' neighbour loop (shaders/shared/fluid_neighbours.wgsl), one union list per
+//! 8 consecutive particles, and positions and accelerations from textures.
 //!
 //! The data: a jittered cubic lattice (spacing 2R, R = 25 mm, h = 4R, the bench dam break's),
 //! ordered in 2 x 2 x 2 blocks so that consecutive particles are neighbours, with random
@@ -13,6 +14,8 @@ use crate::cpu::kernel::Kernel;
 use crate::cpu::neighbours::brute_force;
 use crate::error::Error;
 use crate::gpu::{buffers, shaders, GpuContext};
+use crate::sim::params::SimParams;
+use bytemuck::Zeroable;
 use glam::DVec3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,7 +37,11 @@ const VARIANTS: &[(&str, &str)] = &[
     ("indices_only", "the same loop, loading only the indices"),
     (
         "list_vec4",
-        "the lists read as vec4<u32>, padded with i (the pair passes)",
+        "the lists read as vec4<u32>, padded with i, in nested loops",
+    ),
+    (
+        "fluid_neighbours",
+        "the same through shared/fluid_neighbours.wgsl (the pair passes)",
     ),
     (
         "block_union",
@@ -177,8 +184,15 @@ pub fn run(ctx: &GpuContext, side: usize, repeats: usize) -> Result<Vec<PairRow>
         starts.push(union.len() as u32);
     }
 
-    let params = [n as u32, CAPACITY as u32, l.h.to_bits(), TEXTURE_WIDTH];
+    let params = SimParams {
+        n_fluid: n as u32,
+        dim: 3,
+        nbr_cap: CAPACITY as u32,
+        h: l.h,
+        ..Zeroable::zeroed()
+    };
     let uniform = buffers::uniform(ctx, "bench_pairs.params", &params);
+    let texture_width = buffers::uniform(ctx, "bench_pairs.texture", &[TEXTURE_WIDTH, 0, 0, 0]);
     let pos = buffers::storage(ctx, "bench_pairs.pos", &l.pos);
     let acc = buffers::storage(ctx, "bench_pairs.acc", &l.acc);
     let nbrs = buffers::storage(ctx, "bench_pairs.nbrs", &rows_u32);
@@ -196,14 +210,22 @@ pub fn run(ctx: &GpuContext, side: usize, repeats: usize) -> Result<Vec<PairRow>
     let mut readback = buffers::Readback::new();
     let mut rows = Vec::new();
     for &(variant, _) in VARIANTS {
-        let pipeline = shaders::pipeline(ctx, "bench_pairs", variant);
+        let entry = match variant {
+            "fluid_neighbours" => "fluid_neighbours_loop",
+            v => v,
+        };
+        let pipeline = shaders::pipeline(ctx, "bench_pairs", entry);
         let mut entries = vec![(0, buffer(&uniform)), (5, buffer(&out))];
         match variant {
-            "list" | "list_vec4" | "indices_only" => {
+            "list" | "list_vec4" | "fluid_neighbours" | "indices_only" => {
                 if variant != "indices_only" {
                     entries.extend([(1, buffer(&pos)), (2, buffer(&acc))]);
                 }
-                let list = if variant == "list_vec4" { 6 } else { 3 };
+                let list = if variant == "list" || variant == "indices_only" {
+                    3
+                } else {
+                    6
+                };
                 entries.extend([(list, buffer(&nbrs)), (4, buffer(&count))]);
             }
             "block_union" => entries.extend([
@@ -217,6 +239,7 @@ pub fn run(ctx: &GpuContext, side: usize, repeats: usize) -> Result<Vec<PairRow>
                 (4, buffer(&count)),
                 (9, wgpu::BindingResource::TextureView(&pos_tex)),
                 (10, wgpu::BindingResource::TextureView(&acc_tex)),
+                (11, buffer(&texture_width)),
             ]),
         }
         let entries: Vec<wgpu::BindGroupEntry> = entries
@@ -340,7 +363,7 @@ pub fn write(out: &Path, rows: &[PairRow], adapter: &str) -> Result<Vec<PathBuf>
     crate::output::write_atomic(&csv_path, csv.as_bytes())?;
     let md_path = out.join("pairs.md");
     let md = format!(
-        "# One pass over the neighbours, five ways\n\n{}",
+        "# One pass over the neighbours, six ways\n\n{}",
         table(rows, adapter)
     );
     crate::output::write_atomic(&md_path, md.as_bytes())?;

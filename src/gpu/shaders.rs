@@ -1,165 +1,77 @@
-//! WGSL sources, embedded at compile time. A stage file names the shared files it needs on its
-//! first line (`//! include params kernel ...`); they are prepended in that order.
+//! WGSL sources, embedded at compile time (build.rs lists every file of shaders/ and
+//! shaders/shared/). A file names the shared files it uses on its first line,
+//! `//! include params kernel ...`; a shared file may name its own. The source of a stage is
+//! every shared file it needs, each once, each after the files it names, then the stage.
 
 use super::GpuContext;
 
-/// Shared definitions in shaders/shared/.
-const SHARED: &[(&str, &str)] = &[
-    (
-        "conduction",
-        include_str!("../../shaders/shared/conduction.wgsl"),
-    ),
-    ("dfsph", include_str!("../../shaders/shared/dfsph.wgsl")),
-    (
-        "dfsph_divergence",
-        include_str!("../../shaders/shared/dfsph_divergence.wgsl"),
-    ),
-    (
-        "dfsph_pressure_accel",
-        include_str!("../../shaders/shared/dfsph_pressure_accel.wgsl"),
-    ),
-    (
-        "enthalpy",
-        include_str!("../../shaders/shared/enthalpy.wgsl"),
-    ),
-    ("grid", include_str!("../../shaders/shared/grid.wgsl")),
-    ("kernel", include_str!("../../shaders/shared/kernel.wgsl")),
-    (
-        "neighbours",
-        include_str!("../../shaders/shared/neighbours.wgsl"),
-    ),
-    ("params", include_str!("../../shaders/shared/params.wgsl")),
-    ("render", include_str!("../../shaders/shared/render.wgsl")),
-    ("stats", include_str!("../../shaders/shared/stats.wgsl")),
-    ("thermal", include_str!("../../shaders/shared/thermal.wgsl")),
-    (
-        "thermal_stats",
-        include_str!("../../shaders/shared/thermal_stats.wgsl"),
-    ),
-];
+include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 
-/// One compute stage per file in shaders/.
-pub const STAGES: &[(&str, &str)] = &[
-    ("advect", include_str!("../../shaders/advect.wgsl")),
-    (
-        "akinci2012_force",
-        include_str!("../../shaders/akinci2012_force.wgsl"),
-    ),
-    (
-        "akinci2012_volume",
-        include_str!("../../shaders/akinci2012_volume.wgsl"),
-    ),
-    (
-        "bench_pairs",
-        include_str!("../../shaders/bench_pairs.wgsl"),
-    ),
-    (
-        "dfsph_apply",
-        include_str!("../../shaders/dfsph_apply.wgsl"),
-    ),
-    (
-        "dfsph_check",
-        include_str!("../../shaders/dfsph_check.wgsl"),
-    ),
-    (
-        "dfsph_factor",
-        include_str!("../../shaders/dfsph_factor.wgsl"),
-    ),
-    (
-        "dfsph_jacobi",
-        include_str!("../../shaders/dfsph_jacobi.wgsl"),
-    ),
-    (
-        "dfsph_pressure_accel",
-        include_str!("../../shaders/dfsph_pressure_accel.wgsl"),
-    ),
-    (
-        "dfsph_source",
-        include_str!("../../shaders/dfsph_source.wgsl"),
-    ),
-    (
-        "enthalpy_conduction",
-        include_str!("../../shaders/enthalpy_conduction.wgsl"),
-    ),
-    (
-        "enthalpy_implicit",
-        include_str!("../../shaders/enthalpy_implicit.wgsl"),
-    ),
-    (
-        "enthalpy_sources",
-        include_str!("../../shaders/enthalpy_sources.wgsl"),
-    ),
-    (
-        "enthalpy_temperature",
-        include_str!("../../shaders/enthalpy_temperature.wgsl"),
-    ),
-    (
-        "enthalpy_wall",
-        include_str!("../../shaders/enthalpy_wall.wgsl"),
-    ),
-    (
-        "freeze_hold",
-        include_str!("../../shaders/freeze_hold.wgsl"),
-    ),
-    ("grid_count", include_str!("../../shaders/grid_count.wgsl")),
-    (
-        "grid_neighbours",
-        include_str!("../../shaders/grid_neighbours.wgsl"),
-    ),
-    (
-        "grid_permute",
-        include_str!("../../shaders/grid_permute.wgsl"),
-    ),
-    (
-        "integrate_velocity",
-        include_str!("../../shaders/integrate_velocity.wgsl"),
-    ),
-    ("prefix_sum", include_str!("../../shaders/prefix_sum.wgsl")),
-    (
-        "render_cull",
-        include_str!("../../shaders/render_cull.wgsl"),
-    ),
-    (
-        "render_field",
-        include_str!("../../shaders/render_field.wgsl"),
-    ),
-    (
-        "render_particles",
-        include_str!("../../shaders/render_particles.wgsl"),
-    ),
-    (
-        "render_resolve",
-        include_str!("../../shaders/render_resolve.wgsl"),
-    ),
-    (
-        "stats_reduce",
-        include_str!("../../shaders/stats_reduce.wgsl"),
-    ),
-    (
-        "viscosity_monaghan2005",
-        include_str!("../../shaders/viscosity_monaghan2005.wgsl"),
-    ),
-];
+/// The shared files a WGSL text names on its first line.
+fn includes(text: &str) -> impl Iterator<Item = &str> {
+    text.lines()
+        .next()
+        .and_then(|first| first.strip_prefix("//! include "))
+        .into_iter()
+        .flat_map(str::split_whitespace)
+}
 
-/// The full source of a stage: its shared includes, then the stage itself.
-pub fn source(stage: &str) -> String {
-    let (_, text) = STAGES
+/// The shared file `name` (its name and text), which `by` includes.
+fn shared(name: &str, by: &str) -> (&'static str, &'static str) {
+    SHARED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .copied()
+        .unwrap_or_else(|| panic!("shader `{by}` includes unknown shared file `{name}`"))
+}
+
+/// Appends `name` and what it includes, depth first, each file once; `open` holds the files
+/// being expanded, so that a cycle is named instead of looping.
+fn expand(name: &str, by: &str, order: &mut Vec<&'static str>, open: &mut Vec<&'static str>) {
+    let (name, text) = shared(name, by);
+    if order.contains(&name) {
+        return;
+    }
+    if open.contains(&name) {
+        panic!(
+            "shared shader files include each other: {} -> {name}",
+            open.join(" -> ")
+        );
+    }
+    open.push(name);
+    for inner in includes(text) {
+        expand(inner, name, order, open);
+    }
+    open.pop();
+    order.push(name);
+}
+
+/// The shared files a stage's source holds, in the order they are prepended.
+pub fn shared_files(stage: &str) -> Vec<&'static str> {
+    let text = stage_text(stage);
+    let mut order = Vec::new();
+    for name in includes(text) {
+        expand(name, stage, &mut order, &mut Vec::new());
+    }
+    order
+}
+
+fn stage_text(stage: &str) -> &'static str {
+    STAGES
         .iter()
         .find(|(n, _)| *n == stage)
-        .unwrap_or_else(|| panic!("no shader stage `{stage}`"));
+        .map(|(_, text)| *text)
+        .unwrap_or_else(|| panic!("no shader stage `{stage}`"))
+}
+
+/// The full source of a stage: its shared files, then the stage itself.
+pub fn source(stage: &str) -> String {
     let mut out = String::new();
-    if let Some(first) = text.lines().next() {
-        if let Some(list) = first.strip_prefix("//! include ") {
-            for name in list.split_whitespace() {
-                let (_, shared) = SHARED.iter().find(|(n, _)| *n == name).unwrap_or_else(|| {
-                    panic!("shader `{stage}` includes unknown shared file `{name}`")
-                });
-                out.push_str(shared);
-                out.push('\n');
-            }
-        }
+    for name in shared_files(stage) {
+        out.push_str(shared(name, stage).1);
+        out.push('\n');
     }
-    out.push_str(text);
+    out.push_str(stage_text(stage));
     out
 }
 
