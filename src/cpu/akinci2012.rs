@@ -3,6 +3,7 @@
 //! bodies: the twin of shaders/akinci2012_force.wgsl. Where the boundary layer sits behind a
 //! wall surface so that the fluid in front of it has rest density (`rest_density_offset`).
 
+use super::dfsph::boundary_kappa;
 use super::kernel::Kernel;
 use glam::DVec3;
 
@@ -31,10 +32,9 @@ pub fn boundary_force(
     mass: f64,
     kernel: &Kernel,
 ) -> Vec<DVec3> {
-    let counted = |k: f64| if k.abs() > 1e-5 { k } else { 0.0 };
     let mut out = vec![DVec3::ZERO; slots];
     for (xi, &(kd, kv)) in x.iter().zip(kappa) {
-        let k = counted(kd) + counted(kv);
+        let k = boundary_kappa(kd) + boundary_kappa(kv);
         for &(xb, vb, s) in boundary {
             if (s as usize) < slots {
                 out[s as usize] += mass * k * vb * kernel.grad(*xi - xb);

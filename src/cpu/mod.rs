@@ -7,3 +7,18 @@ pub mod enthalpy;
 pub mod kernel;
 pub mod neighbours;
 pub mod viscosity;
+
+/// The nodes of a lattice of spacing `s`, `n` nodes along each axis (n[2] = 1 for a square
+/// lattice in the plane z = origin.z), the first at `origin`.
+#[cfg(test)]
+pub(crate) fn lattice(n: [usize; 3], s: f64, origin: glam::DVec3) -> Vec<glam::DVec3> {
+    let mut out = Vec::with_capacity(n[0] * n[1] * n[2]);
+    for i in 0..n[0] {
+        for j in 0..n[1] {
+            for k in 0..n[2] {
+                out.push(origin + s * glam::DVec3::new(i as f64, j as f64, k as f64));
+            }
+        }
+    }
+    out
+}
