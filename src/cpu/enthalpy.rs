@@ -7,8 +7,11 @@
 //! lambda). Held fluid particles do not change; conducting wall particles change by the same
 //! sum over fluid and walls, with their material's density.
 //! The implicit solver's Jacobi iterations, the twin of shaders/enthalpy_implicit.wgsl.
+//! Temperature, conductivity and liquid fraction from h by the material's enthalpy table, with
+//! the thermal statistics: `enthalpy_temperature`, the twin of shaders/enthalpy_temperature.wgsl.
 
 use super::kernel::Kernel;
+use crate::scene::EnthalpyTable;
 use glam::DVec3;
 
 /// A fluid particle's thermal state: temperature (K), conductivity (W/(m K)), held.
@@ -257,4 +260,122 @@ pub fn implicit_temperatures(
 /// The walls with the temperatures `tb` (conducting ones only change).
 pub fn walls_at(walls: &[Wall], tb: &[f64]) -> Vec<Wall> {
     walls.iter().zip(tb).map(|(w, &t)| w.at(t)).collect()
+}
+
+/// The thermal statistics of the fluid as enthalpy_temperature.wgsl reduces them (`totals`):
+/// the smallest and largest T (K) and the sums of T (K), h (J/kg) and the liquid fraction. Of
+/// no particle: t_min 3e38, t_max -3e38 (the shader's empty slots), the sums 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThermalTotals {
+    pub t_min: f64,
+    pub t_max: f64,
+    pub t_sum: f64,
+    pub h_sum: f64,
+    pub f_sum: f64,
+}
+
+/// CPU twin of shaders/enthalpy_temperature.wgsl (its `temperature` and `reduce` entry points):
+/// (T, lambda, liquid fraction) = EnthalpyTable::state(h_i) of the table of particle i's
+/// material (tag >> 1; bit 0, held, does not change the state), and the totals over all
+/// particles. `tables` are the materials' enthalpy tables in the order of the GPU's table
+/// buffer, `h` the specific enthalpies (J/kg), `tags` the thermal tags (src/sim/state.rs
+/// thermal_tag). Returns [T (K), lambda (W/(m K)), liquid fraction] per particle (the GPU's
+/// thermal.xyz; its .w is the tag) and the totals.
+pub fn enthalpy_temperature(
+    tables: &[EnthalpyTable],
+    h: &[f64],
+    tags: &[u32],
+) -> (Vec<[f64; 3]>, ThermalTotals) {
+    let mut totals = ThermalTotals {
+        t_min: 3.0e38,
+        t_max: -3.0e38,
+        t_sum: 0.0,
+        h_sum: 0.0,
+        f_sum: 0.0,
+    };
+    let states = h
+        .iter()
+        .zip(tags)
+        .map(|(&h, &tag)| {
+            let s = tables[(tag >> 1) as usize].state(h);
+            totals.t_min = totals.t_min.min(s[0]);
+            totals.t_max = totals.t_max.max(s[0]);
+            totals.t_sum += s[0];
+            totals.h_sum += h;
+            totals.f_sum += s[2];
+            s
+        })
+        .collect();
+    (states, totals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::schema::{Material, Property};
+    use crate::scene::water;
+    use crate::sim::state::thermal_tag;
+
+    /// A material of constant cp (J/(kg K)) and lambda (W/(m K)) melting over 1000..1100 K
+    /// with latent heat L (J/kg).
+    fn melting(cp: f64, lambda: f64, latent: f64) -> Material {
+        Material {
+            density: Property::Constant(1000.0),
+            heat_capacity: Some(Property::Constant(cp)),
+            conductivity: Some(Property::Constant(lambda)),
+            latent_heat: latent,
+            solidus: Some(1000.0),
+            liquidus: Some(1100.0),
+            ..Default::default()
+        }
+    }
+
+    /// h exactly at a table row gives that row's T, lambda and liquid fraction: exactly at
+    /// every row but the last (interval fraction 0), to 1e-9 K at the last (fraction 1).
+    #[test]
+    fn rows_give_their_own_state() {
+        let table = EnthalpyTable::new(&melting(500.0, 20.0, 1e5), 300.0, 1500.0);
+        let h: Vec<f64> = table.rows.iter().map(|r| r[1]).collect();
+        let tags = vec![thermal_tag(0, false); h.len()];
+        let (states, _) = enthalpy_temperature(std::slice::from_ref(&table), &h, &tags);
+        let last = table.rows.len() - 1;
+        for (k, (s, row)) in states.iter().zip(&table.rows).enumerate() {
+            if k < last {
+                assert_eq!(*s, [row[0], row[2], row[3]], "row {k}");
+            } else {
+                assert!((s[0] - row[0]).abs() < 1e-9 && s[1] == row[2] && s[2] == row[3]);
+            }
+        }
+    }
+
+    /// Three particles of two materials (the held bit set on one): each takes its own table,
+    /// T = 293.15 K + h / cp below the melting range, halfway through it half liquid (1e-6); the
+    /// totals are the hand sums.
+    #[test]
+    fn materials_by_tag_and_totals() {
+        let tables = [
+            EnthalpyTable::new(&water(), 273.0, 373.0),
+            EnthalpyTable::new(&melting(500.0, 20.0, 1e5), 300.0, 1500.0),
+        ];
+        let sensible = 500.0 * (1050.0 - 293.15);
+        let h = [4182.0 * 10.0, 500.0 * 100.0, sensible + 5e4];
+        let tags = [
+            thermal_tag(0, false),
+            thermal_tag(1, true),
+            thermal_tag(1, false),
+        ];
+        let (s, totals) = enthalpy_temperature(&tables, &h, &tags);
+        let want = [[303.15, 0.6, 1.0], [393.15, 20.0, 0.0], [1050.0, 20.0, 0.5]];
+        for (got, want) in s.iter().zip(want) {
+            for c in 0..3 {
+                assert!((got[c] - want[c]).abs() < 1e-6, "{got:?} {want:?}");
+            }
+        }
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+        assert!(close(totals.t_min, 303.15) && close(totals.t_max, 1050.0));
+        assert!(close(totals.t_sum, 303.15 + 393.15 + 1050.0), "{totals:?}");
+        assert!(close(totals.h_sum, h.iter().sum()) && close(totals.f_sum, 1.5));
+        let (none, empty) = enthalpy_temperature(&tables, &[], &[]);
+        assert!(none.is_empty() && empty.t_min == 3.0e38 && empty.t_max == -3.0e38);
+    }
 }
