@@ -5,6 +5,7 @@ pub mod advect;
 pub mod akinci2012;
 pub mod dfsph;
 pub mod enthalpy;
+pub mod enthalpy_sources;
 pub mod freeze;
 pub mod kernel;
 pub mod neighbours;
