@@ -1,0 +1,159 @@
+//! `smelt check`: a scene validated and its resolved parameters printed, without running it.
+
+use super::AdapterArg;
+use anyhow::Result;
+use smelt::error::GpuError;
+use smelt::scene;
+use smelt::sim::MemoryEstimate;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct CheckArgs {
+    scene: PathBuf,
+    /// Override a scene value by its dotted path, e.g. --set particle_radius=0.016.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    #[command(flatten)]
+    adapter: AdapterArg,
+}
+
+pub fn check_command(a: CheckArgs) -> Result<()> {
+    let CheckArgs {
+        scene,
+        set,
+        adapter,
+    } = a;
+    let setup = scene::load(&scene, &set)?;
+    print_check(&setup);
+    for w in scene::warnings(&setup) {
+        println!("warning:            {w}");
+    }
+    match adapter.context() {
+        Ok(ctx) => {
+            // build the simulation's buffers once: proves the scene fits the adapter
+            smelt::sim::Simulation::new(&ctx, &setup)?;
+            println!("fits the adapter:   {}", ctx.describe());
+        }
+        // no adapter on this machine: the scene itself was still checked
+        Err(e) if matches!(e.downcast_ref(), Some(GpuError::NoAdapter { .. })) => {
+            println!("adapter check:      skipped ({e})")
+        }
+        Err(e) => return Err(e),
+    }
+    Ok(())
+}
+
+fn print_check(s: &scene::Setup) {
+    let sc = &s.scene;
+    let cells: u32 = s.grid_dims.iter().product();
+    let mem = MemoryEstimate::new(
+        s.fluid_positions.len() as u64,
+        s.boundary_positions.len() as u64,
+        cells as u64,
+        sc.neighbours.capacity,
+        smelt::sim::step::stage_bytes_per_particle(s),
+    );
+    let dt_cfl = match s.initial_cfl_dt() {
+        Some(dt) => format!("{dt:.3e} s"),
+        None => "no bound, the fluid starts at rest".into(),
+    };
+    println!("scene:              {} ({})", sc.name, s.file.display());
+    println!("dimension:          {}", s.dim);
+    println!(
+        "fluid particles:    {} in {} {}",
+        s.fluid_positions.len(),
+        s.bodies.len(),
+        if s.bodies.len() == 1 {
+            "body"
+        } else {
+            "bodies"
+        }
+    );
+    println!("boundary particles: {}", s.boundary_positions.len());
+    for b in &sc.boundaries {
+        let (spacing, offset) = (b.spacing.unwrap_or(f64::NAN), b.offset.unwrap_or(f64::NAN));
+        println!(
+            "  {}: spacing {spacing:.4e} m, layer {offset:.4e} m ({:.3} R) behind the surface, {} layer{}",
+            b.name,
+            offset / s.radius,
+            b.layers,
+            if b.layers == 1 { "" } else { "s" }
+        );
+    }
+    println!(
+        "particle radius R:  {} m, support radius h = 4R = {} m",
+        s.radius, s.h
+    );
+    println!(
+        "rest density:       {} kg/m^3, particle mass {:.6e} kg",
+        s.rest_density, s.mass
+    );
+    if s.viscosity_from_temperature {
+        println!(
+            "viscosity:          {:?}, nu = mu(T) / rho0 from the material tables",
+            sc.viscosity.method
+        );
+    } else {
+        println!(
+            "viscosity:          {:?}, nu = {:.3e} m^2/s",
+            sc.viscosity.method, s.kinematic_viscosity
+        );
+    }
+    println!(
+        "grid:               {} x {} x {} cells of {} m",
+        s.grid_dims[0], s.grid_dims[1], s.grid_dims[2], s.h
+    );
+    println!(
+        "time step:          CFL factor {}, dt in [{:.3e}, {:.3e}] s, first dt {:.3e} s (CFL at the initial velocity: {})",
+        sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, s.first_dt(), dt_cfl
+    );
+    println!(
+        "DFSPH:              density error {} %, divergence error {} %, iterations {}..{}, warm start {}, initial relaxation {}, boundary volume scale {}",
+        sc.pressure.density_error_percent,
+        sc.pressure.divergence_error_percent,
+        sc.pressure.min_iterations,
+        sc.pressure.max_iterations,
+        sc.pressure.warm_start,
+        sc.pressure.initial_relaxation,
+        sc.pressure.boundary_volume_scale
+    );
+    if !sc.flow.enabled {
+        println!("flow:               off (particles stay where they are)");
+    }
+    if let Some(t) = &s.thermal {
+        let rows = &t.tables[0].rows;
+        let first = rows.first().map_or(0.0, |r| r[0]);
+        let last = rows.last().map_or(0.0, |r| r[0]);
+        let total_rows: usize = t.tables.iter().map(|t| t.rows.len()).sum();
+        let held = t.held.iter().filter(|h| **h).count();
+        let conducting = t.boundary_material.iter().filter(|m| m.is_some()).count();
+        let held_walls = t
+            .boundary_temperature
+            .iter()
+            .filter(|x| x.is_finite())
+            .count()
+            - conducting;
+        let solver = match sc.heat.as_ref().map(|h| h.solver) {
+            Some(scene::HeatSolver::Implicit) => "implicit (Jacobi), no step limit".to_string(),
+            _ => format!("explicit, stable dt <= {:.3e} s", t.dt_limit),
+        };
+        println!(
+            "heat:               {solver}; {} material table(s), {total_rows} rows over {first:.1}..{last:.1} K; \
+             {held} held particles, {held_walls} boundary particles at a fixed temperature, \
+             {conducting} in conducting walls, {} heat source(s)",
+            t.tables.len(),
+            t.sources.len()
+        );
+    }
+    println!(
+        "end time:           {} s, output every {} s",
+        sc.end_time, sc.output.interval
+    );
+    println!(
+        "GPU memory:         {:.1} MiB ({} B per fluid particle, boundary {:.1} MiB, grid {:.1} MiB)",
+        mem.total_bytes as f64 / 1048576.0,
+        mem.fluid_bytes_per_particle,
+        mem.boundary_bytes as f64 / 1048576.0,
+        mem.grid_bytes as f64 / 1048576.0
+    );
+}
