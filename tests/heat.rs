@@ -4,7 +4,7 @@
 mod common;
 
 use glam::DVec3;
-use smelt::bench::metrics;
+use smelt::bench::reference;
 use smelt::cpu::enthalpy::{
     conduction, implicit_temperatures, wall_conduction, walls_at, HeatParticles, Thermal, Wall,
 };
@@ -413,7 +413,7 @@ fn semi_infinite_conduction_matches_erfc() {
         sim.prepare().unwrap();
         let (time, steps) = step_until(&mut sim, 100.0);
         let f = sim.read_frame(false).unwrap();
-        let worst = metrics::semi_infinite_error(&setup, &f, time).unwrap();
+        let worst = reference::semi_infinite_error(&setup, &f, time).unwrap();
         eprintln!(
             "{solver}: t = {time} s in {steps} steps, worst error {:.3} % of T_s - T_i",
             100.0 * worst
@@ -442,7 +442,7 @@ fn stefan_interface_matches_the_analytic_solution() {
         sim.prepare().unwrap();
         let (time, _) = step_until(&mut sim, 100.0);
         let f = sim.read_frame(false).unwrap();
-        let err = metrics::stefan_error(&setup, &f, time).unwrap();
+        let err = reference::stefan_error(&setup, &f, time).unwrap();
         // the scene's melt-front probe: the interpolated liquid fraction's crossing of 1/2
         let probe = smelt::output::probes::evaluate(&setup, &f)[0];
         let probe_err = probe / exact(time) - 1.0;
@@ -677,7 +677,7 @@ fn two_materials_in_contact_match_the_analytic_solution() {
             }
             let (tk, alpha) = if x < 0.0 { (t1, 1e-6) } else { (t2, 4e-6) };
             let exact =
-                tc + (tk - tc) * (1.0 - metrics::erfc(x.abs() / (2.0 * (alpha * time).sqrt())));
+                tc + (tk - tc) * (1.0 - reference::erfc(x.abs() / (2.0 * (alpha * time).sqrt())));
             worst = worst.max((t as f64 - exact).abs() / (t1 - t2));
         }
         eprintln!(
@@ -691,7 +691,7 @@ fn two_materials_in_contact_match_the_analytic_solution() {
 /// A body on a conducting wall (scenes/validation/wall_contact_2d.toml): a fluid block
 /// (T_1 = 400 K, lambda 1, alpha 1e-6) on a wall of 40 particle layers (T_2 = 300 K, lambda 4,
 /// alpha 4e-6), both semi-infinite over the 100 s run, against the contact solution
-/// (metrics::wall_contact_error). Within 1 % of T_1 - T_2 in the middle columns, fluid and
+/// (reference::wall_contact_error). Within 1 % of T_1 - T_2 in the middle columns, fluid and
 /// wall, both solvers (R = 1 mm).
 #[test]
 fn body_on_a_conducting_wall_matches_the_contact_solution() {
@@ -709,13 +709,13 @@ fn body_on_a_conducting_wall_matches_the_contact_solution() {
         let (time, _) = step_until(&mut sim, 100.0);
         let f = sim.read_frame(false).unwrap();
         let s: Vec<[f32; 4]> = sim.read_buffer(&state, n_b * 16).unwrap();
-        let walls = metrics::WallFrame {
+        let walls = reference::WallFrame {
             pos: bpos.iter().map(|p| [p[0], p[1], p[2]]).collect(),
             temperature: s.iter().map(|s| s[0]).collect(),
             conducts: s.iter().map(|s| (s[3] as u32 & 1) as f32).collect(),
         };
         assert_eq!(walls.conducts.iter().filter(|&&c| c > 0.0).count(), 40 * 51);
-        let (fluid, wall) = metrics::wall_contact_error(&setup, &f, &walls, time).unwrap();
+        let (fluid, wall) = reference::wall_contact_error(&setup, &f, &walls, time).unwrap();
         eprintln!(
             "{solver}: worst error {:.3} % (fluid), {:.3} % (wall) of T_1 - T_2",
             100.0 * fluid,

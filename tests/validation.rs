@@ -2,7 +2,7 @@
 
 mod common;
 
-use smelt::bench::{accuracy, metrics};
+use smelt::bench::{accuracy, fit, reference};
 use smelt::run::{run, RunOptions};
 use smelt::scene;
 use std::path::{Path, PathBuf};
@@ -43,7 +43,7 @@ fn stats(dir: &Path) -> Vec<Vec<f64>> {
 
 /// A hydrostatic column run to its end: the errors VALIDATION.md names.
 struct Column {
-    profile: metrics::HydrostaticProfile,
+    profile: reference::HydrostaticProfile,
     /// Mean over the last quarter of the steps (%).
     mean_density_error: f64,
     ke_peak: f64,
@@ -62,8 +62,8 @@ fn hydrostatic_column(dim: i32, file: &str) -> Option<Column> {
     let setup = scene::load(&common::repo_file(file), &[]).unwrap();
     let out = run_to_end(&ctx, &setup, &format!("hydrostatic{dim}"));
     let rows = stats(&out);
-    let frames = metrics::last_frames(&out, 10).unwrap();
-    let profile = metrics::hydrostatic_profile(&setup, &frames).unwrap();
+    let frames = accuracy::last_frames(&out, 10).unwrap();
+    let profile = reference::hydrostatic_profile(&setup, &frames).unwrap();
     let tail = &rows[rows.len() * 3 / 4..];
     let column = Column {
         profile,
@@ -286,7 +286,7 @@ fn dam_break_2d_front_matches_martin_moyce() {
         .iter()
         .find(|c| c.name == "dam_break_2d")
         .unwrap();
-    let martin_moyce = metrics::read_table(&accuracy::reference_path(
+    let martin_moyce = fit::read_table(&accuracy::reference_path(
         &common::repo_file("scenes/validation"),
         case,
     ))
@@ -300,9 +300,9 @@ fn dam_break_2d_front_matches_martin_moyce() {
         "{} front samples in the window",
         ours.len()
     );
-    let (s, s_ref) = (metrics::slope(&ours), metrics::slope(&theirs));
+    let (s, s_ref) = (fit::slope(&ours), fit::slope(&theirs));
     for &(t, z) in martin_moyce.iter().filter(|p| p.0 >= 1.0) {
-        let zs = metrics::interpolate(&front, t).unwrap();
+        let zs = fit::interpolate(&front, t).unwrap();
         println!(
             "T {t:.2}: Z {zs:.3} vs {z:.2} ({:+.1} %)",
             (zs / z - 1.0) * 100.0
@@ -313,7 +313,7 @@ fn dam_break_2d_front_matches_martin_moyce() {
         (s / s_ref - 1.0).abs() < 0.05,
         "front speed dZ/dT {s:.3} vs Martin & Moyce {s_ref:.3}"
     );
-    let (delay, delayed) = metrics::fitted_delay(&front, &martin_moyce, (1.0, 2.96), 0.35);
+    let (delay, delayed) = fit::fitted_delay(&front, &martin_moyce, (1.0, 2.96), 0.35);
     println!(
         "with a gate delay of T = {delay:.3} ({:.1} ms): front within {:+.1} % (RMS {:.1} %)",
         1e3 * t_of(delay),

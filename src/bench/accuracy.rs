@@ -4,11 +4,13 @@
 //! and accuracy.md.
 
 use super::chart::{self, Axis, Series};
-use super::metrics;
+use super::{fit, reference};
 use crate::error::{Error, OutputError};
 use crate::gpu::GpuContext;
+use crate::output::vtk;
 use crate::run::{run, RunOptions, RunSummary};
 use crate::scene::{self, FluidShape, Setup};
+use crate::sim::FrameData;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -16,19 +18,19 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Metric {
     /// Relative L2 error of the core's pressure profile against rho0 g (H - y), averaged over
-    /// the last ten frames (metrics::hydrostatic_profile, core_l2).
+    /// the last ten frames (reference::hydrostatic_profile, core_l2).
     HydrostaticPressure,
     /// RMS relative error of the surge front Z = x_front / a against Martin & Moyce's table
     /// (the case's reference file) at T = t sqrt(2 g / a) from 1.0 to 2.96.
     MartinMoyceFront,
     /// Largest error of T against the erfc solution on the middle rows of the second body, a
-    /// fraction of T_s - T_i (metrics::semi_infinite_error).
+    /// fraction of T_s - T_i (reference::semi_infinite_error).
     SemiInfiniteErfc,
     /// Relative error of the melt front against the one-phase Stefan solution
-    /// (metrics::stefan_error).
+    /// (reference::stefan_error).
     StefanFront,
     /// Largest error of T in the body and its conducting wall against the contact solution,
-    /// a fraction of T_1 - T_2 (metrics::wall_contact_error).
+    /// a fraction of T_1 - T_2 (reference::wall_contact_error).
     WallContact,
 }
 
@@ -258,27 +260,27 @@ pub fn measure(
 ) -> Result<f64, String> {
     match case.metric {
         Metric::HydrostaticPressure => {
-            let frames = metrics::last_frames(dir, 10)?;
-            Ok(metrics::hydrostatic_profile(setup, &frames)?.core_l2)
+            let frames = last_frames(dir, 10)?;
+            Ok(reference::hydrostatic_profile(setup, &frames)?.core_l2)
         }
         Metric::MartinMoyceFront => {
             let reference = reference_path(cases_dir, case);
-            let table = metrics::read_table(&reference)
-                .map_err(|e| format!("{}: {e}", reference.display()))?;
+            let table =
+                fit::read_table(&reference).map_err(|e| format!("{}: {e}", reference.display()))?;
             Ok(martin_moyce_error(setup, dir, &table)?.rms_relative)
         }
-        Metric::SemiInfiniteErfc => metrics::semi_infinite_error(setup, &last_frame(dir)?, time),
-        Metric::StefanFront => metrics::stefan_error(setup, &last_frame(dir)?, time),
+        Metric::SemiInfiniteErfc => reference::semi_infinite_error(setup, &last_frame(dir)?, time),
+        Metric::StefanFront => reference::stefan_error(setup, &last_frame(dir)?, time),
         Metric::WallContact => {
             let (fluid, wall) =
-                metrics::wall_contact_error(setup, &last_frame(dir)?, &last_walls(dir)?, time)?;
+                reference::wall_contact_error(setup, &last_frame(dir)?, &last_walls(dir)?, time)?;
             Ok(fluid.max(wall))
         }
     }
 }
 
 /// The walls' frame beside the last frame a run wrote (walls_NNNNN.vtp).
-pub fn last_walls(dir: &Path) -> Result<metrics::WallFrame, String> {
+pub fn last_walls(dir: &Path) -> Result<reference::WallFrame, String> {
     let pvd = dir
         .join("frames")
         .join(crate::output::vtk::WALLS_COLLECTION);
@@ -287,7 +289,7 @@ pub fn last_walls(dir: &Path) -> Result<metrics::WallFrame, String> {
     let path = dir.join("frames").join(file);
     let (pos, temperature) = crate::output::vtk::read_frame(&path, "temperature")?;
     let (_, conducts) = crate::output::vtk::read_frame(&path, "conducts")?;
-    Ok(metrics::WallFrame {
+    Ok(reference::WallFrame {
         pos,
         temperature,
         conducts,
@@ -310,6 +312,38 @@ fn last_frame(dir: &Path) -> Result<crate::sim::FrameData, String> {
         liquid_fraction,
         ..Default::default()
     })
+}
+
+/// The last `count` frames a run wrote, but no more than its second half (density and
+/// pressure; no velocities): a short run is not judged by its start.
+pub fn last_frames(dir: &Path, count: usize) -> Result<Vec<FrameData>, String> {
+    let frames_dir = dir.join("frames");
+    let mut files: Vec<_> = std::fs::read_dir(&frames_dir)
+        .map_err(|e| format!("{}: {e}", frames_dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let name = p.file_name().unwrap_or_default().to_string_lossy();
+            name.starts_with("frame_") && name.ends_with(".vtp")
+        })
+        .collect();
+    files.sort();
+    files[files.len() - count.min(files.len().div_ceil(2))..]
+        .iter()
+        .map(|f| {
+            let (pos, rho) = vtk::read_frame(f, "density")?;
+            let (_, pressure) = vtk::read_frame(f, "pressure")?;
+            let n = pos.len();
+            Ok(FrameData {
+                time: 0.0,
+                ids: (0..n as u32).collect(),
+                vel: vec![[0.0; 3]; n],
+                pos,
+                rho,
+                pressure,
+                ..Default::default()
+            })
+        })
+        .collect()
 }
 
 /// The case's reference data file, kept beside its scene.
@@ -355,7 +389,7 @@ pub fn martin_moyce_error(
     setup: &Setup,
     dir: &Path,
     table: &[(f64, f64)],
-) -> Result<metrics::CurveError, String> {
+) -> Result<fit::CurveError, String> {
     let front = dam_break_front(setup, dir)?;
     let end = front
         .last()
@@ -364,7 +398,7 @@ pub fn martin_moyce_error(
     if end < 1.5 {
         return Err(format!("the run ends at T = {end:.2}, before T = 1.5"));
     }
-    Ok(metrics::curve_error(&front, table, (1.0, end)))
+    Ok(fit::curve_error(&front, table, (1.0, end)))
 }
 
 const CSV_HEADER: &str =
@@ -416,7 +450,7 @@ pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<Path
             })
             .collect();
         let points: Vec<(f64, f64)> = mine.iter().map(|r| (r.wall_s, r.error)).collect();
-        let front: Vec<(f64, f64)> = metrics::pareto(&points)
+        let front: Vec<(f64, f64)> = fit::pareto(&points)
             .into_iter()
             .map(|k| points[k])
             .collect();
@@ -445,7 +479,7 @@ pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<Path
         )
         .expect("write to a String");
         md.push_str("|---|---|---|---|---|---|---|---|---|\n");
-        let on_front = metrics::pareto(&points);
+        let on_front = fit::pareto(&points);
         for (k, r) in mine.iter().enumerate() {
             let err = if r.error.is_finite() {
                 format!("{:.4}", r.error)

@@ -4,13 +4,15 @@
 //! its growth with the particle count (`smelt bench scaling`).
 //!
 //! accuracy.rs: error against cost over the validation cases; stability.rs: stable/unstable
-//! maps; pairs.rs: the cost of one pass over the neighbours, read five ways; metrics.rs: error
-//! metrics and fits; chart.rs: the PNG charts.
+//! maps; pairs.rs: the cost of one pass over the neighbours, read five ways; reference/: the
+//! validation cases' reference solutions and errors; fit.rs: fits and curve comparisons;
+//! chart.rs: the PNG charts.
 
 pub mod accuracy;
 pub mod chart;
-pub mod metrics;
+pub mod fit;
 pub mod pairs;
+pub mod reference;
 pub mod stability;
 
 use crate::error::Error;
@@ -147,7 +149,7 @@ pub fn growth(rows: &[BenchRow]) -> (f64, f64) {
         .iter()
         .map(|r| (r.particles as f64, r.ms_per_step))
         .collect();
-    metrics::power_law(&points)
+    fit::power_law(&points)
 }
 
 /// Writes scaling.csv, scaling.png (ms/step and particle updates/s against N, with the fitted

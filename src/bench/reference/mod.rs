@@ -1,0 +1,14 @@
+//! The validation cases' reference solutions and the error of a run against each, one file per
+//! case; conduction.rs holds what the heat-conduction cases share.
+
+mod conduction;
+mod hydrostatic;
+mod semi_infinite;
+mod stefan;
+mod wall_contact;
+
+pub use conduction::erfc;
+pub use hydrostatic::{hydrostatic_profile, HydrostaticProfile};
+pub use semi_infinite::semi_infinite_error;
+pub use stefan::{stefan_error, stefan_lambda};
+pub use wall_contact::{wall_contact_error, WallFrame};
