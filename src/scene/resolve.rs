@@ -1,0 +1,624 @@
+//! A parsed scene checked key by key and resolved into a Setup: the particles sampled, the
+//! fluid's material and viscosity, the walls, the probes, the heat stage's inputs. Each concern
+//! is one function, called in the order of its keys, so a scene's first problem is its error.
+
+use super::bounds::{boundary_bounds, fluid_bounds, inward_room};
+use super::check::Check;
+use super::materials;
+use super::render::check_render;
+use super::sampling;
+use super::schema::{Axis, Material, Probe, Property, Scene, ViscosityMethod};
+use super::setup::{BodyRange, Setup};
+use super::thermal::thermal_setup;
+use crate::error::SceneError;
+use glam::DVec3;
+use std::path::Path;
+
+/// The scene checked (its first problem is the error) and resolved into what the simulation
+/// starts from.
+pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError> {
+    let c = Check { file };
+    let dim = scene.dimension;
+    check_top_level(&c, &scene)?;
+    let radius = scene.particle_radius;
+    let h = 4.0 * radius;
+    let gravity = match &scene.gravity {
+        Some(g) => c.vector("gravity", g, dim)?,
+        None => DVec3::new(0.0, -9.81, 0.0),
+    };
+    let (dmin, dmax) = resolve_domain(&c, &scene, h)?;
+    resolve_materials(&c, &mut scene)?;
+    let Fluids {
+        positions: fluid_positions,
+        velocities: fluid_velocities,
+        bodies,
+        material_name,
+        material,
+    } = resolve_fluids(&c, &mut scene, dmin, dmax)?;
+    let (viscosity_from_temperature, first_viscosity) =
+        resolve_viscosity(&c, &scene, &material_name, &material)?;
+    let (boundary_positions, boundary_body) = resolve_boundaries(&c, &mut scene, h, dmin, dmax)?;
+    check_pressure(&c, &scene)?;
+    check_time(&c, &scene)?;
+    check_neighbours(&c, &scene)?;
+    check_render(file, &scene.render, scene.heat.is_some())?;
+    check_output(&c, &scene)?;
+    let force_bodies = resolve_probes(&c, &scene, &bodies, dmin, dmax)?;
+    if scene.heat.is_none() {
+        check_no_heat(&c, &scene)?;
+    }
+    let thermal = match &scene.heat {
+        Some(heat) => Some(thermal_setup(&c, &scene, heat, &bodies, &boundary_body, h)?),
+        None => None,
+    };
+    let cells = |a: usize| (((dmax[a] - dmin[a]) / h).ceil() as u32).max(1);
+    let grid_dims = [cells(0), cells(1), if dim == 3 { cells(2) } else { 1 }];
+    let setup = Setup {
+        file: file.to_path_buf(),
+        dim,
+        radius,
+        h,
+        rest_density: material.rest_density(),
+        mass: material.rest_density() * (2.0 * radius).powi(dim as i32)
+            / crate::cpu::kernel::Kernel::new(h, dim).lattice_sum(dim, 2.0 * radius),
+        kinematic_viscosity: first_viscosity / material.rest_density(),
+        viscosity_from_temperature,
+        gravity,
+        domain_min: dmin,
+        domain_max: dmax,
+        fluid_positions,
+        fluid_velocities,
+        bodies,
+        boundary_force_slot: boundary_body
+            .iter()
+            .map(|b| {
+                force_bodies
+                    .iter()
+                    .position(|f| f == b)
+                    .map_or(u32::MAX, |s| s as u32)
+            })
+            .collect(),
+        force_bodies: force_bodies
+            .iter()
+            .map(|&b| scene.boundaries[b].name.clone())
+            .collect(),
+        boundary_positions,
+        grid_dims,
+        thermal,
+        scene,
+    };
+    check_first_step(&c, &setup)?;
+    Ok(setup)
+}
+
+/// The dimension, the particle radius and the end time.
+fn check_top_level(c: &Check, scene: &Scene) -> Result<(), SceneError> {
+    let dim = scene.dimension;
+    if dim != 2 && dim != 3 {
+        return c.fail("dimension", format!("must be 2 or 3 (got {dim})"));
+    }
+    c.positive("particle_radius", scene.particle_radius)?;
+    if !(scene.end_time.is_finite() && scene.end_time >= 0.0) {
+        return c.fail(
+            "end_time",
+            format!(
+                "must be a non-negative number of seconds (got {})",
+                scene.end_time
+            ),
+        );
+    }
+    Ok(())
+}
+
+/// The domain's corners (domain.min, domain.max), at least two support radii `h` apart.
+fn resolve_domain(c: &Check, scene: &Scene, h: f64) -> Result<(DVec3, DVec3), SceneError> {
+    let dim = scene.dimension;
+    let dmin = c.vector("domain.min", &scene.domain.min, dim)?;
+    let dmax = c.vector("domain.max", &scene.domain.max, dim)?;
+    for a in 0..dim as usize {
+        if dmax[a] - dmin[a] < 2.0 * h {
+            return c.fail(
+                "domain.max",
+                "must exceed domain.min by at least two support radii (8R) on every axis",
+            );
+        }
+    }
+    Ok((dmin, dmax))
+}
+
+/// The built-in materials added where the scene does not define them, and every material's
+/// density, viscosity and surface tension checked.
+fn resolve_materials(c: &Check, scene: &mut Scene) -> Result<(), SceneError> {
+    for (name, m) in materials::builtin() {
+        scene.materials.entry(name.into()).or_insert(m);
+    }
+    for (name, m) in &scene.materials {
+        let key = format!("materials.{name}.density");
+        if let Property::Table(_) = m.density {
+            return c.fail(
+                key,
+                "a table over temperature needs volume contraction (rho(T)), which this \
+                 version does not model; give a constant (kg/m^3)",
+            );
+        }
+        c.positive(&key, m.rest_density())?;
+        match &m.viscosity {
+            Property::Constant(v) if !(v.is_finite() && *v >= 0.0) => {
+                return c.fail(
+                    format!("materials.{name}.viscosity"),
+                    format!("must be >= 0 Pa s (got {v})"),
+                );
+            }
+            p => {
+                if let (Property::Table(_), Some(problem)) = (p, p.problem()) {
+                    return c.fail(format!("materials.{name}.viscosity"), problem);
+                }
+            }
+        }
+        if let Some(problem) = m.surface_tension.as_ref().and_then(Property::problem) {
+            return c.fail(format!("materials.{name}.surface_tension"), problem);
+        }
+    }
+    Ok(())
+}
+
+/// The fluid bodies' particles (id order), their ranges, and the material they share (the
+/// first body's).
+struct Fluids {
+    positions: Vec<DVec3>,
+    velocities: Vec<DVec3>,
+    bodies: Vec<BodyRange>,
+    material_name: String,
+    material: Material,
+}
+
+/// Each fluid body named, checked and sampled.
+fn resolve_fluids(
+    c: &Check,
+    scene: &mut Scene,
+    dmin: DVec3,
+    dmax: DVec3,
+) -> Result<Fluids, SceneError> {
+    let dim = scene.dimension;
+    let radius = scene.particle_radius;
+    if scene.fluids.is_empty() {
+        return c.fail("fluid", "the scene has no [[fluid]] body");
+    }
+    let mut fluid_positions = Vec::new();
+    let mut fluid_velocities = Vec::new();
+    let mut bodies = Vec::new();
+    let mut material: Option<(String, Material)> = None;
+    for (i, body) in scene.fluids.iter_mut().enumerate() {
+        let key = format!("fluid[{i}]");
+        if body.name.is_empty() {
+            body.name = format!("fluid{i}");
+        }
+        let Some(m) = scene.materials.get(&body.material) else {
+            return c.fail(
+                format!("{key}.material"),
+                format!("no material named `{}`", body.material),
+            );
+        };
+        match &material {
+            Some((first, fm))
+                if fm.rest_density() != m.rest_density()
+                    || (scene.heat.is_none() && fm.viscosity != m.viscosity) =>
+            {
+                return c.fail(
+                    format!("{key}.material"),
+                    format!("all fluid bodies must share one density (and without [heat] one viscosity) in this version (`{first}` and `{}`); their thermal properties may differ", body.material),
+                );
+            }
+            None => material = Some((body.material.clone(), m.clone())),
+            _ => {}
+        }
+        let (lo, hi) = fluid_bounds(c, &key, &body.shape, dim)?;
+        c.inside(&format!("{key}.shape"), lo, hi, dmin, dmax, dim)?;
+        let v = match &body.velocity {
+            Some(v) => c.vector(&format!("{key}.velocity"), v, dim)?,
+            None => DVec3::ZERO,
+        };
+        let pts = sampling::sample_fluid(&body.shape, dim, radius);
+        if pts.is_empty() {
+            return c.fail(
+                format!("{key}.shape"),
+                format!("holds no particle at particle_radius = {radius} m"),
+            );
+        }
+        let start = fluid_positions.len() as u32;
+        fluid_velocities.extend(std::iter::repeat_n(v, pts.len()));
+        fluid_positions.extend(pts);
+        bodies.push(BodyRange {
+            name: body.name.clone(),
+            start,
+            end: fluid_positions.len() as u32,
+        });
+    }
+    let (material_name, material) = material.expect("at least one fluid");
+    Ok(Fluids {
+        positions: fluid_positions,
+        velocities: fluid_velocities,
+        bodies,
+        material_name,
+        material,
+    })
+}
+
+/// Whether the viscosity stage takes mu(T) from the materials' tables, and the first fluid
+/// material's viscosity (Pa s; a table's first row).
+fn resolve_viscosity(
+    c: &Check,
+    scene: &Scene,
+    material_name: &str,
+    material: &Material,
+) -> Result<(bool, f64), SceneError> {
+    let viscous = scene.viscosity.method == ViscosityMethod::Monaghan2005;
+    let fluid_viscosities: Vec<&Property> = scene
+        .fluids
+        .iter()
+        .map(|b| &scene.materials[&b.material].viscosity)
+        .collect();
+    let varies = fluid_viscosities
+        .iter()
+        .any(|v| matches!(v, Property::Table(_)) || *v != fluid_viscosities[0]);
+    if viscous && varies && scene.heat.is_none() {
+        return c.fail(
+            format!("materials.{material_name}.viscosity"),
+            "a table over temperature needs [heat] (the particles' temperatures); without heat \
+             give a constant, e.g. --set materials.<name>.viscosity=2.23e-3",
+        );
+    }
+    let viscosity_from_temperature = viscous && varies;
+    let first_viscosity = match &material.viscosity {
+        Property::Constant(v) => *v,
+        Property::Table(rows) => rows[0][1],
+    };
+    Ok((viscosity_from_temperature, first_viscosity))
+}
+
+/// The boundary volume scale, then each boundary body named, checked and sampled: its
+/// particles, and per particle the index of its body.
+fn resolve_boundaries(
+    c: &Check,
+    scene: &mut Scene,
+    h: f64,
+    dmin: DVec3,
+    dmax: DVec3,
+) -> Result<(Vec<DVec3>, Vec<usize>), SceneError> {
+    let dim = scene.dimension;
+    let radius = scene.particle_radius;
+    let gamma = scene.pressure.boundary_volume_scale;
+    if !(gamma.is_finite() && gamma > 0.0 && gamma <= 20.0) {
+        return c.fail(
+            "pressure.boundary_volume_scale",
+            format!("must be in (0, 20] (got {gamma})"),
+        );
+    }
+    if gamma != 1.0 && scene.heat.is_some() {
+        return c.fail(
+            "pressure.boundary_volume_scale",
+            format!(
+                "{gamma} with [heat]: the heat stage (fluid-wall conduction, the free surface \
+                 that takes heat sources and losses) is calibrated for walls at scale 1 only"
+            ),
+        );
+    }
+    let mut boundary_positions = Vec::new();
+    // per boundary particle: the index of its body
+    let mut boundary_body = Vec::new();
+    let mut boundary_names = std::collections::HashSet::new();
+    for (i, body) in scene.boundaries.iter_mut().enumerate() {
+        let key = format!("boundary[{i}]");
+        if body.name.is_empty() {
+            body.name = format!("boundary{i}");
+        }
+        if !boundary_names.insert(body.name.clone()) {
+            return c.fail(
+                format!("{key}.name"),
+                format!("`{}` names another boundary body too", body.name),
+            );
+        }
+        let spacing = body.spacing.unwrap_or(2.0 * radius);
+        c.positive(&format!("{key}.spacing"), spacing)?;
+        if spacing > h {
+            return c.fail(
+                format!("{key}.spacing"),
+                format!("{spacing} m leaves gaps wider than the support radius {h} m"),
+            );
+        }
+        if body.layers == 0 {
+            return c.fail(format!("{key}.layers"), "must be at least 1");
+        }
+        let offset = match body.offset {
+            Some(offset) => offset,
+            None if gamma == 1.0 => 1.2 * radius,
+            None => match crate::cpu::akinci2012::rest_density_offset(
+                dim,
+                radius,
+                spacing,
+                body.layers,
+                gamma,
+            ) {
+                Some(offset) => offset,
+                None => {
+                    return c.fail(
+                        "pressure.boundary_volume_scale",
+                        format!(
+                            "{gamma} is too small for {key}: even with its layer on the \
+                             surface the fluid in front of it stays below rest density"
+                        ),
+                    )
+                }
+            },
+        };
+        if !(offset.is_finite() && (0.0..h).contains(&offset)) {
+            return c.fail(
+                format!("{key}.offset"),
+                format!("must be >= 0 and below the support radius {h} m (got {offset})"),
+            );
+        }
+        // the resolved values, for `smelt check` and run.json
+        body.spacing = Some(spacing);
+        body.offset = Some(offset);
+        boundary_bounds(c, &key, &body.shape, dim)?;
+        let depth = offset + (body.layers - 1) as f64 * spacing;
+        if let Some(room) = inward_room(&body.shape, dim) {
+            if depth >= room {
+                return c.fail(
+                    format!("{key}.layers"),
+                    format!(
+                        "{} layers reach {depth} m behind the surface, through the body \
+                         ({room} m to its middle)",
+                        body.layers
+                    ),
+                );
+            }
+        }
+        let pts: Vec<DVec3> = (0..body.layers)
+            .flat_map(|k| {
+                sampling::sample_boundary(&body.shape, dim, spacing, offset + k as f64 * spacing)
+            })
+            .collect();
+        let (lo, hi) = pts
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(a, b), p| {
+                (a.min(*p), b.max(*p))
+            });
+        c.inside(&format!("{key}.shape"), lo, hi, dmin, dmax, dim)?;
+        boundary_body.extend(std::iter::repeat_n(i, pts.len()));
+        boundary_positions.extend(pts);
+    }
+    Ok((boundary_positions, boundary_body))
+}
+
+/// The pressure solver's settings.
+fn check_pressure(c: &Check, scene: &Scene) -> Result<(), SceneError> {
+    let p = &scene.pressure;
+    c.positive("pressure.density_error_percent", p.density_error_percent)?;
+    c.positive(
+        "pressure.divergence_error_percent",
+        p.divergence_error_percent,
+    )?;
+    if p.max_iterations == 0 {
+        return c.fail("pressure.max_iterations", "must be at least 1");
+    }
+    if p.min_iterations > p.max_iterations {
+        return c.fail(
+            "pressure.min_iterations",
+            format!(
+                "must not exceed pressure.max_iterations = {} (got {})",
+                p.max_iterations, p.min_iterations
+            ),
+        );
+    }
+    if p.divergence_max_iterations == 0 {
+        return c.fail("pressure.divergence_max_iterations", "must be at least 1");
+    }
+    if !(0.0..=1.0).contains(&p.warm_start) {
+        return c.fail(
+            "pressure.warm_start",
+            format!("must be a fraction in [0, 1] (got {})", p.warm_start),
+        );
+    }
+    Ok(())
+}
+
+/// The time step's settings.
+fn check_time(c: &Check, scene: &Scene) -> Result<(), SceneError> {
+    let t = &scene.time;
+    c.positive("time.cfl_factor", t.cfl_factor)?;
+    c.positive("time.dt_min", t.dt_min)?;
+    c.positive("time.dt_max", t.dt_max)?;
+    c.positive("time.dt_initial", t.dt_initial)?;
+    if t.dt_min > t.dt_max {
+        return c.fail(
+            "time.dt_min",
+            format!("{} s is above time.dt_max = {} s", t.dt_min, t.dt_max),
+        );
+    }
+    Ok(())
+}
+
+/// The neighbour list capacity.
+fn check_neighbours(c: &Check, scene: &Scene) -> Result<(), SceneError> {
+    let cap = scene.neighbours.capacity;
+    if !(8..=4096).contains(&cap) || !cap.is_multiple_of(4) {
+        return c.fail(
+            "neighbours.capacity",
+            format!("must be a multiple of 4 between 8 and 4096 (got {cap})"),
+        );
+    }
+    Ok(())
+}
+
+/// The output settings.
+fn check_output(c: &Check, scene: &Scene) -> Result<(), SceneError> {
+    c.positive("output.interval", scene.output.interval)?;
+    if scene.output.checkpoint_every == 0 {
+        return c.fail("output.checkpoint_every", "must be at least 1 step");
+    }
+    Ok(())
+}
+
+/// Each probe checked: a usable, unique name, its axis, point, field and body; returns the
+/// boundary bodies that force probes read, in the order of their first probe.
+fn resolve_probes(
+    c: &Check,
+    scene: &Scene,
+    bodies: &[BodyRange],
+    dmin: DVec3,
+    dmax: DVec3,
+) -> Result<Vec<usize>, SceneError> {
+    let dim = scene.dimension;
+    let mut names = std::collections::HashSet::new();
+    // boundary bodies with a force probe, in the order of their first probe
+    let mut force_bodies = Vec::new();
+    for (i, probe) in scene.probes.iter().enumerate() {
+        let key = format!("probe[{i}]");
+        let name = probe.name();
+        if name.is_empty() || name == "time" || name.contains([',', '"', '\n']) {
+            return c.fail(
+                format!("{key}.name"),
+                format!("`{name}` is not a usable column name"),
+            );
+        }
+        if !names.insert(name.to_string()) {
+            return c.fail(
+                format!("{key}.name"),
+                format!("`{name}` is used by another probe"),
+            );
+        }
+        let body = match probe {
+            Probe::Extent { body, axis, .. } => {
+                check_axis(c, &key, *axis, dim)?;
+                body
+            }
+            Probe::Total { body, .. } => body,
+            Probe::Force { body, axis, .. } => {
+                check_axis(c, &key, *axis, dim)?;
+                if !scene.flow.enabled {
+                    return c.fail(
+                        format!("{key}.type"),
+                        "a force probe needs flow (flow.enabled = true): without it there is no pressure",
+                    );
+                }
+                let Some(b) = scene.boundaries.iter().position(|w| &w.name == body) else {
+                    return c.fail(
+                        format!("{key}.body"),
+                        format!("no boundary body named `{body}`"),
+                    );
+                };
+                if !force_bodies.contains(&b) {
+                    force_bodies.push(b);
+                }
+                &None
+            }
+            Probe::Field { point, field, .. } => {
+                let p = c.vector(&format!("{key}.point"), point, dim)?;
+                let n = dim as usize;
+                if (0..n).any(|a| p[a] < dmin[a] || p[a] > dmax[a]) {
+                    let f = |v: DVec3| format!("{:?}", &v.to_array()[..n]);
+                    return c.fail(
+                        format!("{key}.point"),
+                        format!(
+                            "{} lies outside the domain {} .. {}",
+                            f(p),
+                            f(dmin),
+                            f(dmax)
+                        ),
+                    );
+                }
+                if field.needs_heat() && scene.heat.is_none() {
+                    return c.fail(format!("{key}.field"), "exists only in a scene with [heat]");
+                }
+                &None
+            }
+            Probe::Crossing {
+                from,
+                to,
+                field,
+                value,
+                ..
+            } => {
+                let a = c.vector(&format!("{key}.from"), from, dim)?;
+                let b = c.vector(&format!("{key}.to"), to, dim)?;
+                if (b - a).length() <= 0.0 {
+                    return c.fail(format!("{key}.to"), "must differ from `from`");
+                }
+                if !value.is_finite() {
+                    return c.fail(format!("{key}.value"), "must be a finite number");
+                }
+                if field.needs_heat() && scene.heat.is_none() {
+                    return c.fail(format!("{key}.field"), "exists only in a scene with [heat]");
+                }
+                &None
+            }
+        };
+        if let Some(b) = body {
+            if !bodies.iter().any(|r| &r.name == b) {
+                return c.fail(format!("{key}.body"), format!("no fluid body named `{b}`"));
+            }
+        }
+    }
+    Ok(force_bodies)
+}
+
+/// A probe's axis exists in the scene's dimension.
+fn check_axis(c: &Check, key: &str, axis: Axis, dim: u32) -> Result<(), SceneError> {
+    if dim == 2 && axis == Axis::Z {
+        return c.fail(format!("{key}.axis"), "a 2D scene has no z axis");
+    }
+    Ok(())
+}
+
+/// Thermal settings in a scene without [heat]: errors, as they would be silently ignored.
+fn check_no_heat(c: &Check, scene: &Scene) -> Result<(), SceneError> {
+    if !scene.heat_sources.is_empty() {
+        return c.fail("heat_source", "heat sources need [heat]");
+    }
+    for (i, b) in scene.fluids.iter().enumerate() {
+        if b.temperature.is_some() {
+            return c.fail(
+                format!("fluid[{i}].temperature"),
+                "temperatures need [heat]",
+            );
+        }
+        if b.hold_temperature {
+            return c.fail(
+                format!("fluid[{i}].hold_temperature"),
+                "holding a temperature needs [heat]",
+            );
+        }
+    }
+    for (i, b) in scene.boundaries.iter().enumerate() {
+        if b.temperature.is_some() {
+            return c.fail(
+                format!("boundary[{i}].temperature"),
+                "temperatures need [heat]",
+            );
+        }
+        if b.material.is_some() {
+            return c.fail(
+                format!("boundary[{i}].material"),
+                "a wall's material is for heat conduction: it needs [heat]",
+            );
+        }
+    }
+    Ok(())
+}
+
+/// time.dt_min no longer than the CFL bound at the fastest initial velocity.
+fn check_first_step(c: &Check, setup: &Setup) -> Result<(), SceneError> {
+    // a body launched so fast that even dt_min breaks the CFL bound would stop at step 1
+    let dt_min = setup.scene.time.dt_min;
+    if let Some(cfl) = setup.initial_cfl_dt().filter(|&cfl| cfl < dt_min) {
+        return c.fail(
+            "time.dt_min",
+            format!(
+                "{dt_min} s is above the CFL bound {cfl:.3e} s of the fastest initial velocity: \
+                 the run would stop at its first step; lower time.dt_min"
+            ),
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,83 @@
+//! The resolved scene: what the simulation starts from, with its derived quantities.
+
+use super::schema::Scene;
+use super::thermal::ThermalSetup;
+use glam::DVec3;
+use std::path::PathBuf;
+
+/// A fluid body's particles: ids `start..end` (ids are the initial particle order).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BodyRange {
+    pub name: String,
+    pub start: u32,
+    pub end: u32,
+}
+
+/// A scene with everything derived that the simulation needs.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    pub file: PathBuf,
+    pub scene: Scene,
+    pub dim: u32,
+    pub radius: f64,
+    /// Support radius h = 4R (m).
+    pub h: f64,
+    /// Rest density rho0 of the fluid (kg/m^3).
+    pub rest_density: f64,
+    /// Fluid particle mass rho0 (2R)^d / (sum of W over the lattice of spacing 2R times (2R)^d)
+    /// (kg): the sampled lattice starts at rest density.
+    pub mass: f64,
+    /// Kinematic viscosity mu / rho0 (m^2/s) of the first fluid body's material (a table's
+    /// first row); with `viscosity_from_temperature` the viscosity stage takes mu(T) instead.
+    pub kinematic_viscosity: f64,
+    /// The viscosity stage takes each particle's mu(T) from its material's table (with [heat]:
+    /// some fluid material has a viscosity table, or the fluid materials' viscosities differ).
+    pub viscosity_from_temperature: bool,
+    pub gravity: DVec3,
+    pub domain_min: DVec3,
+    pub domain_max: DVec3,
+    pub fluid_positions: Vec<DVec3>,
+    pub fluid_velocities: Vec<DVec3>,
+    pub bodies: Vec<BodyRange>,
+    pub boundary_positions: Vec<DVec3>,
+    /// Per boundary particle: the slot of its body in `force_bodies`, u32::MAX if no force
+    /// probe reads that body.
+    pub boundary_force_slot: Vec<u32>,
+    /// The boundary bodies that force probes read, by name, in slot order.
+    pub force_bodies: Vec<String>,
+    /// Neighbour grid: cells of size h over the domain.
+    pub grid_dims: [u32; 3],
+    /// With [heat]: what the thermal stage starts from.
+    pub thermal: Option<ThermalSetup>,
+}
+
+/// The CFL bound on a step (s): cfl_factor * 0.4 * 2R / v at the speed v (m/s).
+pub fn cfl_bound(cfl_factor: f64, radius: f64, speed: f64) -> f64 {
+    cfl_factor * 0.4 * 2.0 * radius / speed
+}
+
+impl Setup {
+    /// The CFL bound on the first step (s) at the fluid's initial velocity; None where nothing
+    /// moves (at rest, or flow.enabled = false, which holds the fluid still).
+    pub fn initial_cfl_dt(&self) -> Option<f64> {
+        if !self.scene.flow.enabled {
+            return None;
+        }
+        let v0 = self
+            .fluid_velocities
+            .iter()
+            .map(|v| v.length())
+            .fold(0.0, f64::max);
+        (v0 > 0.0).then(|| cfl_bound(self.scene.time.cfl_factor, self.radius, v0))
+    }
+
+    /// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
+    /// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max],
+    /// and no longer than the explicit heat solver's stable step.
+    pub fn first_dt(&self) -> f64 {
+        let t = &self.scene.time;
+        let cfl = self.initial_cfl_dt().unwrap_or(f64::INFINITY);
+        let dt_heat = self.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
+        t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(dt_heat)
+    }
+}

@@ -1,0 +1,35 @@
+//! Warnings: what a valid scene may still do other than its user expects.
+
+use super::schema::HeatSource;
+use super::setup::Setup;
+
+/// What a valid scene may still do other than its user expects, one line each (printed by
+/// `smelt check` and at the start of `smelt run`): a heat source whose Gaussian is narrower
+/// than 1.25 R (its standard deviation: r_q, or a Goldak semi-axis / sqrt 6) is sampled by few
+/// particles, which then receive only part of its power (3D slab at R = 0.5 mm, 500 W: a
+/// Goldak source of 1 mm semi-axes, sigma = 0.8 R, delivered 396 W; 1.25 mm, sigma = 1.02 R,
+/// 483 W; 2 mm, sigma = 1.6 R, 500 W).
+pub fn warnings(setup: &Setup) -> Vec<String> {
+    let limit = 1.25 * setup.radius;
+    let mut out = Vec::new();
+    for (i, source) in setup.scene.heat_sources.iter().enumerate() {
+        let sigma = match source {
+            HeatSource::GaussianSurface { radius, .. } => *radius,
+            HeatSource::Goldak {
+                a_front,
+                a_rear,
+                b,
+                c,
+                ..
+            } => a_front.min(*a_rear).min(*b).min(*c) / 6f64.sqrt(),
+        };
+        if sigma < limit {
+            out.push(format!(
+                "heat_source[{i}]: its Gaussian's standard deviation, {sigma:.3e} m, is below \
+                 1.25 R = {limit:.3e} m: few particles sample it and they receive only part of \
+                 its power; use smaller particles or a wider source"
+            ));
+        }
+    }
+    out
+}
