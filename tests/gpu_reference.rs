@@ -2,6 +2,7 @@
 
 mod common;
 
+use common::case::Case;
 use glam::DVec3;
 use smelt::cpu::{akinci2012::boundary_volumes, dfsph, kernel::Kernel, neighbours::brute_force};
 use smelt::scene;
@@ -32,27 +33,13 @@ fn random_velocities(v: &mut [DVec3], rng: &mut Rng, dim: u32) {
 
 /// A fluid block in a box; the passes are compared on the sampled positions, so the initial
 /// relaxation is off.
-fn lattice_scene(dim: u32) -> String {
-    let v = |x: f64| {
-        if dim == 3 {
-            format!("[{x}, {x}, {x}]")
-        } else {
-            format!("[{x}, {x}]")
-        }
-    };
-    format!(
-        "dimension = {dim}\nparticle_radius = 0.025\nend_time = 0.0\n\
-         [domain]\nmin = {}\nmax = {}\n\
-         [pressure]\ninitial_relaxation = 0\n\
-         [[fluid]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n\
-         [[boundary]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n",
-        v(-0.2),
-        v(0.8),
-        v(0.0),
-        v(if dim == 3 { 0.3 } else { 0.5 }),
-        v(0.0),
-        v(0.6),
-    )
+fn lattice_scene(dim: u32) -> Case {
+    let top = if dim == 3 { 0.3 } else { 0.5 };
+    Case::new(dim, 0.025, 0.0)
+        .domain(&[-0.2; 3], &[0.8; 3])
+        .table("pressure", "initial_relaxation = 0")
+        .fluid_box(&[0.0; 3], &[top; 3])
+        .boundary_box(&[0.0; 3], &[0.6; 3])
 }
 
 /// GPU neighbour lists equal brute-force CPU sets, for random particles with duplicates and
@@ -61,7 +48,7 @@ fn lattice_scene(dim: u32) -> String {
 fn grid_neighbours_match_brute_force() {
     let Some(ctx) = common::gpu() else { return };
     for dim in [2u32, 3] {
-        let file = common::scene_file(&format!("nbrs{dim}"), &lattice_scene(dim));
+        let file = lattice_scene(dim).file(&format!("nbrs{dim}"));
         let mut setup = scene::load(&file, &["neighbours.capacity=200".into()]).unwrap();
         let mut rng = Rng(0x9E3779B97F4A7C15 ^ dim as u64);
         let h = setup.h;
@@ -150,7 +137,7 @@ fn grid_neighbours_match_brute_force() {
 fn density_and_factor_match_cpu_reference() {
     let Some(ctx) = common::gpu() else { return };
     for (dim, gamma) in [(2u32, 1.0), (3, 1.0), (2, 6.0), (3, 6.0)] {
-        let file = common::scene_file(&format!("factor{dim}"), &lattice_scene(dim));
+        let file = lattice_scene(dim).file(&format!("factor{dim}"));
         let mut setup =
             scene::load(&file, &[format!("pressure.boundary_volume_scale={gamma}")]).unwrap();
         let mut rng = Rng(42 + dim as u64);
@@ -268,29 +255,28 @@ fn boundary_force_matches_cpu_reference() {
         (2, false, 1.0),
         (3, true, 3.0),
     ] {
-        let v = |x: &[f64]| format!("{:?}", &x[..dim as usize]);
-        let text = format!(
-            "dimension = {dim}\nparticle_radius = 0.025\nend_time = 0.0\n\
-             [domain]\nmin = {}\nmax = {}\n\
-             [pressure]\ndivergence_solver = {divergence}\ninitial_relaxation = 0\n\
-             boundary_volume_scale = {gamma:?}\n\
-             [[fluid]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n\
-             [[boundary]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n\
-             [[boundary]]\nname = \"plate\"\noffset = 0.03\n\
-             shape = {{ type = \"plane\", point = {}, normal = {}, size = {} }}\n\
-             [[probe]]\nname = \"f0\"\ntype = \"force\"\nbody = \"plate\"\naxis = \"x\"\n\
-             [[probe]]\nname = \"f1\"\ntype = \"force\"\nbody = \"boundary0\"\naxis = \"y\"\n",
-            v(&[-0.2; 3]),
-            v(&[0.8; 3]),
-            v(&[0.0; 3]),
-            v(&[0.3, 0.5, 0.3]),
-            v(&[0.0; 3]),
-            v(&[0.6; 3]),
-            v(&[0.33, 0.25, 0.15]),
-            v(&[-1.0, 0.0, 0.0]),
-            if dim == 3 { "[0.5, 0.3]" } else { "[0.5]" },
-        );
-        let file = common::scene_file(&format!("force{dim}{divergence}{gamma}"), &text);
+        let file = Case::new(dim, 0.025, 0.0)
+            .domain(&[-0.2; 3], &[0.8; 3])
+            .table(
+                "pressure",
+                &format!(
+                    "divergence_solver = {divergence}\ninitial_relaxation = 0\n\
+                     boundary_volume_scale = {gamma:?}"
+                ),
+            )
+            .fluid_box(&[0.0; 3], &[0.3, 0.5, 0.3])
+            .boundary_box(&[0.0; 3], &[0.6; 3])
+            .boundary_plane(&[0.33, 0.25, 0.15], &[-1.0, 0.0, 0.0], &[0.5, 0.3])
+            .line("name = \"plate\"\noffset = 0.03")
+            .entry(
+                "probe",
+                "name = \"f0\"\ntype = \"force\"\nbody = \"plate\"\naxis = \"x\"",
+            )
+            .entry(
+                "probe",
+                "name = \"f1\"\ntype = \"force\"\nbody = \"boundary0\"\naxis = \"y\"",
+            )
+            .file(&format!("force{dim}{divergence}{gamma}"));
         let mut setup = scene::load(&file, &[]).unwrap();
         assert_eq!(setup.force_bodies, ["plate", "boundary0"]);
         let mut rng = Rng(7 + dim as u64);

@@ -1,6 +1,8 @@
 //! Shared test helpers: the adapter (tests skip with a visible reason when there is none) and
-//! scenes written from text.
+//! scenes written from text (built with `case::Case`).
 #![allow(dead_code)]
+
+pub mod case;
 
 use smelt::gpu::{AdapterChoice, GpuContext};
 use smelt::run::RunOptions;
