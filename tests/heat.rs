@@ -3,6 +3,7 @@
 
 mod common;
 
+use common::case::{two_blocks, Case, CONDUCTING_WALL, HELD_WALL, INSULATED};
 use glam::DVec3;
 use smelt::bench::metrics;
 use smelt::cpu::enthalpy::{
@@ -11,52 +12,6 @@ use smelt::cpu::enthalpy::{
 use smelt::cpu::kernel::Kernel;
 use smelt::scene;
 use smelt::sim::Simulation;
-
-/// Two touching blocks at 293.15 K and 353.15 K in a tank with room above them (a free
-/// surface: lower density there), its walls as `wall` sets them (INSULATED, HELD_WALL or
-/// CONDUCTING_WALL); no flow. A good conductor (alpha = 5e-4 m^2/s) so that heat moves within a
-/// few hundred steps; `material` names the blocks' material (`conductor` is defined here).
-fn two_blocks(dim: u32, wall: &str, material: &str) -> String {
-    let v = |x: f64, y: f64, z: f64| {
-        if dim == 3 {
-            format!("[{x}, {y}, {z}]")
-        } else {
-            format!("[{x}, {y}]")
-        }
-    };
-    format!(
-        "dimension = {dim}\nparticle_radius = 0.01\nend_time = 1.0\n\
-         [domain]\nmin = {}\nmax = {}\n\
-         [flow]\nenabled = false\n[heat]\n[time]\ndt_max = 1.0\ndt_initial = 0.02\n\
-         [materials.conductor]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 500.0\n\
-         [materials.wall]\ndensity = 3000.0\nheat_capacity = 500.0\nconductivity = 200.0\n\
-         [[fluid]]\nmaterial = \"{material}\"\nshape = {{ type = \"box\", min = {}, max = {} }}\ntemperature = 293.15\n\
-         [[fluid]]\nmaterial = \"{material}\"\nshape = {{ type = \"box\", min = {}, max = {} }}\ntemperature = 353.15\n\
-         [[boundary]]\nshape = {{ type = \"box\", min = {}, max = {} }}\n{wall}",
-        v(-0.1, -0.1, -0.1),
-        v(0.3, 0.25, 0.2),
-        v(0.0, 0.0, 0.0),
-        v(0.1, 0.12, 0.08),
-        v(0.1, 0.0, 0.0),
-        v(0.2, 0.12, 0.08),
-        v(0.0, 0.0, 0.0),
-        v(0.2, 0.2, 0.08),
-    )
-}
-
-/// Walls of two_blocks: insulated, held at 400 K, or two layers of their own material at 400 K.
-const INSULATED: &str = "";
-const HELD_WALL: &str = "temperature = 400.0\n";
-const CONDUCTING_WALL: &str = "temperature = 400.0\nmaterial = \"wall\"\nlayers = 2\n";
-
-/// A scene's text without [heat] and its temperatures.
-fn without_heat(text: &str) -> String {
-    text.replace("[heat]\n", "")
-        .lines()
-        .filter(|l| !l.starts_with("temperature =") && !l.starts_with("hold_temperature"))
-        .map(|l| format!("{l}\n"))
-        .collect()
-}
 
 /// Steps `sim` until its time reaches `end` (s); (the time reached, the steps taken).
 fn step_until(sim: &mut Simulation, end: f64) -> (f64, u64) {
@@ -117,16 +72,14 @@ fn gpu_conduction_matches_cpu_reference() {
                 ", implicit"
             }
         );
-        // beside the conducting tank's outer layer (x = 0.232 m), a held wall
-        let held = if dim == 3 {
-            "[[boundary]]\ntemperature = 350.0\nshape = { type = \"plane\", point = [0.24, 0.1, 0.04], \
-             normal = [-1.0, 0.0, 0.0], size = [0.2, 0.08] }\n"
-        } else {
-            "[[boundary]]\ntemperature = 350.0\nshape = { type = \"plane\", point = [0.24, 0.1], \
-             normal = [-1.0, 0.0], size = [0.2] }\n"
-        };
-        let text = two_blocks(dim, wall, "conductor") + if conducting { held } else { "" };
-        let file = common::scene_file(&format!("heat-ref{dim}"), &text);
+        let mut blocks = two_blocks(dim, wall, "conductor");
+        if conducting {
+            // beside the conducting tank's outer layer (x = 0.232 m), a held wall
+            blocks = blocks
+                .boundary_plane(&[0.24, 0.1, 0.04], &[-1.0, 0.0, 0.0], &[0.2, 0.08])
+                .line("temperature = 350.0");
+        }
+        let file = blocks.file(&format!("heat-ref{dim}"));
         let setup = scene::load(&file, &overrides).unwrap();
         let th = setup.thermal.as_ref().unwrap();
         let table = &th.tables[0];
@@ -308,7 +261,7 @@ fn insulated_body_conserves_enthalpy() {
         (CONDUCTING_WALL, vec![]),
         (CONDUCTING_WALL, implicit),
     ] {
-        let file = common::scene_file("heat-energy", &two_blocks(2, wall, "conductor"));
+        let file = two_blocks(2, wall, "conductor").file("heat-energy");
         let setup = scene::load(&file, &overrides).unwrap();
         let th = setup.thermal.as_ref().unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
@@ -469,12 +422,13 @@ fn heat_outputs_and_temperature_pictures() {
     use smelt::render::{colormap, SavedRun};
     use smelt::run::{run, RunOptions};
     let Some(ctx) = common::gpu() else { return };
-    let text = format!(
-        "{}[output]\ninterval = 0.5\n[render]\nfield = \"temperature\"\nsize = [240, 160]\n\
-         range = [290.0, 410.0]\n",
-        two_blocks(2, CONDUCTING_WALL, "conductor")
-    );
-    let file = common::scene_file("heat-run", &text);
+    let file = two_blocks(2, CONDUCTING_WALL, "conductor")
+        .table("output", "interval = 0.5")
+        .table(
+            "render",
+            "field = \"temperature\"\nsize = [240, 160]\nrange = [290.0, 410.0]",
+        )
+        .file("heat-run");
     let setup = scene::load(&file, &[]).unwrap();
     let out = common::temp_dir("heat-run-out");
     run(
@@ -551,13 +505,10 @@ fn heat_outputs_and_temperature_pictures() {
     assert!(checked >= 5, "{checked} wall particles checked");
     // a field that needs heat is refused without it
     let err = scene::load(
-        &common::scene_file(
-            "heat-no",
-            &format!(
-                "{}[render]\nfield = \"temperature\"\n",
-                without_heat(&two_blocks(2, INSULATED, "conductor"))
-            ),
-        ),
+        &two_blocks(2, INSULATED, "conductor")
+            .without_heat()
+            .table("render", "field = \"temperature\"")
+            .file("heat-no"),
         &[],
     )
     .expect_err("temperature without heat")
@@ -567,14 +518,14 @@ fn heat_outputs_and_temperature_pictures() {
         "{err}"
     );
     let err = scene::load(
-        &common::scene_file(
-            "heat-no-probe",
-            &format!(
-                "{}[[probe]]\nname = \"front\"\ntype = \"crossing\"\nfield = \"liquid_fraction\"\n\
-                 value = 0.5\nfrom = [0.0, 0.05]\nto = [0.2, 0.05]\n",
-                without_heat(&two_blocks(2, INSULATED, "conductor"))
-            ),
-        ),
+        &two_blocks(2, INSULATED, "conductor")
+            .without_heat()
+            .entry(
+                "probe",
+                "name = \"front\"\ntype = \"crossing\"\nfield = \"liquid_fraction\"\n\
+                 value = 0.5\nfrom = [0.0, 0.05]\nto = [0.2, 0.05]",
+            )
+            .file("heat-no-probe"),
         &[],
     )
     .expect_err("a liquid-fraction probe without heat")
@@ -592,17 +543,15 @@ fn heat_outputs_and_temperature_pictures() {
 fn heat_run_resumes_bitwise() {
     use smelt::run::{run, RunOptions};
     let Some(ctx) = common::gpu() else { return };
-    let text = format!(
-        "{}[output]\ninterval = 0.1\ncheckpoint_every = 10\n",
-        two_blocks(2, CONDUCTING_WALL, "conductor")
-            .replace("[flow]\nenabled = false\n", "")
-            .replace("[time]\ndt_max = 1.0\n", "[time]\ndt_max = 0.005\n")
-            .replace(
-                "temperature = 353.15\n",
-                "temperature = 353.15\nhold_temperature = true\n"
-            )
-    );
-    let file = common::scene_file("heat-resume", &text);
+    let file = two_blocks(2, CONDUCTING_WALL, "conductor")
+        .replace("[flow]\nenabled = false\n", "")
+        .replace("dt_max = 1.0\n", "dt_max = 0.005\n")
+        .replace(
+            "temperature = 353.15\n",
+            "temperature = 353.15\nhold_temperature = true\n",
+        )
+        .table("output", "interval = 0.1\ncheckpoint_every = 10")
+        .file("heat-resume");
     let setup = scene::load(&file, &[]).unwrap();
     let opts = |out: &std::path::Path, until: Option<f64>, resume: bool| RunOptions {
         until,
@@ -651,14 +600,24 @@ fn heat_run_resumes_bitwise() {
 #[test]
 fn two_materials_in_contact_match_the_analytic_solution() {
     let Some(ctx) = common::gpu() else { return };
-    let text = "dimension = 2\nparticle_radius = 0.001\nend_time = 100.0\n\
-        [domain]\nmin = [-0.06, -0.01]\nmax = [0.11, 0.04]\n[flow]\nenabled = false\n[heat]\n\
-        [time]\ndt_max = 0.5\n\
-        [materials.a]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
-        [materials.b]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 4.0\n\
-        [[fluid]]\nmaterial = \"a\"\ntemperature = 400.0\nshape = { type = \"box\", min = [-0.05, 0.0], max = [0.0, 0.032] }\n\
-        [[fluid]]\nmaterial = \"b\"\ntemperature = 300.0\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.032] }\n";
-    let file = common::scene_file("heat-contact", text);
+    let file = Case::new(2, 0.001, 100.0)
+        .domain(&[-0.06, -0.01], &[0.11, 0.04])
+        .table("flow", "enabled = false")
+        .table("heat", "")
+        .table("time", "dt_max = 0.5")
+        .table(
+            "materials.a",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0",
+        )
+        .table(
+            "materials.b",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 4.0",
+        )
+        .fluid_box(&[-0.05, 0.0], &[0.0, 0.032])
+        .line("material = \"a\"\ntemperature = 400.0")
+        .fluid_box(&[0.0, 0.0], &[0.1, 0.032])
+        .line("material = \"b\"\ntemperature = 300.0")
+        .file("heat-contact");
     let (t1, t2) = (400.0, 300.0);
     let (e1, e2) = (1e3, 2e3);
     let tc = (e1 * t1 + e2 * t2) / (e1 + e2);
@@ -734,14 +693,15 @@ fn body_on_a_conducting_wall_matches_the_contact_solution() {
 #[test]
 fn frozen_particles_are_held_still() {
     let Some(ctx) = common::gpu() else { return };
-    let text = "dimension = 2\nparticle_radius = 0.005\nend_time = 0.2\n\
-        [domain]\nmin = [-0.05, -0.05]\nmax = [0.45, 0.45]\n[heat]\n\
-        [[fluid]]\nname = \"solid\"\nmaterial = \"316L\"\ntemperature = 1500.0\n\
-        shape = { type = \"box\", min = [0.02, 0.2], max = [0.12, 0.3] }\n\
-        [[fluid]]\nname = \"liquid\"\nmaterial = \"316L\"\ntemperature = 1750.0\n\
-        shape = { type = \"box\", min = [0.22, 0.2], max = [0.32, 0.3] }\n\
-        [[boundary]]\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.4, 0.4] }\n";
-    let file = common::scene_file("heat-freeze", text);
+    let file = Case::new(2, 0.005, 0.2)
+        .domain(&[-0.05, -0.05], &[0.45, 0.45])
+        .table("heat", "")
+        .fluid_box(&[0.02, 0.2], &[0.12, 0.3])
+        .line("name = \"solid\"\nmaterial = \"316L\"\ntemperature = 1500.0")
+        .fluid_box(&[0.22, 0.2], &[0.32, 0.3])
+        .line("name = \"liquid\"\nmaterial = \"316L\"\ntemperature = 1750.0")
+        .boundary_box(&[0.0, 0.0], &[0.4, 0.4])
+        .file("heat-freeze");
     let setup = scene::load(&file, &[]).unwrap();
     let mut sim = Simulation::new(&ctx, &setup).unwrap();
     sim.prepare().unwrap();
@@ -766,35 +726,33 @@ fn frozen_particles_are_held_still() {
 }
 
 /// A slab for the source tests: `dim`, R = 0.5 mm, no flow, its top at y = 0.01 m.
-fn slab(dim: u32, extra: &str) -> String {
-    let (min, max, dmin, dmax) = if dim == 3 {
+fn slab(dim: u32) -> Case {
+    // the slab's corners, then the domain's
+    let (min, max, dmin, dmax): (&[f64], &[f64], &[f64], &[f64]) = if dim == 3 {
         (
-            "[-0.01, 0.0, -0.01]",
-            "[0.01, 0.01, 0.01]",
-            "[-0.02, -0.01, -0.02]",
-            "[0.02, 0.02, 0.02]",
+            &[-0.01, 0.0, -0.01],
+            &[0.01, 0.01, 0.01],
+            &[-0.02, -0.01, -0.02],
+            &[0.02, 0.02, 0.02],
         )
     } else {
-        (
-            "[-0.02, 0.0]",
-            "[0.02, 0.01]",
-            "[-0.03, -0.01]",
-            "[0.03, 0.02]",
-        )
+        (&[-0.02, 0.0], &[0.02, 0.01], &[-0.03, -0.01], &[0.03, 0.02])
     };
-    format!(
-        "dimension = {dim}\nparticle_radius = 0.0005\nend_time = 1.0\n\
-         [domain]\nmin = {dmin}\nmax = {dmax}\n[flow]\nenabled = false\n\
-         [materials.m]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
-         [[fluid]]\nmaterial = \"m\"\ntemperature = 400.0\nshape = {{ type = \"box\", min = {min}, max = {max} }}\n\
-         {extra}"
-    )
+    Case::new(dim, 0.0005, 1.0)
+        .domain(dmin, dmax)
+        .table("flow", "enabled = false")
+        .table(
+            "materials.m",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0",
+        )
+        .fluid_box(min, max)
+        .line("material = \"m\"\ntemperature = 400.0")
 }
 
 /// Runs one step and returns (the particles' power, W or W/m; how many are on the surface;
 /// the total enthalpy's change over the step divided by dt, W).
-fn one_step_power(ctx: &smelt::gpu::GpuContext, text: &str, name: &str) -> (f64, usize, f64) {
-    let file = common::scene_file(name, text);
+fn one_step_power(ctx: &smelt::gpu::GpuContext, case: &Case, name: &str) -> (f64, usize, f64) {
+    let file = case.file(name);
     let setup = scene::load(&file, &[]).unwrap();
     let mut sim = Simulation::new(ctx, &setup).unwrap();
     sim.prepare().unwrap();
@@ -815,20 +773,29 @@ fn one_step_power(ctx: &smelt::gpu::GpuContext, text: &str, name: &str) -> (f64,
 #[test]
 fn heat_sources_deliver_their_power() {
     let Some(ctx) = common::gpu() else { return };
-    let arc = |p: &str, r: f64| {
-        format!(
-            "[heat]\n[[heat_source]]\ntype = \"gaussian_surface\"\nefficiency = 0.5\nvoltage = 10.0\n\
-             current = 100.0\nradius = {r}\nposition = {p}\n"
-        )
+    let arc = |dim: u32, position: &[f64], radius: f64| {
+        slab(dim)
+            .table("heat", "")
+            .entry(
+                "heat_source",
+                &format!(
+                    "type = \"gaussian_surface\"\nefficiency = 0.5\nvoltage = 10.0\n\
+                     current = 100.0\nradius = {radius}"
+                ),
+            )
+            .vector("position", position)
     };
-    let goldak = "[heat]\n[[heat_source]]\ntype = \"goldak\"\npower = 500.0\n\
-        position = [0.0, 0.01, 0.0]\na_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002\n";
-    for (name, text) in [
-        ("arc 2D", slab(2, &arc("[0.0, 0.02]", 0.003))),
-        ("arc 3D", slab(3, &arc("[0.0, 0.02, 0.0]", 0.002))),
-        ("Goldak", slab(3, goldak)),
+    let goldak = slab(3).table("heat", "").entry(
+        "heat_source",
+        "type = \"goldak\"\npower = 500.0\nposition = [0.0, 0.01, 0.0]\n\
+         a_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002",
+    );
+    for (name, case) in [
+        ("arc 2D", arc(2, &[0.0, 0.02], 0.003)),
+        ("arc 3D", arc(3, &[0.0, 0.02, 0.0], 0.002)),
+        ("Goldak", goldak),
     ] {
-        let (sum, _, rate) = one_step_power(&ctx, &text, &name.replace(' ', "-"));
+        let (sum, _, rate) = one_step_power(&ctx, &case, &name.replace(' ', "-"));
         eprintln!("{name}: particles take {sum:.3} W, enthalpy grows at {rate:.3} W (P = 500)");
         assert!((sum / 500.0 - 1.0).abs() < 0.01, "{name}: {sum} W of 500 W");
         assert!(
@@ -842,12 +809,14 @@ fn heat_sources_deliver_their_power() {
 #[test]
 fn moving_arc_follows_its_path() {
     let Some(ctx) = common::gpu() else { return };
-    let text = slab(
-        2,
-        "[heat]\n[[heat_source]]\ntype = \"gaussian_surface\"\nefficiency = 0.5\nvoltage = 10.0\n\
-         current = 100.0\nradius = 0.002\nposition = [-0.01, 0.02]\nvelocity = [0.01, 0.0]\n",
-    );
-    let file = common::scene_file("heat-moving", &text);
+    let file = slab(2)
+        .table("heat", "")
+        .entry(
+            "heat_source",
+            "type = \"gaussian_surface\"\nefficiency = 0.5\nvoltage = 10.0\ncurrent = 100.0\n\
+             radius = 0.002\nposition = [-0.01, 0.02]\nvelocity = [0.01, 0.0]",
+        )
+        .file("heat-moving");
     let setup = scene::load(&file, &[]).unwrap();
     let mut sim = Simulation::new(&ctx, &setup).unwrap();
     sim.prepare().unwrap();
@@ -880,11 +849,11 @@ fn moving_arc_follows_its_path() {
 #[test]
 fn surface_losses_follow_the_perimeter() {
     let Some(ctx) = common::gpu() else { return };
-    let text = slab(
-        2,
-        "[heat]\nconvection = 50.0\nemissivity = 0.8\nambient = 300.0\n",
+    let case = slab(2).table(
+        "heat",
+        "convection = 50.0\nemissivity = 0.8\nambient = 300.0",
     );
-    let (sum, surface, rate) = one_step_power(&ctx, &text, "losses");
+    let (sum, surface, rate) = one_step_power(&ctx, &case, "losses");
     let flux = 50.0 * 100.0 + 0.8 * 5.670374e-8 * (400f64.powi(4) - 300f64.powi(4));
     assert_eq!(
         surface,
@@ -908,53 +877,52 @@ fn bad_thermal_input_names_file_and_key() {
     let base = two_blocks(2, INSULATED, "m");
     let cases = [
         (
-            "[materials.m]\ndensity = 1000.0\nheat_capacity = [[400.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0\n",
+            "density = 1000.0\nheat_capacity = [[400.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0",
             "materials.m.heat_capacity",
             "strictly increasing",
         ),
         (
-            "[materials.m]\ndensity = 1000.0\nheat_capacity = [[300.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0\n",
+            "density = 1000.0\nheat_capacity = [[300.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0",
             "materials.m.heat_capacity",
             "without repeats",
         ),
         (
-            "[materials.m]\ndensity = 1000.0\nheat_capacity = -5.0\nconductivity = 1.0\n",
+            "density = 1000.0\nheat_capacity = -5.0\nconductivity = 1.0",
             "materials.m.heat_capacity",
             "must be > 0",
         ),
         (
-            "[materials.m]\ndensity = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nlatent_heat = 1e5\nsolidus = 900.0\nliquidus = 800.0\n",
+            "density = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nlatent_heat = 1e5\nsolidus = 900.0\nliquidus = 800.0",
             "materials.m.solidus",
             "below the liquidus",
         ),
         (
-            "[materials.m]\ndensity = 1000.0\nconductivity = 1.0\n",
+            "density = 1000.0\nconductivity = 1.0",
             "materials.m.heat_capacity",
             "required",
         ),
         (
-            "[materials.m]\ndensity = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nviscosity = [[400.0, 1.0], [300.0, 2.0]]\n",
+            "density = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nviscosity = [[400.0, 1.0], [300.0, 2.0]]",
             "materials.m.viscosity",
             "strictly increasing",
         ),
         (
-            "[materials.m]\ndensity = [[300.0, 1000.0], [400.0, 990.0]]\nheat_capacity = 1.0\nconductivity = 1.0\n",
+            "density = [[300.0, 1000.0], [400.0, 990.0]]\nheat_capacity = 1.0\nconductivity = 1.0",
             "materials.m.density",
             "volume contraction",
         ),
         (
-            "[materials.m]\ndensity = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nsurface_tension = -0.1\n",
+            "density = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nsurface_tension = -0.1",
             "materials.m.surface_tension",
             "must be > 0",
         ),
     ];
     // a Goldak source travelling along y, and temperatures in a scene without heat
-    let goldak = "[[heat_source]]\ntype = \"goldak\"\npower = 500.0\nposition = [0.0, 0.01, 0.0]\n\
-        velocity = [0.0, 0.01, 0.0]\na_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002\n";
-    let three_d = two_blocks(3, INSULATED, "conductor");
-    for (k, (text, key, reason)) in [
+    let goldak = "type = \"goldak\"\npower = 500.0\nposition = [0.0, 0.01, 0.0]\n\
+        velocity = [0.0, 0.01, 0.0]\na_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002";
+    for (k, (case, key, reason)) in [
         (
-            format!("{three_d}{goldak}"),
+            two_blocks(3, INSULATED, "conductor").entry("heat_source", goldak),
             "heat_source[0].velocity",
             "travel along +x",
         ),
@@ -971,15 +939,13 @@ fn bad_thermal_input_names_file_and_key() {
             "no material named `brass`",
         ),
         (
-            format!(
-                "{}[materials.bare]\ndensity = 2000.0\n",
-                two_blocks(2, "material = \"bare\"\n", "conductor")
-            ),
+            two_blocks(2, "material = \"bare\"\n", "conductor")
+                .table("materials.bare", "density = 2000.0"),
             "materials.bare.heat_capacity",
             "required",
         ),
         (
-            without_heat(&two_blocks(2, "material = \"wall\"\n", "conductor")),
+            two_blocks(2, "material = \"wall\"\n", "conductor").without_heat(),
             "boundary[0].material",
             "needs [heat]",
         ),
@@ -998,10 +964,9 @@ fn bad_thermal_input_names_file_and_key() {
         ),
         // mu(T) without temperatures
         (
-            format!(
-                "{}[viscosity]\nmethod = \"monaghan2005\"\n",
-                without_heat(&two_blocks(2, INSULATED, "316L"))
-            ),
+            two_blocks(2, INSULATED, "316L")
+                .without_heat()
+                .table("viscosity", "method = \"monaghan2005\""),
             "materials.316L.viscosity",
             "needs [heat]",
         ),
@@ -1009,7 +974,7 @@ fn bad_thermal_input_names_file_and_key() {
     .iter()
     .enumerate()
     {
-        let file = common::scene_file(&format!("heat-bad-extra{k}"), text);
+        let file = case.file(&format!("heat-bad-extra{k}"));
         let err = scene::load(&file, &[]).expect_err("an error").to_string();
         assert!(
             err.contains(file.to_str().unwrap()) && err.contains(key) && err.contains(reason),
@@ -1018,8 +983,10 @@ fn bad_thermal_input_names_file_and_key() {
     }
     for (k, (material, key, reason)) in cases.iter().enumerate() {
         // both bodies of the two-block scene made of material m
-        let text = format!("{base}{material}");
-        let file = common::scene_file(&format!("heat-bad{k}"), &text);
+        let file = base
+            .clone()
+            .table("materials.m", material)
+            .file(&format!("heat-bad{k}"));
         let err = scene::load(&file, &[]).expect_err("an error").to_string();
         assert!(
             err.contains(file.to_str().unwrap()) && err.contains(key) && err.contains(reason),
@@ -1036,40 +1003,27 @@ fn bad_thermal_input_names_file_and_key() {
 fn viscosity_follows_the_temperature_table() {
     let Some(ctx) = common::gpu() else { return };
     for dim in [2u32, 3] {
-        let v = |x: f64, y: f64, z: f64| {
-            if dim == 3 {
-                format!("[{x}, {y}, {z}]")
-            } else {
-                format!("[{x}, {y}]")
-            }
-        };
-        let body = |min: String, max: String, t: f64, vel: String| {
-            format!(
-                "[[fluid]]\nmaterial = \"melt\"\ntemperature = {t}\nvelocity = {vel}\n\
-                 shape = {{ type = \"box\", min = {min}, max = {max} }}\n"
+        let heated = Case::new(dim, 0.01, 1.0)
+            .domain(&[-0.1, -0.1, -0.1], &[0.3, 0.25, 0.2])
+            .table("heat", "")
+            .table("viscosity", "method = \"monaghan2005\"")
+            .table(
+                "materials.melt",
+                "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+                 viscosity = [[300.0, 0.5], [400.0, 0.1]]",
             )
-        };
-        let heated = format!(
-            "dimension = {dim}\nparticle_radius = 0.01\nend_time = 1.0\n\
-             [domain]\nmin = {}\nmax = {}\n[heat]\n[viscosity]\nmethod = \"monaghan2005\"\n\
-             [materials.melt]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
-             viscosity = [[300.0, 0.5], [400.0, 0.1]]\n{}{}",
-            v(-0.1, -0.1, -0.1),
-            v(0.3, 0.25, 0.2),
-            body(v(0.0, 0.0, 0.0), v(0.1, 0.1, 0.08), 320.0, v(0.1, 0.0, 0.0)),
-            body(
-                v(0.1, 0.0, 0.0),
-                v(0.2, 0.1, 0.08),
-                380.0,
-                v(0.0, -0.1, 0.05)
-            ),
-        );
-        let constant = without_heat(&heated).replace(
+            .fluid_box(&[0.0, 0.0, 0.0], &[0.1, 0.1, 0.08])
+            .line("material = \"melt\"\ntemperature = 320.0")
+            .vector("velocity", &[0.1, 0.0, 0.0])
+            .fluid_box(&[0.1, 0.0, 0.0], &[0.2, 0.1, 0.08])
+            .line("material = \"melt\"\ntemperature = 380.0")
+            .vector("velocity", &[0.0, -0.1, 0.05]);
+        let constant = heated.clone().without_heat().replace(
             "viscosity = [[300.0, 0.5], [400.0, 0.1]]",
             "viscosity = 0.25",
         );
-        for (name, text) in [("one nu", constant), ("mu(T)", heated)] {
-            let file = common::scene_file(&format!("visc{dim}"), &text);
+        for (name, case) in [("one nu", constant), ("mu(T)", heated)] {
+            let file = case.file(&format!("visc{dim}"));
             let setup = scene::load(&file, &[]).unwrap();
             assert_eq!(setup.viscosity_from_temperature, name == "mu(T)");
             let mut sim = Simulation::new(&ctx, &setup).unwrap();
@@ -1118,16 +1072,24 @@ fn viscosity_follows_the_temperature_table() {
 #[test]
 fn diverging_wall_is_diagnosed() {
     let Some(ctx) = common::gpu() else { return };
-    let text = "dimension = 2\nparticle_radius = 0.01\nend_time = 100.0\n\
-        [domain]\nmin = [-0.1, -0.1]\nmax = [0.3, 0.3]\n[flow]\nenabled = false\n\
-        [heat]\nexplicit_dt_factor = 1.0\n[time]\ndt_max = 10.0\n\
-        [materials.slow]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 0.01\n\
-        [materials.fast]\ndensity = 1000.0\nheat_capacity = 1000.0\nconductivity = 1000.0\n\
-        [[fluid]]\nmaterial = \"slow\"\ntemperature = 350.0\n\
-        shape = { type = \"box\", min = [0.0, 0.0], max = [0.2, 0.1] }\n\
-        [[boundary]]\nmaterial = \"fast\"\ntemperature = 300.0\nlayers = 3\n\
-        shape = { type = \"box\", min = [0.0, 0.0], max = [0.2, 0.2] }\n";
-    let file = common::scene_file("heat-wall-diverges", text);
+    let file = Case::new(2, 0.01, 100.0)
+        .domain(&[-0.1, -0.1], &[0.3, 0.3])
+        .table("flow", "enabled = false")
+        .table("heat", "explicit_dt_factor = 1.0")
+        .table("time", "dt_max = 10.0")
+        .table(
+            "materials.slow",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 0.01",
+        )
+        .table(
+            "materials.fast",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1000.0",
+        )
+        .fluid_box(&[0.0, 0.0], &[0.2, 0.1])
+        .line("material = \"slow\"\ntemperature = 350.0")
+        .boundary_box(&[0.0, 0.0], &[0.2, 0.2])
+        .line("material = \"fast\"\ntemperature = 300.0\nlayers = 3")
+        .file("heat-wall-diverges");
     let setup = scene::load(&file, &[]).unwrap();
     let mut sim = Simulation::new(&ctx, &setup).unwrap();
     sim.prepare().unwrap();

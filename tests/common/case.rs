@@ -59,6 +59,12 @@ impl Case {
         self.line(&format!("[[{name}]]")).line(lines)
     }
 
+    /// `key = [..]`: a point or direction.
+    pub fn vector(self, key: &str, p: &[f64]) -> Case {
+        let line = format!("{key} = {}", self.point(p));
+        self.line(&line)
+    }
+
     /// `text` as it is, on lines of its own.
     pub fn line(mut self, text: &str) -> Case {
         self.text.push_str(text);
@@ -66,6 +72,31 @@ impl Case {
             self.text.push('\n');
         }
         self
+    }
+
+    /// The text with `from`, which must be in it, replaced by `to`.
+    pub fn replace(self, from: &str, to: &str) -> Case {
+        assert!(
+            self.text.contains(from),
+            "`{from}` is not in the scene:\n{}",
+            self.text
+        );
+        Case {
+            text: self.text.replace(from, to),
+            ..self
+        }
+    }
+
+    /// The scene without [heat] and its temperatures.
+    pub fn without_heat(self) -> Case {
+        let text = self
+            .text
+            .replace("[heat]\n", "")
+            .lines()
+            .filter(|l| !l.starts_with("temperature =") && !l.starts_with("hold_temperature"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        Case { text, ..self }
     }
 
     /// Writes the scene as `name`.toml into a fresh temporary folder; its path.
@@ -86,3 +117,34 @@ impl Case {
         format!("{:?}", &p[..self.dim])
     }
 }
+
+/// Two touching blocks at 293.15 K and 353.15 K in a tank with room above them (a free
+/// surface: lower density there), its walls as `wall` sets them (INSULATED, HELD_WALL or
+/// CONDUCTING_WALL); no flow. A good conductor (alpha = 5e-4 m^2/s) so that heat moves within a
+/// few hundred steps; `material` names the blocks' material (`conductor` is defined here).
+pub fn two_blocks(dim: u32, wall: &str, material: &str) -> Case {
+    Case::new(dim, 0.01, 1.0)
+        .domain(&[-0.1, -0.1, -0.1], &[0.3, 0.25, 0.2])
+        .table("flow", "enabled = false")
+        .table("heat", "")
+        .table("time", "dt_max = 1.0\ndt_initial = 0.02")
+        .table(
+            "materials.conductor",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 500.0",
+        )
+        .table(
+            "materials.wall",
+            "density = 3000.0\nheat_capacity = 500.0\nconductivity = 200.0",
+        )
+        .fluid_box(&[0.0, 0.0, 0.0], &[0.1, 0.12, 0.08])
+        .line(&format!("material = \"{material}\"\ntemperature = 293.15"))
+        .fluid_box(&[0.1, 0.0, 0.0], &[0.2, 0.12, 0.08])
+        .line(&format!("material = \"{material}\"\ntemperature = 353.15"))
+        .boundary_box(&[0.0, 0.0, 0.0], &[0.2, 0.2, 0.08])
+        .line(wall)
+}
+
+/// Walls of two_blocks: insulated, held at 400 K, or two layers of their own material at 400 K.
+pub const INSULATED: &str = "";
+pub const HELD_WALL: &str = "temperature = 400.0\n";
+pub const CONDUCTING_WALL: &str = "temperature = 400.0\nmaterial = \"wall\"\nlayers = 2\n";
