@@ -1,9 +1,13 @@
-//! GPU stages against their scalar CPU references (src/cpu/), on seeded random or lattice input.
+//! GPU stages against their scalar CPU references (src/cpu/), on seeded random or lattice input,
+//! and the heat conduction and viscosity passes on two blocks at different temperatures.
 
 mod common;
 
-use common::case::Case;
+use common::case::{two_blocks, Case, CONDUCTING_WALL, HELD_WALL};
 use glam::DVec3;
+use smelt::cpu::enthalpy::{
+    conduction, implicit_temperatures, wall_conduction, walls_at, HeatParticles, Thermal, Wall,
+};
 use smelt::cpu::{akinci2012::boundary_volumes, dfsph, kernel::Kernel, neighbours::brute_force};
 use smelt::scene;
 use smelt::sim::Simulation;
@@ -29,6 +33,11 @@ fn random_velocities(v: &mut [DVec3], rng: &mut Rng, dim: u32) {
             if dim == 3 { rng.next() - 0.5 } else { 0.0 },
         );
     }
+}
+
+/// The first three components of a GPU vector (f32), in f64.
+fn d3(p: &[f32]) -> DVec3 {
+    DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
 
 /// A fluid block in a box; the passes are compared on the sampled positions, so the initial
@@ -348,6 +357,291 @@ fn boundary_force_matches_cpu_reference() {
                 rel < 1e-5 && w.length() > 0.01 * scale,
                 "{dim}D (divergence solver {divergence}) body {s}: GPU {g} vs CPU {w} (rel {rel:.2e})"
             );
+        }
+    }
+}
+
+/// One step: the GPU's change of enthalpy equals the CPU's, in 2D and 3D, with a wall at a
+/// third temperature, held or conducting (fluid-fluid, fluid-wall and wall-wall exchange; the
+/// conducting tank also touches a held wall at 350 K): explicit to 1e-5 of the largest
+/// change; implicit (the CPU runs as many Jacobi sweeps in f64 as the GPU did) to 1e-4, also
+/// stopped after 3 sweeps, far from converged. Fluid and conducting walls alike.
+#[test]
+fn gpu_conduction_matches_cpu_reference() {
+    let Some(ctx) = common::gpu() else { return };
+    let implicit: Vec<String> = [
+        "heat.solver=\"implicit\"",
+        "heat.tolerance=1e-4",
+        "heat.check_every=20",
+        "heat.max_iterations=400",
+    ]
+    .map(String::from)
+    .to_vec();
+    let three_sweeps: Vec<String> = [
+        "heat.solver=\"implicit\"",
+        "heat.tolerance=1e-30",
+        "heat.max_iterations=3",
+    ]
+    .map(String::from)
+    .to_vec();
+    for (dim, overrides, limit, wall) in [
+        (2u32, vec![], 1e-5, HELD_WALL),
+        (3, vec![], 1e-5, HELD_WALL),
+        (2, implicit.clone(), 1e-4, HELD_WALL),
+        (3, implicit.clone(), 1e-4, HELD_WALL),
+        (2, vec![], 1e-5, CONDUCTING_WALL),
+        (3, vec![], 1e-5, CONDUCTING_WALL),
+        (2, implicit.clone(), 1e-4, CONDUCTING_WALL),
+        (3, implicit, 1e-4, CONDUCTING_WALL),
+        (2, three_sweeps.clone(), 1e-4, CONDUCTING_WALL),
+        (3, three_sweeps, 1e-4, CONDUCTING_WALL),
+    ] {
+        let conducting = wall == CONDUCTING_WALL;
+        let case = format!(
+            "{dim}D {} wall{}",
+            if conducting { "conducting" } else { "held" },
+            if overrides.is_empty() {
+                ""
+            } else {
+                ", implicit"
+            }
+        );
+        let mut blocks = two_blocks(dim, wall, "conductor");
+        if conducting {
+            // beside the conducting tank's outer layer (x = 0.232 m), a held wall
+            blocks = blocks
+                .boundary_plane(&[0.24, 0.1, 0.04], &[-1.0, 0.0, 0.0], &[0.2, 0.08])
+                .line("temperature = 350.0");
+        }
+        let file = blocks.file(&format!("heat-ref{dim}"));
+        let setup = scene::load(&file, &overrides).unwrap();
+        let th = setup.thermal.as_ref().unwrap();
+        let table = &th.tables[0];
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let n_b = sim.boundary.n as u64;
+        let (wall_state, wall_h) = {
+            let w = sim.boundary.thermal.as_ref().unwrap();
+            (w.state.clone(), w.enthalpy.clone())
+        };
+        let read_walls = |sim: &mut Simulation| {
+            let state: Vec<[f32; 4]> = sim.read_buffer(&wall_state, n_b * 16).unwrap();
+            let h: Vec<f32> = sim.read_buffer(&wall_h, n_b * 4).unwrap();
+            (state, h)
+        };
+        let before = sim.read_frame(false).unwrap();
+        let bpos: Vec<[f32; 4]> = sim
+            .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
+            .unwrap();
+        let (bstate, bh0) = read_walls(&mut sim);
+        let report = sim.step().unwrap();
+        let after = sim.read_frame(false).unwrap();
+        let (bstate1, bh1) = read_walls(&mut sim);
+
+        let x: Vec<DVec3> = before.pos.iter().map(|p| d3(p)).collect();
+        let rho: Vec<f64> = before.rho.iter().map(|&r| r as f64).collect();
+        let thermal: Vec<Thermal> = before
+            .enthalpy
+            .iter()
+            .map(|&h| {
+                let [t, lambda, _] = table.state(h as f64);
+                Thermal {
+                    t,
+                    lambda,
+                    held: false,
+                }
+            })
+            .collect();
+        let bx: Vec<DVec3> = bpos.iter().map(|p| d3(p)).collect();
+        let bvol: Vec<f64> = bpos.iter().map(|p| p[3] as f64).collect();
+        let walls: Vec<Wall> = bstate
+            .iter()
+            .zip(&bh0)
+            .map(|(s, &h)| {
+                if s[0] <= 0.0 {
+                    Wall::Insulated
+                } else if s[3] as u32 & 1 == 1 {
+                    let m = s[3] as usize >> 1;
+                    let [t, lambda, _] = th.tables[m].state(h as f64);
+                    Wall::Conducting {
+                        t,
+                        lambda,
+                        density: th.densities[m],
+                    }
+                } else {
+                    Wall::Held(s[0] as f64)
+                }
+            })
+            .collect();
+        let n_conducting = walls
+            .iter()
+            .filter(|w| matches!(w, Wall::Conducting { .. }))
+            .count();
+        assert_eq!(n_conducting > 0, conducting, "{case}");
+        if conducting {
+            assert!(walls.contains(&Wall::Held(350.0)));
+        } else {
+            assert!(walls.iter().all(|w| *w == Wall::Held(400.0)));
+        }
+        let kernel = Kernel::new(setup.h, dim);
+        let mut particles = HeatParticles {
+            x: &x,
+            rho: &rho,
+            thermal: &thermal,
+            mass: setup.mass,
+            bx: &bx,
+            bvol: &bvol,
+            walls: &walls,
+        };
+        let iterations = report.thermal.unwrap().iterations;
+        let solved: Vec<Thermal>;
+        let solved_walls: Vec<Wall>;
+        if !overrides.is_empty() {
+            assert!(iterations > 1, "{case}: {iterations} Jacobi iterations");
+            let c: Vec<f64> = before
+                .enthalpy
+                .iter()
+                .map(|&h| table.slope(h as f64))
+                .collect();
+            let c_wall: Vec<f64> = bstate
+                .iter()
+                .zip(&bh0)
+                .map(|(s, &h)| th.tables[s[3] as usize >> 1].slope(h as f64))
+                .collect();
+            let (t, tb) =
+                implicit_temperatures(&particles, &kernel, &c, &c_wall, report.dt, iterations);
+            solved = thermal
+                .iter()
+                .zip(t)
+                .map(|(s, t)| Thermal { t, ..*s })
+                .collect();
+            solved_walls = walls_at(&walls, &tb);
+            particles.thermal = &solved;
+            particles.walls = &solved_walls;
+        }
+        // f32 enthalpy: its last bit, on top of the tolerance
+        let worst_of = |h0: &[f32], h1: &[f32], rate: &[f64]| {
+            let expect: Vec<f64> = rate.iter().map(|r| r * report.dt).collect();
+            let largest = expect.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+            let mut worst = 0.0f64;
+            for ((&a, &b), &e) in h0.iter().zip(h1).zip(&expect) {
+                let ulp = (a.abs() as f64).max(1.0) * f32::EPSILON as f64;
+                worst = worst.max(((b as f64 - a as f64 - e).abs() - ulp) / largest);
+            }
+            (worst, largest)
+        };
+        let (worst, largest) = worst_of(
+            &before.enthalpy,
+            &after.enthalpy,
+            &conduction(&particles, &kernel),
+        );
+        assert!(
+            largest > 100.0,
+            "{case}: the step changes h by {largest} J/kg only"
+        );
+        eprintln!("{case}, {iterations} iterations: GPU vs CPU {worst:e} of the largest change");
+        assert!(
+            worst < limit,
+            "{case} ({overrides:?}): GPU vs CPU enthalpy change {worst:e} of the largest"
+        );
+        if conducting {
+            let (worst, largest) = worst_of(&bh0, &bh1, &wall_conduction(&particles, &kernel));
+            eprintln!("{case}: walls GPU vs CPU {worst:e} of the largest change {largest} J/kg");
+            assert!(
+                largest > 100.0,
+                "{case}: walls change by {largest} J/kg only"
+            );
+            assert!(worst < limit, "{case}: walls GPU vs CPU {worst:e}");
+            // the walls' temperature written back follows their table
+            for (s, &h) in bstate1
+                .iter()
+                .zip(&bh1)
+                .filter(|(s, _)| s[3] as u32 & 1 == 1)
+            {
+                let t = th.tables[s[3] as usize >> 1].state(h as f64)[0];
+                assert!((s[0] as f64 - t).abs() < 1e-3, "wall {} vs {t}", s[0]);
+            }
+        }
+        // the temperature written back follows the table
+        for i in 0..x.len() {
+            let t = table.state(after.enthalpy[i] as f64)[0];
+            assert!(
+                (after.temperature[i] as f64 - t).abs() < 1e-3,
+                "{} vs {t}",
+                after.temperature[i]
+            );
+        }
+    }
+}
+
+/// Viscosity (Monaghan 2005) on the GPU against the CPU reference, in 2D and 3D: two blocks in
+/// shear (different velocities), with one nu, and with [heat] and mu(T) from a table (the
+/// blocks at 320 K and 380 K: mu 0.42 and 0.18 Pa s, the pair mean of nu). The acceleration
+/// within 1e-4 of the largest.
+#[test]
+fn viscosity_follows_the_temperature_table() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        let heated = Case::new(dim, 0.01, 1.0)
+            .domain(&[-0.1, -0.1, -0.1], &[0.3, 0.25, 0.2])
+            .table("heat", "")
+            .table("viscosity", "method = \"monaghan2005\"")
+            .table(
+                "materials.melt",
+                "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+                 viscosity = [[300.0, 0.5], [400.0, 0.1]]",
+            )
+            .fluid_box(&[0.0, 0.0, 0.0], &[0.1, 0.1, 0.08])
+            .line("material = \"melt\"\ntemperature = 320.0")
+            .vector("velocity", &[0.1, 0.0, 0.0])
+            .fluid_box(&[0.1, 0.0, 0.0], &[0.2, 0.1, 0.08])
+            .line("material = \"melt\"\ntemperature = 380.0")
+            .vector("velocity", &[0.0, -0.1, 0.05]);
+        let constant = heated.clone().without_heat().replace(
+            "viscosity = [[300.0, 0.5], [400.0, 0.1]]",
+            "viscosity = 0.25",
+        );
+        for (name, case) in [("one nu", constant), ("mu(T)", heated)] {
+            let file = case.file(&format!("visc{dim}"));
+            let setup = scene::load(&file, &[]).unwrap();
+            assert_eq!(setup.viscosity_from_temperature, name == "mu(T)");
+            let mut sim = Simulation::new(&ctx, &setup).unwrap();
+            sim.prepare().unwrap();
+            let accel = sim.viscous_acceleration().unwrap().unwrap();
+            let f = sim.read_frame(false).unwrap();
+            let x: Vec<DVec3> = f.pos.iter().map(|p| d3(p)).collect();
+            let vel: Vec<DVec3> = f.vel.iter().map(|p| d3(p)).collect();
+            let rho: Vec<f64> = f.rho.iter().map(|&r| r as f64).collect();
+            let nu: Vec<f64> = match &setup.thermal {
+                Some(th) => f
+                    .enthalpy
+                    .iter()
+                    .map(|&h| th.tables[0].viscosity_at(h as f64) / setup.rest_density)
+                    .collect(),
+                None => vec![setup.kinematic_viscosity; x.len()],
+            };
+            if name == "mu(T)" {
+                let (lo, hi) = nu
+                    .iter()
+                    .fold((f64::MAX, 0.0f64), |(a, b), &n| (a.min(n), b.max(n)));
+                assert!(
+                    (lo - 1.8e-4).abs() < 1e-9 && (hi - 4.2e-4).abs() < 1e-9,
+                    "nu {lo}..{hi}"
+                );
+            }
+            let kernel = Kernel::new(setup.h, dim);
+            let expect =
+                smelt::cpu::viscosity::monaghan2005(&x, &vel, &rho, &nu, setup.mass, &kernel, dim);
+            let largest = expect.iter().fold(0.0f64, |m, a| m.max(a.length()));
+            let worst = expect
+                .iter()
+                .zip(&accel)
+                .map(|(e, a)| (*e - d3(a)).length())
+                .fold(0.0f64, f64::max)
+                / largest;
+            eprintln!("{dim}D {name}: GPU vs CPU {worst:e} of the largest acceleration {largest:.3e} m/s^2");
+            assert!(largest > 1e-3, "{dim}D {name}: no shear ({largest})");
+            assert!(worst < 1e-4, "{dim}D {name}: GPU vs CPU {worst:e}");
         }
     }
 }
