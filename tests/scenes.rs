@@ -3,6 +3,7 @@
 
 mod common;
 
+use common::case::{two_blocks, INSULATED};
 use smelt::error::SceneError;
 use smelt::scene;
 
@@ -496,4 +497,145 @@ fn a_heat_source_below_the_particle_spacing_is_warned_of() {
     );
     let file = common::scene_file("wide_source", &source(0.05));
     assert!(scene::warnings(&scene::load(&file, &[]).unwrap()).is_empty());
+}
+
+/// Thermal input errors name the file, the key and the reason.
+#[test]
+fn bad_thermal_input_names_file_and_key() {
+    let base = two_blocks(2, INSULATED, "m");
+    let cases = [
+        (
+            "density = 1000.0\nheat_capacity = [[400.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0",
+            "materials.m.heat_capacity",
+            "strictly increasing",
+        ),
+        (
+            "density = 1000.0\nheat_capacity = [[300.0, 1.0], [300.0, 2.0]]\nconductivity = 1.0",
+            "materials.m.heat_capacity",
+            "without repeats",
+        ),
+        (
+            "density = 1000.0\nheat_capacity = -5.0\nconductivity = 1.0",
+            "materials.m.heat_capacity",
+            "must be > 0",
+        ),
+        (
+            "density = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nlatent_heat = 1e5\nsolidus = 900.0\nliquidus = 800.0",
+            "materials.m.solidus",
+            "below the liquidus",
+        ),
+        (
+            "density = 1000.0\nconductivity = 1.0",
+            "materials.m.heat_capacity",
+            "required",
+        ),
+        (
+            "density = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nviscosity = [[400.0, 1.0], [300.0, 2.0]]",
+            "materials.m.viscosity",
+            "strictly increasing",
+        ),
+        (
+            "density = [[300.0, 1000.0], [400.0, 990.0]]\nheat_capacity = 1.0\nconductivity = 1.0",
+            "materials.m.density",
+            "volume contraction",
+        ),
+        (
+            "density = 1000.0\nheat_capacity = 1.0\nconductivity = 1.0\nsurface_tension = -0.1",
+            "materials.m.surface_tension",
+            "must be > 0",
+        ),
+    ];
+    // a Goldak source travelling along y, and temperatures in a scene without heat
+    let goldak = "type = \"goldak\"\npower = 500.0\nposition = [0.0, 0.01, 0.0]\n\
+        velocity = [0.0, 0.01, 0.0]\na_front = 0.002\na_rear = 0.004\nb = 0.003\nc = 0.002";
+    for (k, (case, key, reason)) in [
+        (
+            two_blocks(3, INSULATED, "conductor").entry("heat_source", goldak),
+            "heat_source[0].velocity",
+            "travel along +x",
+        ),
+        (
+            two_blocks(2, INSULATED, "conductor").replace("[heat]\n", ""),
+            "fluid[0].temperature",
+            "need [heat]",
+        ),
+        // conducting walls: an unknown material, one without thermal properties, no heat,
+        // layers through an obstacle, no layers
+        (
+            two_blocks(2, "material = \"brass\"\n", "conductor"),
+            "boundary[0].material",
+            "no material named `brass`",
+        ),
+        (
+            two_blocks(2, "material = \"bare\"\n", "conductor")
+                .table("materials.bare", "density = 2000.0"),
+            "materials.bare.heat_capacity",
+            "required",
+        ),
+        (
+            two_blocks(2, "material = \"wall\"\n", "conductor").without_heat(),
+            "boundary[0].material",
+            "needs [heat]",
+        ),
+        (
+            two_blocks(2, INSULATED, "conductor").replace(
+                "max = [0.2, 0.2] }",
+                "max = [0.2, 0.2], inside = false }\nlayers = 30",
+            ),
+            "boundary[0].layers",
+            "through the body",
+        ),
+        (
+            two_blocks(2, "layers = 0\n", "conductor"),
+            "boundary[0].layers",
+            "at least 1",
+        ),
+        // fields that need heat, without it: a temperature picture, a liquid-fraction probe
+        (
+            two_blocks(2, INSULATED, "conductor")
+                .without_heat()
+                .table("render", "field = \"temperature\""),
+            "render.field",
+            "[heat]",
+        ),
+        (
+            two_blocks(2, INSULATED, "conductor").without_heat().entry(
+                "probe",
+                "name = \"front\"\ntype = \"crossing\"\nfield = \"liquid_fraction\"\n\
+                 value = 0.5\nfrom = [0.0, 0.05]\nto = [0.2, 0.05]",
+            ),
+            "probe[0].field",
+            "[heat]",
+        ),
+        // mu(T) without temperatures
+        (
+            two_blocks(2, INSULATED, "316L")
+                .without_heat()
+                .table("viscosity", "method = \"monaghan2005\""),
+            "materials.316L.viscosity",
+            "needs [heat]",
+        ),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let file = case.file(&format!("heat-bad-extra{k}"));
+        let err = scene::load(&file, &[]).expect_err("an error").to_string();
+        assert!(
+            err.contains(file.to_str().unwrap()) && err.contains(key) && err.contains(reason),
+            "case {k}: {err}"
+        );
+    }
+    for (k, (material, key, reason)) in cases.iter().enumerate() {
+        // both bodies of the two-block scene made of material m
+        let file = base
+            .clone()
+            .table("materials.m", material)
+            .file(&format!("heat-bad{k}"));
+        let err = scene::load(&file, &[]).expect_err("an error").to_string();
+        assert!(
+            err.contains(file.to_str().unwrap()) && err.contains(key) && err.contains(reason),
+            "case {k}: {err}"
+        );
+    }
 }
