@@ -1,9 +1,13 @@
-//! Whole runs: the output contract, resume from a checkpoint, and an unstable run's diagnosis.
+//! Whole runs, with and without heat: the output contract, resume from a checkpoint, and an
+//! unstable run's diagnosis.
 
 mod common;
 
+use common::case::{two_blocks, Case, CONDUCTING_WALL};
+use smelt::render::{colormap, SavedRun};
 use smelt::run::{run, RunOptions};
 use smelt::scene;
+use smelt::sim::Simulation;
 
 const SCENE: &str = r#"
 dimension = 2
@@ -374,4 +378,185 @@ fn a_fresh_run_replaces_the_frames_of_an_earlier_one() {
     let failed = run(&ctx, &setup, &common::quiet_run(&out));
     assert!(failed.is_err());
     assert_eq!(frames(&out), ["frame_00000.vtp", "frame_00001.vtp"]);
+}
+
+/// A run with heat writes temperature, enthalpy and liquid fraction into its frames and
+/// stats.csv, and its live temperature picture equals the one rendered from the saved frame;
+/// conducting walls are coloured by their temperature in both.
+#[test]
+fn heat_outputs_and_temperature_pictures() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = two_blocks(2, CONDUCTING_WALL, "conductor")
+        .table("output", "interval = 0.5")
+        .table(
+            "render",
+            "field = \"temperature\"\nsize = [240, 160]\nrange = [290.0, 410.0]",
+        )
+        .file("heat-run");
+    let setup = scene::load(&file, &[]).unwrap();
+    let out = common::temp_dir("heat-run-out");
+    run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            until: Some(1.0),
+            render: true,
+            ..common::quiet_run(&out)
+        },
+    )
+    .unwrap();
+    let stats = std::fs::read_to_string(out.join("stats.csv")).unwrap();
+    let header = stats.lines().next().unwrap();
+    assert!(header.ends_with(
+        "temperature_min_K,temperature_mean_K,temperature_max_K,enthalpy_J,liquid_fraction,heat_iterations,\
+         wall_temperature_min_K,wall_temperature_max_K,wall_enthalpy_J"
+    ));
+    // the walls start at 400 K and give heat to the blocks (those far from them keep 400 K)
+    let last_row: Vec<f64> = stats
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let n = last_row.len();
+    assert!(
+        last_row[n - 3] > 293.0 && last_row[n - 3] < 399.0 && last_row[n - 2] <= 400.001,
+        "wall temperatures {:?}",
+        &last_row[n - 3..]
+    );
+    let saved = SavedRun::open(&out, &[]).unwrap();
+    let last = saved.frames.len() - 1;
+    let frame = out.join("frames").join(&saved.frames[last].1);
+    let (_, t) = smelt::output::vtk::read_frame(&frame, "temperature").unwrap();
+    assert!(
+        t.iter().all(|&t| (293.0..401.0).contains(&t)),
+        "temperatures {t:?}"
+    );
+    smelt::output::vtk::read_frame(&frame, "liquid_fraction").unwrap();
+    let mut r = saved.renderer(&ctx).unwrap();
+    let boundary = saved.boundary(&ctx, &r).unwrap();
+    let again = saved.render(&ctx, &mut r, boundary.as_ref(), last).unwrap();
+    let png = frame.with_extension("png");
+    let live = image::open(&png).unwrap().to_rgba8();
+    let worst = common::worst_level(&live, &again);
+    assert!(
+        worst <= 1,
+        "live and saved temperature pictures differ by {worst} levels"
+    );
+    // the bottom wall's particles, at their centres, in their temperature's colour
+    let walls = out
+        .join("frames")
+        .join(saved.frames[last].1.replace("frame_", "walls_"));
+    let (wpos, wt) = smelt::output::vtk::read_frame(&walls, "temperature").unwrap();
+    let mut checked = 0;
+    for (p, &t) in wpos.iter().zip(&wt) {
+        if !(0.05..0.15).contains(&p[0]) || p[1] > -0.01 || p[1] < -0.02 {
+            continue;
+        }
+        let (x, y, _) = r.view.project(glam::Vec3::from(*p), 240, 160);
+        let got = live.get_pixel(x as u32, y as u32).0;
+        let c = colormap::lookup(&r.table, (t - 290.0) / 120.0);
+        for k in 0..3 {
+            let want = colormap::to_u8(c[k]) as i32;
+            assert!(
+                (got[k] as i32 - want).abs() <= 2,
+                "wall particle at {p:?} ({t} K): pixel {got:?}, colour map {c:?}"
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 5, "{checked} wall particles checked");
+}
+
+/// With flow and heat (the sort permutes the thermal arrays), a held body and conducting walls
+/// (their enthalpy checkpointed), a run resumed from a checkpoint gives the same stats, bit for
+/// bit, as an uninterrupted one.
+#[test]
+fn heat_run_resumes_bitwise() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = two_blocks(2, CONDUCTING_WALL, "conductor")
+        .replace("[flow]\nenabled = false\n", "")
+        .replace("dt_max = 1.0\n", "dt_max = 0.005\n")
+        .replace(
+            "temperature = 353.15\n",
+            "temperature = 353.15\nhold_temperature = true\n",
+        )
+        .table("output", "interval = 0.1\ncheckpoint_every = 10")
+        .file("heat-resume");
+    let setup = scene::load(&file, &[]).unwrap();
+    let opts = |out: &std::path::Path, until: Option<f64>, resume: bool| RunOptions {
+        until,
+        resume,
+        ..common::quiet_run(out)
+    };
+    let rows = |dir: &std::path::Path| -> Vec<Vec<String>> {
+        std::fs::read_to_string(dir.join("stats.csv"))
+            .unwrap()
+            .lines()
+            .map(|l| l.split(',').map(String::from).collect())
+            .collect()
+    };
+    let full = common::temp_dir("heat-resume-full");
+    run(&ctx, &setup, &opts(&full, Some(0.3), false)).unwrap();
+    // the walls' thermal frames beside the fluid's: 0, 0.1, 0.2, 0.3 s
+    let walls = std::fs::read_to_string(full.join("frames/walls.pvd")).unwrap();
+    assert_eq!(walls.matches("walls_0000").count(), 4, "{walls}");
+    let last = std::fs::read(full.join("frames/walls_00003.vtp")).unwrap();
+    assert!(String::from_utf8_lossy(&last).contains("Name=\"temperature\""));
+    let a = rows(&full);
+    let wall = a[0].iter().position(|c| c == "wall_ms").unwrap();
+    let stop: f64 = a[35][1].parse().unwrap();
+    let part = common::temp_dir("heat-resume-part");
+    run(&ctx, &setup, &opts(&part, Some(stop), false)).unwrap();
+    run(&ctx, &setup, &opts(&part, Some(0.3), true)).unwrap();
+    let b = rows(&part);
+    assert_eq!(a.len(), b.len(), "same number of steps");
+    for (ra, rb) in a.iter().zip(&b).skip(1) {
+        for (k, (x, y)) in ra.iter().zip(rb).enumerate() {
+            assert!(
+                k == wall || x == y,
+                "step {}: column {} differs: {x} vs {y}",
+                ra[0],
+                a[0][k]
+            );
+        }
+    }
+}
+
+/// A conducting wall that diverges (the explicit step 40 times over its limit, the slow fluid
+/// beside it stable) stops the run with a diagnosis naming the wall temperature.
+#[test]
+fn diverging_wall_is_diagnosed() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = Case::new(2, 0.01, 100.0)
+        .domain(&[-0.1, -0.1], &[0.3, 0.3])
+        .table("flow", "enabled = false")
+        .table("heat", "explicit_dt_factor = 1.0")
+        .table("time", "dt_max = 10.0")
+        .table(
+            "materials.slow",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 0.01",
+        )
+        .table(
+            "materials.fast",
+            "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1000.0",
+        )
+        .fluid_box(&[0.0, 0.0], &[0.2, 0.1])
+        .line("material = \"slow\"\ntemperature = 350.0")
+        .boundary_box(&[0.0, 0.0], &[0.2, 0.2])
+        .line("material = \"fast\"\ntemperature = 300.0\nlayers = 3")
+        .file("heat-wall-diverges");
+    let setup = scene::load(&file, &[]).unwrap();
+    let mut sim = Simulation::new(&ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let err = (0..2000)
+        .find_map(|_| sim.step().err())
+        .expect("the wall diverges")
+        .to_string();
+    assert!(
+        err.contains("conducting wall temperature out of range")
+            && err.contains("explicit_dt_factor"),
+        "{err}"
+    );
 }
