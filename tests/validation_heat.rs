@@ -1,5 +1,6 @@
-//! Heat: the GPU conduction step against the CPU reference, energy conservation of an insulated
-//! body, semi-infinite conduction against the erfc solution, and bad thermal input.
+//! Heat validation: conduction (semi-infinite, two materials, a body on a conducting wall),
+//! melting (Stefan) and the heat sources and surface losses against their analytic values; the
+//! enthalpy an insulated body keeps, and solid particles held still.
 
 mod common;
 
