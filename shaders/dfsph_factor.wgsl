@@ -30,7 +30,7 @@
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if (i == 0u) {
-        control = SolverControl(0u, 0u, 0.0, 0u);
+        control = SolverControl(0u, 0u, 0.0, 0.0);
     }
     if (i >= params.n_fluid) {
         return;

@@ -26,7 +26,7 @@
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if (solver_is_done() || i >= params.n_fluid) {
+    if (solver_done() || i >= params.n_fluid) {
         return;
     }
     let ki = fluid_kernel(i);

@@ -12,7 +12,7 @@
 
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
-    if (solver_is_done()) {
+    if (solver_done()) {
         return;
     }
     let i = gid.x;

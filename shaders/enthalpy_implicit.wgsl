@@ -1,4 +1,4 @@
-//! include fluid_neighbours wall_neighbours enthalpy conduction
+//! include fluid_neighbours wall_neighbours enthalpy conduction linear_change
 // Implicit heat conduction: backward Euler in temperature, matrix-free Jacobi iterations.
 // Linearised about the step's start: h^{n+1} - h^n = c_i (T^{n+1} - T^n), c_i = dh/dT there
 // (the slope of the enthalpy table's interval, latent heat included), conductivities at T^n:
@@ -28,8 +28,9 @@
 @group(0) @binding(10) var<storage, read_write> coeff: array<vec2<f32>>;
 @group(0) @binding(11) var<storage, read> src: array<vec4<f32>>;
 @group(0) @binding(12) var<storage, read_write> dst: array<vec4<f32>>;
-// the largest |T change| of the iteration (f32 bits; >= 0 compares as u32)
-@group(0) @binding(13) var<storage, read_write> residual: atomic<u32>;
+// the largest |T change| of the iteration (shared/linear_change.wgsl)
+@group(0) @binding(13) var<storage, read_write> control: ChangeControl;
+@group(0) @binding(15) var<uniform> sweep: Sweep;
 
 @compute @workgroup_size(WG_SIZE)
 fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -106,5 +107,5 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
     let cf = coeff[i];
     let t = (cf.x + params.dt / rho[i] * sum) / cf.y;
     dst[i] = vec4<f32>(t, si.y, si.z, si.w);
-    atomicMax(&residual, bitcast<u32>(abs(t - si.x)));
+    record_change(t - si.x);
 }

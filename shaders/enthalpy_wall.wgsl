@@ -1,4 +1,4 @@
-//! include grid enthalpy conduction thermal_stats
+//! include grid enthalpy conduction thermal_stats linear_change
 // Conducting walls: boundary particles with a material of their own store heat in their Akinci
 // volume V_b (mass rho_b V_b, rho_b the material's density) and conduct it with the
 // Cleary-Monaghan pair term (shared/conduction.wgsl), with the fluid and among themselves:
@@ -31,8 +31,9 @@
 @group(0) @binding(11) var<storage, read_write> bout: array<vec4<f32>>;
 // per wall particle: (constant part of the numerator, diagonal)
 @group(0) @binding(12) var<storage, read_write> bcoeff: array<vec2<f32>>;
-// the largest |T change| of the iteration (f32 bits), shared with the fluid's
-@group(0) @binding(13) var<storage, read_write> residual: atomic<u32>;
+// the largest |T change| of the iteration, shared with the fluid's (shared/linear_change.wgsl)
+@group(0) @binding(13) var<storage, read_write> control: ChangeControl;
+@group(0) @binding(15) var<uniform> sweep: Sweep;
 // per workgroup: (T min, T max, 0, sum rho_b V_b h_b), (0, 0, 0, 0) (shared/thermal_stats.wgsl)
 @group(0) @binding(14) var<storage, read_write> partials: array<vec4<f32>>;
 
@@ -158,5 +159,5 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
     let cf = bcoeff[b];
     let t = (cf.x + params.dt / material_density(tag_material(sb.w)) * s.at_free) / cf.y;
     bout[b] = vec4<f32>(t, sb.y, sb.z, sb.w);
-    atomicMax(&residual, bitcast<u32>(abs(t - sb.x)));
+    record_change(t - sb.x);
 }

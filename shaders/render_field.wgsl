@@ -2,29 +2,30 @@
 // Offscreen pictures, from the live simulation buffers: the field that colours each fluid
 // particle (with its radius), the conducting walls' temperature or liquid fraction, and the
 // automatic colour range from the fluid's values (value_range).
-// Keep `field` in step with FrameData in src/sim/step.rs (what the frames hold).
+// The value of a view of the field registry (src/sim/fields.rs ViewValue), as the frames
+// compute it (src/sim/readout.rs): keep `field` in step with View::evaluate and
+// FrameData::scalars. Keep FieldParams in sync with src/render/gpu.rs.
 struct FieldParams {
     n: u32,
-    // 0 speed, 1 pressure, 2 density, 3 temperature, 4 liquid fraction
-    field: u32,
-    rest_density: f32,
+    // 0: |xyz| of a 16-byte field (in0); 1: (in0 + in1) in2^2 / divisor (the DFSPH pressure);
+    // 2: component `component` of a field of `words` f32 per particle (in0)
+    op: u32,
+    words: u32,
+    component: u32,
+    divisor: f32,
     radius: f32,
     // value_range: the share of particles left out at each end (0: min..max)
     clip: f32,
     _pad0: f32,
-    _pad1: f32,
-    _pad2: f32,
 };
 
 @group(0) @binding(0) var<uniform> fp: FieldParams;
-@group(0) @binding(1) var<storage, read> vel: array<vec4<f32>>;
-@group(0) @binding(2) var<storage, read> rho: array<f32>;
-@group(0) @binding(3) var<storage, read> kappa: array<f32>;
-@group(0) @binding(4) var<storage, read> kappa_v: array<f32>;
+// the fields the view reads, as f32 words
+@group(0) @binding(1) var<storage, read> in0: array<f32>;
+@group(0) @binding(2) var<storage, read> in1: array<f32>;
+@group(0) @binding(3) var<storage, read> in2: array<f32>;
 @group(0) @binding(5) var<storage, read_write> values: array<vec2<f32>>;
 @group(0) @binding(6) var<storage, read_write> range: array<f32, 2>;
-// with heat: (T, lambda, liquid fraction, held) per particle (src/sim/state.rs ThermalState)
-@group(0) @binding(7) var<storage, read> thermal: array<vec4<f32>>;
 
 @compute @workgroup_size(WG_SIZE)
 fn field(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -33,31 +34,25 @@ fn field(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     var value = 0.0;
-    switch fp.field {
+    switch fp.op {
         case 0u: {
-            let v = vel[i].xyz;
+            let v = vec3<f32>(in0[4u * i], in0[4u * i + 1u], in0[4u * i + 2u]);
             value = sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
         }
         case 1u: {
-            value = (kappa[i] + kappa_v[i]) * rho[i] * rho[i] / fp.rest_density;
-        }
-        case 2u: {
-            value = rho[i];
-        }
-        case 3u: {
-            value = thermal[i].x;
+            value = (in0[i] + in1[i]) * in2[i] * in2[i] / fp.divisor;
         }
         default: {
-            value = thermal[i].z;
+            value = in0[fp.words * i + fp.component];
         }
     }
     values[i] = vec2<f32>(value, fp.radius);
 }
 
-// The walls' picture values: with heat, `thermal` bound to the wall particles' state (T,
-// lambda, liquid fraction, tag; shared/thermal.wgsl). A conducting wall's particle gets its
-// temperature or liquid fraction and the radius in `values`, the others radius 0 there (not
-// drawn); `grey`, the grey boundary set's values, the opposite.
+// The walls' picture values: with heat, in0 bound to the wall particles' state (T, lambda,
+// liquid fraction, tag; shared/thermal.wgsl). A conducting wall's particle gets its
+// component `component` (temperature or liquid fraction) and the radius in `values`, the
+// others radius 0 there (not drawn); `grey`, the grey boundary set's values, the opposite.
 @group(0) @binding(8) var<storage, read_write> grey: array<vec2<f32>>;
 
 @compute @workgroup_size(WG_SIZE)
@@ -66,9 +61,8 @@ fn wall_field(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (b >= fp.n) {
         return;
     }
-    let s = thermal[b];
-    let conducts = wall_conducts(s.w);
-    let value = select(s.z, s.x, fp.field == 3u);
+    let conducts = wall_conducts(in0[4u * b + 3u]);
+    let value = in0[4u * b + fp.component];
     values[b] = vec2<f32>(value, select(0.0, fp.radius, conducts));
     grey[b] = vec2<f32>(0.0, select(fp.radius, 0.0, conducts));
 }

@@ -3,7 +3,7 @@
 // doi 10.1088/0034-4885/68/8/R01; the Laplacian that Weiler et al. 2018 make implicit):
 // a_i += nu 2(d+2) sum_j (m_j / rho_j) (v_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 // Stable while nu dt / h^2 stays small; the implicit Weiler 2018 solver is its replacement.
-// `main`: one nu for all (params.viscosity). With mu(T) from the material tables:
+// `main`: one nu for all (visc.nu). With mu(T) from the material tables:
 // `nu_of_temperature` takes nu_i = mu(T_i) / rho0 from each particle's enthalpy (the viscosity
 // per row of the enthalpy table, interpolated as T is), and `main_nu` weighs each pair by the
 // mean (nu_i + nu_j) / 2, symmetric in the pair.
@@ -23,6 +23,15 @@
 @group(0) @binding(10) var<storage, read> tags: array<u32>;
 // per particle: nu = mu(T) / rho0 (m^2/s)
 @group(0) @binding(11) var<storage, read_write> nu: array<f32>;
+// with one nu for the fluid. Keep in sync with src/sim/viscosity/monaghan2005.rs.
+struct ViscosityParams {
+    // kinematic viscosity (m^2/s)
+    nu: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
+}
+@group(0) @binding(12) var<uniform> visc: ViscosityParams;
 
 // One pair's term of the Laplacian without nu and the constant factor.
 // 0 for the padding j = i (x = 0)
@@ -48,7 +57,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         lap += pair_term(ki, xi, vi, n.j);
     }
     // the one particle mass factored out of the sum (with per-particle masses it moves inside)
-    let c = 2.0 * f32(params.dim + 2u) * params.viscosity * fluid_mass(i);
+    let c = 2.0 * f32(params.dim + 2u) * visc.nu * fluid_mass(i);
     accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
 }
 

@@ -10,8 +10,8 @@ use crate::output::{
 };
 use crate::render::LiveRender;
 use crate::scene::Setup;
-use crate::sim::stats::StepReport;
-use crate::sim::{MemoryEstimate, Simulation};
+use crate::sim::stats::{Cell, StepReport};
+use crate::sim::{boundary, budget, thermal::enthalpy, MemoryEstimate, Simulation};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -64,23 +64,6 @@ pub const STATS_HEADER: &[&str] = &[
     "wall_ms",
 ];
 
-/// The stats.csv columns a scene with [heat] adds.
-pub const THERMAL_HEADER: &[&str] = &[
-    "temperature_min_K",
-    "temperature_mean_K",
-    "temperature_max_K",
-    "enthalpy_J",
-    "liquid_fraction",
-    "heat_iterations",
-];
-
-/// The stats.csv columns conducting walls add (after the thermal ones).
-pub const WALL_HEADER: &[&str] = &[
-    "wall_temperature_min_K",
-    "wall_temperature_max_K",
-    "wall_enthalpy_J",
-];
-
 fn stats_row(r: &StepReport) -> Vec<String> {
     let mut row = vec![
         r.step.to_string(),
@@ -97,19 +80,10 @@ fn stats_row(r: &StepReport) -> Vec<String> {
         num(r.v_max),
         format!("{:.3}", r.wall_ms),
     ];
-    if let Some(t) = &r.thermal {
-        row.extend([
-            num(t.t_min),
-            num(t.t_mean),
-            num(t.t_max),
-            num(t.enthalpy),
-            num(t.liquid_fraction),
-            t.iterations.to_string(),
-        ]);
-        if let Some(w) = &t.walls {
-            row.extend([num(w.t_min), num(w.t_max), num(w.enthalpy)]);
-        }
-    }
+    row.extend(r.columns.iter().map(|(_, c)| match c {
+        Cell::Int(v) => v.to_string(),
+        Cell::Real(v) => num(*v),
+    }));
     row
 }
 
@@ -141,7 +115,12 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     let end = opts.until.unwrap_or(setup.scene.end_time);
     let ck_path = checkpoint_path(out);
     let resumed = if opts.resume {
-        let (header, state) = checkpoint::read(&resume_checkpoint(out)?)?;
+        let layout: Vec<(String, u64, u64)> = budget::fields(setup, &setup.schedule)
+            .iter()
+            .filter(|f| f.checkpoint)
+            .map(|f| (f.name.to_string(), f.entries, f.stride))
+            .collect();
+        let (header, state) = checkpoint::read(&resume_checkpoint(out)?, &layout)?;
         if header.fingerprint != fingerprint(setup)
             || header.particles as usize != setup.fluid_positions.len()
         {
@@ -151,10 +130,6 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             }
             .into());
         }
-        // a checkpoint from before the sums were kept: count them from its stats rows
-        let sums = header
-            .iterations
-            .or_else(|| iteration_sums(&out.join("stats.csv"), header.stats_rows));
         if header.time >= end - 1e-12 {
             // nothing left to run: leave every output as the finished run wrote it
             if !opts.quiet {
@@ -165,7 +140,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
                 );
             }
             let steps = header.step.max(1) as f64;
-            let mean = |k: usize| sums.map_or(f64::NAN, |s| s[k] as f64 / steps);
+            let mean = |k: usize| header.iterations[k] as f64 / steps;
             return Ok(RunSummary {
                 status: "completed".into(),
                 diagnosis: None,
@@ -179,7 +154,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
                 stage_ms: header.stage_ms,
             });
         }
-        Some((header, state, sums))
+        Some((header, state))
     } else {
         None
     };
@@ -203,44 +178,21 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
     let probe_header: Vec<String> = std::iter::once("time_s".to_string())
         .chain(setup.scene.probes.iter().map(|p| p.name().to_string()))
         .collect();
-    let mut stats_header: Vec<String> = STATS_HEADER.iter().map(|s| s.to_string()).collect();
-    if setup.thermal.is_some() {
-        stats_header.extend(THERMAL_HEADER.iter().map(|s| s.to_string()));
-        // the rows carry the wall columns exactly when the simulation has conducting walls
-        if sim.boundary.conducting_enthalpy().is_some() {
-            stats_header.extend(WALL_HEADER.iter().map(|s| s.to_string()));
-        }
-    }
+    let stats_header: Vec<String> = STATS_HEADER
+        .iter()
+        .chain(&sim.columns)
+        .map(|s| s.to_string())
+        .collect();
     let mut wall_before = 0.0;
-    let mut o = if let Some((header, state, sums)) = resumed {
-        if state.enthalpy.len() != setup.thermal.as_ref().map_or(0, |t| t.enthalpy.len()) {
-            return Err(OutputError::Checkpoint {
-                path: ck_path,
-                reason:
-                    "its enthalpy does not match the scene's [heat] setting; run without --resume"
-                        .into(),
-            }
-            .into());
-        }
-        let walls = sim
-            .boundary
-            .conducting_enthalpy()
-            .map_or(0, |_| sim.boundary.n as usize);
-        if state.wall_enthalpy.len() != walls {
-            return Err(OutputError::Checkpoint {
-                path: ck_path,
+    let mut o = if let Some((header, state)) = resumed {
+        sim.restore_state(&state, header.step, header.time, header.dt, header.dt_prev)
+            .map_err(|reason| OutputError::Checkpoint {
+                path: ck_path.clone(),
                 reason: format!(
-                    "holds {} wall enthalpies where the scene's conducting walls have {walls} \
-                     particles; run without --resume",
-                    state.wall_enthalpy.len()
+                    "holds a stage state this scene cannot take ({reason}); run without --resume"
                 ),
-            }
-            .into());
-        }
-        sim.restore_state(&state, header.step, header.time, header.dt, header.dt_prev);
+            })?;
         sim.timer.totals_ms = header.stage_ms.clone();
-        sim.force_mean = header.force_mean.clone();
-        sim.energy_baseline = header.energy_baseline;
         wall_before = header.wall_s;
         Outputs {
             stats: CsvFile::open(
@@ -256,7 +208,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             frames: header.frames,
             next_output: header.next_output,
             last_row: None,
-            iterations: sums.unwrap_or_default(),
+            iterations: header.iterations,
         }
     } else {
         let mut o = Outputs {
@@ -343,8 +295,8 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         steps: sim.step,
         time: sim.time,
         wall_s: wall,
-        fluid_particles: sim.fluid.n,
-        boundary_particles: sim.boundary.n,
+        fluid_particles: sim.n(),
+        boundary_particles: sim.n_boundary(),
         mean_pressure_iterations: o.iterations[0] as f64 / n,
         mean_divergence_iterations: o.iterations[1] as f64 / n,
         stage_ms: sim.timer.totals_ms.clone(),
@@ -373,26 +325,6 @@ pub fn resume_checkpoint(out: &Path) -> Result<PathBuf, Error> {
         }
         .into())
     }
-}
-
-/// Pressure and divergence iterations summed over the first `rows` rows of a stats.csv (for
-/// checkpoints written before they carried the sums); None if the file cannot be read.
-fn iteration_sums(path: &Path, rows: u64) -> Option<[u64; 2]> {
-    let text = std::fs::read_to_string(path).ok()?;
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next()?.split(',').collect();
-    let column = |name: &str| head.iter().position(|h| *h == name);
-    let (p, d) = (
-        column("pressure_iterations")?,
-        column("divergence_iterations")?,
-    );
-    let mut sums = [0u64; 2];
-    for line in lines.take(rows as usize) {
-        let v: Vec<&str> = line.split(',').collect();
-        sums[0] += v.get(p)?.parse::<u64>().ok()?;
-        sums[1] += v.get(d)?.parse::<u64>().ok()?;
-    }
-    Some(sums)
 }
 
 /// A fresh run replaces the one before it in the same folder: stats.csv, probes.csv, run.json
@@ -437,8 +369,7 @@ fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
 /// The boundary particles as the GPU holds them (grid order), with their Akinci volume (m^3),
 /// written once beside the frames for ParaView and `smelt render`.
 fn write_boundary(sim: &mut Simulation, frames_dir: &Path) -> Result<(), Error> {
-    let (buffer, n) = (sim.boundary.pos.clone(), sim.boundary.n);
-    let data: Vec<[f32; 4]> = sim.read_buffer(&buffer, n as u64 * 16)?;
+    let data: Vec<[f32; 4]> = sim.read_field(boundary::akinci2012::POS)?;
     let pos: Vec<[f32; 3]> = data.iter().map(|p| [p[0], p[1], p[2]]).collect();
     let volume: Vec<f32> = data.iter().map(|p| p[3]).collect();
     vtk::write_points(
@@ -453,13 +384,9 @@ fn write_boundary(sim: &mut Simulation, frames_dir: &Path) -> Result<(), Error> 
 /// -1 on an insulated wall), specific enthalpy (J/kg; 0 unless the wall conducts), liquid
 /// fraction and whether it conducts (1 or 0), beside the fluid's frame.
 fn write_walls(sim: &mut Simulation, frames_dir: &Path, name: &str) -> Result<(), Error> {
-    let n = sim.boundary.n as u64;
-    let pos = sim.boundary.pos.clone();
-    let thermal = sim.boundary.thermal.as_ref().expect("walls with heat");
-    let (state, enthalpy) = (thermal.state.clone(), thermal.enthalpy.clone());
-    let p: Vec<[f32; 4]> = sim.read_buffer(&pos, n * 16)?;
-    let s: Vec<[f32; 4]> = sim.read_buffer(&state, n * 16)?;
-    let h: Vec<f32> = sim.read_buffer(&enthalpy, n * 4)?;
+    let p: Vec<[f32; 4]> = sim.read_field(boundary::akinci2012::POS)?;
+    let s: Vec<[f32; 4]> = sim.read_field(enthalpy::WALL_THERMAL)?;
+    let h: Vec<f32> = sim.read_field(enthalpy::WALL_ENTHALPY)?;
     let points: Vec<[f32; 3]> = p.iter().map(|p| [p[0], p[1], p[2]]).collect();
     let column = |k: usize| s.iter().map(|s| s[k]).collect::<Vec<f32>>();
     let (t, f) = (column(0), column(2));
@@ -501,7 +428,7 @@ fn output_time(
     let scheduled = frame.time >= o.next_output as f64 * interval - 1e-12;
     if scheduled {
         // force probes report the mean over each output interval
-        sim.force_mean = Default::default();
+        sim.output_written();
     }
     let row: Vec<String> = std::iter::once(csv::time(frame.time))
         .chain(values.into_iter().map(num))
@@ -515,7 +442,7 @@ fn output_time(
             let png = frames.dir.join(name.replace(".vtp", ".png"));
             crate::render::write_png(&png, &live.render(sim.ctx(), frame.time)?)?;
         }
-        if sim.boundary.conducting_enthalpy().is_some() {
+        if setup.thermal.as_ref().is_some_and(|t| t.conducting_walls()) {
             write_walls(sim, &frames.dir, &vtk::walls_name(&name))?;
             let walls: Vec<(f64, String)> = o
                 .frames
@@ -552,7 +479,7 @@ fn write_checkpoint(
     let state = sim.save_state()?;
     let header = checkpoint::Header {
         fingerprint: fingerprint(setup),
-        particles: sim.fluid.n,
+        particles: sim.n(),
         step: sim.step,
         time: sim.time,
         dt: sim.dt,
@@ -563,10 +490,10 @@ fn write_checkpoint(
         frames: o.frames.clone(),
         stage_ms: sim.timer.totals_ms.clone(),
         wall_s,
-        wall_particles: state.wall_enthalpy.len() as u32,
-        force_mean: sim.force_mean.clone(),
-        energy_baseline: sim.energy_baseline,
-        iterations: Some(o.iterations),
+        iterations: o.iterations,
+        // from the state
+        arrays: Vec::new(),
+        stages: Default::default(),
     };
     checkpoint::write(path, &header, &state)?;
     Ok(())
@@ -579,14 +506,7 @@ fn write_run_json(
     s: &RunSummary,
     path: &Path,
 ) -> Result<(), Error> {
-    let cells: u32 = setup.grid_dims.iter().product();
-    let memory = MemoryEstimate::new(
-        s.fluid_particles as u64,
-        s.boundary_particles as u64,
-        cells as u64,
-        setup.scene.neighbours.capacity,
-        crate::sim::step::stage_bytes_per_particle(setup),
-    );
+    let memory = MemoryEstimate::of(setup);
     let per_step: std::collections::BTreeMap<&String, f64> = s
         .stage_ms
         .iter()

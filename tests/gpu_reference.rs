@@ -10,7 +10,10 @@ use smelt::cpu::enthalpy::{
 };
 use smelt::cpu::{akinci2012::boundary_volumes, dfsph, kernel::Kernel, neighbours::brute_force};
 use smelt::scene;
-use smelt::sim::Simulation;
+use smelt::sim::pressure::dfsph as gpu_dfsph;
+use smelt::sim::schedule::Slot;
+use smelt::sim::thermal::enthalpy;
+use smelt::sim::{boundary::akinci2012, grid, state, Simulation};
 
 /// Small deterministic generator (xorshift64*), so the tests need no extra crate.
 struct Rng(u64);
@@ -83,18 +86,12 @@ fn grid_neighbours_match_brute_force() {
         setup.bodies[0].end = pts.len() as u32;
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let n = sim.fluid.n as u64;
-        let cap = sim.lists.capacity as usize;
-        let ids: Vec<u32> = sim.read_buffer(&sim.fluid.ids.main.clone(), n * 4).unwrap();
-        let nbrs: Vec<u32> = sim
-            .read_buffer(&sim.lists.nbrs.clone(), n * cap as u64 * 4)
-            .unwrap();
-        let counts: Vec<u32> = sim
-            .read_buffer(&sim.lists.nbr_count.clone(), n * 4)
-            .unwrap();
-        let bpos: Vec<[f32; 4]> = sim
-            .read_buffer(&sim.boundary.pos.clone(), sim.boundary.n as u64 * 16)
-            .unwrap();
+        let n = sim.n() as u64;
+        let cap = (sim.fields.field(grid::NBRS).stride / 4) as usize;
+        let ids: Vec<u32> = sim.read_field(state::IDS).unwrap();
+        let nbrs: Vec<u32> = sim.read_field(grid::NBRS).unwrap();
+        let counts: Vec<u32> = sim.read_field(grid::NBR_COUNT).unwrap();
+        let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
         let f32pts: Vec<[f32; 3]> = pts
             .iter()
             .map(|p| [p.x as f32, p.y as f32, p.z as f32])
@@ -161,7 +158,7 @@ fn density_and_factor_match_cpu_reference() {
         random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let n = sim.fluid.n as u64;
+        let n = sim.n() as u64;
         let kernel = Kernel::new(setup.h, dim);
         // GPU positions are f32: use exactly those on the CPU side
         let x: Vec<DVec3> = setup
@@ -174,9 +171,7 @@ fn density_and_factor_match_cpu_reference() {
             .iter()
             .map(|p| p.as_vec3().as_dvec3())
             .collect();
-        let bpos: Vec<[f32; 4]> = sim
-            .read_buffer(&sim.boundary.pos.clone(), sim.boundary.n as u64 * 16)
-            .unwrap();
+        let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
         let bx: Vec<DVec3> = bpos
             .iter()
             .map(|b| DVec3::new(b[0] as f64, b[1] as f64, b[2] as f64))
@@ -202,17 +197,13 @@ fn density_and_factor_match_cpu_reference() {
             },
             &kernel,
         );
-        let ids: Vec<u32> = sim.read_buffer(&sim.fluid.ids.main.clone(), n * 4).unwrap();
-        let rho: Vec<f32> = sim.read_buffer(&sim.fluid.rho.clone(), n * 4).unwrap();
+        let ids: Vec<u32> = sim.read_field(state::IDS).unwrap();
+        let rho: Vec<f32> = sim.read_field(state::RHO).unwrap();
         // (alpha_i, divergence-free source -D_i) per particle
-        let alpha_source: Vec<[f32; 2]> = sim
-            .read_buffer(&sim.fluid.alpha_source.clone(), n * 8)
-            .unwrap();
+        let alpha_source: Vec<[f32; 2]> = sim.read_field(gpu_dfsph::ALPHA_SOURCE).unwrap();
         let alpha: Vec<f32> = alpha_source.iter().map(|a| a[0]).collect();
         let source: Vec<f32> = alpha_source.iter().map(|a| a[1]).collect();
-        let bgrad: Vec<[f32; 4]> = sim
-            .read_buffer(&sim.fluid.boundary_grad.clone(), n * 16)
-            .unwrap();
+        let bgrad: Vec<[f32; 4]> = sim.read_field(gpu_dfsph::BOUNDARY_GRAD).unwrap();
         let div_scale = want.iter().map(|w| w.divergence.abs()).fold(0.0, f64::max);
         let grad_scale = want
             .iter()
@@ -293,24 +284,27 @@ fn boundary_force_matches_cpu_reference() {
         random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let n = sim.fluid.n as u64;
+        let n = sim.n() as u64;
         // random kappa by particle id, written in slot order (kappa_v too, the warm start's base)
-        let ids: Vec<u32> = sim.read_buffer(&sim.fluid.ids.main.clone(), n * 4).unwrap();
+        let ids: Vec<u32> = sim.read_field(state::IDS).unwrap();
         let by_id: Vec<f32> = (0..n).map(|_| (rng.next() * 40.0) as f32).collect();
         let kappa: Vec<f32> = ids.iter().map(|&id| by_id[id as usize]).collect();
-        for buffer in [&sim.fluid.kappa.main, &sim.fluid.kappa_v.main] {
+        for buffer in [
+            sim.fields.buffer(gpu_dfsph::KAPPA),
+            sim.fields.buffer(gpu_dfsph::KAPPA_V),
+        ] {
             ctx.queue
                 .write_buffer(buffer, 0, bytemuck::cast_slice(&kappa));
         }
-        let gpu = sim.boundary_force_now().unwrap().expect("force probes");
+        // the step's passes up to the force: sort, lists, factor (kappa_v's warm start), force
+        sim.evaluate(&[Slot::Factor, Slot::AfterSolve]).unwrap();
+        let gpu: Vec<[f32; 4]> = sim
+            .read_field(smelt::sim::boundary::akinci2012_force::TOTAL)
+            .unwrap();
         // the state the passes used: kappa by slot, kappa_v from the factor pass's warm start
-        let ids: Vec<u32> = sim.read_buffer(&sim.fluid.ids.main.clone(), n * 4).unwrap();
-        let kd: Vec<f32> = sim
-            .read_buffer(&sim.fluid.kappa.main.clone(), n * 4)
-            .unwrap();
-        let kv: Vec<f32> = sim
-            .read_buffer(&sim.fluid.kappa_v.main.clone(), n * 4)
-            .unwrap();
+        let ids: Vec<u32> = sim.read_field(state::IDS).unwrap();
+        let kd: Vec<f32> = sim.read_field(gpu_dfsph::KAPPA).unwrap();
+        let kv: Vec<f32> = sim.read_field(gpu_dfsph::KAPPA_V).unwrap();
         let warm = kv.iter().filter(|&&v| v > 1e-5).count();
         if divergence {
             assert!(warm > n as usize / 10, "{dim}D: almost no kappa_v");
@@ -419,29 +413,22 @@ fn gpu_conduction_matches_cpu_reference() {
         let table = &th.tables[0];
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let n_b = sim.boundary.n as u64;
-        let (wall_state, wall_h) = {
-            let w = sim.boundary.thermal.as_ref().unwrap();
-            (w.state.clone(), w.enthalpy.clone())
-        };
         let read_walls = |sim: &mut Simulation| {
-            let state: Vec<[f32; 4]> = sim.read_buffer(&wall_state, n_b * 16).unwrap();
-            let h: Vec<f32> = sim.read_buffer(&wall_h, n_b * 4).unwrap();
+            let state: Vec<[f32; 4]> = sim.read_field(enthalpy::WALL_THERMAL).unwrap();
+            let h: Vec<f32> = sim.read_field(enthalpy::WALL_ENTHALPY).unwrap();
             (state, h)
         };
         let before = sim.read_frame(false).unwrap();
-        let bpos: Vec<[f32; 4]> = sim
-            .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
-            .unwrap();
+        let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
         let (bstate, bh0) = read_walls(&mut sim);
         let report = sim.step().unwrap();
         let after = sim.read_frame(false).unwrap();
         let (bstate1, bh1) = read_walls(&mut sim);
 
         let x: Vec<DVec3> = before.pos.iter().map(|p| d3(p)).collect();
-        let rho: Vec<f64> = before.rho.iter().map(|&r| r as f64).collect();
+        let rho: Vec<f64> = before.values("density").iter().map(|&r| r as f64).collect();
         let thermal: Vec<Thermal> = before
-            .enthalpy
+            .values("enthalpy")
             .iter()
             .map(|&h| {
                 let [t, lambda, _] = table.state(h as f64);
@@ -493,13 +480,13 @@ fn gpu_conduction_matches_cpu_reference() {
             bvol: &bvol,
             walls: &walls,
         };
-        let iterations = report.thermal.unwrap().iterations;
+        let iterations = report.column("heat_iterations").unwrap() as u32;
         let solved: Vec<Thermal>;
         let solved_walls: Vec<Wall>;
         if !overrides.is_empty() {
             assert!(iterations > 1, "{case}: {iterations} Jacobi iterations");
             let c: Vec<f64> = before
-                .enthalpy
+                .values("enthalpy")
                 .iter()
                 .map(|&h| table.slope(h as f64))
                 .collect();
@@ -531,8 +518,8 @@ fn gpu_conduction_matches_cpu_reference() {
             (worst, largest)
         };
         let (worst, largest) = worst_of(
-            &before.enthalpy,
-            &after.enthalpy,
+            before.values("enthalpy"),
+            after.values("enthalpy"),
             &conduction(&particles, &kernel),
         );
         assert!(
@@ -564,11 +551,11 @@ fn gpu_conduction_matches_cpu_reference() {
         }
         // the temperature written back follows the table
         for i in 0..x.len() {
-            let t = table.state(after.enthalpy[i] as f64)[0];
+            let t = table.state(after.values("enthalpy")[i] as f64)[0];
             assert!(
-                (after.temperature[i] as f64 - t).abs() < 1e-3,
+                (after.values("temperature")[i] as f64 - t).abs() < 1e-3,
                 "{} vs {t}",
-                after.temperature[i]
+                after.values("temperature")[i]
             );
         }
     }
@@ -604,21 +591,28 @@ fn viscosity_follows_the_temperature_table() {
         for (name, case) in [("one nu", constant), ("mu(T)", heated)] {
             let file = case.file(&format!("visc{dim}"));
             let setup = scene::load(&file, &[]).unwrap();
-            assert_eq!(setup.viscosity_from_temperature, name == "mu(T)");
+            let method = setup.schedule.method("viscosity.monaghan2005").unwrap();
+            assert_eq!(method.describe().contains("mu(T)"), name == "mu(T)");
             let mut sim = Simulation::new(&ctx, &setup).unwrap();
             sim.prepare().unwrap();
-            let accel = sim.viscous_acceleration().unwrap().unwrap();
+            // the step's viscosity for the current state: sort, lists, density, the forces
+            sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
+            let accel: Vec<[f32; 4]> = sim.read_by_id(state::ACCEL).unwrap();
             let f = sim.read_frame(false).unwrap();
             let x: Vec<DVec3> = f.pos.iter().map(|p| d3(p)).collect();
-            let vel: Vec<DVec3> = f.vel.iter().map(|p| d3(p)).collect();
-            let rho: Vec<f64> = f.rho.iter().map(|&r| r as f64).collect();
+            let vel: Vec<DVec3> = f
+                .values("velocity")
+                .chunks_exact(3)
+                .map(|v| d3(&[v[0], v[1], v[2]]))
+                .collect();
+            let rho: Vec<f64> = f.values("density").iter().map(|&r| r as f64).collect();
             let nu: Vec<f64> = match &setup.thermal {
                 Some(th) => f
-                    .enthalpy
+                    .values("enthalpy")
                     .iter()
                     .map(|&h| th.tables[0].viscosity_at(h as f64) / setup.rest_density)
                     .collect(),
-                None => vec![setup.kinematic_viscosity; x.len()],
+                None => vec![0.25 / setup.rest_density; x.len()],
             };
             if name == "mu(T)" {
                 let (lo, hi) = nu

@@ -281,10 +281,10 @@ fn resting_column_stays_at_rest_at_a_small_step() {
     let mut sim = smelt::sim::Simulation::new(&ctx, &setup).unwrap();
     sim.prepare().unwrap();
     let frame = sim.read_frame(false).unwrap();
-    for (id, v) in frame.vel.iter().enumerate() {
+    for (id, v) in frame.values("velocity").chunks_exact(3).enumerate() {
         let want = setup.fluid_velocities[id].as_vec3().to_array();
         assert_eq!(
-            *v, want,
+            v, want,
             "particle {id}: the relaxation changed its velocity"
         );
     }

@@ -181,7 +181,7 @@ fn scene_over_adapter_limits_is_rejected() {
         .expect("must not fit");
     let msg = err.to_string();
     assert!(
-        msg.contains("max_storage_buffer_binding_size") && msg.contains("neighbour list"),
+        msg.contains("max_storage_buffer_binding_size") && msg.contains("neighbour_lists"),
         "{msg}"
     );
 }
@@ -423,10 +423,9 @@ fn one_property_of_a_builtin_material_can_be_set() {
     let s = scene::load(&file, &["materials.water.viscosity=2e-3".into()]).unwrap();
     // the built-in water's density stays; only its viscosity changed
     assert_eq!(s.rest_density, 1000.0);
-    assert!(
-        (s.kinematic_viscosity - 2e-6).abs() < 1e-15,
-        "{}",
-        s.kinematic_viscosity
+    assert_eq!(
+        s.scene.materials["water"].viscosity,
+        scene::Property::Constant(2e-3)
     );
 }
 

@@ -52,33 +52,69 @@ fn wgsl_offsets(stage: &str, name: &str) -> Vec<(String, u32)> {
     }
 }
 
-/// The solver parameters member by member, not only in size: a swapped pair of f32 fields
-/// would keep the size and silently change the solver.
-#[test]
-fn solver_params_members_match_wgsl() {
-    use smelt::sim::pressure::dfsph::SolverParams;
-    use std::mem::offset_of;
-    let host = [
-        ("min_iterations", offset_of!(SolverParams, min_iterations)),
-        ("max_iterations", offset_of!(SolverParams, max_iterations)),
-        (
-            "neighbour_threshold",
-            offset_of!(SolverParams, neighbour_threshold),
-        ),
-        ("mode", offset_of!(SolverParams, mode)),
-        ("max_error", offset_of!(SolverParams, max_error)),
-        ("warm_start_cap", offset_of!(SolverParams, warm_start_cap)),
-        ("warm_start", offset_of!(SolverParams, warm_start)),
-    ];
-    let wgsl = wgsl_offsets("dfsph_source", "SolverParams");
-    for (name, offset) in host {
-        let found = wgsl.iter().find(|(n, _)| n == name);
+/// Host offset of each member against WGSL's: a swapped pair of f32 fields would keep the size
+/// and silently change the solver.
+fn members_match(stage: &str, name: &str, host: &[(&str, usize)]) {
+    let wgsl = wgsl_offsets(stage, name);
+    for (member, offset) in host {
+        let found = wgsl.iter().find(|(n, _)| n == member);
         assert_eq!(
             found.map(|(_, o)| *o as usize),
-            Some(offset),
-            "SolverParams.{name}: host offset {offset}, WGSL {found:?}"
+            Some(*offset),
+            "{name}.{member}: host offset {offset}, WGSL {found:?}"
         );
     }
+}
+
+/// The solver structs member by member.
+#[test]
+fn solver_structs_members_match_wgsl() {
+    use smelt::sim::linear::{Convergence, SolverControl};
+    use smelt::sim::pressure::dfsph::SolverParams;
+    use std::mem::offset_of;
+    members_match(
+        "dfsph_source",
+        "SolverParams",
+        &[
+            (
+                "neighbour_threshold",
+                offset_of!(SolverParams, neighbour_threshold),
+            ),
+            ("mode", offset_of!(SolverParams, mode)),
+            ("warm_start_cap", offset_of!(SolverParams, warm_start_cap)),
+            ("warm_start", offset_of!(SolverParams, warm_start)),
+        ],
+    );
+    members_match(
+        "linear_converge",
+        "Convergence",
+        &[
+            ("min_iterations", offset_of!(Convergence, min_iterations)),
+            ("max_iterations", offset_of!(Convergence, max_iterations)),
+            ("tolerance", offset_of!(Convergence, tolerance)),
+            ("dt_power", offset_of!(Convergence, dt_power)),
+        ],
+    );
+    members_match(
+        "linear_converge",
+        "SolverControl",
+        &[
+            ("iterations", offset_of!(SolverControl, iterations)),
+            ("done", offset_of!(SolverControl, done)),
+            ("residual", offset_of!(SolverControl, residual)),
+            ("previous", offset_of!(SolverControl, previous)),
+        ],
+    );
+    // the heat solve's control block is a SolverControl whose last two words are the changes
+    members_match(
+        "enthalpy_implicit",
+        "ChangeControl",
+        &[
+            ("iterations", offset_of!(SolverControl, iterations)),
+            ("done", offset_of!(SolverControl, done)),
+            ("change", offset_of!(SolverControl, residual)),
+        ],
+    );
 }
 
 #[test]
@@ -98,7 +134,19 @@ fn host_structs_match_wgsl_layout() {
     );
     assert_eq!(
         wgsl_size("dfsph_jacobi", "SolverControl") as usize,
-        size_of::<dfsph::SolverControl>()
+        size_of::<smelt::sim::linear::SolverControl>()
+    );
+    assert_eq!(
+        wgsl_size("enthalpy_implicit", "ChangeControl") as usize,
+        size_of::<smelt::sim::linear::SolverControl>()
+    );
+    assert_eq!(
+        wgsl_size("linear_converge", "Convergence") as usize,
+        size_of::<smelt::sim::linear::Convergence>()
+    );
+    assert_eq!(
+        wgsl_size("viscosity_monaghan2005", "ViscosityParams") as usize,
+        size_of::<smelt::sim::viscosity::monaghan2005::ViscosityParams>()
     );
     assert_eq!(
         wgsl_size("advect", "Stats") as usize,
@@ -119,11 +167,11 @@ fn host_structs_match_wgsl_layout() {
     );
     assert_eq!(
         wgsl_size("enthalpy_sources", "HeatParams") as usize,
-        size_of::<smelt::sim::thermal::enthalpy::HeatParams>()
+        size_of::<smelt::sim::thermal::HeatParams>()
     );
     assert_eq!(
         wgsl_size("enthalpy_sources", "HeatSource") as usize,
-        size_of::<smelt::sim::thermal::enthalpy::GpuHeatSource>()
+        size_of::<smelt::sim::thermal::GpuHeatSource>()
     );
     assert_eq!(
         wgsl_size("enthalpy_temperature", "ThermalCount") as usize,

@@ -7,7 +7,8 @@ mod common;
 use common::case::{two_blocks, Case, CONDUCTING_WALL, INSULATED};
 use smelt::bench::reference;
 use smelt::scene;
-use smelt::sim::Simulation;
+use smelt::sim::thermal::{self, enthalpy};
+use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// Steps `sim` until its time reaches `end` (s); (the time reached, the steps taken).
 fn step_until(sim: &mut Simulation, end: f64) -> (f64, u64) {
@@ -45,13 +46,8 @@ fn insulated_body_conserves_enthalpy() {
         let th = setup.thermal.as_ref().unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let n_b = sim.boundary.n as u64;
-        let bpos: Vec<[f32; 4]> = sim
-            .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
-            .unwrap();
-        let walls = sim.boundary.thermal.as_ref().unwrap();
-        let (wall_state, wall_h) = (walls.state.clone(), walls.enthalpy.clone());
-        let state: Vec<[f32; 4]> = sim.read_buffer(&wall_state, n_b * 16).unwrap();
+        let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
+        let state: Vec<[f32; 4]> = sim.read_field(enthalpy::WALL_THERMAL).unwrap();
         // per wall particle: rho_b V_b, 0 unless it conducts
         let wall_mass: Vec<f64> = bpos
             .iter()
@@ -68,8 +64,8 @@ fn insulated_body_conserves_enthalpy() {
             .collect();
         let total = |sim: &mut Simulation| {
             let f = sim.read_frame(false).unwrap();
-            let h: Vec<f32> = sim.read_buffer(&wall_h, n_b * 4).unwrap();
-            let fluid = f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass;
+            let h: Vec<f32> = sim.read_field(enthalpy::WALL_ENTHALPY).unwrap();
+            let fluid = f.values("enthalpy").iter().map(|&h| h as f64).sum::<f64>() * setup.mass;
             let walls = h
                 .iter()
                 .zip(&wall_mass)
@@ -80,21 +76,22 @@ fn insulated_body_conserves_enthalpy() {
         let (e0, w0, start) = total(&mut sim);
         let mut last = None;
         for _ in 0..1000 {
-            last = sim.step().unwrap().thermal;
+            last = Some(sim.step().unwrap());
         }
         let (e1, w1, end) = total(&mut sim);
         // the step's statistics (stats.csv) sum the same heat, the walls' apart
         let last = last.unwrap();
-        let walls_stat = last.walls.map_or(0.0, |w| w.enthalpy);
-        assert_eq!(last.walls.is_some(), !wall.is_empty());
+        let fluid_stat = last.column("enthalpy_J").unwrap();
+        let walls_stat = last.column("wall_enthalpy_J");
+        assert_eq!(walls_stat.is_some(), !wall.is_empty());
+        let walls_stat = walls_stat.unwrap_or(0.0);
         assert!(
-            ((last.enthalpy + walls_stat) - e1).abs() < 1e-5 * e1.abs()
+            ((fluid_stat + walls_stat) - e1).abs() < 1e-5 * e1.abs()
                 && (walls_stat - w1).abs() <= 1e-5 * e1.abs(),
-            "stats {} + {walls_stat} J against {e1} J (walls {w1} J)",
-            last.enthalpy
+            "stats {fluid_stat} + {walls_stat} J against {e1} J (walls {w1} J)"
         );
         let spread = |f: &smelt::sim::FrameData| {
-            let t = &f.temperature;
+            let t = f.values("temperature");
             t.iter().copied().fold(f32::MIN, f32::max) - t.iter().copied().fold(f32::MAX, f32::min)
         };
         let case = format!(
@@ -230,7 +227,7 @@ fn two_materials_in_contact_match_the_analytic_solution() {
         let (time, _) = step_until(&mut sim, 100.0);
         let f = sim.read_frame(false).unwrap();
         let mut worst = 0.0f64;
-        for (p, &t) in f.pos.iter().zip(&f.temperature) {
+        for (p, &t) in f.pos.iter().zip(f.values("temperature")) {
             let (x, y) = (p[0] as f64, p[1] as f64);
             if !(0.012..0.020).contains(&y) {
                 continue;
@@ -261,14 +258,10 @@ fn body_on_a_conducting_wall_matches_the_contact_solution() {
         let setup = scene::load(&file, &[format!("heat.solver=\"{solver}\"")]).unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let n_b = sim.boundary.n as u64;
-        let bpos: Vec<[f32; 4]> = sim
-            .read_buffer(&sim.boundary.pos.clone(), n_b * 16)
-            .unwrap();
-        let state = sim.boundary.thermal.as_ref().unwrap().state.clone();
+        let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
         let (time, _) = step_until(&mut sim, 100.0);
         let f = sim.read_frame(false).unwrap();
-        let s: Vec<[f32; 4]> = sim.read_buffer(&state, n_b * 16).unwrap();
+        let s: Vec<[f32; 4]> = sim.read_field(enthalpy::WALL_THERMAL).unwrap();
         let walls = reference::WallFrame {
             pos: bpos.iter().map(|p| [p[0], p[1], p[2]]).collect(),
             temperature: s.iter().map(|s| s[0]).collect(),
@@ -314,7 +307,7 @@ fn frozen_particles_are_held_still() {
     let solid = setup.bodies.iter().find(|b| b.name == "solid").unwrap();
     let liquid = setup.bodies.iter().find(|b| b.name == "liquid").unwrap();
     for i in solid.start as usize..solid.end as usize {
-        assert_eq!(end.liquid_fraction[i], 0.0);
+        assert_eq!(end.values("liquid_fraction")[i], 0.0);
         assert_eq!(start.pos[i], end.pos[i], "frozen particle {i} moved");
     }
     // free fall over 0.2 s: 0.196 m, less once it lands; the block is 0.2 m up
@@ -357,12 +350,13 @@ fn one_step_power(ctx: &smelt::gpu::GpuContext, case: &Case, name: &str) -> (f64
     let setup = scene::load(&file, &[]).unwrap();
     let mut sim = Simulation::new(ctx, &setup).unwrap();
     sim.prepare().unwrap();
-    let total =
-        |f: &smelt::sim::FrameData| f.enthalpy.iter().map(|&h| h as f64).sum::<f64>() * setup.mass;
+    let total = |f: &smelt::sim::FrameData| {
+        f.values("enthalpy").iter().map(|&h| h as f64).sum::<f64>() * setup.mass
+    };
     let e0 = total(&sim.read_frame(false).unwrap());
     let dt = sim.step().unwrap().dt;
     let e1 = total(&sim.read_frame(false).unwrap());
-    let power = sim.heat_power().unwrap().expect("sources or losses");
+    let power: Vec<[f32; 2]> = sim.read_field(thermal::POWER).unwrap();
     let sum = power.iter().map(|p| p[0] as f64).sum::<f64>();
     let surface = power.iter().filter(|p| p[1] > 0.5).count();
     (sum, surface, (e1 - e0) / dt)
@@ -426,10 +420,8 @@ fn moving_arc_follows_its_path() {
         start = sim.time;
         sim.step().unwrap();
     }
-    let power = sim.heat_power().unwrap().unwrap();
-    let frame_pos: Vec<[f32; 4]> = sim
-        .read_buffer(&sim.fluid.pos.main.clone(), power.len() as u64 * 16)
-        .unwrap();
+    let power: Vec<[f32; 2]> = sim.read_field(thermal::POWER).unwrap();
+    let frame_pos: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
     let (mut num, mut den) = (0.0, 0.0);
     for (p, x) in power.iter().zip(&frame_pos) {
         num += p[0] as f64 * x[0] as f64;

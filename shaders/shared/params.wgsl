@@ -15,8 +15,8 @@ struct SimParams {
     volume: f32,            // fluid rest volume m / rho0 (m^3)
     dt: f32,                // this step (s)
     dt_prev: f32,           // previous step (s), scales the warm start
-    viscosity: f32,         // kinematic viscosity nu (m^2/s)
     boundary_volume_scale: f32, // gamma: weight of the Akinci volumes in density and pressure force
+    _pad0: f32,
     _pad1: f32,
     _pad2: f32,
     gravity: vec4<f32>,     // m/s^2

@@ -297,21 +297,14 @@ pub fn last_walls(dir: &Path) -> Result<reference::WallFrame, String> {
 }
 
 /// The last frame a run wrote, with its temperatures.
-fn last_frame(dir: &Path) -> Result<crate::sim::FrameData, String> {
+fn last_frame(dir: &Path) -> Result<FrameData, String> {
     let pvd = dir
         .join("frames")
         .join(crate::output::vtk::FRAMES_COLLECTION);
     let frames = crate::output::vtk::read_collection(&pvd)?;
     let (_, file) = frames.last().ok_or("the run wrote no frames")?;
     let path = dir.join("frames").join(file);
-    let (pos, temperature) = crate::output::vtk::read_frame(&path, "temperature")?;
-    let (_, liquid_fraction) = crate::output::vtk::read_frame(&path, "liquid_fraction")?;
-    Ok(crate::sim::FrameData {
-        pos,
-        temperature,
-        liquid_fraction,
-        ..Default::default()
-    })
+    vtk::read_frame_data(&path, &["temperature", "liquid_fraction"])
 }
 
 /// The last `count` frames a run wrote, but no more than its second half (density and
@@ -329,20 +322,7 @@ pub fn last_frames(dir: &Path, count: usize) -> Result<Vec<FrameData>, String> {
     files.sort();
     files[files.len() - count.min(files.len().div_ceil(2))..]
         .iter()
-        .map(|f| {
-            let (pos, rho) = vtk::read_frame(f, "density")?;
-            let (_, pressure) = vtk::read_frame(f, "pressure")?;
-            let n = pos.len();
-            Ok(FrameData {
-                time: 0.0,
-                ids: (0..n as u32).collect(),
-                vel: vec![[0.0; 3]; n],
-                pos,
-                rho,
-                pressure,
-                ..Default::default()
-            })
-        })
+        .map(|f| vtk::read_frame_data(f, &["density", "pressure"]))
         .collect()
 }
 

@@ -67,14 +67,7 @@ pub fn dam_break(
         let iterations = (s.mean_pressure_iterations + s.mean_divergence_iterations) * steps;
         // neighbour passes per step: list build, factor, 2 per iteration, 2 applies, density source, viscosity
         let passes = 5.0 + 2.0 * (s.mean_pressure_iterations + s.mean_divergence_iterations) + 1.0;
-        let cells: u32 = setup.grid_dims.iter().product();
-        let mem = MemoryEstimate::new(
-            s.fluid_particles as u64,
-            s.boundary_particles as u64,
-            cells as u64,
-            setup.scene.neighbours.capacity,
-            crate::sim::step::stage_bytes_per_particle(&setup),
-        );
+        let mem = MemoryEstimate::of(&setup);
         rows.push(BenchRow {
             radius: r,
             particles: s.fluid_particles,

@@ -57,8 +57,9 @@ pub enum BenchSuite {
         common: SuiteArgs,
     },
     /// One pass over the neighbours (a DFSPH Jacobi-type sum, 8000 particles on a jittered
-    /// lattice, 1000 with --quick) read five ways: per-particle lists, indices only, vec4 lists, union lists per
-    /// 8 particles, textures; each checked against a CPU sum. Writes pairs.csv and pairs.md.
+    /// lattice, 1000 with --quick) read six ways: per-particle lists, indices only, vec4 lists in nested loops
+    /// and through the pair passes' loop, union lists per 8 particles, textures; each checked
+    /// against a CPU sum. Writes pairs.csv and pairs.md.
     Pairs {
         #[command(flatten)]
         common: SuiteArgs,

@@ -45,14 +45,7 @@ pub fn check_command(a: CheckArgs) -> Result<()> {
 
 fn print_check(s: &scene::Setup) {
     let sc = &s.scene;
-    let cells: u32 = s.grid_dims.iter().product();
-    let mem = MemoryEstimate::new(
-        s.fluid_positions.len() as u64,
-        s.boundary_positions.len() as u64,
-        cells as u64,
-        sc.neighbours.capacity,
-        smelt::sim::step::stage_bytes_per_particle(s),
-    );
+    let mem = MemoryEstimate::of(s);
     let dt_cfl = match s.initial_cfl_dt() {
         Some(dt) => format!("{dt:.3e} s"),
         None => "no bound, the fluid starts at rest".into(),
@@ -88,17 +81,6 @@ fn print_check(s: &scene::Setup) {
         "rest density:       {} kg/m^3, particle mass {:.6e} kg",
         s.rest_density, s.mass
     );
-    if s.viscosity_from_temperature {
-        println!(
-            "viscosity:          {:?}, nu = mu(T) / rho0 from the material tables",
-            sc.viscosity.method
-        );
-    } else {
-        println!(
-            "viscosity:          {:?}, nu = {:.3e} m^2/s",
-            sc.viscosity.method, s.kinematic_viscosity
-        );
-    }
     println!(
         "grid:               {} x {} x {} cells of {} m",
         s.grid_dims[0], s.grid_dims[1], s.grid_dims[2], s.h
@@ -108,15 +90,12 @@ fn print_check(s: &scene::Setup) {
         sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, s.first_dt(), dt_cfl
     );
     println!(
-        "DFSPH:              density error {} %, divergence error {} %, iterations {}..{}, warm start {}, initial relaxation {}, boundary volume scale {}",
-        sc.pressure.density_error_percent,
-        sc.pressure.divergence_error_percent,
-        sc.pressure.min_iterations,
-        sc.pressure.max_iterations,
-        sc.pressure.warm_start,
-        sc.pressure.initial_relaxation,
-        sc.pressure.boundary_volume_scale
+        "stages:             {} (schedule order)",
+        s.schedule.methods.len()
     );
+    for m in &s.schedule.methods {
+        println!("  {}: {}", m.name(), m.describe());
+    }
     if !sc.flow.enabled {
         println!("flow:               off (particles stay where they are)");
     }
@@ -150,10 +129,11 @@ fn print_check(s: &scene::Setup) {
         sc.end_time, sc.output.interval
     );
     println!(
-        "GPU memory:         {:.1} MiB ({} B per fluid particle, boundary {:.1} MiB, grid {:.1} MiB)",
+        "GPU memory:         {:.1} MiB ({} B per fluid particle), by stage:",
         mem.total_bytes as f64 / 1048576.0,
-        mem.fluid_bytes_per_particle,
-        mem.boundary_bytes as f64 / 1048576.0,
-        mem.grid_bytes as f64 / 1048576.0
+        mem.fluid_bytes_per_particle
     );
+    for (stage, bytes) in &mem.stages {
+        println!("  {stage}: {:.2} MiB", *bytes as f64 / 1048576.0);
+    }
 }

@@ -314,7 +314,7 @@ mod tests {
     use super::*;
     use crate::scene::schema::{Material, Property};
     use crate::scene::water;
-    use crate::sim::state::thermal_tag;
+    use crate::sim::thermal::enthalpy::thermal_tag;
 
     /// A material of constant cp (J/(kg K)) and lambda (W/(m K)) melting over 1000..1100 K
     /// with latent heat L (J/kg).

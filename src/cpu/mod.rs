@@ -8,6 +8,7 @@ pub mod enthalpy;
 pub mod enthalpy_sources;
 pub mod freeze;
 pub mod kernel;
+pub mod linear;
 pub mod neighbours;
 pub mod viscosity;
 

@@ -153,3 +153,65 @@ impl Readback {
 pub fn cast_vec<T: Pod>(bytes: &[u8]) -> Vec<T> {
     bytemuck::pod_collect_to_vec(bytes)
 }
+
+/// The buffers a readback copies: built once (sizing apart from computing), read whole every
+/// time, each part addressed by the typed handle `add` returned.
+#[derive(Default)]
+pub struct ReadPlan {
+    parts: Vec<(wgpu::Buffer, u64)>,
+}
+
+/// One part of a ReadPlan: `count` values of T from the start of a buffer.
+pub struct Part<T> {
+    index: usize,
+    count: usize,
+    kind: std::marker::PhantomData<T>,
+}
+
+impl<T> Clone for Part<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T> Copy for Part<T> {}
+
+impl ReadPlan {
+    /// Reads `count` values of T from the start of `buffer`.
+    pub fn add<T: Pod>(&mut self, buffer: &wgpu::Buffer, count: usize) -> Part<T> {
+        self.parts
+            .push((buffer.clone(), (count * std::mem::size_of::<T>()) as u64));
+        Part {
+            index: self.parts.len() - 1,
+            count,
+            kind: std::marker::PhantomData,
+        }
+    }
+
+    /// The parts as (buffer, bytes), in the order they were added.
+    pub fn parts(&self) -> Vec<(&wgpu::Buffer, u64)> {
+        self.parts.iter().map(|(b, s)| (b, *s)).collect()
+    }
+}
+
+/// The bytes a ReadPlan read, by part.
+pub struct Readout {
+    bytes: Vec<Vec<u8>>,
+}
+
+impl Readout {
+    pub fn new(bytes: Vec<Vec<u8>>) -> Readout {
+        Readout { bytes }
+    }
+
+    pub fn get<T: Pod>(&self, part: Part<T>) -> Vec<T> {
+        let values: Vec<T> = cast_vec(&self.bytes[part.index]);
+        debug_assert_eq!(values.len(), part.count);
+        values
+    }
+
+    /// The first value of a part.
+    pub fn one<T: Pod>(&self, part: Part<T>) -> T {
+        bytemuck::pod_read_unaligned(&self.bytes[part.index][..std::mem::size_of::<T>()])
+    }
+}

@@ -46,14 +46,18 @@ fn expand(name: &str, by: &str, order: &mut Vec<&'static str>, open: &mut Vec<&'
     order.push(name);
 }
 
-/// The shared files a stage's source holds, in the order they are prepended.
-pub fn shared_files(stage: &str) -> Vec<&'static str> {
-    let text = stage_text(stage);
+/// The shared files a WGSL text names (with theirs), in the order they are prepended.
+fn shared_files_of(text: &str, label: &str) -> Vec<&'static str> {
     let mut order = Vec::new();
     for name in includes(text) {
-        expand(name, stage, &mut order, &mut Vec::new());
+        expand(name, label, &mut order, &mut Vec::new());
     }
     order
+}
+
+/// The shared files a stage's source holds, in the order they are prepended.
+pub fn shared_files(stage: &str) -> Vec<&'static str> {
+    shared_files_of(stage_text(stage), stage)
 }
 
 fn stage_text(stage: &str) -> &'static str {
@@ -64,31 +68,42 @@ fn stage_text(stage: &str) -> &'static str {
         .unwrap_or_else(|| panic!("no shader stage `{stage}`"))
 }
 
-/// The full source of a stage: its shared files, then the stage itself.
-pub fn source(stage: &str) -> String {
+/// A WGSL text with the shared files it names prepended (`label` names it in errors).
+pub fn expand_includes(text: &str, label: &str) -> String {
     let mut out = String::new();
-    for name in shared_files(stage) {
-        out.push_str(shared(name, stage).1);
+    for name in shared_files_of(text, label) {
+        out.push_str(shared(name, label).1);
         out.push('\n');
     }
-    out.push_str(stage_text(stage));
+    out.push_str(text);
     out
 }
 
-/// The module of a stage, labelled by its name.
-pub fn module(ctx: &GpuContext, stage: &str) -> wgpu::ShaderModule {
-    ctx.device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(stage),
-            source: wgpu::ShaderSource::Wgsl(source(stage).into()),
-        })
+/// The full source of a stage: its shared files, then the stage itself.
+pub fn source(stage: &str) -> String {
+    expand_includes(stage_text(stage), stage)
 }
 
 /// A compute pipeline for one entry point of a stage, labelled `stage.entry`; the bind group
 /// layout is derived from the shader.
 pub fn pipeline(ctx: &GpuContext, stage: &str, entry: &str) -> wgpu::ComputePipeline {
-    let label = format!("{stage}.{entry}");
-    let module = module(ctx, stage);
+    pipeline_from(ctx, stage, &source(stage), entry)
+}
+
+/// The same from a full WGSL source (a stage that is not one of shaders/, e.g. a test's).
+pub fn pipeline_from(
+    ctx: &GpuContext,
+    label: &str,
+    source: &str,
+    entry: &str,
+) -> wgpu::ComputePipeline {
+    let module = ctx
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(label),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+    let label = format!("{label}.{entry}");
     ctx.device
         .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(&label),
@@ -98,4 +113,31 @@ pub fn pipeline(ctx: &GpuContext, stage: &str, entry: &str) -> wgpu::ComputePipe
             compilation_options: Default::default(),
             cache: None,
         })
+}
+
+/// The most storage buffers one entry point of a stage binds (its pipelines' layouts are
+/// derived from what each entry point uses).
+pub fn storage_bindings(stage: &str) -> u32 {
+    let text = source(stage);
+    let module = naga::front::wgsl::parse_str(&text)
+        .unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&text)));
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&text)));
+    (0..module.entry_points.len())
+        .map(|k| {
+            let used = info.get_entry_point(k);
+            module
+                .global_variables
+                .iter()
+                .filter(|(h, g)| {
+                    matches!(g.space, naga::AddressSpace::Storage { .. }) && !used[*h].is_empty()
+                })
+                .count() as u32
+        })
+        .max()
+        .unwrap_or(0)
 }

@@ -1,17 +1,27 @@
 //! Checkpoints: the persistent particle state and the run's counters, so that `--resume`
-//! continues exactly where the run stopped. Layout: b"SMELTCK1", u64 length of a JSON header,
-//! the header, then the raw arrays pos, vel (16 B each), ids, kappa, kappa_v (4 B each), with
-//! heat the enthalpy (4 B each), then with conducting walls the walls' enthalpy (4 B per wall
-//! particle, in the walls' fixed order).
+//! continues exactly where the run stopped. Layout: b"SMELTCK2", u64 length of a JSON header,
+//! the header, then the raw arrays in the header's order (`arrays`: each field marked
+//! `checkpoint` in the field registry, by name, entries and stride). The header also holds each
+//! stage's host state. A checkpoint whose arrays differ from the scene's is refused with the
+//! names that differ; one of the earlier layout (b"SMELTCK1", arrays unnamed) is refused too.
 
 use super::write_atomic;
 use crate::error::OutputError;
-use crate::sim::boundary::akinci2012::ForceMean;
-use crate::sim::step::StateArrays;
+use crate::sim::readout::{SavedArray, SavedState};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"SMELTCK1";
+const MAGIC: &[u8; 8] = b"SMELTCK2";
+const EARLIER: &[u8; 8] = b"SMELTCK1";
+
+/// A checkpointed array as the header names it.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ArrayHeader {
+    pub name: String,
+    pub entries: u64,
+    /// Bytes per entry.
+    pub stride: u64,
+}
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Header {
@@ -31,76 +41,119 @@ pub struct Header {
     /// Accumulated per-stage GPU milliseconds and wall seconds, for run.json.
     pub stage_ms: std::collections::BTreeMap<String, f64>,
     pub wall_s: f64,
-    /// Wall particles whose enthalpy follows the particle data: every boundary particle when
-    /// some wall conducts, else 0.
-    #[serde(default)]
-    pub wall_particles: u32,
-    /// The force probes' mean since the last output, so far.
-    #[serde(default)]
-    pub force_mean: ForceMean,
-    /// The reference of the energy check (Simulation::energy_baseline).
-    #[serde(default)]
-    pub energy_baseline: Option<f64>,
-    /// Pressure and divergence iterations summed over the steps so far, for run.json's means
-    /// (None in checkpoints written before this field).
-    #[serde(default)]
-    pub iterations: Option<[u64; 2]>,
+    /// Pressure and divergence iterations summed over the steps so far, for run.json's means.
+    pub iterations: [u64; 2],
+    /// The arrays that follow the header, in order.
+    pub arrays: Vec<ArrayHeader>,
+    /// Each stage's host state (the force probes' means, the solvers' memory), by method.
+    pub stages: std::collections::BTreeMap<String, serde_json::Value>,
 }
 
-pub fn write(path: &Path, header: &Header, state: &StateArrays) -> Result<(), OutputError> {
-    let json = serde_json::to_vec(header).expect("header serialises");
-    let mut bytes = Vec::with_capacity(16 + json.len() + state.pos.len() * 44);
+/// Writes the header (its `arrays` and `stages` from `state`) and the arrays.
+pub fn write(path: &Path, header: &Header, state: &SavedState) -> Result<(), OutputError> {
+    let header = Header {
+        arrays: state
+            .arrays
+            .iter()
+            .map(|a| ArrayHeader {
+                name: a.name.clone(),
+                entries: a.entries,
+                stride: a.stride,
+            })
+            .collect(),
+        stages: state.stages.clone(),
+        ..header.clone()
+    };
+    let json = serde_json::to_vec(&header).expect("header serialises");
+    let body: usize = state.arrays.iter().map(|a| a.data.len()).sum();
+    let mut bytes = Vec::with_capacity(16 + json.len() + body);
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&(json.len() as u64).to_le_bytes());
     bytes.extend_from_slice(&json);
-    bytes.extend_from_slice(bytemuck::cast_slice(&state.pos));
-    bytes.extend_from_slice(bytemuck::cast_slice(&state.vel));
-    bytes.extend_from_slice(bytemuck::cast_slice(&state.ids));
-    bytes.extend_from_slice(bytemuck::cast_slice(&state.kappa));
-    bytes.extend_from_slice(bytemuck::cast_slice(&state.kappa_v));
-    bytes.extend_from_slice(bytemuck::cast_slice(&state.enthalpy));
-    bytes.extend_from_slice(bytemuck::cast_slice(&state.wall_enthalpy));
+    for a in &state.arrays {
+        bytes.extend_from_slice(&a.data);
+    }
     write_atomic(path, &bytes)
 }
 
-pub fn read(path: &Path) -> Result<(Header, StateArrays), OutputError> {
-    let bad = |reason: &str| OutputError::Checkpoint {
+/// Reads a checkpoint whose arrays must be `expected` (name, entries, stride, in order).
+pub fn read(
+    path: &Path,
+    expected: &[(String, u64, u64)],
+) -> Result<(Header, SavedState), OutputError> {
+    let bad = |reason: String| OutputError::Checkpoint {
         path: path.to_path_buf(),
-        reason: reason.into(),
+        reason,
     };
     let bytes = std::fs::read(path).map_err(OutputError::io(path))?;
-    if bytes.len() < 16 || &bytes[..8] != MAGIC {
-        return Err(bad("not a smelt checkpoint"));
+    if bytes.len() >= 8 && &bytes[..8] == EARLIER {
+        return Err(bad(
+            "was written by an earlier smelt, whose checkpoints do not name their arrays; \
+             run without --resume"
+                .into(),
+        ));
     }
-    let len = u64::from_le_bytes(bytes[8..16].try_into().unwrap()) as usize;
+    if bytes.len() < 16 || &bytes[..8] != MAGIC {
+        return Err(bad("not a smelt checkpoint".into()));
+    }
+    let len = u64::from_le_bytes(bytes[8..16].try_into().expect("8 bytes")) as usize;
     let header: Header = bytes
         .get(16..16 + len)
         .and_then(|h| serde_json::from_slice(h).ok())
-        .ok_or_else(|| bad("unreadable header"))?;
-    let n = header.particles as usize;
-    let walls = header.wall_particles as usize * 4;
-    let all = &bytes[16 + len..];
-    if all.len() < walls {
-        return Err(bad("truncated wall data"));
+        .ok_or_else(|| bad("unreadable header".into()))?;
+    let have: Vec<(String, u64, u64)> = header
+        .arrays
+        .iter()
+        .map(|a| (a.name.clone(), a.entries, a.stride))
+        .collect();
+    if have != expected {
+        let describe = |(n, e, s): &(String, u64, u64)| format!("{n} ({e} x {s} B)");
+        let missing: Vec<String> = expected
+            .iter()
+            .filter(|a| !have.contains(a))
+            .map(describe)
+            .collect();
+        let extra: Vec<String> = have
+            .iter()
+            .filter(|a| !expected.contains(a))
+            .map(describe)
+            .collect();
+        return Err(bad(format!(
+            "holds other arrays than this scene's simulation (it lacks: {}; it has besides: {}); \
+             run without --resume",
+            if missing.is_empty() {
+                "none".into()
+            } else {
+                missing.join(", ")
+            },
+            if extra.is_empty() {
+                "none".into()
+            } else {
+                extra.join(", ")
+            }
+        )));
     }
-    let (body, wall_enthalpy) = all.split_at(all.len() - walls);
-    // 44 bytes per particle, 48 with heat (the enthalpy)
-    if body.len() != n * 44 && body.len() != n * 48 {
-        return Err(bad("truncated particle data"));
+    let mut offset = 16 + len;
+    let mut arrays = Vec::with_capacity(header.arrays.len());
+    for a in &header.arrays {
+        let size = (a.entries * a.stride) as usize;
+        let data = bytes
+            .get(offset..offset + size)
+            .ok_or_else(|| bad(format!("truncated in the array {}", a.name)))?;
+        arrays.push(SavedArray {
+            name: a.name.clone(),
+            entries: a.entries,
+            stride: a.stride,
+            data: data.to_vec(),
+        });
+        offset += size;
     }
-    let (pos, rest) = body.split_at(n * 16);
-    let (vel, rest) = rest.split_at(n * 16);
-    let (ids, rest) = rest.split_at(n * 4);
-    let (kappa, rest) = rest.split_at(n * 4);
-    let (kappa_v, enthalpy) = rest.split_at(n * 4);
-    let state = StateArrays {
-        pos: bytemuck::pod_collect_to_vec(pos),
-        vel: bytemuck::pod_collect_to_vec(vel),
-        ids: bytemuck::pod_collect_to_vec(ids),
-        kappa: bytemuck::pod_collect_to_vec(kappa),
-        kappa_v: bytemuck::pod_collect_to_vec(kappa_v),
-        enthalpy: bytemuck::pod_collect_to_vec(enthalpy),
-        wall_enthalpy: bytemuck::pod_collect_to_vec(wall_enthalpy),
+    if offset != bytes.len() {
+        return Err(bad("has bytes after its last array".into()));
+    }
+    let state = SavedState {
+        arrays,
+        stages: header.stages.clone(),
     };
     Ok((header, state))
 }

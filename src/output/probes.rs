@@ -2,7 +2,7 @@
 
 use crate::cpu::kernel::Kernel;
 use crate::scene::{End, Probe, ProbeField, Quantity, Setup};
-use crate::sim::FrameData;
+use crate::sim::{FrameData, Reduce};
 use glam::DVec3;
 
 /// The particle id range of a body (all fluid when `body` is None).
@@ -37,15 +37,17 @@ pub fn evaluate(setup: &Setup, frame: &FrameData) -> Vec<f64> {
                     End::Min => values.fold(f64::INFINITY, f64::min),
                 }
             }
-            Probe::Total { body, quantity, .. } => range(setup, body, n)
-                .map(|i| match quantity {
-                    Quantity::Volume => setup.mass / frame.rho[i] as f64,
-                    Quantity::KineticEnergy => {
-                        let v = DVec3::from_array(frame.vel[i].map(f64::from));
-                        0.5 * setup.mass * v.length_squared()
-                    }
-                })
-                .sum(),
+            Probe::Total { body, quantity, .. } => {
+                let (rho, vel) = (frame.values("density"), frame.values("velocity"));
+                range(setup, body, n)
+                    .map(|i| match quantity {
+                        Quantity::Volume => setup.mass / rho[i] as f64,
+                        Quantity::KineticEnergy => {
+                            0.5 * setup.mass * velocity(vel, i).length_squared()
+                        }
+                    })
+                    .sum()
+            }
             Probe::Field { field, point, .. } => {
                 interpolate(setup, frame, *field, crate::scene::sampling::vec(point))
             }
@@ -103,30 +105,51 @@ pub fn crossing(
     f64::NAN
 }
 
+/// The velocity of particle i from a frame's `velocity` column (m/s).
+fn velocity(vel: &[f32], i: usize) -> DVec3 {
+    DVec3::new(
+        vel[3 * i] as f64,
+        vel[3 * i + 1] as f64,
+        vel[3 * i + 2] as f64,
+    )
+}
+
+/// The view a probe field reads, and what it takes from it.
+pub fn source(field: ProbeField) -> (&'static str, Reduce) {
+    match field {
+        ProbeField::Pressure => ("pressure", Reduce::Value),
+        ProbeField::Density => ("density", Reduce::Value),
+        ProbeField::Speed => ("velocity", Reduce::Magnitude),
+        ProbeField::VelocityX => ("velocity", Reduce::Component(0)),
+        ProbeField::VelocityY => ("velocity", Reduce::Component(1)),
+        ProbeField::VelocityZ => ("velocity", Reduce::Component(2)),
+        ProbeField::Temperature => ("temperature", Reduce::Value),
+        ProbeField::LiquidFraction => ("liquid_fraction", Reduce::Value),
+    }
+}
+
 /// Shepard-normalised SPH interpolation sum_j V_j A_j W / sum_j V_j W at `x` (NaN if no
-/// particle lies within h).
+/// particle lies within h, or the frame lacks the field).
 pub fn interpolate(setup: &Setup, frame: &FrameData, field: ProbeField, x: DVec3) -> f64 {
     let kernel = Kernel::new(setup.h, setup.dim);
+    let (view, reduce) = source(field);
+    let Some(column) = frame.column(view) else {
+        return f64::NAN;
+    };
+    let rho = frame.values("density");
     let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..frame.pos.len() {
-        let p = DVec3::from_array(frame.pos[i].map(f64::from));
+    for (i, (pos, &rho_i)) in frame.pos.iter().zip(rho).enumerate() {
+        let p = DVec3::from_array(pos.map(f64::from));
         let w = kernel.w((x - p).length());
         if w == 0.0 {
             continue;
         }
-        let v = DVec3::from_array(frame.vel[i].map(f64::from));
-        let a = match field {
-            ProbeField::Pressure => frame.pressure[i] as f64,
-            ProbeField::Density => frame.rho[i] as f64,
-            ProbeField::Speed => v.length(),
-            ProbeField::VelocityX => v.x,
-            ProbeField::VelocityY => v.y,
-            ProbeField::VelocityZ => v.z,
-            // empty without heat: the scene check refuses these fields then
-            ProbeField::Temperature => frame.temperature[i] as f64,
-            ProbeField::LiquidFraction => frame.liquid_fraction[i] as f64,
+        let a = match reduce {
+            Reduce::Value => column.data[i] as f64,
+            Reduce::Component(c) => velocity(&column.data, i)[c],
+            Reduce::Magnitude => velocity(&column.data, i).length(),
         };
-        let vw = setup.mass / frame.rho[i] as f64 * w;
+        let vw = setup.mass / rho_i as f64 * w;
         num += vw * a;
         den += vw;
     }

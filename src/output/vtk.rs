@@ -20,28 +20,17 @@ pub fn walls_name(frame: &str) -> String {
     frame.replace("frame_", "walls_")
 }
 
-/// Writes one frame with the point fields id, velocity (m/s), density (kg/m^3), pressure (Pa).
+/// Writes one frame: the point field `id`, then every column of the frame (the scene's views:
+/// velocity in m/s, density in kg/m^3, pressure in Pa, and those of its stages).
 pub fn write_frame(path: &Path, frame: &FrameData) -> Result<(), OutputError> {
-    let mut fields: Vec<PointArray> = vec![
-        ("id", "UInt32", 1, bytemuck::cast_slice(&frame.ids)),
-        ("velocity", "Float32", 3, bytemuck::cast_slice(&frame.vel)),
-        ("density", "Float32", 1, bytemuck::cast_slice(&frame.rho)),
-        (
-            "pressure",
+    let mut fields: Vec<PointArray> = vec![("id", "UInt32", 1, bytemuck::cast_slice(&frame.ids))];
+    for c in &frame.columns {
+        fields.push((
+            &c.name,
             "Float32",
-            1,
-            bytemuck::cast_slice(&frame.pressure),
-        ),
-    ];
-    // with heat
-    for (name, data) in [
-        ("temperature", &frame.temperature),
-        ("enthalpy", &frame.enthalpy),
-        ("liquid_fraction", &frame.liquid_fraction),
-    ] {
-        if !data.is_empty() {
-            fields.push((name, "Float32", 1, bytemuck::cast_slice(data)));
-        }
+            c.components,
+            bytemuck::cast_slice(&c.data),
+        ));
     }
     write_points(path, &frame.pos, &fields)
 }
@@ -147,6 +136,23 @@ pub fn read_collection(path: &Path) -> Result<Vec<(f64, String)>, String> {
 
 /// Reads back the points and one point field (all its components, flat) of a frame written by `write_frame`
 /// (used by tests and tools; only understands this writer's layout).
+/// A saved frame's positions and the named columns (components from their lengths).
+pub fn read_frame_data(path: &Path, names: &[&str]) -> Result<FrameData, String> {
+    let mut frame = FrameData::default();
+    for name in names {
+        let (pos, data) = read_frame(path, name)?;
+        let n = pos.len().max(1);
+        frame.columns.push(crate::sim::Column {
+            name: name.to_string(),
+            components: data.len() / n,
+            data,
+        });
+        frame.pos = pos;
+    }
+    frame.ids = (0..frame.pos.len() as u32).collect();
+    Ok(frame)
+}
+
 pub fn read_frame(path: &Path, field: &str) -> Result<(Vec<[f32; 3]>, Vec<f32>), String> {
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let start = bytes

@@ -9,7 +9,8 @@ use super::colormap;
 use crate::error::GpuError;
 use crate::gpu::{buffers, groups, shaders, GpuContext};
 use crate::scene::{BoundaryDisplay, Render, RenderField};
-use crate::sim::state::FluidState;
+use crate::sim::fields::{self, Fields, ViewValue};
+use crate::sim::{state, Reduce};
 use bytemuck::{Pod, Zeroable};
 
 const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -48,12 +49,58 @@ pub struct CullParams {
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct FieldParams {
     pub n: u32,
-    pub field: u32,
-    pub rest_density: f32,
+    /// 0: |xyz| of a 16-byte field, 1: the DFSPH pressure, 2: one component of a field.
+    pub op: u32,
+    /// f32 per particle of the field, and the component (op 2).
+    pub words: u32,
+    pub component: u32,
+    /// The pressure's rest density (op 1).
+    pub divisor: f32,
     pub radius: f32,
     /// The automatic range's cut at each end, a fraction of n.
     pub clip: f32,
-    pub pad: [f32; 3],
+    pub pad: f32,
+}
+
+impl FieldParams {
+    /// How the field pass computes a view's value (reduced for a vector view), or None where
+    /// it has no such form.
+    pub fn of(view: &ViewValue, reduce: Reduce, n: u32, radius: f32) -> Option<FieldParams> {
+        let base = FieldParams {
+            n,
+            op: 2,
+            words: 1,
+            component: 0,
+            divisor: 1.0,
+            radius,
+            clip: 0.0,
+            pad: 0.0,
+        };
+        Some(match (view, reduce) {
+            (ViewValue::Vector(_), Reduce::Magnitude) => FieldParams { op: 0, ..base },
+            (ViewValue::Vector(_), Reduce::Component(c)) => FieldParams {
+                words: 4,
+                component: c as u32,
+                ..base
+            },
+            (
+                ViewValue::Scalar {
+                    words, component, ..
+                },
+                Reduce::Value,
+            ) => FieldParams {
+                words: *words,
+                component: *component,
+                ..base
+            },
+            (ViewValue::Pressure { rest_density, .. }, Reduce::Value) => FieldParams {
+                op: 1,
+                divisor: *rest_density,
+                ..base
+            },
+            _ => return None,
+        })
+    }
 }
 
 /// shaders/render_resolve.wgsl `ResolveParams`.
@@ -360,7 +407,7 @@ impl Renderer {
         n: u32,
         pos: &wgpu::Buffer,
         values: wgpu::Buffer,
-        field: Option<(FieldParams, [&wgpu::Buffer; 5])>,
+        field: Option<(FieldParams, [&wgpu::Buffer; 3])>,
     ) -> ParticleSet {
         let uniform = match kind {
             SetKind::Fluid => &self.fluid_uniform,
@@ -426,11 +473,13 @@ impl Renderer {
         );
         let fp = field.map(|f| f.0).unwrap_or(FieldParams {
             n,
-            field: 0,
-            rest_density: 1.0,
+            op: 0,
+            words: 1,
+            component: 0,
+            divisor: 1.0,
             radius: 0.0,
             clip: 0.0,
-            pad: [0.0; 3],
+            pad: 0.0,
         });
         let fp = FieldParams {
             clip: (self.settings.range_clip_percent / 100.0) as f32,
@@ -443,20 +492,12 @@ impl Renderer {
             "render.value_range",
             &[(0, &fp), (5, &values), (6, &self.range)],
         );
-        let field = field.map(|(_, [vel, rho, kappa, kappa_v, thermal])| {
+        let field = field.map(|(_, [in0, in1, in2])| {
             let bg = buffers::bind(
                 ctx,
                 &self.field,
                 "render.field",
-                &[
-                    (0, &fp),
-                    (1, vel),
-                    (2, rho),
-                    (3, kappa),
-                    (4, kappa_v),
-                    (5, &values),
-                    (7, thermal),
-                ],
+                &[(0, &fp), (1, in0), (2, in1), (3, in2), (5, &values)],
             );
             (FieldPass::Fluid, bg)
         });
@@ -472,55 +513,30 @@ impl Renderer {
         }
     }
 
-    /// The fluid of a running simulation, coloured on the GPU from its own buffers.
+    /// The fluid of a running simulation, coloured on the GPU from its own buffers: the view
+    /// `view` of its fields, reduced as `reduce`. None where the view has no GPU form.
     pub fn live_fluid(
         &self,
         ctx: &GpuContext,
-        fluid: &FluidState,
-        rest_density: f32,
+        fields: &Fields,
+        view: &fields::View,
+        reduce: Reduce,
         radius: f32,
-    ) -> ParticleSet {
-        let values = buffers::storage_zeroed(ctx, "render.values", fluid.n as u64 * 8);
-        // without heat the thermal fields are never read: a placeholder fills the binding
-        let placeholder;
-        let thermal = match &fluid.thermal {
-            Some(t) => &t.state.main,
-            None => {
-                placeholder = buffers::storage_zeroed(ctx, "render.no_thermal", 16);
-                &placeholder
-            }
-        };
-        let fp = FieldParams {
-            n: fluid.n,
-            field: match self.settings.field {
-                RenderField::Velocity => 0,
-                RenderField::Pressure => 1,
-                RenderField::Density => 2,
-                RenderField::Temperature => 3,
-                RenderField::LiquidFraction => 4,
-            },
-            rest_density,
-            radius,
-            clip: 0.0,
-            pad: [0.0; 3],
-        };
-        self.set(
+    ) -> Option<ParticleSet> {
+        let n = fields.field(state::POS).entries as u32;
+        let fp = FieldParams::of(&view.value, reduce, n, radius)?;
+        let values = buffers::storage_zeroed(ctx, "render.values", n as u64 * 8);
+        let reads = view.reads();
+        // a view reads one to three fields; the pass binds three
+        let input = |k: usize| fields.buffer(reads.get(k).unwrap_or(&reads[0]));
+        Some(self.set(
             ctx,
             SetKind::Fluid,
-            fluid.n,
-            &fluid.pos.main,
+            n,
+            fields.buffer(state::POS),
             values,
-            Some((
-                fp,
-                [
-                    &fluid.vel.main,
-                    &fluid.rho,
-                    &fluid.kappa.main,
-                    &fluid.kappa_v.main,
-                    thermal,
-                ],
-            )),
-        )
+            Some((fp, [input(0), input(1), input(2)])),
+        ))
     }
 
     /// The boundary particles of a running simulation, from its buffer (xyz, volume in w).
@@ -553,22 +569,25 @@ impl Renderer {
             "render.wall_field_params",
             &FieldParams {
                 n,
-                field: if self.settings.field == RenderField::Temperature {
-                    3
+                op: 2,
+                words: 4,
+                // T, or the liquid fraction
+                component: if self.settings.field == RenderField::Temperature {
+                    0
                 } else {
-                    4
+                    2
                 },
-                rest_density: 1.0,
+                divisor: 1.0,
                 radius,
                 clip: 0.0,
-                pad: [0.0; 3],
+                pad: 0.0,
             },
         );
         let bg = buffers::bind(
             ctx,
             &self.wall_field,
             "render.wall_field",
-            &[(0, &fp), (5, &values), (7, state), (8, &grey)],
+            &[(0, &fp), (1, state), (5, &values), (8, &grey)],
         );
         let mut walls = self.set(ctx, SetKind::Fluid, n, pos, values, None);
         walls.field = Some((FieldPass::Walls, bg));

@@ -17,6 +17,7 @@ use crate::error::{Error, GpuError, OutputError};
 use crate::gpu::GpuContext;
 use crate::output::{vtk, write_atomic};
 use crate::scene::{self, RenderField, Scene};
+use crate::sim::Reduce;
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
 
@@ -148,6 +149,18 @@ pub fn write_gif(
     Ok(count)
 }
 
+/// The view a picture's field shows, and what it takes from it (the speed: the velocity's
+/// length).
+pub fn source(field: RenderField) -> (&'static str, Reduce) {
+    match field {
+        RenderField::Velocity => ("velocity", Reduce::Magnitude),
+        RenderField::Pressure => ("pressure", Reduce::Value),
+        RenderField::Density => ("density", Reduce::Value),
+        RenderField::Temperature => ("temperature", Reduce::Value),
+        RenderField::LiquidFraction => ("liquid_fraction", Reduce::Value),
+    }
+}
+
 /// Particles for a draw: positions (m) and (value, radius in m) pairs.
 pub type Particles = (Vec<[f32; 3]>, Vec<[f32; 2]>);
 
@@ -162,21 +175,10 @@ pub fn frame_values(
         path: path.to_path_buf(),
         reason,
     };
-    let name = match field {
-        RenderField::Velocity => "velocity",
-        RenderField::Pressure => "pressure",
-        RenderField::Density => "density",
-        RenderField::Temperature => "temperature",
-        RenderField::LiquidFraction => "liquid_fraction",
-    };
-    let (pos, data) = vtk::read_frame(path, name).map_err(saved)?;
-    let values: Vec<f32> = match field {
-        RenderField::Velocity => data
-            .chunks_exact(3)
-            .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
-            .collect(),
-        _ => data,
-    };
+    let (name, reduce) = source(field);
+    let frame = vtk::read_frame_data(path, &[name]).map_err(saved)?;
+    let values = frame.scalars(name, reduce).unwrap_or_default();
+    let pos = frame.pos;
     if values.len() != pos.len() {
         return Err(saved(format!(
             "{} values of `{name}` for {} points",
@@ -399,18 +401,29 @@ impl LiveRender {
             setup.domain_max,
         )?;
         let r = setup.radius as f32;
-        let fluid = renderer.live_fluid(ctx, &sim.fluid, setup.rest_density as f32, r);
+        let (name, reduce) = source(setup.scene.render.field);
+        let view =
+            sim.views.iter().find(|v| v.name == name).ok_or_else(|| {
+                GpuError::Readback(format!("the simulation has no field `{name}`"))
+            })?;
+        let fluid = renderer
+            .live_fluid(ctx, &sim.fields, view, reduce, r)
+            .ok_or_else(|| GpuError::Readback(format!("`{name}` cannot be drawn live")))?;
         let thermal = matches!(
             setup.scene.render.field,
             RenderField::Temperature | RenderField::LiquidFraction
         );
-        let b = &sim.boundary;
-        let (walls, boundary) = match (&b.thermal, b.conducting_enthalpy()) {
-            (Some(w), Some(_)) if thermal => {
-                let (walls, grey) = renderer.live_walls(ctx, &b.pos, &w.state, b.n, r);
-                (Some(walls), grey)
-            }
-            _ => (None, renderer.live_boundary(ctx, &b.pos, b.n, r)),
+        let pos = sim.fields.buffer(crate::sim::boundary::akinci2012::POS);
+        let n = sim.n_boundary();
+        let conducting = setup.thermal.as_ref().is_some_and(|t| t.conducting_walls());
+        let (walls, boundary) = if thermal && conducting {
+            let state = sim
+                .fields
+                .buffer(crate::sim::thermal::enthalpy::WALL_THERMAL);
+            let (walls, grey) = renderer.live_walls(ctx, pos, state, n, r);
+            (Some(walls), grey)
+        } else {
+            (None, renderer.live_boundary(ctx, pos, n, r))
         };
         Ok(LiveRender {
             renderer,

@@ -7,24 +7,29 @@ use glam::DVec3;
 use std::path::Path;
 
 /// The errors of one scene file (`fail`), and the checks that many of its keys share.
-pub(super) struct Check<'a> {
-    pub(super) file: &'a Path,
+pub struct Check<'a> {
+    pub file: &'a Path,
 }
 
 impl Check<'_> {
-    pub(super) fn fail<T>(
+    pub fn fail<T>(
         &self,
         key: impl Into<String>,
         reason: impl Into<String>,
     ) -> Result<T, SceneError> {
-        Err(SceneError::Invalid {
+        Err(self.error(key, reason))
+    }
+
+    /// The error of `key` in this file.
+    pub fn error(&self, key: impl Into<String>, reason: impl Into<String>) -> SceneError {
+        SceneError::Invalid {
             file: self.file.to_path_buf(),
             key: key.into(),
             reason: reason.into(),
-        })
+        }
     }
 
-    pub(super) fn positive(&self, key: &str, v: f64) -> Result<(), SceneError> {
+    pub fn positive(&self, key: &str, v: f64) -> Result<(), SceneError> {
         if v.is_finite() && v > 0.0 {
             Ok(())
         } else {
@@ -32,7 +37,7 @@ impl Check<'_> {
         }
     }
 
-    pub(super) fn vector(&self, key: &str, v: &[f64], dim: u32) -> Result<DVec3, SceneError> {
+    pub fn vector(&self, key: &str, v: &[f64], dim: u32) -> Result<DVec3, SceneError> {
         if v.len() != dim as usize {
             return self.fail(
                 key,
@@ -47,7 +52,7 @@ impl Check<'_> {
 
     /// A point or direction of the pictures' 3D view: three components in every scene (a 2D
     /// scene lies in the z = 0 plane).
-    pub(super) fn vector3(&self, key: &str, v: &[f64]) -> Result<DVec3, SceneError> {
+    pub fn vector3(&self, key: &str, v: &[f64]) -> Result<DVec3, SceneError> {
         if v.len() != 3 {
             return self.fail(
                 key,
@@ -60,7 +65,7 @@ impl Check<'_> {
         self.vector(key, v, 3)
     }
 
-    pub(super) fn inside(
+    pub fn inside(
         &self,
         key: &str,
         lo: DVec3,

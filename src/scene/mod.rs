@@ -6,14 +6,16 @@ pub mod sampling;
 pub mod schema;
 
 mod bounds;
-mod check;
+pub mod check;
 mod load;
+pub mod methods;
 mod render;
 mod resolve;
 mod setup;
 mod thermal;
 mod warnings;
 
+pub use check::Check;
 pub use load::{load, override_render};
 pub use materials::{water, EnthalpyTable};
 pub use render::check_render;

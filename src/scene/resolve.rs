@@ -7,7 +7,7 @@ use super::check::Check;
 use super::materials;
 use super::render::check_render;
 use super::sampling;
-use super::schema::{Axis, Material, Probe, Property, Scene, ViscosityMethod};
+use super::schema::{Axis, Material, Probe, Property, Scene};
 use super::setup::{BodyRange, Setup};
 use super::thermal::thermal_setup;
 use crate::error::SceneError;
@@ -32,13 +32,9 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
         positions: fluid_positions,
         velocities: fluid_velocities,
         bodies,
-        material_name,
         material,
     } = resolve_fluids(&c, &mut scene, dmin, dmax)?;
-    let (viscosity_from_temperature, first_viscosity) =
-        resolve_viscosity(&c, &scene, &material_name, &material)?;
     let (boundary_positions, boundary_body) = resolve_boundaries(&c, &mut scene, h, dmin, dmax)?;
-    check_pressure(&c, &scene)?;
     check_time(&c, &scene)?;
     check_neighbours(&c, &scene)?;
     check_render(file, &scene.render, scene.heat.is_some())?;
@@ -61,8 +57,6 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
         rest_density: material.rest_density(),
         mass: material.rest_density() * (2.0 * radius).powi(dim as i32)
             / crate::cpu::kernel::Kernel::new(h, dim).lattice_sum(dim, 2.0 * radius),
-        kinematic_viscosity: first_viscosity / material.rest_density(),
-        viscosity_from_temperature,
         gravity,
         domain_min: dmin,
         domain_max: dmax,
@@ -86,9 +80,14 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
         grid_dims,
         thermal,
         scene,
+        schedule: Default::default(),
     };
     check_first_step(&c, &setup)?;
-    Ok(setup)
+    let schedule = crate::sim::schedule::Schedule::new(&setup)?;
+    Ok(Setup {
+        schedule: std::sync::Arc::new(schedule),
+        ..setup
+    })
 }
 
 /// The dimension, the particle radius and the end time.
@@ -168,7 +167,6 @@ struct Fluids {
     positions: Vec<DVec3>,
     velocities: Vec<DVec3>,
     bodies: Vec<BodyRange>,
-    material_name: String,
     material: Material,
 }
 
@@ -234,46 +232,13 @@ fn resolve_fluids(
             end: fluid_positions.len() as u32,
         });
     }
-    let (material_name, material) = material.expect("at least one fluid");
+    let (_, material) = material.expect("at least one fluid");
     Ok(Fluids {
         positions: fluid_positions,
         velocities: fluid_velocities,
         bodies,
-        material_name,
         material,
     })
-}
-
-/// Whether the viscosity stage takes mu(T) from the materials' tables, and the first fluid
-/// material's viscosity (Pa s; a table's first row).
-fn resolve_viscosity(
-    c: &Check,
-    scene: &Scene,
-    material_name: &str,
-    material: &Material,
-) -> Result<(bool, f64), SceneError> {
-    let viscous = scene.viscosity.method == ViscosityMethod::Monaghan2005;
-    let fluid_viscosities: Vec<&Property> = scene
-        .fluids
-        .iter()
-        .map(|b| &scene.materials[&b.material].viscosity)
-        .collect();
-    let varies = fluid_viscosities
-        .iter()
-        .any(|v| matches!(v, Property::Table(_)) || *v != fluid_viscosities[0]);
-    if viscous && varies && scene.heat.is_none() {
-        return c.fail(
-            format!("materials.{material_name}.viscosity"),
-            "a table over temperature needs [heat] (the particles' temperatures); without heat \
-             give a constant, e.g. --set materials.<name>.viscosity=2.23e-3",
-        );
-    }
-    let viscosity_from_temperature = viscous && varies;
-    let first_viscosity = match &material.viscosity {
-        Property::Constant(v) => *v,
-        Property::Table(rows) => rows[0][1],
-    };
-    Ok((viscosity_from_temperature, first_viscosity))
 }
 
 /// The boundary volume scale, then each boundary body named, checked and sampled: its
@@ -389,38 +354,6 @@ fn resolve_boundaries(
         boundary_positions.extend(pts);
     }
     Ok((boundary_positions, boundary_body))
-}
-
-/// The pressure solver's settings.
-fn check_pressure(c: &Check, scene: &Scene) -> Result<(), SceneError> {
-    let p = &scene.pressure;
-    c.positive("pressure.density_error_percent", p.density_error_percent)?;
-    c.positive(
-        "pressure.divergence_error_percent",
-        p.divergence_error_percent,
-    )?;
-    if p.max_iterations == 0 {
-        return c.fail("pressure.max_iterations", "must be at least 1");
-    }
-    if p.min_iterations > p.max_iterations {
-        return c.fail(
-            "pressure.min_iterations",
-            format!(
-                "must not exceed pressure.max_iterations = {} (got {})",
-                p.max_iterations, p.min_iterations
-            ),
-        );
-    }
-    if p.divergence_max_iterations == 0 {
-        return c.fail("pressure.divergence_max_iterations", "must be at least 1");
-    }
-    if !(0.0..=1.0).contains(&p.warm_start) {
-        return c.fail(
-            "pressure.warm_start",
-            format!("must be a fraction in [0, 1] (got {})", p.warm_start),
-        );
-    }
-    Ok(())
 }
 
 /// The time step's settings.

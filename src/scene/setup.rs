@@ -27,12 +27,6 @@ pub struct Setup {
     /// Fluid particle mass rho0 (2R)^d / (sum of W over the lattice of spacing 2R times (2R)^d)
     /// (kg): the sampled lattice starts at rest density.
     pub mass: f64,
-    /// Kinematic viscosity mu / rho0 (m^2/s) of the first fluid body's material (a table's
-    /// first row); with `viscosity_from_temperature` the viscosity stage takes mu(T) instead.
-    pub kinematic_viscosity: f64,
-    /// The viscosity stage takes each particle's mu(T) from its material's table (with [heat]:
-    /// some fluid material has a viscosity table, or the fluid materials' viscosities differ).
-    pub viscosity_from_temperature: bool,
     pub gravity: DVec3,
     pub domain_min: DVec3,
     pub domain_max: DVec3,
@@ -49,6 +43,8 @@ pub struct Setup {
     pub grid_dims: [u32; 3],
     /// With [heat]: what the thermal stage starts from.
     pub thermal: Option<ThermalSetup>,
+    /// The methods the scene asks for, their settings checked (sim::schedule).
+    pub schedule: std::sync::Arc<crate::sim::schedule::Schedule>,
 }
 
 /// The CFL bound on a step (s): cfl_factor * 0.4 * 2R / v at the speed v (m/s).

@@ -38,6 +38,13 @@ pub struct ThermalSetup {
     pub sources: Vec<SourceSetup>,
 }
 
+impl ThermalSetup {
+    /// Some wall conducts heat with a material of its own.
+    pub fn conducting_walls(&self) -> bool {
+        self.boundary_material.iter().any(Option::is_some)
+    }
+}
+
 /// A heat source as the GPU takes it (shaders/enthalpy_sources.wgsl `HeatSource`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SourceSetup {

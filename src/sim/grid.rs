@@ -1,17 +1,107 @@
 //! Counting-sort uniform grid (Hoetzlein 2014, "Fast Fixed-Radius Nearest Neighbors:
 //! Interactive Million-Particle Fluids", GTC): count particles per cell with atomics, exclusive
 //! prefix sum over the cells (multi-level), place each particle in its cell's slice (sorted by
-//! particle index inside the cell, so the order is the same on every run), gather every persistent
-//! array into cell order, then one neighbour list per fluid particle, reused by every pair loop.
+//! particle index inside the cell, so the order is the same on every run), gather every sorted
+//! field into cell order, then one neighbour list per fluid particle, reused by every pair loop.
+//! The fluid is sorted at the start of every step, the boundary once at setup.
 //! Shaders: grid_count.wgsl, prefix_sum.wgsl, grid_permute.wgsl, grid_neighbours.wgsl.
 //! CPU reference: src/cpu/neighbours.rs.
 
+use super::fields::{Field, Fields, Per};
 use super::params::Count;
-use super::state::{FluidState, Persistent};
 use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
 
 /// Values scanned per workgroup (`SCAN_BLOCK` in shaders/prefix_sum.wgsl).
 pub const SCAN_BLOCK: u32 = 1024;
+
+/// The fields of one grid, by name.
+pub struct GridFields {
+    pub stage: &'static str,
+    pub per: Per,
+    /// cells + 1 entries: the particles of cell c are cell_start[c] .. cell_start[c + 1].
+    pub cell_start: &'static str,
+    particle_cell: &'static str,
+    particle_rank: &'static str,
+    sorted_index: &'static str,
+    /// The prefix sum's block sums, one field per level (4 levels cover 2^40 cells).
+    scan: [&'static str; 4],
+}
+
+/// The fluid's grid, sorted every step.
+pub const FLUID_GRID: GridFields = GridFields {
+    stage: "grid",
+    per: Per::Fluid,
+    cell_start: "grid.cell_start",
+    particle_cell: "grid.particle_cell",
+    particle_rank: "grid.particle_rank",
+    sorted_index: "grid.sorted_index",
+    scan: ["grid.scan0", "grid.scan1", "grid.scan2", "grid.scan3"],
+};
+
+/// The boundary's grid, sorted once at setup.
+pub const BOUNDARY_GRID: GridFields = GridFields {
+    stage: "boundary",
+    per: Per::Boundary,
+    cell_start: "boundary_grid.cell_start",
+    particle_cell: "boundary_grid.particle_cell",
+    particle_rank: "boundary_grid.particle_rank",
+    sorted_index: "boundary_grid.sorted_index",
+    scan: [
+        "boundary_grid.scan0",
+        "boundary_grid.scan1",
+        "boundary_grid.scan2",
+        "boundary_grid.scan3",
+    ],
+};
+
+/// The neighbour lists: `capacity` slots per fluid particle (a multiple of 4), fluid
+/// neighbours from the front, padded with the particle itself to a multiple of 4, boundary
+/// neighbours from the back, counts packed as fluid | boundary << 16
+/// (shaders/shared/neighbours.wgsl).
+pub const NBRS: &str = "grid.neighbour_lists";
+pub const NBR_COUNT: &str = "grid.nbr_count";
+/// [most slots a row needed (fluid rounded up to 4, plus boundary), a sorted index whose list
+/// overflowed]
+pub const STATUS: &str = "grid.status";
+
+/// Block sums per level of the prefix sum over `n` values (finest first, down to one block).
+fn scan_levels(n: u64) -> Vec<u64> {
+    let mut levels = Vec::new();
+    let mut n = n;
+    loop {
+        let blocks = n.div_ceil(SCAN_BLOCK as u64);
+        levels.push(blocks);
+        if blocks <= 1 {
+            return levels;
+        }
+        n = blocks;
+    }
+}
+
+impl GridFields {
+    /// The grid's fields for `n` particles in `cells` cells.
+    pub fn fields(&self, n: u64, cells: u64) -> Vec<Field> {
+        let mut out = vec![
+            Field::new(self.stage, self.cell_start, Per::Other, cells + 1, 4),
+            Field::new(self.stage, self.particle_cell, self.per, n, 4),
+            Field::new(self.stage, self.particle_rank, self.per, n, 4),
+            Field::new(self.stage, self.sorted_index, self.per, n, 4),
+        ];
+        for (k, blocks) in scan_levels(cells + 1).into_iter().enumerate() {
+            out.push(Field::new(self.stage, self.scan[k], Per::Other, blocks, 4));
+        }
+        out
+    }
+}
+
+/// The neighbour lists' fields for `n` fluid particles.
+pub fn list_fields(n: u64, capacity: u32) -> Vec<Field> {
+    vec![
+        Field::new("grid", NBRS, Per::Fluid, n, capacity as u64 * 4),
+        Field::new("grid", NBR_COUNT, Per::Fluid, n, 4),
+        Field::new("grid", STATUS, Per::Other, 2, 4),
+    ]
+}
 
 /// The grid pipelines, shared by the fluid and the boundary grid.
 pub struct GridPipelines {
@@ -22,7 +112,7 @@ pub struct GridPipelines {
     sort_cells: wgpu::ComputePipeline,
     permute_vec4: wgpu::ComputePipeline,
     permute_u32: wgpu::ComputePipeline,
-    pub neighbours: wgpu::ComputePipeline,
+    neighbours: wgpu::ComputePipeline,
 }
 
 impl GridPipelines {
@@ -44,34 +134,35 @@ impl GridPipelines {
 struct PrefixSum {
     /// (workgroups, scan bind group, add bind group) per level, finest first.
     levels: Vec<(u32, wgpu::BindGroup, wgpu::BindGroup)>,
-    _buffers: Vec<wgpu::Buffer>,
+    _counts: Vec<wgpu::Buffer>,
 }
 
 impl PrefixSum {
-    fn new(ctx: &GpuContext, p: &GridPipelines, data: &wgpu::Buffer, n: u32) -> PrefixSum {
+    fn new(
+        ctx: &GpuContext,
+        p: &GridPipelines,
+        data: &wgpu::Buffer,
+        sums: &[&wgpu::Buffer],
+        n: u32,
+    ) -> PrefixSum {
         let mut levels = Vec::new();
-        let mut keep = Vec::new();
+        let mut counts = Vec::new();
         let mut n = n;
-        let mut data = data.clone();
-        loop {
+        let mut data = data;
+        for sums in sums {
             let blocks = n.div_ceil(SCAN_BLOCK);
             let count = buffers::uniform(ctx, "prefix_sum.count", &Count::new(n));
-            let sums = buffers::storage_zeroed(ctx, "prefix_sum.block_sums", blocks as u64 * 4);
-            let entries = [(0, &count), (1, &data), (2, &sums)];
+            let entries = [(0, &count), (1, data), (2, *sums)];
             let scan = buffers::bind(ctx, &p.scan, "prefix_sum.scan", &entries);
             let add = buffers::bind(ctx, &p.add, "prefix_sum.add", &entries);
             levels.push((blocks, scan, add));
-            keep.push(count);
-            keep.push(sums.clone());
-            if blocks == 1 {
-                break;
-            }
+            counts.push(count);
             data = sums;
             n = blocks;
         }
         PrefixSum {
             levels,
-            _buffers: keep,
+            _counts: counts,
         }
     }
 
@@ -89,36 +180,34 @@ impl PrefixSum {
     }
 }
 
-/// One counting-sort grid over a set of particles: cell_start has cells + 1 entries, so the
-/// particles of cell c are cell_start[c] .. cell_start[c + 1] after the sort.
+/// One counting-sort grid over a set of particles.
 pub struct CellGrid {
-    pub n: u32,
+    n: u32,
     cells: u32,
-    pub cell_start: wgpu::Buffer,
-    _buffers: [wgpu::Buffer; 5],
+    cell_start: wgpu::Buffer,
     count_bg: wgpu::BindGroup,
     scan: PrefixSum,
     scatter_bg: wgpu::BindGroup,
     sort_cells_bg: wgpu::BindGroup,
     permute: Vec<(bool, wgpu::BindGroup)>,
     copies: Vec<(wgpu::Buffer, wgpu::Buffer, u64)>,
+    _uniforms: [wgpu::Buffer; 2],
 }
 
 impl CellGrid {
-    /// A grid over `n` particles at `positions`, permuting `fields` on every sort.
+    /// A grid over the `names.per` particles at the field `positions`, permuting every sorted
+    /// field of the same particles on each sort.
     pub fn new(
         ctx: &GpuContext,
         p: &GridPipelines,
         params: &wgpu::Buffer,
-        cells: u32,
-        n: u32,
-        positions: &wgpu::Buffer,
-        fields: &[&Persistent],
+        names: &GridFields,
+        fields: &Fields,
+        positions: &str,
     ) -> CellGrid {
-        let cell_start = buffers::storage_zeroed(ctx, "grid.cell_start", (cells as u64 + 1) * 4);
-        let particle_cell = buffers::storage_zeroed(ctx, "grid.particle_cell", n as u64 * 4);
-        let particle_rank = buffers::storage_zeroed(ctx, "grid.particle_rank", n as u64 * 4);
-        let sorted_index = buffers::storage_zeroed(ctx, "grid.sorted_index", n as u64 * 4);
+        let f = |name: &str| fields.buffer(name);
+        let n = fields.field(positions).entries as u32;
+        let cells = fields.field(names.cell_start).entries as u32 - 1;
         let count = buffers::uniform(ctx, "grid.count", &Count::new(n));
         let cell_count = buffers::uniform(ctx, "grid.cell_count", &Count::new(cells));
         let count_bg = buffers::bind(
@@ -128,35 +217,49 @@ impl CellGrid {
             &[
                 (0, params),
                 (1, &count),
-                (2, positions),
-                (3, &cell_start),
-                (4, &particle_cell),
-                (5, &particle_rank),
+                (2, f(positions)),
+                (3, f(names.cell_start)),
+                (4, f(names.particle_cell)),
+                (5, f(names.particle_rank)),
             ],
         );
-        let scan = PrefixSum::new(ctx, p, &cell_start, cells + 1);
+        let sums: Vec<&wgpu::Buffer> = names
+            .scan
+            .iter()
+            .take_while(|s| fields.has(s))
+            .map(|s| f(s))
+            .collect();
+        let scan = PrefixSum::new(ctx, p, f(names.cell_start), &sums, cells + 1);
         let scatter_bg = buffers::bind(
             ctx,
             &p.scatter_index,
             "grid.scatter_index",
             &[
                 (0, &count),
-                (1, &particle_cell),
-                (2, &particle_rank),
-                (3, &cell_start),
-                (4, &sorted_index),
+                (1, f(names.particle_cell)),
+                (2, f(names.particle_rank)),
+                (3, f(names.cell_start)),
+                (4, f(names.sorted_index)),
             ],
         );
         let sort_cells_bg = buffers::bind(
             ctx,
             &p.sort_cells,
             "grid.sort_cells",
-            &[(0, &cell_count), (3, &cell_start), (4, &sorted_index)],
+            &[
+                (0, &cell_count),
+                (3, f(names.cell_start)),
+                (4, f(names.sorted_index)),
+            ],
         );
         let mut permute = Vec::new();
         let mut copies = Vec::new();
-        for f in fields {
-            let wide = f.stride == 16;
+        for (field, main, scratch) in fields.iter() {
+            let Some(scratch) = scratch.filter(|_| field.per == names.per) else {
+                continue;
+            };
+            let wide = field.stride == 16;
+            debug_assert!(wide || field.stride == 4, "{}: 4 or 16 bytes", field.name);
             let (pipe, src, dst) = if wide {
                 (&p.permute_vec4, 6, 7)
             } else {
@@ -165,39 +268,33 @@ impl CellGrid {
             let bg = buffers::bind(
                 ctx,
                 pipe,
-                f.name,
+                field.name,
                 &[
                     (0, &count),
-                    (5, &sorted_index),
-                    (src, &f.main),
-                    (dst, &f.sorted),
+                    (5, f(names.sorted_index)),
+                    (src, main),
+                    (dst, scratch),
                 ],
             );
             permute.push((wide, bg));
-            copies.push((f.sorted.clone(), f.main.clone(), n as u64 * f.stride));
+            copies.push((scratch.clone(), main.clone(), field.bytes()));
         }
         CellGrid {
             n,
             cells,
-            cell_start,
-            _buffers: [
-                particle_cell,
-                particle_rank,
-                sorted_index,
-                count,
-                cell_count,
-            ],
+            cell_start: f(names.cell_start).clone(),
             count_bg,
             scan,
             scatter_bg,
             sort_cells_bg,
             permute,
             copies,
+            _uniforms: [count, cell_count],
         }
     }
 
-    /// Records the sort: count, scan, order each cell's slice, gather into the sorted buffers,
-    /// copy back.
+    /// Records the sort: count, scan, order each cell's slice, gather into the scratch
+    /// buffers, copy back.
     pub fn encode_sort(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -234,83 +331,76 @@ impl CellGrid {
             encoder.copy_buffer_to_buffer(src, 0, dst, 0, *bytes);
         }
     }
-
-    /// Bytes per particle of this grid's per-particle arrays.
-    pub const BYTES_PER_PARTICLE: u64 = 12;
 }
 
-/// The fluid's neighbour lists: `capacity` slots per particle (a multiple of 4), fluid
-/// neighbours from the front, padded with the particle itself to a multiple of 4 (the solver
-/// passes read them four at a time), boundary neighbours from the back, counts packed as
-/// fluid | boundary << 16 (shaders/shared/neighbours.wgsl).
-pub struct NeighbourLists {
-    pub capacity: u32,
-    pub nbrs: wgpu::Buffer,
-    pub nbr_count: wgpu::Buffer,
-    /// [most slots a row needed (fluid rounded up to 4, plus boundary), a sorted index whose
-    /// list overflowed]
-    pub status: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+/// The neighbour grid of the step: the fluid's sort and the neighbour lists.
+pub struct NeighbourGrid {
+    pipelines: GridPipelines,
+    fluid: CellGrid,
+    lists: wgpu::BindGroup,
+    status: wgpu::Buffer,
     n: u32,
+    pub capacity: u32,
 }
 
-impl NeighbourLists {
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        ctx: &GpuContext,
-        p: &GridPipelines,
-        params: &wgpu::Buffer,
-        fluid: &FluidState,
-        capacity: u32,
-        fluid_grid: &CellGrid,
-        bpos: &wgpu::Buffer,
-        boundary_cell_start: &wgpu::Buffer,
-    ) -> NeighbourLists {
-        debug_assert!(capacity.is_multiple_of(4), "checked with the scene");
-        let nbrs =
-            buffers::storage_zeroed(ctx, "neighbours.list", fluid.n as u64 * capacity as u64 * 4);
-        let nbr_count = buffers::storage_zeroed(ctx, "neighbours.count", fluid.n as u64 * 4);
-        let status = buffers::storage_zeroed(ctx, "neighbours.status", 8);
-        let bind_group = buffers::bind(
+impl NeighbourGrid {
+    /// Sorts the boundary into its grid (one submission); builds the fluid's grid and lists.
+    pub fn new(ctx: &GpuContext, params: &wgpu::Buffer, fields: &Fields) -> NeighbourGrid {
+        let pipelines = GridPipelines::new(ctx);
+        let boundary = CellGrid::new(
             ctx,
-            &p.neighbours,
+            &pipelines,
+            params,
+            &BOUNDARY_GRID,
+            fields,
+            super::boundary::akinci2012::POS_IN,
+        );
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        boundary.encode_sort(&mut encoder, &pipelines, &mut StageTimer::disabled(ctx));
+        ctx.queue.submit([encoder.finish()]);
+        let fluid = CellGrid::new(
+            ctx,
+            &pipelines,
+            params,
+            &FLUID_GRID,
+            fields,
+            super::state::POS,
+        );
+        let f = |name: &str| fields.buffer(name);
+        let lists = buffers::bind(
+            ctx,
+            &pipelines.neighbours,
             "grid_neighbours",
             &[
                 (0, params),
-                (1, &fluid.pos.main),
-                (2, &fluid_grid.cell_start),
-                (3, bpos),
-                (4, boundary_cell_start),
-                (5, &nbrs),
-                (6, &nbr_count),
-                (7, &status),
+                (1, f(super::state::POS)),
+                (2, f(FLUID_GRID.cell_start)),
+                (3, f(super::boundary::akinci2012::POS)),
+                (4, f(BOUNDARY_GRID.cell_start)),
+                (5, f(NBRS)),
+                (6, f(NBR_COUNT)),
+                (7, f(STATUS)),
             ],
         );
-        NeighbourLists {
+        let capacity = (fields.field(NBRS).stride / 4) as u32;
+        debug_assert!(capacity.is_multiple_of(4), "checked with the scene");
+        NeighbourGrid {
+            pipelines,
+            fluid,
+            lists,
+            status: f(STATUS).clone(),
+            n: fields.field(super::state::POS).entries as u32,
             capacity,
-            nbrs,
-            nbr_count,
-            status,
-            bind_group,
-            n: fluid.n,
         }
     }
 
-    pub fn encode(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        p: &GridPipelines,
-        timer: &mut StageTimer,
-    ) {
+    /// The fluid's sort (every sorted fluid field into cell order), then the lists.
+    pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, timer: &mut StageTimer) {
+        self.fluid.encode_sort(encoder, &self.pipelines, timer);
         encoder.clear_buffer(&self.status, 0, None);
         let mut pass = timer.pass(encoder, "grid.neighbours");
-        pass.set_pipeline(&p.neighbours);
-        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_pipeline(&self.pipelines.neighbours);
+        pass.set_bind_group(0, &self.lists, &[]);
         pass.dispatch_workgroups(groups(self.n), 1, 1);
-    }
-
-    /// Bytes per particle of the lists.
-    pub fn bytes_per_particle(capacity: u32) -> u64 {
-        capacity as u64 * 4 + 4
     }
 }

@@ -1,9 +1,17 @@
-//! The simulation: particle state, neighbour grid, and the step schedule built from the scene.
+//! The simulation: the field registry, the neighbour grid and the integrator, and the step as a
+//! schedule of stages built from the scene (schedule.rs: the slots, the registry of methods).
 
 pub mod boundary;
+pub mod budget;
+pub mod encoding;
+pub mod fields;
 pub mod grid;
+pub mod integrate;
+pub mod linear;
 pub mod params;
 pub mod pressure;
+pub mod readout;
+pub mod schedule;
 pub mod solid;
 pub mod state;
 pub mod stats;
@@ -11,4 +19,6 @@ pub mod step;
 pub mod thermal;
 pub mod viscosity;
 
-pub use step::{FrameData, MemoryEstimate, Simulation};
+pub use budget::MemoryEstimate;
+pub use readout::{Column, FrameData, Reduce};
+pub use step::Simulation;

@@ -20,11 +20,10 @@ pub struct SimParams {
     pub volume: f32,
     pub dt: f32,
     pub dt_prev: f32,
-    pub viscosity: f32,
     /// gamma of pressure.boundary_volume_scale: the Akinci volumes' weight in density and
     /// pressure force.
     pub boundary_volume_scale: f32,
-    pub _pad: [f32; 2],
+    pub _pad: [f32; 3],
     pub gravity: [f32; 4],
     pub domain_min: [f32; 4],
     pub domain_max: [f32; 4],

@@ -1,209 +1,61 @@
-//! One time step (operator splitting, ../shared/DESIGN.md "The step"), every stage a compute
-//! pass on resident buffers:
-//! 1. neighbour grid: counting sort of the fluid, neighbour lists
-//! 2. density, DFSPH factor, divergence source            (dfsph.factor)
-//! 3. divergence-free solve; non-pressure forces; v* = v + dt (g + a)
-//! 4. constant-density solve
-//! 5. with heat: conduction in enthalpy, then temperature from enthalpy (thermal/enthalpy.rs),
-//!    at the positions of the neighbour lists; the freezing surrogate (solid/freeze.rs)
-//! 6. advect (symplectic Euler) with the statistics reduction; CFL time step for the next step
+//! One time step (operator splitting, ../shared/DESIGN.md "The step"): the slots of
+//! sim::schedule in order, each running the simulation's own pass where it has one and then the
+//! stages registered for it, every pass on resident buffers:
+//! 1. `Neighbours`: the counting sort of the fluid and the neighbour lists (sim::grid)
+//! 2. `Factor`: density and the pressure solver's factors
+//! 3. with flow: `DivergenceSolve`; `Forces` (non-pressure accelerations); `Integrate`
+//!    (v* = v + dt (g + a) first); `DensitySolve`; `AfterSolve`
+//! 4. `Heat`, at the positions of the neighbour lists
+//! 5. `Advect`, then x += dt v with the statistics reduction (sim::integrate); the CFL time
+//!    step for the next step.
 //!
-//! With `flow.enabled = false` steps 3 and 4 are left out and velocities stay zero.
-//! The host reads back a 16-byte control block per solver chunk and 40 bytes of statistics per
-//! step (72 with heat, 104 with conducting walls; 16 more per body that force probes read).
+//! The host reads back the solvers' control blocks per chunk and, once per step, what the
+//! readback plan holds: 40 bytes of statistics, 8 of list status, and what stages add (heat:
+//! 32 bytes, 64 with conducting walls; force probes: 16 per body).
 
-use super::boundary::akinci2012::{
-    Akinci2012Boundary, Akinci2012Force, ForceMean, WallThermalInit,
-};
-use super::grid::{CellGrid, GridPipelines, NeighbourLists};
+use super::budget;
+use super::encoding::Encoding;
+use super::fields::{Fields, View};
+use super::grid::{self, NeighbourGrid};
+use super::integrate::{self, Integrator};
 use super::params::{vec4, SimParams};
-use super::pressure::dfsph::{Dfsph, DfsphSettings, Solver, SolverControl, SolverParams};
-use super::solid::freeze::Freeze;
-use super::state::{thermal_tag, wall_tag, FluidState, ThermalState};
+use super::schedule::{Build, Schedule, Slot, Stage};
+use super::state;
 use super::stats::{GpuStats, StepReport};
-use super::thermal::enthalpy::{Enthalpy, ThermalStats};
-use super::viscosity::monaghan2005::{Monaghan2005Viscosity, ViscosityTables};
 use crate::error::{GpuError, SimError};
-use crate::gpu::buffers::{self, cast_vec, Readback};
-use crate::gpu::{groups, shaders, timing::StageTimer, GpuContext};
-use crate::scene::{Setup, ThermalSetup, ViscosityMethod};
+use crate::gpu::buffers::{self, cast_vec, Part, ReadPlan, Readback, Readout};
+use crate::gpu::{timing::StageTimer, GpuContext};
+use crate::scene::Setup;
 use std::time::Instant;
-
-/// Bytes of one statistics record (GpuStats, `Stats` in shaders/shared/stats.wgsl).
-const STATS_BYTES: u64 = std::mem::size_of::<GpuStats>() as u64;
-
-/// With gravity only, a fluid's mechanical energy (kinetic + potential, the potential energy
-/// measured from the domain's lowest corner) can only fall. A step whose pressure solve ran to
-/// its iteration limit and that leaves the energy more than this fraction of its value after
-/// the first step above that value stops the run: the unconverged solve is feeding energy in.
-/// Without gravity there is no check.
-/// Converged solves are not judged: without the initial relaxation they turn the sampled
-/// density error next to walls (up to 1.5 %) into velocity, a kick that grows as 1 / dt (about
-/// 4 m/s in a resting 2D column at dt = 0.25 ms).
-const ENERGY_GROWTH_LIMIT: f64 = 0.05;
-
-/// GPU memory the simulation allocates.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct MemoryEstimate {
-    pub fluid_bytes_per_particle: u64,
-    pub fluid_bytes: u64,
-    pub boundary_bytes: u64,
-    pub grid_bytes: u64,
-    pub total_bytes: u64,
-}
-
-impl MemoryEstimate {
-    /// `stages`: the optional stages' bytes per fluid and per boundary particle
-    /// (stage_bytes_per_particle).
-    pub fn new(
-        n_fluid: u64,
-        n_boundary: u64,
-        cells: u64,
-        capacity: u32,
-        (stages, wall_stages): (u64, u64),
-    ) -> MemoryEstimate {
-        let per = FluidState::BYTES_PER_PARTICLE
-            + Dfsph::BYTES_PER_PARTICLE
-            + stages
-            + NeighbourLists::bytes_per_particle(capacity)
-            + CellGrid::BYTES_PER_PARTICLE
-            + 2;
-        let fluid = per * n_fluid;
-        let boundary = (16 + wall_stages) * n_boundary;
-        let grid =
-            2 * 4 * (cells + 1) + 4 * (cells + 1).div_ceil(super::grid::SCAN_BLOCK as u64) * 2;
-        MemoryEstimate {
-            fluid_bytes_per_particle: per,
-            fluid_bytes: fluid,
-            boundary_bytes: boundary,
-            grid_bytes: grid,
-            total_bytes: fluid + boundary + grid,
-        }
-    }
-}
-
-/// The optional stages' GPU bytes per fluid particle and per boundary particle: heat
-/// (thermal_bytes_per_particle) and the force probes' shares (per fluid particle and body)
-/// with the boundary's body slots (and their sort copy).
-pub fn stage_bytes_per_particle(setup: &Setup) -> (u64, u64) {
-    let (fluid, boundary) = thermal_bytes_per_particle(setup);
-    let bodies = setup.force_bodies.len() as u64;
-    let slots = if bodies > 0 { 2 * 4 } else { 0 };
-    (
-        fluid + bodies * Akinci2012Force::BYTES_PER_PARTICLE_AND_BODY,
-        boundary + slots,
-    )
-}
-
-/// The heat stage's GPU bytes per fluid particle and per boundary particle; 0 without heat.
-/// Fluid: the thermal state, plus the implicit solver's iterates and coefficients, plus the
-/// sources' power buffer, plus nu with mu(T). Boundary: the walls' state and enthalpy with their sort copies, plus
-/// with conducting walls and the implicit solver their iterates and coefficients.
-fn thermal_bytes_per_particle(setup: &Setup) -> (u64, u64) {
-    let (Some(heat), Some(t)) = (&setup.scene.heat, &setup.thermal) else {
-        return (0, 0);
-    };
-    let implicit = if heat.solver == crate::scene::HeatSolver::Implicit {
-        2 * 16 + 8
-    } else {
-        0
-    };
-    let losses = heat.convection > 0.0 || heat.emissivity > 0.0;
-    let sources = if !t.sources.is_empty() || losses {
-        8
-    } else {
-        0
-    };
-    let nu = if setup.viscosity_from_temperature {
-        4
-    } else {
-        0
-    };
-    let conducting = t.boundary_material.iter().any(Option::is_some);
-    let walls = 2 * 16 + 2 * 4 + if conducting { implicit } else { 0 };
-    (
-        ThermalState::BYTES_PER_PARTICLE + implicit + sources + nu,
-        walls,
-    )
-}
-
-/// Particle fields read back for output, in id order.
-#[derive(Clone, Debug, Default)]
-pub struct FrameData {
-    pub time: f64,
-    pub ids: Vec<u32>,
-    pub pos: Vec<[f32; 3]>,
-    pub vel: Vec<[f32; 3]>,
-    pub rho: Vec<f32>,
-    /// p = (kappa + kappa_v) rho^2 / rho0 (Pa).
-    pub pressure: Vec<f32>,
-    /// With heat (empty without): temperature (K), specific enthalpy (J/kg), liquid fraction.
-    pub temperature: Vec<f32>,
-    pub enthalpy: Vec<f32>,
-    pub liquid_fraction: Vec<f32>,
-    /// With force probes: the fluid's pressure force on each body of Setup::force_bodies
-    /// (N, or N/m in 2D), the time mean over the steps since the last output; empty before
-    /// the first step and for the state at a step's start.
-    pub boundary_force: Vec<[f64; 3]>,
-}
-
-/// The persistent per-particle state, for checkpoints (current slot order).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct StateArrays {
-    pub pos: Vec<[f32; 4]>,
-    pub vel: Vec<[f32; 4]>,
-    pub ids: Vec<u32>,
-    pub kappa: Vec<f32>,
-    pub kappa_v: Vec<f32>,
-    /// With heat (empty without): specific enthalpy (J/kg).
-    pub enthalpy: Vec<f32>,
-    /// With conducting walls (empty without): the wall particles' specific enthalpy (J/kg).
-    pub wall_enthalpy: Vec<f32>,
-}
 
 pub struct Simulation<'a> {
     ctx: &'a GpuContext,
     pub params: SimParams,
     params_buf: wgpu::Buffer,
-    pub fluid: FluidState,
-    pub boundary: Akinci2012Boundary,
-    grid_pipelines: GridPipelines,
-    fluid_grid: CellGrid,
-    pub lists: NeighbourLists,
-    dfsph: Dfsph,
-    viscosity: Option<Monaghan2005Viscosity>,
-    /// With force probes: the fluid's pressure force on those boundary bodies.
-    boundary_force: Option<Akinci2012Force>,
-    /// With force probes: its time mean since the last output (run.rs resets it there).
-    pub force_mean: ForceMean,
-    heat: Option<Enthalpy>,
-    /// With heat and a melting range: frozen particles are held still.
-    freeze: Option<Freeze>,
-    /// Per particle id: its thermal tag (material, held; heat only).
-    tags: Vec<u32>,
-    flow: bool,
-    /// The explicit heat solver's stable step (s); infinite without heat.
-    dt_heat: f64,
-    integrate: (wgpu::ComputePipeline, wgpu::BindGroup),
-    advect: (wgpu::ComputePipeline, wgpu::BindGroup),
-    reduce: (wgpu::ComputePipeline, wgpu::BindGroup),
-    stats: wgpu::Buffer,
-    _stat_partials: wgpu::Buffer,
+    /// Every GPU array, by name.
+    pub fields: Fields,
+    /// The outputs of the fluid (frames, probes, pictures), the simulation's then the stages'.
+    pub views: Vec<View>,
+    /// The stages' stats.csv columns, in order.
+    pub columns: Vec<&'static str>,
+    grid: NeighbourGrid,
+    integrator: Integrator,
+    /// The scene's stages (schedule order) with their method names and slots.
+    stages: Vec<(&'static str, &'static [Slot], Box<dyn Stage>)>,
+    /// What every step reads back.
+    plan: ReadPlan,
+    stats: Part<GpuStats>,
+    status: Part<[u32; 2]>,
     pub timer: StageTimer,
     readback: Readback,
-    divergence_solver: bool,
-    /// pressure.initial_relaxation.
-    relaxation: u32,
-    /// The constant-density solver's parameters of a step.
-    density_params: SolverParams,
+    flow: bool,
+    relaxations: u32,
+    /// The stages' smallest time-step limit (s).
+    dt_limit: f64,
     cfl_factor: f64,
     dt_min: f64,
     dt_max: f64,
-    density_tolerance: f64,
     gravity: f64,
-    /// The fluid's mechanical energy after the first step (J, J/m in 2D), the reference of
-    /// the energy check; kept in checkpoints.
-    pub energy_baseline: Option<f64>,
     /// Completed steps.
     pub step: u64,
     /// Simulated time (s).
@@ -212,25 +64,33 @@ pub struct Simulation<'a> {
     pub dt: f64,
     /// Time step of the last step (s).
     pub dt_prev: f64,
-    /// Iterations recorded per chunk before the first readback, from the last step's counts.
-    chunk: [u32; 2],
 }
 
 impl<'a> Simulation<'a> {
-    /// Builds buffers, pipelines and bind groups once; sorts the boundary and computes its volumes.
+    /// Allocates every field of the scene's schedule (setup.schedule), writes the initial
+    /// state, sorts the boundary and computes its volumes, then builds each stage's pipelines
+    /// and bind groups once.
     pub fn new(ctx: &'a GpuContext, setup: &Setup) -> Result<Simulation<'a>, GpuError> {
+        Self::with_schedule(ctx, setup, &setup.schedule)
+    }
+
+    /// The same with another schedule (a test's, with a method of its own).
+    pub fn with_schedule(
+        ctx: &'a GpuContext,
+        setup: &Setup,
+        schedule: &Schedule,
+    ) -> Result<Simulation<'a>, GpuError> {
         let scene = &setup.scene;
+        let all = budget::fields(setup, schedule);
+        budget::check_limits(ctx, setup, schedule, &all)?;
         let n_fluid = setup.fluid_positions.len() as u32;
-        let n_boundary = setup.boundary_positions.len() as u32;
-        let cap = scene.neighbours.capacity;
         let cells = setup.grid_dims.iter().product::<u32>();
-        check_limits(ctx, setup, n_fluid, n_boundary, cells)?;
         let h = setup.h as f32;
         let params = SimParams {
             n_fluid,
-            n_boundary,
+            n_boundary: setup.boundary_positions.len() as u32,
             dim: setup.dim,
-            nbr_cap: cap,
+            nbr_cap: scene.neighbours.capacity,
             grid_min: vec4(setup.domain_min, 0.0),
             grid_dims: [
                 setup.grid_dims[0],
@@ -246,184 +106,77 @@ impl<'a> Simulation<'a> {
             volume: (setup.mass / setup.rest_density) as f32,
             dt: scene.time.dt_initial as f32,
             dt_prev: scene.time.dt_initial as f32,
-            viscosity: setup.kinematic_viscosity as f32,
             boundary_volume_scale: scene.pressure.boundary_volume_scale as f32,
-            _pad: [0.0; 2],
+            _pad: [0.0; 3],
             gravity: vec4(setup.gravity, 0.0),
             domain_min: vec4(setup.domain_min, 0.0),
             domain_max: vec4(setup.domain_max, 0.0),
         };
         let params_buf = buffers::uniform(ctx, "params", &params);
-        let pos: Vec<[f32; 4]> = setup
-            .fluid_positions
-            .iter()
-            .map(|p| vec4(*p, 0.0))
-            .collect();
-        let vel: Vec<[f32; 4]> = setup
-            .fluid_velocities
-            .iter()
-            .map(|v| vec4(*v, 0.0))
-            .collect();
-        // without flow nothing moves
-        let vel: Vec<[f32; 4]> = if scene.flow.enabled {
-            vel
-        } else {
-            vec![[0.0; 4]; vel.len()]
+        let fields = Fields::allocate(ctx, &all);
+        state::init(ctx, setup, &fields);
+        super::boundary::akinci2012::init(ctx, setup, &fields);
+        for m in &schedule.methods {
+            m.init(ctx, setup, &fields);
+        }
+        // sorts the boundary with its fields, then the volumes of its sorted positions
+        let grid = NeighbourGrid::new(ctx, &params_buf, &fields);
+        super::boundary::akinci2012::compute_volumes(ctx, &params_buf, &fields);
+        let integrator = Integrator::new(ctx, &params_buf, &fields);
+        let mut plan = ReadPlan::default();
+        let stats = plan.add(fields.buffer(integrate::STATS), 1);
+        let status = plan.add(fields.buffer(grid::STATUS), 1);
+        let mut build = Build {
+            ctx,
+            setup,
+            params: &params_buf,
+            fields: &fields,
+            readback: &mut plan,
         };
-        let ids: Vec<u32> = (0..n_fluid).collect();
-        let zeros = vec![0f32; n_fluid as usize];
-        let thermal = setup.thermal.as_ref().map(|t| {
-            let h: Vec<f32> = t.enthalpy.iter().map(|&h| h as f32).collect();
-            ThermalState::new(ctx, &h, &tags_of(t))
-        });
-        let fluid = FluidState::new(ctx, &pos, &vel, &ids, &zeros, &zeros, thermal);
-        let grid_pipelines = GridPipelines::new(ctx);
-        let bpos: Vec<[f32; 4]> = setup
-            .boundary_positions
+        let stages = schedule
+            .methods
             .iter()
-            .map(|p| vec4(*p, 0.0))
+            .map(|m| (m.name(), m.slots(), m.build(&mut build)))
             .collect();
-        let wall_thermal = setup.thermal.as_ref().map(wall_thermal_init);
-        let boundary = Akinci2012Boundary::new(
-            ctx,
-            &grid_pipelines,
-            &params_buf,
-            cells,
-            &bpos,
-            wall_thermal.as_ref(),
-            if setup.force_bodies.is_empty() {
-                &[]
-            } else {
-                &setup.boundary_force_slot
-            },
-        );
-        let fluid_grid = CellGrid::new(
-            ctx,
-            &grid_pipelines,
-            &params_buf,
-            cells,
-            n_fluid,
-            &fluid.pos.main,
-            &fluid.persistent(),
-        );
-        let lists = NeighbourLists::new(
-            ctx,
-            &grid_pipelines,
-            &params_buf,
-            &fluid,
-            cap,
-            &fluid_grid,
-            &boundary.pos,
-            &boundary.cell_start,
-        );
-        let boundary_force = Akinci2012Force::new(
-            ctx,
-            &params_buf,
-            &fluid,
-            &lists,
-            &boundary,
-            setup.force_bodies.len() as u32,
-        );
-        let settings = DfsphSettings::from_scene(&scene.pressure, setup.dim);
-        let dfsph = Dfsph::new(ctx, &params_buf, &fluid, &lists, &boundary.pos, &settings);
-        let heat = setup.thermal.is_some().then(|| {
-            Enthalpy::new(
-                ctx,
-                &params_buf,
-                &fluid,
-                &fluid_grid,
-                &lists,
-                &boundary,
-                setup,
-            )
-        });
-        let viscosity = (scene.viscosity.method == ViscosityMethod::Monaghan2005).then(|| {
-            let tables = heat
-                .as_ref()
-                .filter(|_| setup.viscosity_from_temperature)
-                .map(|h| ViscosityTables {
-                    table: &h.table,
-                    viscosity_rows: &h.viscosity_rows,
-                });
-            Monaghan2005Viscosity::new(ctx, &params_buf, &fluid, &lists, tables)
-        });
-        let melts = setup
-            .thermal
-            .as_ref()
-            .is_some_and(|t| t.tables.iter().any(|tb| tb.rows.iter().any(|r| r[3] < 1.0)));
-        let freeze = (melts && scene.flow.enabled).then(|| Freeze::new(ctx, &params_buf, &fluid));
-        let integrate_p = shaders::pipeline(ctx, "integrate_velocity", "main");
-        let integrate_bg = buffers::bind(
-            ctx,
-            &integrate_p,
-            "integrate_velocity",
-            &[(0, &params_buf), (1, &fluid.accel), (2, &fluid.vel.main)],
-        );
-        let stat_partials =
-            buffers::storage_zeroed(ctx, "stats.partials", groups(n_fluid) as u64 * STATS_BYTES);
-        let stats = buffers::storage_zeroed(ctx, "stats", STATS_BYTES);
-        let advect_p = shaders::pipeline(ctx, "advect", "main");
-        let advect_bg = buffers::bind(
-            ctx,
-            &advect_p,
-            "advect",
-            &[
-                (0, &params_buf),
-                (1, &fluid.vel.main),
-                (2, &fluid.rho),
-                (3, &fluid.ids.main),
-                (4, &fluid.pos.main),
-                (5, &stat_partials),
-            ],
-        );
-        let reduce_p = shaders::pipeline(ctx, "stats_reduce", "main");
-        let reduce_bg = buffers::bind(
-            ctx,
-            &reduce_p,
-            "stats_reduce",
-            &[(0, &params_buf), (1, &stat_partials), (2, &stats)],
-        );
+        let mut views = state::views();
+        let mut columns = Vec::new();
+        for m in &schedule.methods {
+            views.extend(m.views(setup));
+            columns.extend(m.columns(setup));
+        }
         let t = &scene.time;
         let dt = setup.first_dt();
         Ok(Simulation {
             ctx,
             params,
             params_buf,
-            fluid,
-            boundary,
-            grid_pipelines,
-            fluid_grid,
-            lists,
-            dfsph,
-            viscosity,
-            boundary_force,
-            force_mean: ForceMean::default(),
-            heat,
-            freeze,
-            tags: setup.thermal.as_ref().map(tags_of).unwrap_or_default(),
-            flow: scene.flow.enabled,
-            dt_heat: setup.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit),
-            integrate: (integrate_p, integrate_bg),
-            advect: (advect_p, advect_bg),
-            reduce: (reduce_p, reduce_bg),
+            fields,
+            views,
+            columns,
+            grid,
+            integrator,
+            stages,
+            plan,
             stats,
-            _stat_partials: stat_partials,
+            status,
             timer: StageTimer::new(ctx),
             readback: Readback::new(),
-            divergence_solver: scene.pressure.divergence_solver,
-            relaxation: scene.pressure.initial_relaxation,
-            density_params: settings.density,
+            flow: scene.flow.enabled,
+            relaxations: schedule
+                .methods
+                .iter()
+                .map(|m| m.relaxations())
+                .max()
+                .unwrap_or(0),
+            dt_limit: schedule.dt_limit(),
             cfl_factor: t.cfl_factor,
             dt_min: t.dt_min,
             dt_max: t.dt_max,
-            density_tolerance: scene.pressure.density_error_percent / 100.0,
             gravity: setup.gravity.length(),
-            energy_baseline: None,
             step: 0,
             time: 0.0,
             dt,
             dt_prev: dt,
-            chunk: [1, scene.pressure.min_iterations.max(1)],
         })
     }
 
@@ -432,8 +185,21 @@ impl<'a> Simulation<'a> {
         self.ctx
     }
 
-    fn encoder(&self) -> wgpu::CommandEncoder {
-        self.ctx.device.create_command_encoder(&Default::default())
+    /// Fluid particles.
+    pub fn n(&self) -> u32 {
+        self.params.n_fluid
+    }
+
+    /// Boundary particles.
+    pub fn n_boundary(&self) -> u32 {
+        self.params.n_boundary
+    }
+
+    /// The stage of type T, if the scene has it (tests and diagnostics).
+    pub fn stage<T: 'static>(&self) -> Option<&T> {
+        self.stages
+            .iter()
+            .find_map(|(_, _, s)| s.as_any().downcast_ref::<T>())
     }
 
     fn write_params(&mut self) {
@@ -444,141 +210,104 @@ impl<'a> Simulation<'a> {
             .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
     }
 
-    /// The start of every step and of each test hook: the neighbour sort, the neighbour lists
-    /// and the DFSPH factor pass (density, alpha, the divergence source, the boundary gradient
-    /// sum), all for the current positions.
-    fn encode_neighbours_and_factor(&mut self, enc: &mut wgpu::CommandEncoder) {
-        self.fluid_grid
-            .encode_sort(enc, &self.grid_pipelines, &mut self.timer);
-        self.lists
-            .encode(enc, &self.grid_pipelines, &mut self.timer);
-        self.dfsph.encode_factor(enc, &mut self.timer);
+    /// Records one slot: the simulation's own pass of the slot, then its stages in order.
+    fn run_slot(
+        slot: Slot,
+        e: &mut Encoding,
+        grid: &NeighbourGrid,
+        integrator: &Integrator,
+        stages: &mut [(&'static str, &'static [Slot], Box<dyn Stage>)],
+    ) -> Result<(), GpuError> {
+        match slot {
+            Slot::Neighbours => {
+                let (encoder, timer) = e.parts();
+                grid.encode(encoder, timer);
+            }
+            Slot::Forces => integrator.clear_accel(e.encoder()),
+            Slot::Integrate => integrator.encode_integrate(e),
+            _ => {}
+        }
+        for (_, slots, stage) in stages.iter_mut() {
+            if slots.contains(&slot) {
+                stage.encode(slot, e)?;
+            }
+        }
+        if slot == Slot::Advect {
+            integrator.encode_advect(e);
+        }
+        Ok(())
     }
 
-    /// Sort, neighbour lists and density for the current positions (for output before step 1),
-    /// after `pressure.initial_relaxation` position-only density solves.
+    /// Sort, neighbour lists, density and the stages' initial state for the current positions
+    /// (for output before step 1), after the initial relaxation.
     pub fn prepare(&mut self) -> Result<(), crate::error::Error> {
         self.write_params();
-        if self.flow && self.relaxation > 0 {
+        if self.flow && self.relaxations > 0 {
             self.relax_initial_positions()?;
         }
-        let mut enc = self.encoder();
-        self.encode_neighbours_and_factor(&mut enc);
-        if let Some(heat) = &self.heat {
-            heat.encode_temperature(&mut enc, &mut self.timer);
-        }
-        self.ctx.queue.submit([enc.finish()]);
+        self.submit(&[Slot::Neighbours, Slot::Factor, Slot::Initial])?;
         self.ctx.wait()?;
         // setup work is not part of the per-stage profile
         self.timer = StageTimer::new(self.ctx);
         Ok(())
     }
 
-    /// The initial relaxation (`pressure.initial_relaxation`): constant-density solves applied
-    /// to the positions alone, the initial velocities kept, the warm starts cleared.
-    fn relax_initial_positions(&mut self) -> Result<(), crate::error::Error> {
-        let n = self.fluid.n as u64;
-        let ids: Vec<u32> = self.read_buffer(&self.fluid.ids.main.clone(), n * 4)?;
-        let vel: Vec<[f32; 4]> = self.read_buffer(&self.fluid.vel.main.clone(), n * 16)?;
-        let mut by_id = vec![[0f32; 4]; n as usize];
-        for (slot, &id) in ids.iter().enumerate() {
-            by_id[id as usize] = vel[slot];
-        }
-        // which particles start frozen (the hold below keeps them in place)
-        if let Some(heat) = &self.heat {
-            let mut enc = self.encoder();
-            heat.encode_temperature(&mut enc, &mut self.timer);
-            self.ctx.queue.submit([enc.finish()]);
-        }
-        // tighter than a step: a tenth of the tolerance, at least 1000 iterations
-        let step_params = self.density_params;
-        self.dfsph.set_density_params(
+    /// Records `slots` into one submission (solvers read part-way) without advancing time.
+    fn submit(&mut self, slots: &[Slot]) -> Result<(), GpuError> {
+        let mut e = Encoding::new(
             self.ctx,
-            &SolverParams {
-                max_error: step_params.max_error / 10.0,
-                max_iterations: step_params.max_iterations.max(1000),
-                ..step_params
-            },
+            &mut self.timer,
+            &mut self.readback,
+            self.time,
+            self.dt,
         );
-        for _ in 0..self.relaxation {
-            let mut enc = self.encoder();
-            self.encode_neighbours_and_factor(&mut enc);
-            enc.clear_buffer(&self.fluid.vel.main, 0, None);
-            enc.clear_buffer(&self.fluid.kappa.main, 0, None);
-            self.dfsph.encode_density_source(&mut enc, &mut self.timer);
-            self.solve(enc, Solver::Density)?;
-            let mut enc = self.encoder();
-            self.dfsph
-                .encode_apply(&mut enc, &mut self.timer, Solver::Density);
-            if let Some(f) = &self.freeze {
-                f.encode(&mut enc, &mut self.timer);
-            }
-            self.encode_advect(&mut enc);
-            self.ctx.queue.submit([enc.finish()]);
+        for &slot in slots {
+            Self::run_slot(slot, &mut e, &self.grid, &self.integrator, &mut self.stages)?;
         }
-        let stats: Vec<GpuStats> = self.read_buffer(&self.stats.clone(), STATS_BYTES)?;
-        if stats[0].bad > 0 {
+        e.submit();
+        Ok(())
+    }
+
+    /// The initial relaxation (`pressure.initial_relaxation`): position-only solves (the
+    /// `Relax` slot, then `Advect`), the initial velocities kept, the stages told when it ends.
+    fn relax_initial_positions(&mut self) -> Result<(), crate::error::Error> {
+        let by_id: Vec<[f32; 4]> = self.read_by_id(state::VEL)?;
+        // which particles start frozen (the hold keeps them in place)
+        self.submit(&[Slot::Initial])?;
+        for _ in 0..self.relaxations {
+            self.submit(&[Slot::Neighbours, Slot::Factor, Slot::Relax, Slot::Advect])?;
+        }
+        let stats: GpuStats = self.read_field::<GpuStats>(integrate::STATS)?[0];
+        if stats.bad > 0 {
             return Err(self.unstable(format!(
                 "the initial relaxation left {} particle(s) non-finite or outside the domain \
                  (first: particle {}); check the initial state, or set \
                  pressure.initial_relaxation = 0",
-                stats[0].bad, stats[0].bad_id
+                stats.bad, stats.bad_id
             )));
         }
-        self.dfsph.set_density_params(self.ctx, &step_params);
-        self.chunk[1] = step_params.min_iterations.max(1);
-        // the initial velocities back, in the order the relaxation left; no warm start
-        let ids: Vec<u32> = self.read_buffer(&self.fluid.ids.main.clone(), n * 4)?;
-        let vel: Vec<[f32; 4]> = ids.iter().map(|&id| by_id[id as usize]).collect();
-        self.ctx
-            .queue
-            .write_buffer(&self.fluid.vel.main, 0, bytemuck::cast_slice(&vel));
-        let mut enc = self.encoder();
-        enc.clear_buffer(&self.fluid.kappa.main, 0, None);
-        enc.clear_buffer(&self.fluid.kappa_v.main, 0, None);
-        self.ctx.queue.submit([enc.finish()]);
-        Ok(())
-    }
-
-    /// x += dt v with the per-workgroup statistics, then their one-workgroup reduction into
-    /// `stats`.
-    fn encode_advect(&mut self, enc: &mut wgpu::CommandEncoder) {
-        let mut pass = self.timer.pass(enc, "advect");
-        pass.set_pipeline(&self.advect.0);
-        pass.set_bind_group(0, &self.advect.1, &[]);
-        pass.dispatch_workgroups(groups(self.fluid.n), 1, 1);
-        pass.set_pipeline(&self.reduce.0);
-        pass.set_bind_group(0, &self.reduce.1, &[]);
-        pass.dispatch_workgroups(1, 1, 1);
-    }
-
-    /// Records iterations of a solver into `enc`, then reads its control block back and records
-    /// more chunks until it has converged or reached its iteration limit.
-    fn solve(
-        &mut self,
-        mut enc: wgpu::CommandEncoder,
-        which: Solver,
-    ) -> Result<SolverControl, GpuError> {
-        let slot = (which == Solver::Density) as usize;
-        let max = self.dfsph.max_iterations(which);
-        let mut recorded = self.chunk[slot].clamp(1, max);
-        self.dfsph
-            .encode_iterations(&mut enc, &mut self.timer, which, recorded);
-        loop {
-            let bytes = self
-                .readback
-                .read(self.ctx, enc, &[(self.dfsph.control(which), 16)])?;
-            let control: SolverControl = bytemuck::pod_read_unaligned(&bytes[0]);
-            if control.done != 0 || recorded >= max {
-                self.chunk[slot] = control.iterations.max(1);
-                return Ok(control);
+        {
+            let mut e = Encoding::new(
+                self.ctx,
+                &mut self.timer,
+                &mut self.readback,
+                self.time,
+                self.dt,
+            );
+            for (_, _, stage) in self.stages.iter_mut() {
+                stage.relaxed(&mut e);
             }
-            let more = (recorded / 2).clamp(1, max - recorded);
-            enc = self.encoder();
-            self.dfsph
-                .encode_iterations(&mut enc, &mut self.timer, which, more);
-            recorded += more;
+            e.submit();
         }
+        // the initial velocities back, in the order the relaxation left
+        let ids: Vec<u32> = self.read_field(state::IDS)?;
+        let vel: Vec<[f32; 4]> = ids.iter().map(|&id| by_id[id as usize]).collect();
+        self.ctx.queue.write_buffer(
+            self.fields.buffer(state::VEL),
+            0,
+            bytemuck::cast_slice(&vel),
+        );
+        Ok(())
     }
 
     /// Advances by one time step. On an unstable state the error names step, quantity and
@@ -587,175 +316,65 @@ impl<'a> Simulation<'a> {
         let start = Instant::now();
         self.write_params();
         let dt = self.dt;
-        let mut enc = self.encoder();
-        self.encode_neighbours_and_factor(&mut enc);
-        let (divergence, density, mut enc) = if self.flow {
-            self.encode_flow(enc)?
-        } else {
-            (SolverControl::default(), SolverControl::default(), enc)
-        };
-        // heat at the positions of this step's neighbour lists (the wall passes find the same
-        // pairs through the grid)
-        let mut heat_solve = (0, 0.0);
-        if let Some(heat) = &mut self.heat {
-            heat.set_time(self.ctx, self.time);
-        }
-        if let Some(heat) = &self.heat {
-            let (e, iterations, residual) =
-                heat.encode_step(self.ctx, enc, &mut self.timer, &mut self.readback)?;
-            enc = e;
-            heat_solve = (iterations, residual);
-            heat.encode_temperature(&mut enc, &mut self.timer);
-        }
-        if let Some(f) = &self.freeze {
-            f.encode(&mut enc, &mut self.timer);
-        }
-        self.encode_advect(&mut enc);
-        let mut parts = vec![(&self.stats, STATS_BYTES), (&self.lists.status, 8)];
-        if let Some(heat) = &self.heat {
-            parts.push((&heat.totals, 32));
-            if let Some(w) = heat.wall_totals() {
-                parts.push((w, 32));
+        let flow = self.flow;
+        let bytes = {
+            let mut e = Encoding::new(self.ctx, &mut self.timer, &mut self.readback, self.time, dt);
+            for slot in Slot::STEP {
+                if flow || !slot.is_flow() {
+                    Self::run_slot(slot, &mut e, &self.grid, &self.integrator, &mut self.stages)?;
+                }
             }
-        }
-        let has_walls = self.heat.as_ref().and_then(|h| h.wall_totals()).is_some();
-        let force_part = parts.len();
-        if let Some(f) = &self.boundary_force {
-            parts.push((&f.total, f.total_bytes()));
-        }
-        let timed = self.timer.resolve(&mut enc);
-        if let Some(t) = timed {
-            parts.push(t);
-        }
-        let bytes = self.readback.read(self.ctx, enc, &parts)?;
-        if timed.is_some() {
-            self.timer.collect(bytes.last().expect("the timestamps"));
-        }
-        let thermal = self.heat.as_ref().map(|h| ThermalStats {
-            iterations: heat_solve.0,
-            residual: heat_solve.1,
-            ..h.stats(&bytes[2], has_walls.then(|| &bytes[3][..]))
-        });
-        if self.boundary_force.is_some() {
-            self.force_mean
-                .add(dt, &cast_vec::<[f32; 4]>(&bytes[force_part]));
-        }
-        let s: GpuStats = bytemuck::pod_read_unaligned(&bytes[0]);
-        let status: [u32; 2] = bytemuck::pod_read_unaligned(&bytes[1]);
+            e.finish(&self.plan.parts())?
+        };
+        let read = Readout::new(bytes);
+        let s = read.one(self.stats);
+        let status = read.one(self.status);
         self.step += 1;
         self.time += dt;
-        let report = StepReport {
+        let mut report = StepReport {
             step: self.step,
             time: self.time,
             dt,
-            particles: self.fluid.n,
+            particles: self.n(),
             kinetic_energy: s.kinetic_energy as f64,
-            density_error: density.error as f64,
+            potential_energy: s.potential_energy as f64,
             density_error_max: s.compression_max as f64,
-            divergence_error: divergence.error as f64,
-            pressure_iterations: density.iterations,
-            divergence_iterations: divergence.iterations,
+            compression_max_id: s.compression_max_id,
             volume: s.volume as f64,
             v_max: (s.speed2_max as f64).sqrt(),
-            wall_ms: 0.0,
-            thermal,
+            speed_max_id: s.speed_max_id,
+            ..Default::default()
         };
-        if self.flow {
-            self.diagnose(
-                &s,
-                status,
-                &report,
-                density.iterations >= self.dfsph.max_iterations(Solver::Density),
-            )?;
-        } else {
-            self.diagnose_static(&s, status)?;
-        }
-        if let Some(t) = &report.thermal {
-            let bad = |lo: f64, hi: f64| !(lo.is_finite() && hi.is_finite()) || lo <= 0.0;
-            let hint = if self.dt_heat.is_finite() {
-                "the explicit heat solver diverges above its stable step; lower heat.explicit_dt_factor"
-            } else {
-                "a heat source or loss too strong for the step, or a diverging implicit solve"
-            };
-            if bad(t.t_min, t.t_max) {
-                return Err(self.unstable(format!(
-                    "temperature out of range: min {:.4e} K, max {:.4e} K ({hint})",
-                    t.t_min, t.t_max
-                )));
+        self.diagnose(&s, status)?;
+        for k in 0..self.stages.len() {
+            if let Err(d) = self.stages[k].2.finish(&read, &mut report) {
+                return Err(self.unstable(d));
             }
-            if let Some(w) = t.walls.filter(|w| bad(w.t_min, w.t_max)) {
-                return Err(self.unstable(format!(
-                    "conducting wall temperature out of range: min {:.4e} K, max {:.4e} K ({hint})",
-                    w.t_min, w.t_max
-                )));
-            }
-        }
-        if !self.flow {
-            // nothing moves: no CFL bound
-            self.dt_prev = dt;
-            self.dt = self.dt_max.min(self.dt_heat);
-            return Ok(StepReport {
-                wall_ms: start.elapsed().as_secs_f64() * 1e3,
-                ..report
-            });
-        }
-        // CFL for the next step, with the speed gained from gravity over it
-        let v = report.v_max + self.gravity * dt;
-        let dt_cfl =
-            crate::scene::cfl_bound(self.cfl_factor, self.params.radius as f64, v.max(1e-9));
-        if dt_cfl < self.dt_min {
-            return Err(self.unstable(format!(
-                "CFL condition violated at time.dt_min = {:.3e} s: speed {:.4e} m/s at particle {} needs dt <= {:.3e} s",
-                self.dt_min, report.v_max, s.speed_max_id, dt_cfl
-            )));
         }
         self.dt_prev = dt;
-        self.dt = dt_cfl.min(self.dt_max).min(self.dt_heat);
+        self.dt = if flow {
+            // CFL for the next step, with the speed gained from gravity over it
+            let v = report.v_max + self.gravity * dt;
+            let dt_cfl =
+                crate::scene::cfl_bound(self.cfl_factor, self.params.radius as f64, v.max(1e-9));
+            if dt_cfl < self.dt_min {
+                return Err(self.unstable(format!(
+                    "CFL condition violated at time.dt_min = {:.3e} s: speed {:.4e} m/s at particle {} needs dt <= {:.3e} s",
+                    self.dt_min, report.v_max, s.speed_max_id, dt_cfl
+                )));
+            }
+            dt_cfl.min(self.dt_max).min(self.dt_limit)
+        } else {
+            // nothing moves: no CFL bound
+            self.dt_max.min(self.dt_limit)
+        };
         Ok(StepReport {
             wall_ms: start.elapsed().as_secs_f64() * 1e3,
             ..report
         })
     }
 
-    /// The fluid part of a step after the factor pass: divergence-free solve, non-pressure
-    /// forces, v* = v + dt (g + a), constant-density solve. Returns the solvers' controls and
-    /// the encoder to go on with.
-    fn encode_flow(
-        &mut self,
-        enc: wgpu::CommandEncoder,
-    ) -> Result<(SolverControl, SolverControl, wgpu::CommandEncoder), GpuError> {
-        let mut enc = enc;
-        let divergence = if self.divergence_solver {
-            let c = self.solve(enc, Solver::Divergence)?;
-            enc = self.encoder();
-            self.dfsph
-                .encode_apply(&mut enc, &mut self.timer, Solver::Divergence);
-            c
-        } else {
-            SolverControl::default()
-        };
-        enc.clear_buffer(&self.fluid.accel, 0, None);
-        if let Some(v) = &self.viscosity {
-            v.encode(&mut enc, &mut self.timer);
-        }
-        {
-            let mut pass = self.timer.pass(&mut enc, "integrate");
-            pass.set_pipeline(&self.integrate.0);
-            pass.set_bind_group(0, &self.integrate.1, &[]);
-            pass.dispatch_workgroups(groups(self.fluid.n), 1, 1);
-        }
-        self.dfsph.encode_density_source(&mut enc, &mut self.timer);
-        let density = self.solve(enc, Solver::Density)?;
-        let mut enc = self.encoder();
-        self.dfsph
-            .encode_apply(&mut enc, &mut self.timer, Solver::Density);
-        if let Some(f) = &self.boundary_force {
-            f.encode(&mut enc, &mut self.timer);
-        }
-        Ok((divergence, density, enc))
-    }
-
-    fn unstable(&self, diagnosis: String) -> crate::error::Error {
+    pub(super) fn unstable(&self, diagnosis: String) -> crate::error::Error {
         SimError::Unstable {
             step: self.step,
             time: self.time,
@@ -764,33 +383,21 @@ impl<'a> Simulation<'a> {
         .into()
     }
 
-    /// Without flow: only a non-finite state or overflowing neighbour lists can go wrong.
-    fn diagnose_static(
-        &mut self,
-        s: &GpuStats,
-        status: [u32; 2],
-    ) -> Result<(), crate::error::Error> {
-        if status[0] > self.lists.capacity || s.bad > 0 {
-            let r = StepReport::default();
-            return self.diagnose(s, status, &r, false);
-        }
-        Ok(())
-    }
-
-    fn diagnose(
-        &mut self,
-        s: &GpuStats,
-        status: [u32; 2],
-        r: &StepReport,
-        at_limit: bool,
-    ) -> Result<(), crate::error::Error> {
-        if status[0] > self.lists.capacity {
-            let id = self.read_id(status[1])?;
+    /// What can go wrong in every scene: an overflowing neighbour list, a non-finite state or
+    /// a particle outside the domain.
+    fn diagnose(&mut self, s: &GpuStats, status: [u32; 2]) -> Result<(), crate::error::Error> {
+        if status[0] > self.grid.capacity {
+            let id = self
+                .read_field::<u32>(state::IDS)?
+                .get(status[1] as usize)
+                .copied();
             return Err(self.unstable(format!(
-                "neighbour list overflow: particle {id} needs {} list slots (its fluid neighbours rounded \
+                "neighbour list overflow: particle {} needs {} list slots (its fluid neighbours rounded \
                  up to 4, plus its boundary neighbours), more than neighbours.capacity = {} \
                  (strong compression: the run went unstable, or raise the capacity)",
-                status[0], self.lists.capacity
+                id.unwrap_or(u32::MAX),
+                status[0],
+                self.grid.capacity
             )));
         }
         if s.bad > 0 {
@@ -799,97 +406,40 @@ impl<'a> Simulation<'a> {
                 s.bad, s.bad_id
             )));
         }
-        let diverging = at_limit && r.density_error > (10.0 * self.density_tolerance).max(0.01);
-        if diverging || r.density_error_max > 0.5 {
-            return Err(self.unstable(format!(
-                "density error diverging: average {:.3} % after {} pressure iterations (tolerance {:.3} %), \
-                 largest compression {:.2} % at particle {}",
-                100.0 * r.density_error,
-                r.pressure_iterations,
-                100.0 * self.density_tolerance,
-                100.0 * r.density_error_max,
-                s.compression_max_id
-            )));
-        }
-        let energy = s.kinetic_energy as f64 + s.potential_energy as f64;
-        let baseline = *self.energy_baseline.get_or_insert(energy);
-        let growth = energy - baseline;
-        if at_limit && self.gravity > 0.0 && growth > ENERGY_GROWTH_LIMIT * baseline {
-            return Err(self.unstable(format!(
-                "mechanical energy grew: kinetic + potential (above the domain's lowest corner) \
-                 {energy:.4e} J is {:.1} % above its value after step 1, {baseline:.4e} J \
-                 (limit {:.0} %; J/m in 2D), so the unconverged pressure solve feeds energy into the \
-                 fluid ({} pressure iterations, the limit {}; fastest particle {} at {:.3} \
-                 m/s): lower time.dt_max or raise pressure.max_iterations",
-                100.0 * growth / baseline,
-                100.0 * ENERGY_GROWTH_LIMIT,
-                r.pressure_iterations,
-                self.dfsph.max_iterations(Solver::Density),
-                s.speed_max_id,
-                r.v_max
-            )));
-        }
         Ok(())
     }
 
-    fn read_id(&mut self, slot: u32) -> Result<u32, GpuError> {
-        let ids: Vec<u32> =
-            self.read_buffer(&self.fluid.ids.main.clone(), self.fluid.n as u64 * 4)?;
-        Ok(ids.get(slot as usize).copied().unwrap_or(u32::MAX))
-    }
-
-    /// Per fluid particle, in slot order: (heat power taken in the last step in W, or W/m in
-    /// 2D; 1 on the free surface, else 0). None without heat sources and losses.
-    pub fn heat_power(&mut self) -> Result<Option<Vec<[f32; 2]>>, GpuError> {
-        let Some(buffer) = self.heat.as_ref().and_then(|h| h.power().cloned()) else {
-            return Ok(None);
-        };
-        let n = self.fluid.n as u64;
-        Ok(Some(self.read_buffer(&buffer, n * 8)?))
-    }
-
-    /// The viscous acceleration of every particle (m/s^2, id order) at the current state, as
-    /// the step's viscosity stage computes it (sort, neighbour lists, density, viscosity);
-    /// None without viscosity. For tests.
-    pub fn viscous_acceleration(&mut self) -> Result<Option<Vec<[f32; 4]>>, GpuError> {
-        if self.viscosity.is_none() {
-            return Ok(None);
-        }
+    /// Runs `slots` once for the current state without advancing (sort and lists first; the
+    /// `Forces` slot clears the acceleration first), e.g. [Factor, Forces] to see a force
+    /// stage's accelerations. For tests.
+    pub fn evaluate(&mut self, slots: &[Slot]) -> Result<(), GpuError> {
         self.write_params();
-        let mut enc = self.encoder();
-        self.encode_neighbours_and_factor(&mut enc);
-        enc.clear_buffer(&self.fluid.accel, 0, None);
-        if let Some(v) = &self.viscosity {
-            v.encode(&mut enc, &mut self.timer);
-        }
-        let n = self.fluid.n as u64;
-        let parts = [(&self.fluid.accel, n * 16), (&self.fluid.ids.main, n * 4)];
-        let b = self.readback.read(self.ctx, enc, &parts)?;
-        let accel: Vec<[f32; 4]> = cast_vec(&b[0]);
-        let ids: Vec<u32> = cast_vec(&b[1]);
-        let mut out = vec![[0.0; 4]; n as usize];
+        let mut all = vec![Slot::Neighbours];
+        all.extend_from_slice(slots);
+        self.submit(&all)?;
+        self.ctx.wait()
+    }
+
+    /// A field as Pod values (fluid fields in slot order).
+    pub fn read_field<T: bytemuck::Pod>(&mut self, name: &str) -> Result<Vec<T>, GpuError> {
+        let f = self.fields.field(name);
+        let bytes = f.bytes();
+        let buffer = self.fields.buffer(name).clone();
+        self.read_buffer(&buffer, bytes)
+    }
+
+    /// A fluid field in particle id order.
+    pub fn read_by_id<T: bytemuck::Pod + Default>(
+        &mut self,
+        name: &str,
+    ) -> Result<Vec<T>, GpuError> {
+        let values: Vec<T> = self.read_field(name)?;
+        let ids: Vec<u32> = self.read_field(state::IDS)?;
+        let mut out = vec![T::default(); ids.len()];
         for (slot, &id) in ids.iter().enumerate() {
-            out[id as usize] = accel[slot];
+            out[id as usize] = values[slot];
         }
-        Ok(Some(out))
-    }
-
-    /// The force the step's boundary-force passes give each force-probe body (xyzw, slot
-    /// order) for the current state and kappa (sort, neighbour lists, density, then those
-    /// passes); None without force probes. For tests.
-    pub fn boundary_force_now(&mut self) -> Result<Option<Vec<[f32; 4]>>, GpuError> {
-        if self.boundary_force.is_none() {
-            return Ok(None);
-        }
-        self.write_params();
-        let mut enc = self.encoder();
-        self.encode_neighbours_and_factor(&mut enc);
-        let f = self.boundary_force.as_ref().expect("checked above");
-        f.encode(&mut enc, &mut self.timer);
-        let b = self
-            .readback
-            .read(self.ctx, enc, &[(&f.total, f.total_bytes())])?;
-        Ok(Some(cast_vec(&b[0])))
+        Ok(out)
     }
 
     /// The first `bytes` of a buffer as Pod values (tests and diagnostics).
@@ -898,261 +448,28 @@ impl<'a> Simulation<'a> {
         buffer: &wgpu::Buffer,
         bytes: u64,
     ) -> Result<Vec<T>, GpuError> {
-        let enc = self.encoder();
+        let enc = self.ctx.device.create_command_encoder(&Default::default());
         let b = self.readback.read(self.ctx, enc, &[(buffer, bytes)])?;
         Ok(cast_vec(&b[0]))
     }
 
-    /// Reads the fields of the current state, or with `last_good` the state at the start of the
-    /// last step (kept in the sort's scratch buffers), sorted by particle id.
-    pub fn read_frame(&mut self, last_good: bool) -> Result<FrameData, GpuError> {
-        let n = self.fluid.n as u64;
-        let f = &self.fluid;
-        let (pos, vel, ids, kappa, kappa_v) = if last_good {
-            (
-                &f.pos.sorted,
-                &f.vel.sorted,
-                &f.ids.sorted,
-                &f.kappa.sorted,
-                &f.kappa_v.sorted,
-            )
-        } else {
-            (
-                &f.pos.main,
-                &f.vel.main,
-                &f.ids.main,
-                &f.kappa.main,
-                &f.kappa_v.main,
-            )
-        };
-        let mut parts = vec![
-            (pos, n * 16),
-            (vel, n * 16),
-            (ids, n * 4),
-            (&f.rho, n * 4),
-            (kappa, n * 4),
-            (kappa_v, n * 4),
-        ];
-        if let Some(t) = &f.thermal {
-            let (h, state) = if last_good {
-                (&t.enthalpy.sorted, &t.state.sorted)
-            } else {
-                (&t.enthalpy.main, &t.state.main)
-            };
-            parts.extend([(h, n * 4), (state, n * 16)]);
-        }
-        let enc = self.encoder();
-        let b = self.readback.read(self.ctx, enc, &parts)?;
-        // the mean force covers steps up to now: none for the state at the last step's start
-        let boundary_force = if last_good {
-            Vec::new()
-        } else {
-            self.force_mean.mean()
-        };
-        let pos: Vec<[f32; 4]> = cast_vec(&b[0]);
-        let vel: Vec<[f32; 4]> = cast_vec(&b[1]);
-        let ids: Vec<u32> = cast_vec(&b[2]);
-        let rho: Vec<f32> = cast_vec(&b[3]);
-        let kappa: Vec<f32> = cast_vec(&b[4]);
-        let kappa_v: Vec<f32> = cast_vec(&b[5]);
-        let mut frame = FrameData {
-            time: if last_good {
-                self.time - self.dt_prev
-            } else {
-                self.time
-            },
-            ids: (0..self.fluid.n).collect(),
-            pos: vec![[0.0; 3]; n as usize],
-            vel: vec![[0.0; 3]; n as usize],
-            rho: vec![0.0; n as usize],
-            pressure: vec![0.0; n as usize],
-            boundary_force,
-            ..Default::default()
-        };
-        let thermal = (b.len() == 8).then(|| {
-            let h: Vec<f32> = cast_vec(&b[6]);
-            let state: Vec<[f32; 4]> = cast_vec(&b[7]);
-            (h, state)
-        });
-        if thermal.is_some() {
-            frame.temperature = vec![0.0; n as usize];
-            frame.enthalpy = vec![0.0; n as usize];
-            frame.liquid_fraction = vec![0.0; n as usize];
-        }
-        let rho0 = self.params.rest_density;
-        for (slot, &id) in ids.iter().enumerate() {
-            let i = id as usize;
-            if i >= frame.pos.len() {
-                return Err(GpuError::Readback(format!("particle id {id} out of range")));
-            }
-            frame.pos[i] = [pos[slot][0], pos[slot][1], pos[slot][2]];
-            frame.vel[i] = [vel[slot][0], vel[slot][1], vel[slot][2]];
-            frame.rho[i] = rho[slot];
-            frame.pressure[i] = (kappa[slot] + kappa_v[slot]) * rho[slot] * rho[slot] / rho0;
-            if let Some((h, state)) = &thermal {
-                frame.enthalpy[i] = h[slot];
-                frame.temperature[i] = state[slot][0];
-                frame.liquid_fraction[i] = state[slot][2];
-            }
-        }
-        Ok(frame)
+    /// Reads several buffers in one submission.
+    pub(super) fn read_parts(
+        &mut self,
+        parts: &[(&wgpu::Buffer, u64)],
+    ) -> Result<Vec<Vec<u8>>, GpuError> {
+        let enc = self.ctx.device.create_command_encoder(&Default::default());
+        self.readback.read(self.ctx, enc, parts)
     }
 
-    /// The persistent state, for a checkpoint.
-    pub fn save_state(&mut self) -> Result<StateArrays, GpuError> {
-        let n = self.fluid.n as u64;
-        let f = &self.fluid;
-        let mut parts = vec![
-            (&f.pos.main, n * 16),
-            (&f.vel.main, n * 16),
-            (&f.ids.main, n * 4),
-            (&f.kappa.main, n * 4),
-            (&f.kappa_v.main, n * 4),
-        ];
-        if let Some(t) = &f.thermal {
-            parts.push((&t.enthalpy.main, n * 4));
-        }
-        let walls = self.boundary.conducting_enthalpy();
-        if let Some(w) = walls {
-            parts.push((w, self.boundary.n as u64 * 4));
-        }
-        let enc = self.encoder();
-        let b = self.readback.read(self.ctx, enc, &parts)?;
-        Ok(StateArrays {
-            pos: cast_vec(&b[0]),
-            vel: cast_vec(&b[1]),
-            ids: cast_vec(&b[2]),
-            kappa: cast_vec(&b[3]),
-            kappa_v: cast_vec(&b[4]),
-            enthalpy: b.get(5).map(|e| cast_vec(e)).unwrap_or_default(),
-            wall_enthalpy: b.get(6).map(|e| cast_vec(e)).unwrap_or_default(),
-        })
+    /// The stages, with their method names (frames, checkpoints).
+    pub(super) fn stages(&self) -> impl Iterator<Item = (&'static str, &dyn Stage)> {
+        self.stages.iter().map(|(n, _, s)| (*n, s.as_ref()))
     }
 
-    /// Restores a checkpointed state (same scene, so the same particle count).
-    pub fn restore_state(&mut self, s: &StateArrays, step: u64, time: f64, dt: f64, dt_prev: f64) {
-        let q = &self.ctx.queue;
-        let f = &self.fluid;
-        q.write_buffer(&f.pos.main, 0, bytemuck::cast_slice(&s.pos));
-        q.write_buffer(&f.vel.main, 0, bytemuck::cast_slice(&s.vel));
-        q.write_buffer(&f.ids.main, 0, bytemuck::cast_slice(&s.ids));
-        q.write_buffer(&f.kappa.main, 0, bytemuck::cast_slice(&s.kappa));
-        q.write_buffer(&f.kappa_v.main, 0, bytemuck::cast_slice(&s.kappa_v));
-        if let (Some(t), Some(heat)) = (&f.thermal, &self.heat) {
-            q.write_buffer(&t.enthalpy.main, 0, bytemuck::cast_slice(&s.enthalpy));
-            let tags: Vec<u32> = s
-                .ids
-                .iter()
-                .map(|&id| self.tags.get(id as usize).copied().unwrap_or(0))
-                .collect();
-            q.write_buffer(&t.tag.main, 0, bytemuck::cast_slice(&tags));
-            if let Some(w) = self.boundary.conducting_enthalpy() {
-                q.write_buffer(w, 0, bytemuck::cast_slice(&s.wall_enthalpy));
-            }
-            // the thermal state follows from the enthalpy
-            let mut enc = self.ctx.device.create_command_encoder(&Default::default());
-            heat.encode_temperature(&mut enc, &mut StageTimer::disabled(self.ctx));
-            q.submit([enc.finish()]);
-        }
-        self.step = step;
-        self.time = time;
-        self.dt = dt;
-        self.dt_prev = dt_prev;
+    pub(super) fn stages_mut(
+        &mut self,
+    ) -> impl Iterator<Item = (&'static str, &mut Box<dyn Stage>)> {
+        self.stages.iter_mut().map(|(n, _, s)| (*n, s))
     }
-}
-
-/// The walls' initial thermal state: insulated walls carry T = -1, held ones their
-/// temperature, conducting ones (T, lambda, f) from their enthalpy.
-fn wall_thermal_init(t: &ThermalSetup) -> WallThermalInit {
-    let state = t
-        .boundary_temperature
-        .iter()
-        .zip(&t.boundary_material)
-        .zip(&t.boundary_enthalpy)
-        .map(|((&temp, &m), &h)| match m {
-            Some(m) => {
-                let [temp, lambda, f] = t.tables[m as usize].state(h);
-                [temp as f32, lambda as f32, f as f32, wall_tag(m) as f32]
-            }
-            None if temp.is_finite() => [temp as f32, 0.0, 0.0, 0.0],
-            None => [-1.0, 0.0, 0.0, 0.0],
-        })
-        .collect();
-    let enthalpy = t.boundary_enthalpy.iter().map(|&h| h as f32).collect();
-    WallThermalInit { state, enthalpy }
-}
-
-/// The thermal tag of every particle, in id order.
-fn tags_of(t: &crate::scene::ThermalSetup) -> Vec<u32> {
-    t.material
-        .iter()
-        .zip(&t.held)
-        .map(|(&m, &h)| thermal_tag(m, h))
-        .collect()
-}
-
-fn check_limits(
-    ctx: &GpuContext,
-    setup: &Setup,
-    n_fluid: u32,
-    n_boundary: u32,
-    cells: u32,
-) -> Result<(), GpuError> {
-    let cap = setup.scene.neighbours.capacity as u64;
-    let hint = "use a larger particle_radius or a smaller scene";
-    ctx.check_storage(
-        &format!("the neighbour list of {n_fluid} fluid particles x {cap} slots"),
-        n_fluid as u64 * cap * 4,
-        hint,
-    )?;
-    let bodies = setup.force_bodies.len() as u64;
-    ctx.check_storage(
-        &format!("the force probes' shares of {n_fluid} fluid particles x {bodies} bodies"),
-        n_fluid as u64 * bodies * Akinci2012Force::BYTES_PER_PARTICLE_AND_BODY,
-        "read fewer boundary bodies with force probes",
-    )?;
-    ctx.check_storage(
-        &format!("{n_boundary} boundary particles"),
-        n_boundary as u64 * 16,
-        hint,
-    )?;
-    ctx.check_storage(
-        &format!("the neighbour grid of {cells} cells"),
-        (cells as u64 + 1) * 4,
-        "use a smaller domain",
-    )?;
-    let max_groups = ctx.limits.max_compute_workgroups_per_dimension as u64;
-    let largest = n_fluid.max(n_boundary).max(cells);
-    let needed = groups(largest) as u64;
-    if needed > max_groups {
-        return Err(GpuError::Limit {
-            what: format!("{largest} particles or grid cells"),
-            needed,
-            limit: max_groups,
-            unit: "workgroups",
-            limit_name: "max_compute_workgroups_per_dimension",
-            adapter: ctx.info.name.clone(),
-            hint: hint.into(),
-        });
-    }
-    // the most storage buffers one stage binds: enthalpy_wall (13), enthalpy_implicit (12),
-    // dfsph_factor (11)
-    let (needed, what) = if setup.scene.heat.is_some() {
-        (13, "the heat passes")
-    } else {
-        (11, "the DFSPH factor pass")
-    };
-    let storage = ctx.limits.max_storage_buffers_per_shader_stage as u64;
-    if storage < needed {
-        return Err(GpuError::Limit {
-            what: what.into(),
-            needed,
-            limit: storage,
-            unit: "storage buffers",
-            limit_name: "max_storage_buffers_per_shader_stage",
-            adapter: ctx.info.name.clone(),
-            hint: "run on an adapter with more storage-buffer bindings (any desktop Vulkan, Metal or DX12 GPU)".into(),
-        });
-    }
-    Ok(())
 }

@@ -120,6 +120,7 @@ pub fn hydrostatic_profile(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::Column;
 
     /// A 2D lattice column (the hydrostatic_2d scene's box, R = 10 mm) carrying exact
     /// pressures, then exact ones plus 50 Pa, then 1 % too steep ones: the interpolation
@@ -143,13 +144,20 @@ mod tests {
                 .iter()
                 .map(|x| x.as_vec3().to_array())
                 .collect(),
-            pressure: setup
-                .fluid_positions
-                .iter()
-                .map(|x| p(x.y) as f32)
-                .collect(),
-            rho: vec![setup.rest_density as f32; setup.fluid_positions.len()],
-            vel: vec![[0.0; 3]; setup.fluid_positions.len()],
+            columns: vec![
+                Column::scalar(
+                    "pressure",
+                    setup
+                        .fluid_positions
+                        .iter()
+                        .map(|x| p(x.y) as f32)
+                        .collect(),
+                ),
+                Column::scalar(
+                    "density",
+                    vec![setup.rest_density as f32; setup.fluid_positions.len()],
+                ),
+            ],
             ..Default::default()
         };
         let exact = hydrostatic_profile(&setup, &[frame(&|y| rho_g * (height - y))]).unwrap();

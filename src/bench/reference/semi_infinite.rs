@@ -16,13 +16,14 @@ pub fn semi_infinite_error(setup: &Setup, frame: &FrameData, time: f64) -> Resul
     let (rho_cp, lambda, _, _) = constants(setup)?;
     let alpha = lambda / rho_cp;
     let rows = middle_rows(setup, frame, 1)?;
+    let temperature = frame.values("temperature");
     let worst = rows
         .iter()
         .map(|&i| {
             let x = frame.pos[i][0] as f64;
             let exact =
                 t_i + (t_s - t_i) * erfc((x + setup.radius) / (2.0 * (alpha * time).sqrt()));
-            (frame.temperature[i] as f64 - exact).abs() / (t_s - t_i).abs()
+            (temperature[i] as f64 - exact).abs() / (t_s - t_i).abs()
         })
         .fold(0.0, f64::max);
     Ok(worst)

@@ -17,9 +17,10 @@ pub fn stefan_error(setup: &Setup, frame: &FrameData, time: f64) -> Result<f64, 
     let cp = rho_cp / setup.scene.materials[&setup.scene.fluids[0].material].rest_density();
     let st = cp * (t_w - t_m) / latent;
     let ls = stefan_lambda(st);
+    let liquid_fraction = frame.values("liquid_fraction");
     let mut line: Vec<(f64, f64)> = middle_rows(setup, frame, 1)?
         .into_iter()
-        .map(|i| (frame.pos[i][0] as f64, frame.liquid_fraction[i] as f64))
+        .map(|i| (frame.pos[i][0] as f64, liquid_fraction[i] as f64))
         .collect();
     line.sort_by(|a, b| a.0.total_cmp(&b.0));
     let k = line

@@ -81,7 +81,11 @@ pub fn wall_contact_error(
             .collect();
         (!errors.is_empty()).then(|| errors.into_iter().fold(0.0, f64::max))
     };
-    let fluid = worst(&mut frame.pos.iter().zip(&frame.temperature), t1, l1 / rc1);
+    let fluid = worst(
+        &mut frame.pos.iter().zip(frame.values("temperature")),
+        t1,
+        l1 / rc1,
+    );
     let wall = worst(&mut conducting(), t2, l2 / rc2);
     match (fluid, wall) {
         (Some(f), Some(w)) => Ok((f, w)),
@@ -92,6 +96,7 @@ pub fn wall_contact_error(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::Column;
 
     #[test]
     fn wall_contact_error_of_the_exact_solution_with_one_particle_off() {
@@ -109,10 +114,13 @@ mod tests {
             .flat_map(|i| (0..5).map(move |j| [0.01 * i as f32, 0.001 + 0.002 * j as f32, 0.0]))
             .collect();
         let mut frame = FrameData {
-            temperature: fluid
-                .iter()
-                .map(|p| exact(p[1] as f64, t1, 1e-6) as f32)
-                .collect(),
+            columns: vec![Column::scalar(
+                "temperature",
+                fluid
+                    .iter()
+                    .map(|p| exact(p[1] as f64, t1, 1e-6) as f32)
+                    .collect(),
+            )],
             pos: fluid,
             ..Default::default()
         };
@@ -131,9 +139,9 @@ mod tests {
         assert!(f < 1e-6 && w < 1e-6, "{f} {w}");
         // 0.5 K off in the middle column (x = 0.05) of each: 0.5 % of T_1 - T_2; off at the
         // edge (x = 0) is outside the middle columns
-        frame.temperature[5 * 5 + 2] += 0.5;
+        frame.values_mut("temperature")[5 * 5 + 2] += 0.5;
         walls.temperature[5 * 5 + 1] -= 0.5;
-        frame.temperature[0] += 10.0;
+        frame.values_mut("temperature")[0] += 10.0;
         let (f, w) = wall_contact_error(&setup, &frame, &walls, time).unwrap();
         assert!(
             (f - 0.005).abs() < 1e-5 && (w - 0.005).abs() < 1e-5,

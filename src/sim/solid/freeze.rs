@@ -1,39 +1,91 @@
 //! The freezing surrogate (the seed, section 3.2): particles with liquid fraction 0 are held
 //! still (velocity zero before advection), still part of density and pressure as obstacles and
-//! still conducting; they move again once they melt. Built with heat when the material has a
-//! melting range. Shader: freeze_hold.wgsl.
+//! still conducting; they move again once they melt. Built with heat and flow when a material
+//! has a melting range. Shader: freeze_hold.wgsl; CPU reference: src/cpu/freeze.rs.
 
-use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
-use crate::sim::state::FluidState;
+use crate::error::{GpuError, SceneError};
+use crate::gpu::{buffers, shaders};
+use crate::scene::Setup;
+use crate::sim::encoding::Encoding;
+use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
+use crate::sim::{state, thermal::enthalpy};
 
-pub struct Freeze {
+pub const REGISTRATION: Registration = Registration {
+    name: NAME,
+    when: "[heat] with flow and a material with a melting range",
+    category: None,
+    views: &[],
+    plan,
+};
+
+const NAME: &str = "freeze";
+
+fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
+    let melts = setup
+        .thermal
+        .as_ref()
+        .is_some_and(|t| t.tables.iter().any(|tb| tb.rows.iter().any(|r| r[3] < 1.0)));
+    Ok((melts && setup.scene.flow.enabled).then(|| Box::new(Freeze) as Box<dyn Method>))
+}
+
+#[derive(Debug)]
+pub struct Freeze;
+
+impl Method for Freeze {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn slots(&self) -> &'static [Slot] {
+        &[Slot::Advect]
+    }
+
+    fn describe(&self) -> String {
+        "freezing surrogate: particles with liquid fraction 0 are held still".into()
+    }
+
+    fn shaders(&self) -> &'static [&'static str] {
+        &["freeze_hold"]
+    }
+
+    fn build(&self, b: &mut Build) -> Box<dyn Stage> {
+        let pipeline = shaders::pipeline(b.ctx, "freeze_hold", "main");
+        let bind_group = buffers::bind(
+            b.ctx,
+            &pipeline,
+            "freeze.hold",
+            &[
+                (0, b.params),
+                (1, b.fields.buffer(enthalpy::THERMAL)),
+                (2, b.fields.buffer(state::VEL)),
+            ],
+        );
+        Box::new(FreezeStage {
+            pipeline,
+            bind_group,
+            n: b.fields.field(state::POS).entries as u32,
+        })
+    }
+}
+
+pub struct FreezeStage {
     pipeline: wgpu::ComputePipeline,
     bind_group: wgpu::BindGroup,
     n: u32,
 }
 
-impl Freeze {
-    pub fn new(ctx: &GpuContext, params: &wgpu::Buffer, fluid: &FluidState) -> Freeze {
-        let t = fluid.thermal.as_ref().expect("a fluid with thermal state");
-        let pipeline = shaders::pipeline(ctx, "freeze_hold", "main");
-        let bind_group = buffers::bind(
-            ctx,
-            &pipeline,
-            "freeze.hold",
-            &[(0, params), (1, &t.state.main), (2, &fluid.vel.main)],
-        );
-        Freeze {
-            pipeline,
-            bind_group,
-            n: fluid.n,
-        }
+impl Stage for FreezeStage {
+    /// Zeroes the velocity of every frozen particle.
+    fn encode(&mut self, _slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
+        e.dispatch("freeze.hold", &self.pipeline, &self.bind_group, self.n);
+        Ok(())
     }
 
-    /// Zeroes the velocity of every frozen particle.
-    pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, timer: &mut StageTimer) {
-        let mut pass = timer.pass(encoder, "freeze.hold");
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.dispatch_workgroups(groups(self.n), 1, 1);
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
     }
 }

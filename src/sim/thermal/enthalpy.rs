@@ -2,30 +2,93 @@
 //! TIG spot welding", Comput. Part. Mech., doi 10.1007/s40571-022-00465-x), with the
 //! pairwise-conservative Cleary & Monaghan 1999 Laplacian and the harmonic mean of the
 //! conductivities. Walls are insulated, held at a temperature, or conduct with a material of
-//! their own (`enthalpy.wall_*`, the wall particles' enthalpy in their Akinci volume). Per
-//! step, after the pressure solve and before advection (the positions of the neighbour lists):
-//! - explicit (forward Euler, its step capped at the stable limit by the host):
-//!   `enthalpy.conduction` (and `enthalpy.wall_conduction`) update h from the temperatures at
-//!   the end of the last step;
-//! - implicit (backward Euler): `enthalpy.implicit_setup`, then `enthalpy.jacobi` iterations
-//!   for the new temperatures of fluid and conducting walls (the host reads the largest change
-//!   every `check_every`), then the conduction passes with those temperatures (conservative at
+//! their own (walls.rs). In the `Heat` slot of a step, after the pressure solve and before
+//! advection (the positions of the neighbour lists):
+//! - heat sources and surface losses (heat_source.rs), when the scene has them;
+//! - explicit (forward Euler, the step capped at the stable limit): `enthalpy.conduction` (and
+//!   the walls') update h from the temperatures at the end of the last step;
+//! - implicit (backward Euler, implicit.rs): Jacobi iterations for the new temperatures on
+//!   the solver driver, then the conduction passes with those temperatures (conservative at
 //!   any residual);
 //!
-//! then `enthalpy.temperature` (and `enthalpy.wall_temperature`) take T, lambda and the liquid
-//! fraction from the new h by the material's enthalpy table, with the thermal statistics.
-//!
+//! then `enthalpy.temperature` (and the walls') take T, lambda and the liquid fraction from the
+//! new h by the material's enthalpy table, with the thermal statistics (the stats columns).
 //! Shaders: enthalpy_conduction.wgsl, enthalpy_implicit.wgsl, enthalpy_temperature.wgsl,
-//! enthalpy_wall.wgsl; CPU reference: src/cpu/enthalpy.rs.
+//! enthalpy_wall.wgsl, enthalpy_sources.wgsl; CPU reference: src/cpu/enthalpy.rs,
+//! src/cpu/enthalpy_sources.rs.
 
-use crate::gpu::{buffers, groups, shaders, timing::StageTimer, GpuContext};
-use crate::scene::{HeatSolver, Setup};
-use crate::sim::boundary::akinci2012::Akinci2012Boundary;
-use crate::sim::grid::{CellGrid, NeighbourLists};
-use crate::sim::state::FluidState;
+use super::heat_source::HeatSources;
+use super::implicit::Implicit;
+use super::walls::Walls;
+use crate::error::{GpuError, SceneError};
+use crate::gpu::buffers::{self, Part, Readout};
+use crate::gpu::{groups, shaders, GpuContext};
+use crate::scene::{HeatSolver, Setup, ThermalSetup};
+use crate::sim::encoding::Encoding;
+use crate::sim::fields::{Field, Fields, Per, View, ViewValue};
+use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
+use crate::sim::stats::{Cell, StepReport};
+use crate::sim::{boundary, grid, state};
 use bytemuck::{Pod, Zeroable};
 
-/// shaders/enthalpy_temperature.wgsl `ThermalCount`.
+pub const REGISTRATION: Registration = Registration {
+    name: NAME,
+    when: "[heat]",
+    category: None,
+    views: &["temperature", "enthalpy", "liquid_fraction"],
+    plan,
+};
+
+pub(super) const NAME: &str = "enthalpy";
+
+/// Specific enthalpy h (J/kg, 0 at 293.15 K).
+pub const ENTHALPY: &str = "heat.enthalpy";
+/// (T in K, lambda in W/(m K), liquid fraction, tag) from h, at the end of a step.
+pub const THERMAL: &str = "heat.thermal";
+/// Per particle: bit 0 set for a particle of a prescribed-temperature (held) body, the bits
+/// above its material (an index into the enthalpy tables; shaders/shared/thermal.wgsl).
+pub const TAG: &str = "heat.tag";
+/// The enthalpy tables (shaders/shared/enthalpy.wgsl): one header row per material, then rows.
+pub const TABLE: &str = "heat.table";
+/// The dynamic viscosity (Pa s) per row of TABLE, 0 on the header rows (mu(T) for viscosity).
+pub const VISCOSITY_ROWS: &str = "heat.viscosity_rows";
+/// Per wall particle (boundary order): (T in K, lambda, liquid fraction, tag); tag 0 and
+/// T = -1: insulated (shaders/shared/thermal.wgsl).
+pub const WALL_THERMAL: &str = "heat.wall_thermal";
+/// Per wall particle: specific enthalpy (J/kg) of a conducting wall's particle; 0 for others.
+pub const WALL_ENTHALPY: &str = "heat.wall_enthalpy";
+/// Per workgroup of the temperature pass: (T min, T max, sum T, sum h), (sum f, 0, 0, 0).
+const PARTIALS: &str = "heat.partials";
+/// The same reduced over all particles.
+const TOTALS: &str = "heat.totals";
+
+/// The stats.csv columns of heat, and those conducting walls add.
+const COLUMNS: &[&str] = &[
+    "temperature_min_K",
+    "temperature_mean_K",
+    "temperature_max_K",
+    "enthalpy_J",
+    "liquid_fraction",
+    "heat_iterations",
+];
+const WALL_COLUMNS: &[&str] = &[
+    "wall_temperature_min_K",
+    "wall_temperature_max_K",
+    "wall_enthalpy_J",
+];
+
+/// The tag of a particle (TAG).
+pub fn thermal_tag(material: u32, held: bool) -> u32 {
+    (material << 1) | held as u32
+}
+
+/// The tag of a conducting wall's particle: bit 0 set, its material above; held and
+/// insulated walls have tag 0.
+pub fn wall_tag(material: u32) -> u32 {
+    (material << 1) | 1
+}
+
+/// shaders/shared/enthalpy.wgsl `ThermalCount`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct ThermalCount {
@@ -33,617 +96,337 @@ pub struct ThermalCount {
     pub pad: [u32; 3],
 }
 
-/// shaders/enthalpy_sources.wgsl `HeatParams`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct HeatParams {
-    pub time: f32,
-    pub sources: u32,
-    pub convection: f32,
-    pub emissivity: f32,
-    pub ambient: f32,
-    pub pad: [f32; 3],
+fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
+    let (Some(heat), Some(t)) = (&setup.scene.heat, &setup.thermal) else {
+        return Ok(None);
+    };
+    Ok(Some(Box::new(Enthalpy {
+        implicit: heat.solver == HeatSolver::Implicit,
+        sources: !t.sources.is_empty() || heat.convection > 0.0 || heat.emissivity > 0.0,
+        conducting: t.conducting_walls(),
+        dt_limit: t.dt_limit,
+    })))
 }
 
-/// shaders/enthalpy_sources.wgsl `HeatSource`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct GpuHeatSource {
-    pub position: [f32; 4],
-    pub velocity: [f32; 4],
-    pub direction: [f32; 4],
-    pub p0: [f32; 4],
-    pub p1: [f32; 4],
-}
-
-/// Sources and losses (enthalpy_sources.wgsl), built when the scene has either.
-struct Sources {
-    pipeline: wgpu::ComputePipeline,
-    bind_group: wgpu::BindGroup,
-    params: HeatParams,
-    uniform: wgpu::Buffer,
-    /// Per particle: (power taken in W or W/m, 1 on the free surface).
-    power: wgpu::Buffer,
-    _keep: Vec<wgpu::Buffer>,
-}
-
-/// The thermal statistics of a step, as the GPU reduces them.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ThermalStats {
-    pub t_min: f64,
-    pub t_max: f64,
-    pub t_mean: f64,
-    /// Total enthalpy sum m h (J, relative to 293.15 K).
-    pub enthalpy: f64,
-    /// Mean liquid fraction.
-    pub liquid_fraction: f64,
-    /// Jacobi iterations of the implicit solver (0 for the explicit one).
-    pub iterations: u32,
-    /// The implicit solver's last change (K).
-    pub residual: f64,
-    /// With conducting walls: theirs.
-    pub walls: Option<WallStats>,
-}
-
-/// The conducting walls' thermal statistics of a step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WallStats {
-    pub t_min: f64,
-    pub t_max: f64,
-    /// Total enthalpy sum rho_b V_b h_b (J, relative to 293.15 K).
-    pub enthalpy: f64,
-}
-
-/// Conducting walls (enthalpy_wall.wgsl), built when a scene has one.
-struct Walls {
-    n: u32,
-    conduction: wgpu::ComputePipeline,
-    /// Conduction with the start-of-step temperatures (explicit solver).
-    conduction_bg: wgpu::BindGroup,
-    temperature: (wgpu::ComputePipeline, wgpu::BindGroup),
-    /// The statistics' reduction (enthalpy_temperature.wgsl `reduce` over the walls' partials).
-    reduce_bg: wgpu::BindGroup,
-    /// The reduced statistics: 32 bytes.
-    totals: wgpu::Buffer,
-    implicit: Option<WallsImplicit>,
-    _keep: [wgpu::Buffer; 2],
-}
-
-/// The walls' part of the implicit solve.
-struct WallsImplicit {
-    setup: (wgpu::ComputePipeline, wgpu::BindGroup),
-    jacobi: wgpu::ComputePipeline,
-    /// As Implicit::jacobi_bg: [parity][residual slot].
-    jacobi_bg: [[wgpu::BindGroup; 2]; 2],
-    /// Conduction with the temperatures of iterate 0 or 1.
-    final_bg: [wgpu::BindGroup; 2],
-    _coeff: wgpu::Buffer,
-}
-
-/// The implicit solver's passes and iterates (two ping-pong buffers).
-struct Implicit {
-    setup: (wgpu::ComputePipeline, wgpu::BindGroup),
-    /// Jacobi from iterate 0 into 1 and from 1 into 0 ([parity]), recording the largest change
-    /// into residual 0 or 1 ([slot]).
-    jacobi: wgpu::ComputePipeline,
-    jacobi_bg: [[wgpu::BindGroup; 2]; 2],
-    /// Conduction with the temperatures of iterate 0 or 1.
-    conduction_bg: [wgpu::BindGroup; 2],
-    iterates: [wgpu::Buffer; 2],
-    /// The walls' iterates, (T, lambda, liquid fraction, tag) per wall particle.
-    wall_iterates: [wgpu::Buffer; 2],
-    /// The largest change of a chunk's second-to-last and last sweep (f32 bits).
-    residual: [wgpu::Buffer; 2],
-    /// Sweeps to record first in the next step: what this step needed, estimated from the
-    /// contraction between the last two sweeps.
-    first_chunk: std::cell::Cell<u32>,
-    tolerance: f64,
-    max_iterations: u32,
-    check_every: u32,
-    _keep: Vec<wgpu::Buffer>,
-}
-
+/// Heat as a scene sets it.
+#[derive(Debug)]
 pub struct Enthalpy {
-    n: u32,
-    mass: f64,
-    conduction: (wgpu::ComputePipeline, wgpu::BindGroup),
-    temperature: (wgpu::ComputePipeline, wgpu::BindGroup),
-    reduce: (wgpu::ComputePipeline, wgpu::BindGroup),
-    /// The reduced statistics: 32 bytes.
-    pub totals: wgpu::Buffer,
-    implicit: Option<Implicit>,
-    sources: Option<Sources>,
-    walls: Option<Walls>,
-    state: wgpu::Buffer,
-    wall_state: wgpu::Buffer,
-    /// The enthalpy tables, and the dynamic viscosity per row (read by the viscosity stage).
-    pub table: wgpu::Buffer,
-    pub viscosity_rows: wgpu::Buffer,
-    _keep: Vec<wgpu::Buffer>,
+    implicit: bool,
+    /// Heat sources or surface losses.
+    sources: bool,
+    /// Some wall conducts.
+    conducting: bool,
+    /// The explicit solver's stable step (s); infinite for the implicit one.
+    dt_limit: f64,
 }
 
-impl Enthalpy {
-    pub fn new(
-        ctx: &GpuContext,
-        params: &wgpu::Buffer,
-        fluid: &FluidState,
-        grid: &CellGrid,
-        lists: &NeighbourLists,
-        boundary: &Akinci2012Boundary,
-        setup: &Setup,
-    ) -> Enthalpy {
-        let th = setup.thermal.as_ref().expect("a scene with heat");
-        let tables = &th.tables;
-        let settings = setup.scene.heat.as_ref().expect("a scene with heat");
-        let mass = setup.mass;
-        let t = fluid.thermal.as_ref().expect("a fluid with thermal state");
-        let wall = boundary
-            .thermal
-            .as_ref()
-            .expect("wall thermal state with heat");
-        // one header row per material (first row, row count, density), then every material's rows
-        let mut rows: Vec<[f32; 4]> = Vec::new();
-        let mut first = tables.len();
-        for (t, rho) in tables.iter().zip(&th.densities) {
-            rows.push([first as f32, t.rows.len() as f32, *rho as f32, 0.0]);
-            first += t.rows.len();
+/// The rows of the enthalpy tables buffer: one header row per material (first row, row
+/// count, density), then every material's rows.
+fn table_rows(t: &ThermalSetup) -> Vec<[f32; 4]> {
+    let mut rows: Vec<[f32; 4]> = Vec::new();
+    let mut first = t.tables.len();
+    for (table, rho) in t.tables.iter().zip(&t.densities) {
+        rows.push([first as f32, table.rows.len() as f32, *rho as f32, 0.0]);
+        first += table.rows.len();
+    }
+    for table in &t.tables {
+        rows.extend(table.rows.iter().map(|r| r.map(|v| v as f32)));
+    }
+    rows
+}
+
+/// The walls' initial thermal state, per particle in scene order: insulated walls carry
+/// T = -1, held ones their temperature, conducting ones (T, lambda, f) from their enthalpy.
+fn wall_state(t: &ThermalSetup) -> Vec<[f32; 4]> {
+    t.boundary_temperature
+        .iter()
+        .zip(&t.boundary_material)
+        .zip(&t.boundary_enthalpy)
+        .map(|((&temp, &m), &h)| match m {
+            Some(m) => {
+                let [temp, lambda, f] = t.tables[m as usize].state(h);
+                [temp as f32, lambda as f32, f as f32, wall_tag(m) as f32]
+            }
+            None if temp.is_finite() => [temp as f32, 0.0, 0.0, 0.0],
+            None => [-1.0, 0.0, 0.0, 0.0],
+        })
+        .collect()
+}
+
+impl Method for Enthalpy {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn slots(&self) -> &'static [Slot] {
+        &[Slot::Initial, Slot::Heat]
+    }
+
+    fn describe(&self) -> String {
+        let solver = if self.implicit {
+            "implicit (Jacobi), no step limit".to_string()
+        } else {
+            format!("explicit, stable dt <= {:.3e} s", self.dt_limit)
+        };
+        format!(
+            "heat: {solver}{}{}",
+            if self.sources {
+                ", heat sources or surface losses"
+            } else {
+                ""
+            },
+            if self.conducting {
+                ", conducting walls"
+            } else {
+                ""
+            }
+        )
+    }
+
+    fn fields(&self, setup: &Setup) -> Vec<Field> {
+        let t = setup.thermal.as_ref().expect("a scene with heat");
+        let n = setup.fluid_positions.len() as u64;
+        let nb = setup.boundary_positions.len() as u64;
+        let rows = table_rows(t).len() as u64;
+        let wg = groups(n as u32) as u64;
+        let mut out = vec![
+            Field::new(NAME, ENTHALPY, Per::Fluid, n, 4).persistent(),
+            Field::new(NAME, THERMAL, Per::Fluid, n, 16).persistent(),
+            Field::new(NAME, TAG, Per::Fluid, n, 4).persistent(),
+            Field::new(NAME, TABLE, Per::Other, rows, 16),
+            Field::new(NAME, VISCOSITY_ROWS, Per::Other, rows, 4),
+            Field::new(NAME, WALL_THERMAL, Per::Boundary, nb, 16)
+                .sorted()
+                .checkpointed(),
+            Field::new(NAME, WALL_ENTHALPY, Per::Boundary, nb, 4)
+                .sorted()
+                .checkpointed(),
+            Field::new(NAME, PARTIALS, Per::Other, 2 * wg, 16),
+            Field::new(NAME, TOTALS, Per::Other, 2, 16),
+        ];
+        if self.sources {
+            out.extend(HeatSources::fields(setup));
         }
-        for t in tables {
-            rows.extend(t.rows.iter().map(|r| r.map(|v| v as f32)));
+        if self.implicit {
+            out.extend(Implicit::fields(setup, self.conducting));
         }
-        let table_buf = buffers::storage(ctx, "enthalpy.table", &rows);
+        if self.conducting {
+            out.extend(Walls::fields(setup));
+        }
+        out
+    }
+
+    fn views(&self, _setup: &Setup) -> Vec<View> {
+        let component = |c| ViewValue::Scalar {
+            field: THERMAL,
+            words: 4,
+            component: c,
+        };
+        vec![
+            View {
+                name: "temperature",
+                unit: "K",
+                value: component(0),
+            },
+            View {
+                name: "enthalpy",
+                unit: "J/kg",
+                value: ViewValue::Scalar {
+                    field: ENTHALPY,
+                    words: 1,
+                    component: 0,
+                },
+            },
+            View {
+                name: "liquid_fraction",
+                unit: "1",
+                value: component(2),
+            },
+        ]
+    }
+
+    fn columns(&self, _setup: &Setup) -> Vec<&'static str> {
+        let mut c = COLUMNS.to_vec();
+        if self.conducting {
+            c.extend(WALL_COLUMNS);
+        }
+        c
+    }
+
+    fn shaders(&self) -> &'static [&'static str] {
+        &[
+            "enthalpy_conduction",
+            "enthalpy_implicit",
+            "enthalpy_sources",
+            "enthalpy_temperature",
+            "enthalpy_wall",
+        ]
+    }
+
+    fn dt_limit(&self) -> f64 {
+        self.dt_limit
+    }
+
+    fn init(&self, ctx: &GpuContext, setup: &Setup, fields: &Fields) {
+        let t = setup.thermal.as_ref().expect("a scene with heat");
+        let write =
+            |name: &str, bytes: &[u8]| ctx.queue.write_buffer(fields.buffer(name), 0, bytes);
+        let h: Vec<f32> = t.enthalpy.iter().map(|&h| h as f32).collect();
+        write(ENTHALPY, bytemuck::cast_slice(&h));
+        let tags: Vec<u32> = t
+            .material
+            .iter()
+            .zip(&t.held)
+            .map(|(&m, &held)| thermal_tag(m, held))
+            .collect();
+        write(TAG, bytemuck::cast_slice(&tags));
+        write(TABLE, bytemuck::cast_slice(&table_rows(t)));
         // mu per row, for the viscosity stage's mu(T); 0 on the header rows
-        let mut mu = vec![0f32; tables.len()];
-        for t in tables {
-            mu.extend(t.viscosity.iter().map(|&v| v as f32));
+        let mut mu = vec![0f32; t.tables.len()];
+        for table in &t.tables {
+            mu.extend(table.viscosity.iter().map(|&v| v as f32));
         }
-        let viscosity_rows = buffers::storage(ctx, "enthalpy.viscosity_rows", &mu);
-        let wg = groups(fluid.n);
+        write(VISCOSITY_ROWS, bytemuck::cast_slice(&mu));
+        write(WALL_THERMAL, bytemuck::cast_slice(&wall_state(t)));
+        let wall_h: Vec<f32> = t.boundary_enthalpy.iter().map(|&h| h as f32).collect();
+        write(WALL_ENTHALPY, bytemuck::cast_slice(&wall_h));
+        if self.sources {
+            HeatSources::init(ctx, setup, fields);
+        }
+    }
+
+    fn build(&self, b: &mut Build) -> Box<dyn Stage> {
+        let ctx = b.ctx;
+        let fields = b.fields;
+        let f = |name: &str| fields.buffer(name);
+        let n = fields.field(state::POS).entries as u32;
         let count = buffers::uniform(
             ctx,
             "enthalpy.count",
             &ThermalCount {
-                groups: wg,
+                groups: groups(n),
                 pad: [0; 3],
             },
         );
-        let partials = buffers::storage_zeroed(ctx, "enthalpy.partials", wg as u64 * 32);
-        let totals = buffers::storage_zeroed(ctx, "enthalpy.totals", 32);
         let conduction = shaders::pipeline(ctx, "enthalpy_conduction", "main");
-        // conduction from the temperatures in `temps` (T in x, lambda in y, held in w) and
-        // `btemps` (the walls')
-        let conduction_with = |temps: &wgpu::Buffer, btemps: &wgpu::Buffer| {
-            buffers::bind(
-                ctx,
-                &conduction,
-                "enthalpy.conduction",
-                &[
-                    (0, params),
-                    (1, &fluid.pos.main),
-                    (2, &fluid.rho),
-                    (3, &lists.nbrs),
-                    (4, &lists.nbr_count),
-                    (5, temps),
-                    (6, &boundary.pos),
-                    (7, btemps),
-                    (8, &t.enthalpy.main),
-                    (9, &lists.nbrs),
-                ],
-            )
-        };
-        let conduction_bg = conduction_with(&t.state.main, &wall.state);
-        let n_boundary = boundary.n;
-        let losses = settings.convection > 0.0 || settings.emissivity > 0.0;
-        let sources = (!th.sources.is_empty() || losses).then(|| {
-            let mut list: Vec<GpuHeatSource> = th
-                .sources
-                .iter()
-                .map(|s| {
-                    let p = s.params.map(|v| v as f32);
-                    GpuHeatSource {
-                        position: crate::sim::params::vec4(s.position, 0.0),
-                        velocity: crate::sim::params::vec4(s.velocity, 0.0),
-                        direction: crate::sim::params::vec4(s.direction, s.kind as f32),
-                        p0: [p[0], p[1], p[2], p[3]],
-                        p1: [p[4], p[5], p[6], 0.0],
-                    }
-                })
-                .collect();
-            let heat_params = HeatParams {
-                time: 0.0,
-                sources: th.sources.len() as u32,
-                convection: settings.convection as f32,
-                emissivity: settings.emissivity as f32,
-                ambient: settings.ambient as f32,
-                pad: [0.0; 3],
-            };
-            let uniform = buffers::uniform(ctx, "enthalpy.heat_params", &heat_params);
-            // a binding holds at least one source; `sources` counts the real ones
-            if list.is_empty() {
-                list.push(GpuHeatSource::zeroed());
-            }
-            let list_buf = buffers::storage(ctx, "enthalpy.sources", &list);
-            let power = buffers::storage_zeroed(ctx, "enthalpy.power", fluid.n as u64 * 8);
-            let pipeline = shaders::pipeline(ctx, "enthalpy_sources", "main");
-            let bind_group = buffers::bind(
-                ctx,
-                &pipeline,
-                "enthalpy.sources",
-                &[
-                    (0, params),
-                    (1, &uniform),
-                    (2, &list_buf),
-                    (3, &fluid.pos.main),
-                    (4, &fluid.rho),
-                    (5, &lists.nbrs),
-                    (6, &lists.nbr_count),
-                    (7, &boundary.pos),
-                    (8, &t.state.main),
-                    (9, &t.enthalpy.main),
-                    (10, &power),
-                    (11, &lists.nbrs),
-                ],
-            );
-            Sources {
-                pipeline,
-                bind_group,
-                params: heat_params,
-                uniform,
-                power,
-                _keep: vec![list_buf],
-            }
-        });
-        let implicit = (settings.solver == HeatSolver::Implicit).then(|| {
-            let iterates = [0, 1].map(|k| {
-                buffers::storage_zeroed(ctx, &format!("enthalpy.iterate{k}"), fluid.n as u64 * 16)
-            });
-            // without conducting walls the fluid's iterations read the fixed wall state
-            let wall_iterates = if wall.conducting > 0 {
-                [0, 1].map(|k| {
-                    buffers::storage_zeroed(
-                        ctx,
-                        &format!("enthalpy.wall_iterate{k}"),
-                        n_boundary as u64 * 16,
-                    )
-                })
-            } else {
-                [wall.state.clone(), wall.state.clone()]
-            };
-            let coeff = buffers::storage_zeroed(ctx, "enthalpy.coeff", fluid.n as u64 * 8);
-            let residual =
-                [0, 1].map(|k| buffers::storage_zeroed(ctx, &format!("enthalpy.residual{k}"), 4));
-            let setup = shaders::pipeline(ctx, "enthalpy_implicit", "setup");
-            let setup_bg = buffers::bind(
-                ctx,
-                &setup,
-                "enthalpy.implicit_setup",
-                &[
-                    (0, params),
-                    (2, &table_buf),
-                    (3, &fluid.pos.main),
-                    (4, &fluid.rho),
-                    (5, &lists.nbrs),
-                    (6, &lists.nbr_count),
-                    (7, &t.enthalpy.main),
-                    (8, &boundary.pos),
-                    (9, &wall.state),
-                    (10, &coeff),
-                    (11, &iterates[0]),
-                    (14, &lists.nbrs),
-                ],
-            );
-            let jacobi = shaders::pipeline(ctx, "enthalpy_implicit", "jacobi");
-            let jacobi_bg = [(0, 1), (1, 0)].map(|(a, b)| {
-                [0, 1].map(|slot| {
-                    buffers::bind(
-                        ctx,
-                        &jacobi,
-                        "enthalpy.jacobi",
-                        &[
-                            (0, params),
-                            (3, &fluid.pos.main),
-                            (4, &fluid.rho),
-                            (5, &lists.nbrs),
-                            (6, &lists.nbr_count),
-                            (8, &boundary.pos),
-                            (9, &wall_iterates[a]),
-                            (10, &coeff),
-                            (11, &iterates[a]),
-                            (12, &iterates[b]),
-                            (13, &residual[slot]),
-                            (14, &lists.nbrs),
-                        ],
-                    )
-                })
-            });
-            let conduction_bg = [0, 1].map(|k| conduction_with(&iterates[k], &wall_iterates[k]));
-            Implicit {
-                setup: (setup, setup_bg),
-                jacobi,
-                jacobi_bg,
-                conduction_bg,
-                iterates,
-                wall_iterates,
-                residual,
-                first_chunk: std::cell::Cell::new(settings.check_every),
-                tolerance: settings.tolerance,
-                max_iterations: settings.max_iterations,
-                check_every: settings.check_every,
-                _keep: vec![coeff],
-            }
-        });
         let temperature = shaders::pipeline(ctx, "enthalpy_temperature", "temperature");
         let temperature_bg = buffers::bind(
             ctx,
             &temperature,
             "enthalpy.temperature",
             &[
-                (0, params),
-                (2, &table_buf),
-                (3, &t.enthalpy.main),
-                (4, &t.tag.main),
-                (5, &t.state.main),
-                (6, &partials),
+                (0, b.params),
+                (2, f(TABLE)),
+                (3, f(ENTHALPY)),
+                (4, f(TAG)),
+                (5, f(THERMAL)),
+                (6, f(PARTIALS)),
             ],
         );
         let reduce = shaders::pipeline(ctx, "enthalpy_temperature", "reduce");
-        let walls = (wall.conducting > 0).then(|| {
-            // the bindings of every wall pass but the temperature pass, and (6) the fluid's and
-            // (9) the walls' temperatures
-            let common = [
-                (0, params),
-                (2, &table_buf),
-                (3, &fluid.pos.main),
-                (4, &fluid.rho),
-                (5, &grid.cell_start),
-                (7, &boundary.pos),
-                (8, &boundary.cell_start),
-            ];
-            let conduction = shaders::pipeline(ctx, "enthalpy_wall", "conduction");
-            let conduction_at = |temps: &wgpu::Buffer, btemps: &wgpu::Buffer| {
-                let mut e = common.to_vec();
-                e.extend([(6, temps), (9, btemps), (10, &wall.enthalpy)]);
-                buffers::bind(ctx, &conduction, "enthalpy.wall_conduction", &e)
-            };
-            let conduction_bg = conduction_at(&t.state.main, &wall.state);
-            let temperature = shaders::pipeline(ctx, "enthalpy_wall", "temperature");
-            let wall_groups = groups(n_boundary);
-            let wall_partials =
-                buffers::storage_zeroed(ctx, "enthalpy.wall_partials", wall_groups as u64 * 32);
-            let wall_count = buffers::uniform(
-                ctx,
-                "enthalpy.wall_count",
-                &ThermalCount {
-                    groups: wall_groups,
-                    pad: [0; 3],
-                },
-            );
-            let wall_totals = buffers::storage_zeroed(ctx, "enthalpy.wall_totals", 32);
-            let temperature_bg = buffers::bind(
-                ctx,
-                &temperature,
-                "enthalpy.wall_temperature",
-                &[
-                    (0, params),
-                    (2, &table_buf),
-                    (7, &boundary.pos),
-                    (10, &wall.enthalpy),
-                    (11, &wall.state),
-                    (14, &wall_partials),
-                ],
-            );
-            let reduce_bg = buffers::bind(
-                ctx,
-                &reduce,
-                "enthalpy.wall_reduce",
-                &[(1, &wall_count), (6, &wall_partials), (7, &wall_totals)],
-            );
-            let implicit = implicit.as_ref().map(|im| {
-                let bcoeff =
-                    buffers::storage_zeroed(ctx, "enthalpy.wall_coeff", n_boundary as u64 * 8);
-                let setup_p = shaders::pipeline(ctx, "enthalpy_wall", "setup");
-                let mut e = common.to_vec();
-                e.extend([
-                    (6, &t.state.main),
-                    (9, &wall.state),
-                    (10, &wall.enthalpy),
-                    (12, &bcoeff),
-                ]);
-                let setup_bg = buffers::bind(ctx, &setup_p, "enthalpy.wall_setup", &e);
-                let jacobi = shaders::pipeline(ctx, "enthalpy_wall", "jacobi");
-                let jacobi_bg = [(0, 1), (1, 0)].map(|(a, b)| {
-                    [0, 1].map(|slot| {
-                        let mut e = common.to_vec();
-                        e.extend([
-                            (6, &im.iterates[a]),
-                            (9, &im.wall_iterates[a]),
-                            (11, &im.wall_iterates[b]),
-                            (12, &bcoeff),
-                            (13, &im.residual[slot]),
-                        ]);
-                        buffers::bind(ctx, &jacobi, "enthalpy.wall_jacobi", &e)
-                    })
-                });
-                let final_bg = [0, 1].map(|k| conduction_at(&im.iterates[k], &im.wall_iterates[k]));
-                WallsImplicit {
-                    setup: (setup_p, setup_bg),
-                    jacobi,
-                    jacobi_bg,
-                    final_bg,
-                    _coeff: bcoeff,
-                }
-            });
-            Walls {
-                n: n_boundary,
-                conduction,
-                conduction_bg,
-                temperature: (temperature, temperature_bg),
-                reduce_bg,
-                totals: wall_totals,
-                implicit,
-                _keep: [wall_partials, wall_count],
-            }
-        });
         let reduce_bg = buffers::bind(
             ctx,
             &reduce,
             "enthalpy.reduce",
-            &[(1, &count), (6, &partials), (7, &totals)],
+            &[(1, &count), (6, f(PARTIALS)), (7, f(TOTALS))],
         );
-        Enthalpy {
-            n: fluid.n,
-            mass,
+        let walls = self
+            .conducting
+            .then(|| Walls::new(ctx, b.params, fields, &reduce));
+        let implicit = self.implicit.then(|| {
+            let setup_heat = b.setup.scene.heat.as_ref().expect("a scene with heat");
+            Implicit::new(
+                ctx,
+                b.params,
+                fields,
+                &conduction,
+                walls.as_ref(),
+                setup_heat,
+            )
+        });
+        let sources = self
+            .sources
+            .then(|| HeatSources::new(ctx, b.params, fields, b.setup));
+        let conduction_bg = conduction_bind(
+            ctx,
+            &conduction,
+            b.params,
+            fields,
+            f(THERMAL),
+            f(WALL_THERMAL),
+        );
+        let totals = b.readback.add(f(TOTALS), 2);
+        let wall_totals = walls.as_ref().map(|w| b.readback.add(w.totals(), 2));
+        Box::new(EnthalpyStage {
+            n,
+            mass: b.setup.mass,
             conduction: (conduction, conduction_bg),
             temperature: (temperature, temperature_bg),
             reduce: (reduce, reduce_bg),
-            totals,
             implicit,
             sources,
             walls,
-            state: t.state.main.clone(),
-            wall_state: wall.state.clone(),
-            table: table_buf,
-            viscosity_rows,
-            _keep: vec![count, partials],
-        }
+            totals,
+            wall_totals,
+            explicit_limit: self.dt_limit.is_finite(),
+            iterations: 0,
+            _count: count,
+        })
     }
+}
 
-    /// The heat step up to the new enthalpy: conduction (explicit), or the implicit solve then
-    /// conduction. Returns the encoder to go on with, and (iterations, last change in K).
-    pub fn encode_step(
-        &self,
-        ctx: &GpuContext,
-        mut enc: wgpu::CommandEncoder,
-        timer: &mut StageTimer,
-        readback: &mut buffers::Readback,
-    ) -> Result<(wgpu::CommandEncoder, u32, f64), crate::error::GpuError> {
-        if let Some(s) = &self.sources {
-            let mut pass = timer.pass(&mut enc, "enthalpy.sources");
-            pass.set_pipeline(&s.pipeline);
-            pass.set_bind_group(0, &s.bind_group, &[]);
-            pass.dispatch_workgroups(groups(self.n), 1, 1);
-        }
-        let Some(im) = &self.implicit else {
-            let walls = self.walls.as_ref().map(|w| &w.conduction_bg);
-            self.encode_conduction(&mut enc, timer, &self.conduction.1, walls);
-            return Ok((enc, 0, 0.0));
-        };
-        enc.copy_buffer_to_buffer(&self.state, 0, &im.iterates[0], 0, self.n as u64 * 16);
-        let walls = self
-            .walls
-            .as_ref()
-            .and_then(|w| w.implicit.as_ref().map(|i| (w.n, i)));
-        if let Some((n, _)) = walls {
-            let bytes = n as u64 * 16;
-            enc.copy_buffer_to_buffer(&self.wall_state, 0, &im.wall_iterates[0], 0, bytes);
-        }
-        {
-            let mut pass = timer.pass(&mut enc, "enthalpy.implicit_setup");
-            pass.set_pipeline(&im.setup.0);
-            pass.set_bind_group(0, &im.setup.1, &[]);
-            pass.dispatch_workgroups(groups(self.n), 1, 1);
-            if let Some((n, w)) = walls {
-                pass.set_pipeline(&w.setup.0);
-                pass.set_bind_group(0, &w.setup.1, &[]);
-                pass.dispatch_workgroups(groups(n), 1, 1);
-            }
-        }
-        let mut done = 0u32;
-        let mut chunk = im.first_chunk.get();
-        let mut residual;
-        loop {
-            let chunk_now = chunk.clamp(1, im.max_iterations - done);
-            // the sweeps in one timed pass, but the last two each record their largest change
-            // (residual 0 and 1) for the convergence check and the contraction estimate
-            let bulk = chunk_now.saturating_sub(2);
-            let mut pass_of = |enc: &mut wgpu::CommandEncoder, sweeps: u32, slot: usize| {
-                let mut pass = timer.pass(enc, "enthalpy.jacobi");
-                for _ in 0..sweeps {
-                    let parity = (done % 2) as usize;
-                    pass.set_pipeline(&im.jacobi);
-                    pass.set_bind_group(0, &im.jacobi_bg[parity][slot], &[]);
-                    pass.dispatch_workgroups(groups(self.n), 1, 1);
-                    if let Some((n, w)) = walls {
-                        pass.set_pipeline(&w.jacobi);
-                        pass.set_bind_group(0, &w.jacobi_bg[parity][slot], &[]);
-                        pass.dispatch_workgroups(groups(n), 1, 1);
-                    }
-                    done += 1;
-                }
-            };
-            if bulk > 0 {
-                pass_of(&mut enc, bulk, 0);
-            }
-            enc.clear_buffer(&im.residual[0], 0, None);
-            if chunk_now >= 2 {
-                pass_of(&mut enc, 1, 0);
-            }
-            enc.clear_buffer(&im.residual[1], 0, None);
-            pass_of(&mut enc, 1, 1);
-            let bytes = readback.read(ctx, enc, &[(&im.residual[0], 4), (&im.residual[1], 4)])?;
-            let change = |k: usize| {
-                f32::from_bits(bytemuck::pod_read_unaligned::<u32>(&bytes[k][..4])) as f64
-            };
-            let (before, last) = (change(0), change(1));
-            residual = last;
-            enc = ctx.device.create_command_encoder(&Default::default());
-            // Jacobi contracts about geometrically: the change falls by q per sweep
-            let q = if chunk_now >= 2 && before > 0.0 && last < before {
-                Some(last / before)
-            } else {
-                None
-            };
-            if residual <= im.tolerance || done >= im.max_iterations {
-                // the sweep at which the change passed the tolerance, for the next step; if
-                // the second-to-last was already within it, fewer would have done
-                let needed = match q {
-                    Some(q) if residual > 0.0 => {
-                        done as f64 + (im.tolerance / residual).ln() / q.ln()
-                    }
-                    _ if before <= im.tolerance => (chunk_now / 2) as f64,
-                    _ => done as f64,
-                };
-                im.first_chunk
-                    .set((needed.ceil() as u32).clamp(2, im.check_every.max(2)));
-                break;
-            }
-            // the sweeps still to go, as estimated, at most check_every
-            chunk = match q {
-                Some(q) => ((im.tolerance / residual).ln() / q.ln()).ceil().max(1.0) as u32,
-                None => im.check_every,
-            }
-            .min(im.check_every);
-        }
-        // after an odd count the last iterate is in buffer 1
-        let last = (done % 2) as usize;
-        let walls = walls.map(|(_, w)| &w.final_bg[last]);
-        self.encode_conduction(&mut enc, timer, &im.conduction_bg[last], walls);
-        Ok((enc, done, residual))
-    }
+/// A bind group of the explicit conduction pass with the temperatures in `temps` (T in x,
+/// lambda in y, tag in w) and `wall_temps` (the walls').
+pub(super) fn conduction_bind(
+    ctx: &GpuContext,
+    pipeline: &wgpu::ComputePipeline,
+    params: &wgpu::Buffer,
+    fields: &Fields,
+    temps: &wgpu::Buffer,
+    wall_temps: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    let f = |name: &str| fields.buffer(name);
+    buffers::bind(
+        ctx,
+        pipeline,
+        "enthalpy.conduction",
+        &[
+            (0, params),
+            (1, f(state::POS)),
+            (2, f(state::RHO)),
+            (3, f(grid::NBRS)),
+            (4, f(grid::NBR_COUNT)),
+            (5, temps),
+            (6, f(boundary::akinci2012::POS)),
+            (7, wall_temps),
+            (8, f(ENTHALPY)),
+            (9, f(grid::NBRS)),
+        ],
+    )
+}
 
-    /// h += dt / rho div(lambda grad T), with the temperatures bound in `bg`, and the same for
-    /// the conducting walls (`walls`) with the opposite flux.
-    fn encode_conduction(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        timer: &mut StageTimer,
-        bg: &wgpu::BindGroup,
-        walls: Option<&wgpu::BindGroup>,
-    ) {
-        let mut pass = timer.pass(encoder, "enthalpy.conduction");
-        pass.set_pipeline(&self.conduction.0);
-        pass.set_bind_group(0, bg, &[]);
-        pass.dispatch_workgroups(groups(self.n), 1, 1);
-        if let (Some(w), Some(bg)) = (&self.walls, walls) {
-            pass.set_pipeline(&w.conduction);
-            pass.set_bind_group(0, bg, &[]);
-            pass.dispatch_workgroups(groups(w.n), 1, 1);
-        }
-    }
+pub struct EnthalpyStage {
+    n: u32,
+    mass: f64,
+    conduction: (wgpu::ComputePipeline, wgpu::BindGroup),
+    temperature: (wgpu::ComputePipeline, wgpu::BindGroup),
+    reduce: (wgpu::ComputePipeline, wgpu::BindGroup),
+    implicit: Option<Implicit>,
+    sources: Option<HeatSources>,
+    walls: Option<Walls>,
+    totals: Part<[f32; 4]>,
+    wall_totals: Option<Part<[f32; 4]>>,
+    /// The explicit solver, whose step is capped (for the diagnosis's hint).
+    explicit_limit: bool,
+    /// This step's implicit iterations.
+    iterations: u32,
+    _count: wgpu::Buffer,
+}
 
-    /// T, lambda, liquid fraction from h, and the reduced statistics in `totals`.
-    pub fn encode_temperature(&self, encoder: &mut wgpu::CommandEncoder, timer: &mut StageTimer) {
-        let mut pass = timer.pass(encoder, "enthalpy.temperature");
+impl EnthalpyStage {
+    /// T, lambda, liquid fraction from h, and the reduced statistics (fluid, then walls).
+    fn encode_temperature(&self, e: &mut Encoding) {
+        let mut pass = e.pass("enthalpy.temperature");
         pass.set_pipeline(&self.temperature.0);
         pass.set_bind_group(0, &self.temperature.1, &[]);
         pass.dispatch_workgroups(groups(self.n), 1, 1);
@@ -651,55 +434,117 @@ impl Enthalpy {
         pass.set_bind_group(0, &self.reduce.1, &[]);
         pass.dispatch_workgroups(1, 1, 1);
         if let Some(w) = &self.walls {
-            pass.set_pipeline(&w.temperature.0);
-            pass.set_bind_group(0, &w.temperature.1, &[]);
-            pass.dispatch_workgroups(groups(w.n), 1, 1);
-            pass.set_pipeline(&self.reduce.0);
-            pass.set_bind_group(0, &w.reduce_bg, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
+            w.encode_temperature(&mut pass, &self.reduce.0);
         }
     }
 
-    /// Sets the sources' time for the coming step (s): they move.
-    pub fn set_time(&mut self, ctx: &GpuContext, time: f64) {
+    /// h += dt / rho div(lambda grad T) with the temperatures bound in `bg` (and the walls'
+    /// with `walls`, the opposite flux).
+    pub(super) fn encode_conduction(
+        e: &mut Encoding,
+        pipeline: &wgpu::ComputePipeline,
+        bg: &wgpu::BindGroup,
+        n: u32,
+        walls: Option<(&Walls, &wgpu::BindGroup)>,
+    ) {
+        let mut pass = e.pass("enthalpy.conduction");
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, bg, &[]);
+        pass.dispatch_workgroups(groups(n), 1, 1);
+        if let Some((w, bg)) = walls {
+            w.encode_conduction(&mut pass, bg);
+        }
+    }
+
+    /// The heat step up to the new enthalpy: sources, then conduction (explicit), or the
+    /// implicit solve then conduction with its temperatures.
+    fn encode_step(&mut self, e: &mut Encoding) -> Result<(), GpuError> {
         if let Some(s) = &mut self.sources {
-            s.params.time = time as f32;
-            ctx.queue
-                .write_buffer(&s.uniform, 0, bytemuck::bytes_of(&s.params));
+            s.encode(e, self.n);
         }
+        self.iterations = 0;
+        match &mut self.implicit {
+            None => {
+                let walls = self.walls.as_ref().map(|w| (w, w.conduction_bind()));
+                Self::encode_conduction(e, &self.conduction.0, &self.conduction.1, self.n, walls);
+            }
+            Some(im) => {
+                self.iterations = im.encode(e, &self.conduction.0, self.walls.as_ref(), self.n)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Stage for EnthalpyStage {
+    fn encode(&mut self, slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
+        if slot == Slot::Heat {
+            self.encode_step(e)?;
+        }
+        self.encode_temperature(e);
+        Ok(())
     }
 
-    /// Per particle (power taken in W or W/m, 1 on the free surface) of the last step, in slot
-    /// order; None without sources and losses.
-    pub fn power(&self) -> Option<&wgpu::Buffer> {
-        self.sources.as_ref().map(|s| &s.power)
-    }
-
-    /// The conducting walls' reduced statistics (32 bytes), None without conducting walls.
-    pub fn wall_totals(&self) -> Option<&wgpu::Buffer> {
-        self.walls.as_ref().map(|w| &w.totals)
-    }
-
-    /// The statistics from the 32 bytes of `totals` (and of `wall_totals`, with walls).
-    pub fn stats(&self, bytes: &[u8], walls: Option<&[u8]>) -> ThermalStats {
-        let v: [f32; 8] = bytemuck::pod_read_unaligned(&bytes[..32]);
+    fn finish(&mut self, read: &Readout, r: &mut StepReport) -> Result<(), String> {
+        let v = read.get(self.totals);
         let n = self.n.max(1) as f64;
-        ThermalStats {
-            t_min: v[0] as f64,
-            t_max: v[1] as f64,
-            t_mean: v[2] as f64 / n,
-            enthalpy: v[3] as f64 * self.mass,
-            liquid_fraction: v[4] as f64 / n,
-            iterations: 0,
-            residual: 0.0,
-            walls: walls.map(|b| {
-                let v: [f32; 8] = bytemuck::pod_read_unaligned(&b[..32]);
-                WallStats {
-                    t_min: v[0] as f64,
-                    t_max: v[1] as f64,
-                    enthalpy: v[3] as f64,
-                }
-            }),
+        let (t_min, t_max) = (v[0][0] as f64, v[0][1] as f64);
+        r.columns.extend([
+            ("temperature_min_K", Cell::Real(t_min)),
+            ("temperature_mean_K", Cell::Real(v[0][2] as f64 / n)),
+            ("temperature_max_K", Cell::Real(t_max)),
+            ("enthalpy_J", Cell::Real(v[0][3] as f64 * self.mass)),
+            ("liquid_fraction", Cell::Real(v[1][0] as f64 / n)),
+            ("heat_iterations", Cell::Int(self.iterations as u64)),
+        ]);
+        let bad = |lo: f64, hi: f64| !(lo.is_finite() && hi.is_finite()) || lo <= 0.0;
+        let hint = if self.explicit_limit {
+            "the explicit heat solver diverges above its stable step; lower heat.explicit_dt_factor"
+        } else {
+            "a heat source or loss too strong for the step, or a diverging implicit solve"
+        };
+        let walls = self.wall_totals.map(|p| {
+            let w = read.get(p);
+            (w[0][0] as f64, w[0][1] as f64, w[0][3] as f64)
+        });
+        if let Some((lo, hi, h)) = walls {
+            r.columns.extend([
+                ("wall_temperature_min_K", Cell::Real(lo)),
+                ("wall_temperature_max_K", Cell::Real(hi)),
+                ("wall_enthalpy_J", Cell::Real(h)),
+            ]);
         }
+        if bad(t_min, t_max) {
+            return Err(format!(
+                "temperature out of range: min {t_min:.4e} K, max {t_max:.4e} K ({hint})"
+            ));
+        }
+        if let Some((lo, hi, _)) = walls.filter(|w| bad(w.0, w.1)) {
+            return Err(format!(
+                "conducting wall temperature out of range: min {lo:.4e} K, max {hi:.4e} K ({hint})"
+            ));
+        }
+        Ok(())
+    }
+
+    fn save(&self) -> serde_json::Value {
+        self.implicit
+            .as_ref()
+            .map_or(serde_json::Value::Null, |im| im.save())
+    }
+
+    fn restore(&mut self, state: &serde_json::Value) -> Result<(), String> {
+        match &mut self.implicit {
+            Some(im) => im.restore(state),
+            None => Ok(()),
+        }
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
     }
 }

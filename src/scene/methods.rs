@@ -1,0 +1,57 @@
+//! The tables that choose a method of a category (`[viscosity]` with `method = "..."`): the
+//! rest of such a table is the method's own settings, which its file in src/sim/ reads and
+//! checks (sim::schedule's registry maps the category and method to it).
+
+use super::check::Check;
+use super::schema::Scene;
+use super::setup::Setup;
+use crate::error::SceneError;
+
+/// The categories whose method a scene chooses by name, with their tables.
+pub fn categories(scene: &Scene) -> [(&'static str, Option<&toml::Table>); 1] {
+    [("viscosity", scene.viscosity.as_ref())]
+}
+
+/// The method a category's table names (`method`; "none" without the table or the key).
+pub fn chosen<'a>(scene: &'a Scene, category: &str) -> Result<&'a str, String> {
+    let Some((_, Some(table))) = categories(scene).into_iter().find(|(c, _)| *c == category) else {
+        return Ok("none");
+    };
+    match table.get("method") {
+        None => Ok("none"),
+        Some(toml::Value::String(m)) => Ok(m),
+        Some(v) => Err(format!("must be a method name in quotes (got {v})")),
+    }
+}
+
+/// A method's settings from its category's table (with the `method` key), when the scene
+/// chooses it; errors name the key (`viscosity.tolerance`).
+pub fn settings<T: serde::de::DeserializeOwned>(
+    setup: &Setup,
+    category: &str,
+    method: &str,
+) -> Result<Option<T>, SceneError> {
+    let c = Check { file: &setup.file };
+    if chosen(&setup.scene, category).map_err(|r| c.error(format!("{category}.method"), r))?
+        != method
+    {
+        return Ok(None);
+    }
+    let table = categories(&setup.scene)
+        .into_iter()
+        .find(|(name, _)| *name == category)
+        .and_then(|(_, t)| t.cloned())
+        .unwrap_or_default();
+    toml::Value::Table(table)
+        .try_into()
+        .map(Some)
+        .map_err(|e: toml::de::Error| {
+            let message = e.message().to_string();
+            // serde names the offending field in backquotes: key `category.field`
+            let key = message
+                .split('`')
+                .nth(1)
+                .map_or(category.to_string(), |f| format!("{category}.{f}"));
+            c.error(key, message)
+        })
+}

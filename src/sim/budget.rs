@@ -1,0 +1,132 @@
+//! What a scene needs of the GPU, before anything is allocated: every field of the simulation
+//! and its stages (the memory estimate, per stage), and the adapter's limits checked against
+//! them (the largest storage binding, workgroups per dispatch, storage buffers per shader).
+
+use super::fields::{Field, Per};
+use super::grid::{self, BOUNDARY_GRID, FLUID_GRID};
+use super::schedule::Schedule;
+use super::{boundary, integrate, state};
+use crate::error::GpuError;
+use crate::gpu::{groups, GpuContext};
+use crate::scene::Setup;
+
+/// Every field a scene's simulation allocates: its own, then its stages' in schedule order.
+pub fn fields(setup: &Setup, schedule: &Schedule) -> Vec<Field> {
+    let n = setup.fluid_positions.len() as u64;
+    let nb = setup.boundary_positions.len() as u64;
+    let cells = setup.grid_dims.iter().map(|&d| d as u64).product::<u64>();
+    let mut all = state::fields(n);
+    all.extend(FLUID_GRID.fields(n, cells));
+    all.extend(grid::list_fields(n, setup.scene.neighbours.capacity));
+    all.extend(boundary::akinci2012::fields(nb));
+    all.extend(BOUNDARY_GRID.fields(nb, cells));
+    all.extend(integrate::fields(n));
+    for m in &schedule.methods {
+        all.extend(m.fields(setup));
+    }
+    all
+}
+
+/// GPU memory the simulation allocates, by stage.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct MemoryEstimate {
+    /// (stage, bytes), in the order the fields are registered.
+    pub stages: Vec<(String, u64)>,
+    /// Bytes of the arrays with one entry per fluid particle, per fluid particle.
+    pub fluid_bytes_per_particle: u64,
+    pub total_bytes: u64,
+}
+
+impl MemoryEstimate {
+    pub fn new(fields: &[Field]) -> MemoryEstimate {
+        let mut stages: Vec<(String, u64)> = Vec::new();
+        for f in fields {
+            match stages.iter_mut().find(|(s, _)| s == f.stage) {
+                Some((_, b)) => *b += f.allocated(),
+                None => stages.push((f.stage.to_string(), f.allocated())),
+            }
+        }
+        let per = fields
+            .iter()
+            .filter(|f| f.per == Per::Fluid)
+            .map(|f| f.allocated() / f.entries.max(1))
+            .sum();
+        MemoryEstimate {
+            total_bytes: stages.iter().map(|(_, b)| b).sum(),
+            stages,
+            fluid_bytes_per_particle: per,
+        }
+    }
+
+    /// For a scene: its simulation's fields.
+    pub fn of(setup: &Setup) -> MemoryEstimate {
+        MemoryEstimate::new(&fields(setup, &setup.schedule))
+    }
+}
+
+/// Fails with the adapter's limit, the quantity and a hint where the scene needs more.
+pub fn check_limits(
+    ctx: &GpuContext,
+    setup: &Setup,
+    schedule: &Schedule,
+    fields: &[Field],
+) -> Result<(), GpuError> {
+    for f in fields {
+        let what = match f.per {
+            Per::Fluid => format!("`{}` of {} fluid particles", f.name, f.entries),
+            Per::Boundary => format!("`{}` of {} boundary particles", f.name, f.entries),
+            Per::Other => format!("`{}` ({} entries)", f.name, f.entries),
+        };
+        ctx.check_storage(
+            &what,
+            f.bytes(),
+            "use a larger particle_radius or a smaller scene (or fewer neighbours.capacity slots, force probes)",
+        )?;
+    }
+    let max_groups = ctx.limits.max_compute_workgroups_per_dimension as u64;
+    let n_fluid = setup.fluid_positions.len() as u32;
+    let n_boundary = setup.boundary_positions.len() as u32;
+    let cells = setup.grid_dims.iter().product::<u32>();
+    let largest = n_fluid.max(n_boundary).max(cells);
+    let needed = groups(largest) as u64;
+    if needed > max_groups {
+        return Err(GpuError::Limit {
+            what: format!("{largest} particles or grid cells"),
+            needed,
+            limit: max_groups,
+            unit: "workgroups",
+            limit_name: "max_compute_workgroups_per_dimension",
+            adapter: ctx.info.name.clone(),
+            hint: "use a larger particle_radius or a smaller scene".into(),
+        });
+    }
+    let storage = ctx.limits.max_storage_buffers_per_shader_stage as u64;
+    let own = [
+        "grid_count",
+        "prefix_sum",
+        "grid_permute",
+        "grid_neighbours",
+        "akinci2012_volume",
+        "integrate_velocity",
+        "advect",
+        "stats_reduce",
+    ];
+    let shaders = own
+        .iter()
+        .chain(schedule.methods.iter().flat_map(|m| m.shaders()));
+    for stage in shaders {
+        let needed = crate::gpu::shaders::storage_bindings(stage) as u64;
+        if needed > storage {
+            return Err(GpuError::Limit {
+                what: format!("the shader {stage}"),
+                needed,
+                limit: storage,
+                unit: "storage buffers",
+                limit_name: "max_storage_buffers_per_shader_stage",
+                adapter: ctx.info.name.clone(),
+                hint: "run on an adapter with more storage-buffer bindings (any desktop Vulkan, Metal or DX12 GPU)".into(),
+            });
+        }
+    }
+    Ok(())
+}

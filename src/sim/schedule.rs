@@ -1,0 +1,228 @@
+//! The step as a schedule of stages (../shared/DESIGN.md "The step"). A method is a stage: a
+//! `Method` (its settings from the scene, checked; the fields, views and stats columns it adds;
+//! no GPU) that builds a `Stage` (its buffers, pipelines, passes and readback). The registry
+//! lists every method in the order its stages run within a slot; a scene's schedule holds the
+//! methods it asks for. The simulation's own passes run at fixed points of the slots: the
+//! neighbour grid at the start of `Neighbours`, v* = v + dt (g + a) at the start of `Integrate`,
+//! x += dt v with the step's statistics at the end of `Advect`.
+
+use super::fields::{Field, View};
+use super::readout::FrameData;
+use super::stats::StepReport;
+use crate::error::{GpuError, SceneError};
+use crate::gpu::buffers::{ReadPlan, Readout};
+use crate::gpu::GpuContext;
+use crate::scene::Setup;
+
+/// Where in the operator splitting a stage's work goes, in the order of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Slot {
+    /// Before the first step only (`Simulation::prepare`): state that follows from the
+    /// initial arrays.
+    Initial,
+    /// Before the first step only: `pressure.initial_relaxation`'s position-only solves
+    /// (each followed by `Advect`).
+    Relax,
+    /// After the neighbour sort and lists (the start of every step).
+    Neighbours,
+    /// The pressure solver's per-step factors and the density.
+    Factor,
+    DivergenceSolve,
+    /// Non-pressure accelerations, added to `fluid.accel` (cleared before this slot).
+    Forces,
+    /// After v* = v + dt (g + a).
+    Integrate,
+    DensitySolve,
+    /// After both solves, with the positions, lists and multipliers they used.
+    AfterSolve,
+    Heat,
+    /// Before x += dt v.
+    Advect,
+}
+
+impl Slot {
+    /// The slots of a step, in order; the flow slots only run with `flow.enabled`.
+    pub const STEP: [Slot; 9] = [
+        Slot::Neighbours,
+        Slot::Factor,
+        Slot::DivergenceSolve,
+        Slot::Forces,
+        Slot::Integrate,
+        Slot::DensitySolve,
+        Slot::AfterSolve,
+        Slot::Heat,
+        Slot::Advect,
+    ];
+
+    /// Runs only when particles move.
+    pub fn is_flow(self) -> bool {
+        matches!(
+            self,
+            Slot::Relax
+                | Slot::DivergenceSolve
+                | Slot::Forces
+                | Slot::Integrate
+                | Slot::DensitySolve
+                | Slot::AfterSolve
+        )
+    }
+}
+
+/// A method as a scene configures it: everything about it that needs no GPU.
+pub trait Method: std::fmt::Debug + Send + Sync {
+    /// The stage's name: pipeline labels start with it; `smelt check` and run.json show it.
+    fn name(&self) -> &'static str;
+    /// The slots its stage records work in.
+    fn slots(&self) -> &'static [Slot];
+    /// One line for `smelt check`: the method and its settings as resolved.
+    fn describe(&self) -> String;
+    /// The GPU arrays it adds.
+    fn fields(&self, _setup: &Setup) -> Vec<Field> {
+        Vec::new()
+    }
+    /// The output quantities it offers (frames, probes, pictures), after the simulation's own.
+    fn views(&self, _setup: &Setup) -> Vec<View> {
+        Vec::new()
+    }
+    /// The stats.csv columns it appends (after the simulation's own), one value each per step.
+    fn columns(&self, _setup: &Setup) -> Vec<&'static str> {
+        Vec::new()
+    }
+    /// The shader stages its passes use (the adapter's binding limits are checked on them).
+    fn shaders(&self) -> &'static [&'static str];
+    /// Position-only solves before the first step (the `Relax` slot), when it has them.
+    fn relaxations(&self) -> u32 {
+        0
+    }
+    /// The largest time step it allows (s); infinite when it sets none.
+    fn dt_limit(&self) -> f64 {
+        f64::INFINITY
+    }
+    /// Writes the initial values of its fields (after allocation, before the boundary sort).
+    fn init(&self, _ctx: &GpuContext, _setup: &Setup, _fields: &super::fields::Fields) {}
+    /// Its stage: buffers, pipelines and bind groups, built once.
+    fn build(&self, b: &mut Build) -> Box<dyn Stage>;
+}
+
+/// What a stage is built from.
+pub struct Build<'a> {
+    pub ctx: &'a GpuContext,
+    pub setup: &'a Setup,
+    /// The SimParams uniform.
+    pub params: &'a wgpu::Buffer,
+    pub fields: &'a super::fields::Fields,
+    /// What every step reads back: a stage adds the buffers its `finish` reads.
+    pub readback: &'a mut ReadPlan,
+}
+
+/// A method's GPU part.
+pub trait Stage: std::any::Any {
+    /// Records its work for `slot` (one of its method's slots).
+    fn encode(&mut self, slot: Slot, e: &mut super::encoding::Encoding) -> Result<(), GpuError>;
+    /// After the step's readback: its stats columns (`report.columns`) and report values, and
+    /// the diagnosis that stops the run (a sentence naming the quantity and a particle).
+    fn finish(&mut self, _read: &Readout, _report: &mut StepReport) -> Result<(), String> {
+        Ok(())
+    }
+    /// After the last relaxation (the `Relax` slot), before the first step.
+    fn relaxed(&mut self, _e: &mut super::encoding::Encoding) {}
+    /// Adds what it keeps on the host to a frame read for output (the force probes' means).
+    fn frame(&self, _frame: &mut FrameData) {}
+    /// An output time has been written: means over the output interval start again.
+    fn output(&mut self) {}
+    /// Host state that a resumed run needs (for checkpoints).
+    fn save(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+    fn restore(&mut self, _state: &serde_json::Value) -> Result<(), String> {
+        Ok(())
+    }
+    fn as_any(&self) -> &dyn std::any::Any;
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
+}
+
+/// One registry entry: a method's name, what in a scene asks for it and the views it can add
+/// (for messages), and the function that reads and checks its settings (None where the scene
+/// does not ask for it).
+#[derive(Clone, Copy)]
+pub struct Registration {
+    pub name: &'static str,
+    /// What makes a scene have it, e.g. "[heat]".
+    pub when: &'static str,
+    /// The names of the views its method may add.
+    pub views: &'static [&'static str],
+    /// The category table and method name that choose it (`viscosity`, `monaghan2005`), for
+    /// a method chosen by name (scene::methods).
+    pub category: Option<(&'static str, &'static str)>,
+    pub plan: Plan,
+}
+
+/// Reads and checks a method's settings: None where the scene does not ask for it.
+pub type Plan = fn(&Setup) -> Result<Option<Box<dyn Method>>, SceneError>;
+
+/// Every method, in the order their stages run within a slot.
+pub const REGISTRY: &[Registration] = &[
+    super::pressure::dfsph::REGISTRATION,
+    super::viscosity::monaghan2005::REGISTRATION,
+    super::boundary::akinci2012_force::REGISTRATION,
+    super::thermal::enthalpy::REGISTRATION,
+    super::solid::freeze::REGISTRATION,
+];
+
+/// The methods a scene asks for, in registry order.
+#[derive(Debug, Default)]
+pub struct Schedule {
+    pub methods: Vec<Box<dyn Method>>,
+}
+
+impl Schedule {
+    /// The scene's methods from the registry.
+    pub fn new(setup: &Setup) -> Result<Schedule, SceneError> {
+        Schedule::from_registry(setup, REGISTRY)
+    }
+
+    /// The scene's methods from another registry (a test's, with a method of its own).
+    pub fn from_registry(setup: &Setup, registry: &[Registration]) -> Result<Schedule, SceneError> {
+        let c = crate::scene::Check { file: &setup.file };
+        for (category, _) in crate::scene::methods::categories(&setup.scene) {
+            let chosen = crate::scene::methods::chosen(&setup.scene, category)
+                .map_err(|r| c.error(format!("{category}.method"), r))?;
+            let known: Vec<&str> = std::iter::once("none")
+                .chain(
+                    registry
+                        .iter()
+                        .filter_map(|r| r.category.filter(|(k, _)| *k == category).map(|(_, m)| m)),
+                )
+                .collect();
+            if !known.contains(&chosen) {
+                return c.fail(
+                    format!("{category}.method"),
+                    format!("no method `{chosen}`; known: {}", known.join(", ")),
+                );
+            }
+        }
+        let mut methods = Vec::new();
+        for r in registry {
+            if let Some(m) = (r.plan)(setup)? {
+                methods.push(m);
+            }
+        }
+        Ok(Schedule { methods })
+    }
+
+    /// The method of this name, if the scene has it.
+    pub fn method(&self, name: &str) -> Option<&dyn Method> {
+        self.methods
+            .iter()
+            .find(|m| m.name() == name)
+            .map(|m| m.as_ref())
+    }
+
+    /// The smallest time-step limit of the methods (s).
+    pub fn dt_limit(&self) -> f64 {
+        self.methods
+            .iter()
+            .map(|m| m.dt_limit())
+            .fold(f64::INFINITY, f64::min)
+    }
+}
