@@ -51,6 +51,32 @@ fn relative3(a: &[DVec3], b: &[DVec3]) -> f64 {
         / scale
 }
 
+/// What a DFSPH solve starts from, in slot order.
+struct State {
+    x: Vec<DVec3>,
+    v: Vec<DVec3>,
+    rho: Vec<f64>,
+    alpha_source: Vec<(f64, f64)>,
+    gb: Vec<DVec3>,
+}
+
+impl State {
+    fn read(sim: &mut Simulation) -> State {
+        let x: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+        let v: Vec<[f32; 4]> = sim.read_field(state::VEL).unwrap();
+        let rho: Vec<f32> = sim.read_field(state::RHO).unwrap();
+        let a_s: Vec<[f32; 2]> = sim.read_field(dfsph::ALPHA_SOURCE).unwrap();
+        let gb: Vec<[f32; 4]> = sim.read_field(dfsph::BOUNDARY_GRAD).unwrap();
+        State {
+            x: x.iter().map(|p| d3(p)).collect(),
+            v: v.iter().map(|p| d3(p)).collect(),
+            rho: rho.iter().map(|&r| r as f64).collect(),
+            alpha_source: a_s.iter().map(|a| (a[0] as f64, a[1] as f64)).collect(),
+            gb: gb.iter().map(|g| d3(g)).collect(),
+        }
+    }
+}
+
 /// Both DFSPH solves of one step, on a block compressed to 0.98 of its spacing with random
 /// velocities, against the CPU twins of their passes iterated by the CPU twin of the driver
 /// with the same stopping rule: the same iteration count, kappa and velocities within 1e-4.
@@ -86,26 +112,6 @@ fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
         }
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
-        let read = |sim: &mut Simulation| -> (
-            Vec<DVec3>,
-            Vec<DVec3>,
-            Vec<f64>,
-            Vec<(f64, f64)>,
-            Vec<DVec3>,
-        ) {
-            let x: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
-            let v: Vec<[f32; 4]> = sim.read_field(state::VEL).unwrap();
-            let rho: Vec<f32> = sim.read_field(state::RHO).unwrap();
-            let a_s: Vec<[f32; 2]> = sim.read_field(dfsph::ALPHA_SOURCE).unwrap();
-            let gb: Vec<[f32; 4]> = sim.read_field(dfsph::BOUNDARY_GRAD).unwrap();
-            (
-                x.iter().map(|p| d3(p)).collect(),
-                v.iter().map(|p| d3(p)).collect(),
-                rho.iter().map(|&r| r as f64).collect(),
-                a_s.iter().map(|a| (a[0] as f64, a[1] as f64)).collect(),
-                gb.iter().map(|g| d3(g)).collect(),
-            )
-        };
         let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
         let bx: Vec<DVec3> = bpos.iter().map(|p| d3(p)).collect();
         let bvol: Vec<f64> = bpos.iter().map(|p| p[3] as f64).collect();
@@ -115,7 +121,13 @@ fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
         for which in [Solver::Divergence, Solver::Density] {
             // the state the solve starts from: the factor pass's, the velocities v*
             sim.evaluate(&[Slot::Factor]).unwrap();
-            let (x, v, rho, alpha_source, gb) = read(&mut sim);
+            let State {
+                x,
+                v,
+                rho,
+                alpha_source,
+                gb,
+            } = State::read(&mut sim);
             let kappa_field = match which {
                 Solver::Divergence => dfsph::KAPPA_V,
                 Solver::Density => dfsph::KAPPA,
@@ -310,7 +322,10 @@ fn advection_and_its_statistics_match_the_cpu_twin() {
         );
         // rho / rho0 - 1 in f32: absolute
         let compression = (report.density_error_max - s.compression_max).abs();
-        assert!(compression < 1e-6, "{dim}D compression off by {compression}");
+        assert!(
+            compression < 1e-6,
+            "{dim}D compression off by {compression}"
+        );
         assert_eq!(s.bad, 0, "{dim}D");
         assert!(s.kinetic_energy > 0.0 && s.compression_max != 0.0);
     }
