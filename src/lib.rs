@@ -8,7 +8,12 @@
 //! - pressure: DFSPH (Bender & Koschier 2017), `sim::pressure::dfsph`, shaders `dfsph_*.wgsl`
 //! - boundaries: Akinci et al. 2012 boundary particles, `sim::boundary::akinci2012`
 //! - viscosity: explicit SPH Laplacian (Monaghan 2005), `sim::viscosity::monaghan2005`
+//! - heat: enthalpy with Cleary & Monaghan 1999 conduction, explicit or implicit, conducting
+//!   walls, heat sources and surface losses (Jeske et al. 2022), `sim::thermal`
+//! - the freezing surrogate, `sim::solid::freeze`
 //!
+//! The step is a schedule of these methods as stages (`sim::schedule`), over one registry of
+//! GPU arrays (`sim::fields`), with one driver for the iterative solves (`sim::linear`).
 //! Every GPU stage has a scalar CPU reference of the same name in `cpu`, used by the tests.
 
 pub mod bench;

@@ -112,12 +112,8 @@ fn print_check(s: &scene::Setup) {
             .filter(|x| x.is_finite())
             .count()
             - conducting;
-        let solver = match sc.heat.as_ref().map(|h| h.solver) {
-            Some(scene::HeatSolver::Implicit) => "implicit (Jacobi), no step limit".to_string(),
-            _ => format!("explicit, stable dt <= {:.3e} s", t.dt_limit),
-        };
         println!(
-            "heat:               {solver}; {} material table(s), {total_rows} rows over {first:.1}..{last:.1} K; \
+            "heat inputs:        {} material table(s), {total_rows} rows over {first:.1}..{last:.1} K; \
              {held} held particles, {held_walls} boundary particles at a fixed temperature, \
              {conducting} in conducting walls, {} heat source(s)",
             t.tables.len(),

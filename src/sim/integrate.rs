@@ -24,7 +24,7 @@ pub fn fields(n: u64) -> Vec<Field> {
             groups(n as u32) as u64,
             STATS_BYTES,
         ),
-        Field::new("step", STATS, Per::Other, 1, STATS_BYTES),
+        Field::new("integrate", STATS, Per::Other, 1, STATS_BYTES),
     ]
 }
 

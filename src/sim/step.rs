@@ -9,9 +9,8 @@
 //! 5. `Advect`, then x += dt v with the statistics reduction (sim::integrate); the CFL time
 //!    step for the next step.
 //!
-//! The host reads back the solvers' control blocks per chunk and, once per step, what the
-//! readback plan holds: 40 bytes of statistics, 8 of list status, and what stages add (heat:
-//! 32 bytes, 64 with conducting walls; force probes: 16 per body).
+//! The host reads back the solvers' control blocks per chunk and, once per step, the readback
+//! plan (the statistics, the list status, what the stages add; docs/design.md).
 
 use super::budget;
 use super::encoding::Encoding;

@@ -21,30 +21,20 @@ pub struct Pressure {
     /// Divergence-free solver: at most this many iterations (at least 1 runs). Default 100.
     pub divergence_max_iterations: u32,
     /// Constant-density solver: the fraction of the last step's pressure (kappa dt^2, capped at
-    /// 2.5e-4) it starts from, in [0, 1]. Default 0.8 (the reference library takes 0.5; see
-    /// the README, Choices). From 0.95 up a column at rest no longer settles (measured: it
-    /// keeps sloshing and its pressure is up to 20 % low).
+    /// 2.5e-4) it starts from, in [0, 1]. Default 0.8 (the reference library takes 0.5;
+    /// docs/design.md, Choices, has the measurements; from 0.95 up a column at rest no longer
+    /// settles).
     pub warm_start: f64,
-    /// Before the first step: this many constant-density solves (at a tenth of the
-    /// tolerance, up to max(1000, max_iterations) iterations) applied to the positions alone,
-    /// without gravity, leaving the velocities as set and frozen particles in place, so that the fluid starts at rest density where its
-    /// sampling left it compressed (next to walls: up to 1.5 % in a 2D corner). Without it the
-    /// first steps turn that compression into velocity, a kick growing as 1 / dt. Default 3;
-    /// 0 starts from the sampled positions.
+    /// Before the first step: this many constant-density solves (a tenth of the tolerance, up
+    /// to max(1000, max_iterations) iterations) applied to the positions alone, the velocities
+    /// kept, so that the fluid starts at rest density where its sampling left it compressed.
+    /// Default 3; 0 starts from the sampled positions.
     pub initial_relaxation: u32,
     /// gamma: the Akinci boundary volumes count gamma times in the fluid's density and in the
     /// pressure force between fluid and walls (not in heat conduction or storage). 1 is Akinci
-    /// 2012 as in the reference library; there a wall holds the fluid with the touching
-    /// particle's own pressure once, so the particles touching a wall carry up to 50 % more
-    /// pressure than their depth gives, and the rows behind them ring. With gamma = 6 and the
-    /// layer further back (`offset` default: where a resting lattice has rest density), the
-    /// wall's density gradient at the resting distance is twice a fluid row's, as if the
-    /// wall mirrored the particle's pressure, while the force stays the gradient of the density
-    /// estimate: those particles carry about 1-14 % instead (README, Validation). The cost: a
-    /// stiffer wall, more pressure iterations in violent flow (3D dam break at 8000 particles,
-    /// first 0.5 s: 6.4 instead of 5.0 per step). In (0, 20]; with [heat] only 1 (the heat
-    /// stage's wall conduction and free-surface detection assume the layer at 1.2 R).
-    /// Default 1.
+    /// 2012 as in the reference library; 6, with the layer further back, makes walls hold the
+    /// fluid as if they mirrored its pressure (docs/design.md, Choices: wall pressures and the
+    /// cost). In (0, 20]; with [heat] only 1. Default 1.
     pub boundary_volume_scale: f64,
 }
 
