@@ -141,6 +141,10 @@ fn host_structs_match_wgsl_layout() {
         size_of::<smelt::sim::linear::SolverControl>()
     );
     assert_eq!(
+        wgsl_size("linear_cg", "CgScalars") as usize,
+        size_of::<smelt::sim::linear::cg::CgScalars>()
+    );
+    assert_eq!(
         wgsl_size("linear_converge", "Convergence") as usize,
         size_of::<smelt::sim::linear::Convergence>()
     );

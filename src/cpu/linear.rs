@@ -1,7 +1,8 @@
-//! CPU twin of the solver driver (src/sim/linear/mod.rs `solve`) with the mean-residual check
-//! (shaders/linear_converge.wgsl): a matrix-free solve whose iterations are a closure,
-//! recorded in the chunks the same stopping rule asks for, each iteration after convergence
-//! doing nothing, as on the GPU.
+//! CPU twin of the solver driver (src/sim/linear/mod.rs `solve`): a matrix-free solve whose
+//! iterations are a closure, recorded in the chunks the same stopping rule asks for, each
+//! iteration after convergence doing nothing, as on the GPU; with the mean-residual check
+//! (shaders/linear_converge.wgsl) or as preconditioned conjugate gradients
+//! (src/sim/linear/cg.rs), in f64.
 
 use crate::sim::linear::{Convergence, Solved, SolverControl, Stopping};
 
@@ -23,23 +24,20 @@ pub fn converge(control: &mut SolverControl, conv: &Convergence, residuals: &[f3
     control.done = (converged || it >= conv.max_iterations) as u32;
 }
 
-/// A solve: `iterate` runs one iteration and returns each particle's residual; it is called
-/// only while the check has not set `done`. Chunks as `stop` asks, at most `max` iterations.
-pub fn solve(
+/// The driver: `iterate` runs one iteration with its check on the control block; it is called
+/// only while `done` is not set. Chunks as `stop` asks, at most `max` iterations.
+pub fn drive(
     stop: &mut dyn Stopping,
-    conv: &Convergence,
-    dt: f32,
-    mut iterate: impl FnMut() -> Vec<f32>,
+    max: u32,
+    mut control: SolverControl,
+    mut iterate: impl FnMut(&mut SolverControl),
 ) -> Solved {
-    let max = conv.max_iterations;
-    let mut control = SolverControl::default();
     let mut chunk = stop.first_chunk(max).clamp(1, max);
     let mut recorded = 0;
     loop {
         for _ in 0..chunk {
             if control.done == 0 {
-                let residuals = iterate();
-                converge(&mut control, conv, &residuals, dt);
+                iterate(&mut control);
             }
         }
         recorded += chunk;
@@ -48,6 +46,85 @@ pub fn solve(
             _ => return Solved { control, recorded },
         }
     }
+}
+
+/// A solve whose iterations return each particle's residual, with the mean-residual check.
+pub fn solve(
+    stop: &mut dyn Stopping,
+    conv: &Convergence,
+    dt: f32,
+    mut iterate: impl FnMut() -> Vec<f32>,
+) -> Solved {
+    let start = SolverControl::default();
+    drive(stop, conv.max_iterations, start, |control| {
+        let residuals = iterate();
+        converge(control, conv, &residuals, dt);
+    })
+}
+
+fn dot(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(u, v)| u[0] * v[0] + u[1] * v[1] + u[2] * v[2] + u[3] * v[3])
+        .sum()
+}
+
+/// Preconditioned conjugate gradients (shaders/linear_cg.wgsl) for A x = b from `x` (the warm
+/// start; the solution after), `apply` giving A p and `precondition` M^-1 r. Converged at
+/// |r| <= tolerance |b| after min_iterations; a start within the tolerance takes no iteration.
+pub fn cg(
+    stop: &mut dyn Stopping,
+    conv: &Convergence,
+    apply: impl Fn(&[[f64; 4]]) -> Vec<[f64; 4]>,
+    precondition: impl Fn(&[[f64; 4]]) -> Vec<[f64; 4]>,
+    b: &[[f64; 4]],
+    x: &mut [[f64; 4]],
+) -> Solved {
+    let ax = apply(x);
+    let mut r: Vec<[f64; 4]> = b
+        .iter()
+        .zip(&ax)
+        .map(|(b, a)| std::array::from_fn(|k| b[k] - a[k]))
+        .collect();
+    let mut z = precondition(&r);
+    let mut p = z.clone();
+    let mut rz = dot(&r, &z);
+    let bb = dot(b, b).max(1e-30);
+    let residual = (dot(&r, &r) / bb).sqrt();
+    let start = SolverControl {
+        done: (residual <= conv.tolerance as f64) as u32,
+        residual: residual as f32,
+        previous: residual as f32,
+        ..Default::default()
+    };
+    drive(stop, conv.max_iterations, start, |control| {
+        let ap = apply(&p);
+        let pap = dot(&p, &ap);
+        let alpha = if pap != 0.0 { rz / pap } else { 0.0 };
+        for i in 0..x.len() {
+            for k in 0..4 {
+                x[i][k] += alpha * p[i][k];
+                r[i][k] -= alpha * ap[i][k];
+            }
+        }
+        z = precondition(&r);
+        let rz_new = dot(&r, &z);
+        let residual = (dot(&r, &r) / bb).sqrt();
+        let it = control.iterations + 1;
+        let converged = it >= conv.min_iterations && residual <= conv.tolerance as f64;
+        let ends = converged || it >= conv.max_iterations;
+        if !ends {
+            let beta = rz_new / rz;
+            for (p, z) in p.iter_mut().zip(&z) {
+                *p = std::array::from_fn(|k| z[k] + beta * p[k]);
+            }
+        }
+        rz = rz_new;
+        control.previous = control.residual;
+        control.iterations = it;
+        control.residual = residual as f32;
+        control.done = ends as u32;
+    })
 }
 
 #[cfg(test)]
@@ -96,5 +173,67 @@ mod tests {
         };
         converge(&mut control, &scaled, &[2.0, 4.0], 0.5);
         assert_eq!(control.residual, 1.5);
+    }
+
+    /// CG on a diagonal system with k distinct entries converges in k iterations (exact
+    /// arithmetic; here within the tolerance), and with the exact (Jacobi) preconditioner in
+    /// one.
+    #[test]
+    fn cg_takes_as_many_iterations_as_distinct_eigenvalues() {
+        let diagonal: Vec<f64> = (0..40).map(|i| 1.0 + (i % 5) as f64).collect();
+        let apply = |x: &[[f64; 4]]| -> Vec<[f64; 4]> {
+            x.iter()
+                .zip(&diagonal)
+                .map(|(v, d)| v.map(|c| c * d))
+                .collect()
+        };
+        let b: Vec<[f64; 4]> = (0..40).map(|i| [1.0, i as f64, -2.0, 0.0]).collect();
+        let conv = Convergence {
+            min_iterations: 0,
+            max_iterations: 100,
+            tolerance: 1e-6,
+            dt_power: 0,
+        };
+        let mut x = vec![[0.0; 4]; 40];
+        let plain = cg(
+            &mut GpuDecides { last: 1 },
+            &conv,
+            apply,
+            |r| r.to_vec(),
+            &b,
+            &mut x,
+        );
+        assert_eq!(plain.control.iterations, 5);
+        for ((x, b), d) in x.iter().zip(&b).zip(&diagonal) {
+            for k in 0..4 {
+                assert!((x[k] * d - b[k]).abs() < 1e-9 * (1.0 + b[k].abs()));
+            }
+        }
+        let mut x = vec![[0.0; 4]; 40];
+        let jacobi = |r: &[[f64; 4]]| -> Vec<[f64; 4]> {
+            r.iter()
+                .zip(&diagonal)
+                .map(|(v, d)| v.map(|c| c / d))
+                .collect()
+        };
+        let exact = cg(
+            &mut GpuDecides { last: 1 },
+            &conv,
+            apply,
+            jacobi,
+            &b,
+            &mut x,
+        );
+        assert_eq!(exact.control.iterations, 1);
+        // the solution as the start: no iteration
+        let again = cg(
+            &mut GpuDecides { last: 1 },
+            &conv,
+            apply,
+            jacobi,
+            &b,
+            &mut x,
+        );
+        assert_eq!((again.control.iterations, again.control.done), (0, 1));
     }
 }

@@ -9,6 +9,7 @@
 //! Shared kernels: shaders/linear_converge.wgsl (the mean of per-particle residuals against a
 //! tolerance, into the control block). CPU twin: src/cpu/linear.rs.
 
+pub mod cg;
 pub mod stopping;
 
 use super::encoding::Encoding;
