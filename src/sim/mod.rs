@@ -3,6 +3,7 @@
 
 pub mod boundary;
 pub mod budget;
+mod diagnosis;
 pub mod encoding;
 pub mod fields;
 pub mod grid;

@@ -21,7 +21,7 @@ use super::params::{vec4, SimParams};
 use super::schedule::{Build, Schedule, Slot, Stage};
 use super::state;
 use super::stats::{GpuStats, StepReport};
-use crate::error::{GpuError, SimError};
+use crate::error::GpuError;
 use crate::gpu::buffers::{self, cast_vec, Part, ReadPlan, Readback, Readout};
 use crate::gpu::{timing::StageTimer, GpuContext};
 use crate::scene::Setup;
@@ -37,7 +37,7 @@ pub struct Simulation<'a> {
     pub views: Vec<View>,
     /// The stages' stats.csv columns, in order.
     pub columns: Vec<&'static str>,
-    grid: NeighbourGrid,
+    pub(super) grid: NeighbourGrid,
     integrator: Integrator,
     /// The scene's stages (schedule order) with their method names and slots.
     stages: Vec<(&'static str, &'static [Slot], Box<dyn Stage>)>,
@@ -47,14 +47,14 @@ pub struct Simulation<'a> {
     status: Part<[u32; 2]>,
     pub timer: StageTimer,
     readback: Readback,
-    flow: bool,
+    pub(super) flow: bool,
     relaxations: u32,
     /// The stages' smallest time-step limit (s).
-    dt_limit: f64,
-    cfl_factor: f64,
-    dt_min: f64,
-    dt_max: f64,
-    gravity: f64,
+    pub(super) dt_limit: f64,
+    pub(super) cfl_factor: f64,
+    pub(super) dt_min: f64,
+    pub(super) dt_max: f64,
+    pub(super) gravity: f64,
     /// Completed steps.
     pub step: u64,
     /// Simulated time (s).
@@ -351,61 +351,11 @@ impl<'a> Simulation<'a> {
             }
         }
         self.dt_prev = dt;
-        self.dt = if flow {
-            // CFL for the next step, with the speed gained from gravity over it
-            let v = report.v_max + self.gravity * dt;
-            let dt_cfl =
-                crate::scene::cfl_bound(self.cfl_factor, self.params.radius as f64, v.max(1e-9));
-            if dt_cfl < self.dt_min {
-                return Err(self.unstable(format!(
-                    "CFL condition violated at time.dt_min = {:.3e} s: speed {:.4e} m/s at particle {} needs dt <= {:.3e} s",
-                    self.dt_min, report.v_max, s.speed_max_id, dt_cfl
-                )));
-            }
-            dt_cfl.min(self.dt_max).min(self.dt_limit)
-        } else {
-            // nothing moves: no CFL bound
-            self.dt_max.min(self.dt_limit)
-        };
+        self.dt = self.next_dt(&report)?;
         Ok(StepReport {
             wall_ms: start.elapsed().as_secs_f64() * 1e3,
             ..report
         })
-    }
-
-    pub(super) fn unstable(&self, diagnosis: String) -> crate::error::Error {
-        SimError::Unstable {
-            step: self.step,
-            time: self.time,
-            diagnosis,
-        }
-        .into()
-    }
-
-    /// What can go wrong in every scene: an overflowing neighbour list, a non-finite state or
-    /// a particle outside the domain.
-    fn diagnose(&mut self, s: &GpuStats, status: [u32; 2]) -> Result<(), crate::error::Error> {
-        if status[0] > self.grid.capacity {
-            let id = self
-                .read_field::<u32>(state::IDS)?
-                .get(status[1] as usize)
-                .copied();
-            return Err(self.unstable(format!(
-                "neighbour list overflow: particle {} needs {} list slots (its fluid neighbours rounded \
-                 up to 4, plus its boundary neighbours), more than neighbours.capacity = {} \
-                 (strong compression: the run went unstable, or raise the capacity)",
-                id.unwrap_or(u32::MAX),
-                status[0],
-                self.grid.capacity
-            )));
-        }
-        if s.bad > 0 {
-            return Err(self.unstable(format!(
-                "{} particle(s) have non-finite position, velocity or density, or left the domain (first: particle {})",
-                s.bad, s.bad_id
-            )));
-        }
-        Ok(())
     }
 
     /// Runs `slots` once for the current state without advancing (sort and lists first; the
