@@ -4,6 +4,7 @@
 mod common;
 
 use common::case::{two_blocks, Case, CONDUCTING_WALL, HELD_WALL};
+use common::{d3, Rng};
 use glam::DVec3;
 use smelt::cpu::enthalpy::{
     conduction, implicit_temperatures, wall_conduction, walls_at, HeatParticles, Thermal, Wall,
@@ -14,18 +15,6 @@ use smelt::sim::pressure::dfsph as gpu_dfsph;
 use smelt::sim::schedule::Slot;
 use smelt::sim::thermal::enthalpy;
 use smelt::sim::{boundary::akinci2012, grid, state, Simulation};
-
-/// Small deterministic generator (xorshift64*), so the tests need no extra crate.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// Components uniform in [-0.5, 0.5) m/s (z = 0 in 2D).
 fn random_velocities(v: &mut [DVec3], rng: &mut Rng, dim: u32) {
@@ -39,10 +28,6 @@ fn random_velocities(v: &mut [DVec3], rng: &mut Rng, dim: u32) {
 }
 
 /// The first three components of a GPU vector (f32), in f64.
-fn d3(p: &[f32]) -> DVec3 {
-    DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
-}
-
 /// A fluid block in a box; the passes are compared on the sampled positions, so the initial
 /// relaxation is off.
 fn lattice_scene(dim: u32) -> Case {

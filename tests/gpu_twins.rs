@@ -7,6 +7,7 @@
 mod common;
 
 use common::case::Case;
+use common::{d3, Rng};
 use glam::DVec3;
 use smelt::cpu::{self, dfsph::SolverStep, kernel::Kernel};
 use smelt::scene;
@@ -15,22 +16,6 @@ use smelt::sim::pressure::dfsph::{self, DfsphStage, Solver};
 use smelt::sim::schedule::Slot;
 use smelt::sim::thermal::{self, enthalpy};
 use smelt::sim::{boundary::akinci2012, state, Simulation};
-
-fn d3(p: &[f32]) -> DVec3 {
-    DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
-}
-
-/// Small deterministic generator (xorshift64*).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// Largest |a - b| over the largest |b|.
 fn relative(a: &[f64], b: &[f64]) -> f64 {

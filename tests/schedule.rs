@@ -99,14 +99,6 @@ impl Stage for ToyStage {
         e.dispatch("toy", &self.pipeline, &self.bind_group, self.n);
         Ok(())
     }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
 }
 
 /// A free block without gravity but with the toy force moves exactly as the same block under

@@ -115,8 +115,20 @@ pub struct Build<'a> {
     pub readback: &'a mut ReadPlan,
 }
 
+/// A stage as `Any`, for the tests and diagnostics that look at one stage's state
+/// (`Simulation::stage`); every stage has it.
+pub trait AsAny: std::any::Any {
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
+impl<T: std::any::Any> AsAny for T {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
 /// A method's GPU part.
-pub trait Stage: std::any::Any {
+pub trait Stage: AsAny {
     /// Records its work for `slot` (one of its method's slots).
     fn encode(&mut self, slot: Slot, e: &mut super::encoding::Encoding) -> Result<(), GpuError>;
     /// After the step's readback: its stats columns (`report.columns`) and report values, and
@@ -137,8 +149,6 @@ pub trait Stage: std::any::Any {
     fn restore(&mut self, _state: &serde_json::Value) -> Result<(), String> {
         Ok(())
     }
-    fn as_any(&self) -> &dyn std::any::Any;
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
 }
 
 /// One registry entry: a method's name, what in a scene asks for it and the views it can add

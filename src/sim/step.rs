@@ -198,7 +198,7 @@ impl<'a> Simulation<'a> {
     pub fn stage<T: 'static>(&self) -> Option<&T> {
         self.stages
             .iter()
-            .find_map(|(_, _, s)| s.as_any().downcast_ref::<T>())
+            .find_map(|(_, _, s)| (**s).as_any().downcast_ref::<T>())
     }
 
     fn write_params(&mut self) {

@@ -65,3 +65,21 @@ pub fn worst_level(a: &image::RgbaImage, b: &image::RgbaImage) -> i32 {
         .max()
         .unwrap_or(0)
 }
+
+/// Small deterministic generator (xorshift64*), so the tests need no extra crate.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A point of f32 components as f64.
+pub fn d3(p: &[f32]) -> glam::DVec3 {
+    glam::DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+}

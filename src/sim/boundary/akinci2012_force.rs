@@ -193,14 +193,6 @@ impl Stage for ForceStage {
         self.mean = serde_json::from_value(state.clone()).map_err(|e| e.to_string())?;
         Ok(())
     }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
 }
 
 /// The time mean of the force on each force-probe body since the last output, kept on the host

@@ -80,12 +80,4 @@ impl Stage for FreezeStage {
         e.dispatch("freeze.hold", &self.pipeline, &self.bind_group, self.n);
         Ok(())
     }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
 }

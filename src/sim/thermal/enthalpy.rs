@@ -539,12 +539,4 @@ impl Stage for EnthalpyStage {
             None => Ok(()),
         }
     }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
 }

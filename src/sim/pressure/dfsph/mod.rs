@@ -464,12 +464,4 @@ impl Stage for DfsphStage {
         self.density_stop = s.density;
         Ok(())
     }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-        self
-    }
 }
