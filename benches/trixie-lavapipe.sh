@@ -15,8 +15,8 @@
 # system's loader and libraries, which cannot load this lavapipe.
 #
 # Needs apt-get, dpkg-deb, Debian's archive keyring (package debian-archive-keyring), an amd64
-# machine and access to deb.debian.org (about 60 MB of packages). Running it again into the same
-# DIR fetches the current packages afresh.
+# machine and access to the Debian mirror its apt uses (benches/debian-mirror.sh; about 60 MB
+# of packages). Running it again into the same DIR fetches the current packages afresh.
 set -eu
 
 if [ $# -ne 1 ]; then
@@ -38,9 +38,11 @@ esac
 
 rm -rf "$dir/debs" "$dir/root"
 mkdir -p "$dir/apt/lists/partial" "$dir/apt/empty" "$dir/debs" "$dir/root"
+# trixie from the Debian mirror this machine's apt already uses
+mirror=$("$(dirname -- "$0")/debian-mirror.sh")
 cat >"$dir/apt/sources.list" <<EOF
-deb [signed-by=$keyring] http://deb.debian.org/debian trixie main
-deb [signed-by=$keyring] http://deb.debian.org/debian trixie-backports main
+deb [signed-by=$keyring] $mirror trixie main
+deb [signed-by=$keyring] $mirror trixie-backports main
 EOF
 : >"$dir/apt/status"
 cat >"$dir/apt/apt.conf" <<EOF

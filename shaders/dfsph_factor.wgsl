@@ -8,7 +8,7 @@
 // gb_i    = gamma sum_b V_b grad W_ib, stored for the solver passes (boundaries are static in
 //           a step); gamma = pressure.boundary_volume_scale (1: Akinci's volumes as they are)
 // source  = -D_i (divergence solver); warm start kappa_v = w_v min(kappa_prev dt_prev, cap) / dt
-// (w_v = 1/2, the reference's; src/sim/pressure/dfsph.rs, DfsphSettings)
+// (w_v = 1/2, the reference's; src/sim/pressure/dfsph/mod.rs, divergence_params)
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<uniform> solver: SolverParams;
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;

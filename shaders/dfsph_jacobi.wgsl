@@ -4,7 +4,7 @@
 // (boundary_grad from dfsph_factor; gamma = pressure.boundary_volume_scale)
 // e_i = source_i - c (A kappa)_i,   c = dt (divergence) or dt^2 (density)
 // kappa_i <- max(kappa_i - 1/2 e_i alpha_i / c, 0)       (relaxation 1/2, no negative pressure)
-// Each particle writes its error max(-e_i, 0) (0 where not counted) to residual for dfsph_check.
+// Each particle writes its error max(-e_i, 0) (0 where not counted) to residual for the mean-residual check (linear_converge.wgsl).
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<uniform> solver: SolverParams;
 @group(0) @binding(3) var<storage, read> accel: array<vec4<f32>>;

@@ -59,7 +59,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             nbr_slots[i * cap + k] = i;
         }
     } else {
-        // an overflowing row (the run stops after this step, src/sim/step.rs `diagnose`):
+        // an overflowing row (the run stops after this step, src/sim/diagnosis.rs):
         // keep whole groups only, so that this step's readers stay on written slots
         wf &= ~3u;
     }

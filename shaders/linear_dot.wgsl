@@ -1,15 +1,17 @@
 //! include linear
 // Dot products of vectors with one vec4 per unknown (the w components take part), for the
-// conjugate gradients (src/sim/linear/cg.rs): `partial` sums u0 . v0 and u1 . v1 over each
-// workgroup's entries into partials[group], `total` sums the partials in one workgroup into
-// scalars[out.first] and scalars[out.first + 1]. Both do nothing once the solve is done.
+// conjugate gradients (src/sim/linear/cg.rs): `partial` sums u0 . v0 (and, for a pair,
+// u1 . v1) over each workgroup's entries into partials[group], `total` sums the partials in
+// one workgroup into scalars[out.first] (and scalars[out.first + 1]). Both do nothing once
+// the solve is done.
 struct DotOut {
-    // the first of the two scalar slots written
+    // the first of the scalar slots written
     first: u32,
     // workgroups of `partial` (the partials to sum)
     groups: u32,
+    // 1: two dot products, 0: u0 . v0 alone
+    pair: u32,
     _pad0: u32,
-    _pad1: u32,
 }
 
 @group(0) @binding(0) var<uniform> count: Count;
@@ -56,7 +58,10 @@ fn partial(
     let i = gid.x;
     var d = vec2<f32>(0.0);
     if (i < count.n) {
-        d = vec2<f32>(dot(u0[i], v0[i]), dot(u1[i], v1[i]));
+        d.x = dot(u0[i], v0[i]);
+        if (out.pair == 1u) {
+            d.y = dot(u1[i], v1[i]);
+        }
     }
     wg[t] = d;
     reduce(t, WG_SIZE);
@@ -78,6 +83,8 @@ fn total(@builtin(local_invocation_index) t: u32) {
     reduce(t, TOTAL_THREADS);
     if (t == 0u) {
         scalars[out.first] = wg[0].x;
-        scalars[out.first + 1u] = wg[0].y;
+        if (out.pair == 1u) {
+            scalars[out.first + 1u] = wg[0].y;
+        }
     }
 }

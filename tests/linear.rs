@@ -176,7 +176,7 @@ fn conjugate_gradients_match_the_cpu_twin() {
         let x32: Vec<[f32; 4]> = x_cpu.iter().map(|v| v.map(|c| c as f32)).collect();
         ctx.queue
             .write_buffer(fields.buffer(NAMES.x), 0, bytemuck::cast_slice(&x32));
-        let mut e = Encoding::new(&ctx, &mut timer, &mut readback, 0.0, 0.0);
+        let mut e = Encoding::new(&ctx, &mut timer, &mut readback, 0.0);
         let gpu = cg.solve(&mut e, &chain, &mut gpu_stop).unwrap();
         e.submit();
         let cpu = cpu::linear::cg(

@@ -32,10 +32,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
 }
 ";
 
+const NAME: &str = "toy.constant_acceleration";
+
 const TOY: Registration = Registration {
-    name: "toy.constant_acceleration",
-    when: "the test's registry",
-    views: &[],
     category: None,
     plan,
 };
@@ -49,7 +48,7 @@ struct ConstantAcceleration;
 
 impl Method for ConstantAcceleration {
     fn name(&self) -> &'static str {
-        TOY.name
+        NAME
     }
 
     fn slots(&self) -> &'static [Slot] {
@@ -119,8 +118,8 @@ fn a_method_added_through_the_registry_runs_in_its_slot() {
     let mut registry = REGISTRY.to_vec();
     registry.insert(2, TOY);
     let schedule = Schedule::from_registry(&toy, &registry).unwrap();
-    assert!(schedule.method(TOY.name).is_some());
-    assert!(falling.schedule.method(TOY.name).is_none());
+    assert!(schedule.method(NAME).is_some());
+    assert!(falling.schedule.method(NAME).is_none());
     let mut a = Simulation::with_schedule(&ctx, &toy, &schedule).unwrap();
     let mut b = Simulation::new(&ctx, &falling).unwrap();
     a.prepare().unwrap();

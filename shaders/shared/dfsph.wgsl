@@ -1,6 +1,6 @@
 //! include linear
 // Parameters of one DFSPH solver (divergence-free or constant-density), besides its
-// convergence settings (shared/linear.wgsl). Keep in sync with src/sim/pressure/dfsph.rs
+// convergence settings (shared/linear.wgsl). Keep in sync with src/sim/pressure/dfsph/mod.rs
 // (`SolverParams`).
 struct SolverParams {
     // divergence solver: particles with fewer neighbours (fluid + boundary) get no warm start

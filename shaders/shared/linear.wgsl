@@ -28,7 +28,7 @@ fn solver_done() -> bool {
     return control.done != 0u;
 }
 
-// The scalars of a conjugate-gradient solve (shaders/linear_cg.wgsl), written two at a time by
+// The scalars of a conjugate-gradient solve (shaders/linear_cg.wgsl), written by
 // linear_dot.wgsl's `total` (slots in src/sim/linear/cg.rs). Keep in sync with
 // src/sim/linear/cg.rs.
 struct CgScalars {
@@ -37,11 +37,10 @@ struct CgScalars {
     // r . z and r . r of this one
     rz_new: f32,
     rr: f32,
-    // p . A p, and the pair's second slot
+    // p . A p, b . b
     pap: f32,
-    _pap: f32,
-    // b . b, and the pair's second slot
     bb: f32,
-    _bb: f32,
-    _pad: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 }

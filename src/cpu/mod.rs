@@ -1,5 +1,6 @@
 //! Scalar CPU references of the GPU stages, same names, written to be compared with the shaders
-//! rather than to be fast. Used by the tests.
+//! rather than to be fast. Used by the tests; the host also takes the kernel (probes, the
+//! particle mass) and the Akinci wall offset from here.
 
 pub mod advect;
 pub mod akinci2012;

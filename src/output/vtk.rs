@@ -134,8 +134,6 @@ pub fn read_collection(path: &Path) -> Result<Vec<(f64, String)>, String> {
     Ok(frames)
 }
 
-/// Reads back the points and one point field (all its components, flat) of a frame written by `write_frame`
-/// (used by tests and tools; only understands this writer's layout).
 /// A saved frame's positions and the named columns (components from their lengths).
 pub fn read_frame_data(path: &Path, names: &[&str]) -> Result<FrameData, String> {
     let mut frame = FrameData::default();
@@ -153,6 +151,8 @@ pub fn read_frame_data(path: &Path, names: &[&str]) -> Result<FrameData, String>
     Ok(frame)
 }
 
+/// Reads back the points and one point field (all its components, flat) of a frame written by
+/// `write_frame` (only understands this writer's layout).
 pub fn read_frame(path: &Path, field: &str) -> Result<(Vec<[f32; 3]>, Vec<f32>), String> {
     let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
     let start = bytes

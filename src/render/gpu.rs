@@ -63,10 +63,9 @@ pub struct FieldParams {
 }
 
 impl FieldParams {
-    /// How the field pass computes a view's value (reduced for a vector view), or None where
-    /// it has no such form.
-    pub fn of(view: &ViewValue, reduce: Reduce, n: u32, radius: f32) -> Option<FieldParams> {
-        let base = FieldParams {
+    /// Component 0 of one f32 per particle, drawn at `radius` (m).
+    pub fn new(n: u32, radius: f32) -> FieldParams {
+        FieldParams {
             n,
             op: 2,
             words: 1,
@@ -75,7 +74,13 @@ impl FieldParams {
             radius,
             clip: 0.0,
             pad: 0.0,
-        };
+        }
+    }
+
+    /// How the field pass computes a view's value (reduced for a vector view), or None where
+    /// it has no such form.
+    pub fn of(view: &ViewValue, reduce: Reduce, n: u32, radius: f32) -> Option<FieldParams> {
+        let base = FieldParams::new(n, radius);
         Some(match (view, reduce) {
             (ViewValue::Vector(_), Reduce::Magnitude) => FieldParams { op: 0, ..base },
             (ViewValue::Vector(_), Reduce::Component(c)) => FieldParams {
@@ -471,16 +476,7 @@ impl Renderer {
                 (5, &cp),
             ],
         );
-        let fp = field.map(|f| f.0).unwrap_or(FieldParams {
-            n,
-            op: 0,
-            words: 1,
-            component: 0,
-            divisor: 1.0,
-            radius: 0.0,
-            clip: 0.0,
-            pad: 0.0,
-        });
+        let fp = field.map(|f| f.0).unwrap_or(FieldParams::new(n, 0.0));
         let fp = FieldParams {
             clip: (self.settings.range_clip_percent / 100.0) as f32,
             ..fp
@@ -568,8 +564,6 @@ impl Renderer {
             ctx,
             "render.wall_field_params",
             &FieldParams {
-                n,
-                op: 2,
                 words: 4,
                 // T, or the liquid fraction
                 component: if self.settings.field == RenderField::Temperature {
@@ -577,10 +571,7 @@ impl Renderer {
                 } else {
                     2
                 },
-                divisor: 1.0,
-                radius,
-                clip: 0.0,
-                pad: 0.0,
+                ..FieldParams::new(n, radius)
             },
         );
         let bg = buffers::bind(

@@ -25,7 +25,8 @@ pub fn chosen<'a>(scene: &'a Scene, category: &str) -> Result<&'a str, String> {
 }
 
 /// A method's settings from its category's table (with the `method` key), when the scene
-/// chooses it; errors name the key (`viscosity.tolerance`).
+/// chooses it; errors name the key where serde names the field (`viscosity.tolerance`),
+/// else the table.
 pub fn settings<T: serde::de::DeserializeOwned>(
     setup: &Setup,
     category: &str,
@@ -47,11 +48,13 @@ pub fn settings<T: serde::de::DeserializeOwned>(
         .map(Some)
         .map_err(|e: toml::de::Error| {
             let message = e.message().to_string();
-            // serde names the offending field in backquotes: key `category.field`
-            let key = message
-                .split('`')
-                .nth(1)
-                .map_or(category.to_string(), |f| format!("{category}.{f}"));
+            // an unknown or missing field is named in backquotes: key `category.field`; other
+            // errors (a value of the wrong type) name the table
+            let field = ["unknown field `", "missing field `"]
+                .iter()
+                .find_map(|p| message.strip_prefix(p))
+                .and_then(|rest| rest.split('`').next());
+            let key = field.map_or(category.to_string(), |f| format!("{category}.{f}"));
             c.error(key, message)
         })
 }

@@ -69,11 +69,15 @@ impl Setup {
 
     /// The first time step (s): time.dt_initial, no longer than the CFL bound at the fluid's
     /// initial velocity (a body launched fast starts within it), clamped to [dt_min, dt_max],
-    /// and no longer than the explicit heat solver's stable step.
+    /// and no longer than the scene's methods allow (the explicit heat solver's stable step).
     pub fn first_dt(&self) -> f64 {
+        self.first_dt_within(self.schedule.dt_limit())
+    }
+
+    /// The same under another limit of the methods (s).
+    pub fn first_dt_within(&self, limit: f64) -> f64 {
         let t = &self.scene.time;
         let cfl = self.initial_cfl_dt().unwrap_or(f64::INFINITY);
-        let dt_heat = self.thermal.as_ref().map_or(f64::INFINITY, |t| t.dt_limit);
-        t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(dt_heat)
+        t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(limit)
     }
 }

@@ -1,5 +1,5 @@
 //! What a stage records its work into: the command encoder of the running submission, the
-//! per-stage timer, and the step's times. An iterative solver submits part-way to read its
+//! per-stage timer, and the step's start time (dt is in the SimParams uniform). An iterative solver submits part-way to read its
 //! control block (`read`), which starts a new encoder; nothing else crosses to the host.
 
 use crate::error::GpuError;
@@ -13,8 +13,6 @@ pub struct Encoding<'a> {
     readback: &'a mut Readback,
     /// Simulated time at the start of the step (s).
     pub time: f64,
-    /// This step's time step (s).
-    pub dt: f64,
 }
 
 impl<'a> Encoding<'a> {
@@ -23,7 +21,6 @@ impl<'a> Encoding<'a> {
         timer: &'a mut StageTimer,
         readback: &'a mut Readback,
         time: f64,
-        dt: f64,
     ) -> Encoding<'a> {
         Encoding {
             ctx,
@@ -31,7 +28,6 @@ impl<'a> Encoding<'a> {
             timer,
             readback,
             time,
-            dt,
         }
     }
 

@@ -118,7 +118,6 @@ pub enum ViewValue {
 #[derive(Clone, Debug, PartialEq)]
 pub struct View {
     pub name: &'static str,
-    pub unit: &'static str,
     pub value: ViewValue,
 }
 

@@ -18,7 +18,7 @@ const STATS_BYTES: u64 = std::mem::size_of::<GpuStats>() as u64;
 pub fn fields(n: u64) -> Vec<Field> {
     vec![
         Field::new(
-            "step",
+            "integrate",
             PARTIALS,
             Per::Other,
             groups(n as u32) as u64,

@@ -2,10 +2,12 @@
 //! sim::fields, in particle id order) and the persistent state for checkpoints (the fields
 //! marked `checkpoint`, with the stages' host state).
 
+use super::schedule::Slot;
 use super::state;
 use super::step::Simulation;
 use crate::error::GpuError;
 use crate::gpu::buffers::cast_vec;
+use crate::gpu::timing::StageTimer;
 
 /// One output quantity of every particle, in id order.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -133,7 +135,7 @@ impl Simulation<'_> {
         let n = ids.len();
         let mut frame = FrameData {
             time: if last_good {
-                self.time - self.dt_prev
+                self.step_start
             } else {
                 self.time
             },
@@ -208,7 +210,8 @@ impl Simulation<'_> {
         })
     }
 
-    /// Restores a checkpointed state (same layout: checked by the caller).
+    /// Restores a checkpointed state (same layout: checked by the caller), then the state that
+    /// follows from it (the `Initial` slot).
     pub fn restore_state(
         &mut self,
         s: &SavedState,
@@ -227,8 +230,15 @@ impl Simulation<'_> {
                 stage.restore(v).map_err(|e| format!("{name}: {e}"))?;
             }
         }
+        // what follows from the restored arrays (heat: T, lambda, f from h), untimed
+        let untimed = StageTimer::disabled(self.ctx());
+        let timer = std::mem::replace(&mut self.timer, untimed);
+        let initial = self.submit(&[Slot::Initial]);
+        self.timer = timer;
+        initial.map_err(|e| e.to_string())?;
         self.step = step;
         self.time = time;
+        self.step_start = time;
         self.dt = dt;
         self.dt_prev = dt_prev;
         Ok(())

@@ -1,4 +1,4 @@
-//! The step as a schedule of stages (../shared/DESIGN.md "The step"). A method is a stage: a
+//! The step as a schedule of stages (docs/design.md). A method is a stage: a
 //! `Method` (its settings from the scene, checked; the fields, views and stats columns it adds;
 //! no GPU) that builds a `Stage` (its buffers, pipelines, passes and readback). The registry
 //! lists every method in the order its stages run within a slot; a scene's schedule holds the
@@ -151,18 +151,12 @@ pub trait Stage: AsAny {
     }
 }
 
-/// One registry entry: a method's name, what in a scene asks for it and the views it can add
-/// (for messages), and the function that reads and checks its settings (None where the scene
-/// does not ask for it).
+/// One registry entry: the category table and method name that choose the method, where a
+/// scene chooses it by name, and the function that reads and checks its settings.
 #[derive(Clone, Copy)]
 pub struct Registration {
-    pub name: &'static str,
-    /// What makes a scene have it, e.g. "[heat]".
-    pub when: &'static str,
-    /// The names of the views its method may add.
-    pub views: &'static [&'static str],
-    /// The category table and method name that choose it (`viscosity`, `monaghan2005`), for
-    /// a method chosen by name (scene::methods).
+    /// (`viscosity`, `monaghan2005`): the method is `method = "monaghan2005"` of
+    /// `[viscosity]` (scene::methods); None for methods a scene's other settings ask for.
     pub category: Option<(&'static str, &'static str)>,
     pub plan: Plan,
 }

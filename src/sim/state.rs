@@ -35,12 +35,10 @@ pub fn views() -> Vec<View> {
     vec![
         View {
             name: "velocity",
-            unit: "m/s",
             value: ViewValue::Vector(VEL),
         },
         View {
             name: "density",
-            unit: "kg/m^3",
             value: ViewValue::Scalar {
                 field: RHO,
                 words: 1,

@@ -1,4 +1,4 @@
-//! One time step (operator splitting, ../shared/DESIGN.md "The step"): the slots of
+//! One time step (operator splitting, docs/design.md): the slots of
 //! sim::schedule in order, each running the simulation's own pass where it has one and then the
 //! stages registered for it, every pass on resident buffers:
 //! 1. `Neighbours`: the counting sort of the fluid and the neighbour lists (sim::grid)
@@ -59,6 +59,9 @@ pub struct Simulation<'a> {
     pub step: u64,
     /// Simulated time (s).
     pub time: f64,
+    /// Simulated time at the start of the last step begun (s): the time of the state the
+    /// sorted fields' scratch copies hold.
+    pub(super) step_start: f64,
     /// Time step of the next step (s).
     pub dt: f64,
     /// Time step of the last step (s).
@@ -144,7 +147,7 @@ impl<'a> Simulation<'a> {
             columns.extend(m.columns(setup));
         }
         let t = &scene.time;
-        let dt = setup.first_dt();
+        let dt = setup.first_dt_within(schedule.dt_limit());
         Ok(Simulation {
             ctx,
             params,
@@ -174,6 +177,7 @@ impl<'a> Simulation<'a> {
             gravity: setup.gravity.length(),
             step: 0,
             time: 0.0,
+            step_start: 0.0,
             dt,
             dt_prev: dt,
         })
@@ -252,14 +256,8 @@ impl<'a> Simulation<'a> {
     }
 
     /// Records `slots` into one submission (solvers read part-way) without advancing time.
-    fn submit(&mut self, slots: &[Slot]) -> Result<(), GpuError> {
-        let mut e = Encoding::new(
-            self.ctx,
-            &mut self.timer,
-            &mut self.readback,
-            self.time,
-            self.dt,
-        );
+    pub(super) fn submit(&mut self, slots: &[Slot]) -> Result<(), GpuError> {
+        let mut e = Encoding::new(self.ctx, &mut self.timer, &mut self.readback, self.time);
         for &slot in slots {
             Self::run_slot(slot, &mut e, &self.grid, &self.integrator, &mut self.stages)?;
         }
@@ -286,13 +284,7 @@ impl<'a> Simulation<'a> {
             )));
         }
         {
-            let mut e = Encoding::new(
-                self.ctx,
-                &mut self.timer,
-                &mut self.readback,
-                self.time,
-                self.dt,
-            );
+            let mut e = Encoding::new(self.ctx, &mut self.timer, &mut self.readback, self.time);
             for (_, _, stage) in self.stages.iter_mut() {
                 stage.relaxed(&mut e);
             }
@@ -315,9 +307,10 @@ impl<'a> Simulation<'a> {
         let start = Instant::now();
         self.write_params();
         let dt = self.dt;
+        self.step_start = self.time;
         let flow = self.flow;
         let bytes = {
-            let mut e = Encoding::new(self.ctx, &mut self.timer, &mut self.readback, self.time, dt);
+            let mut e = Encoding::new(self.ctx, &mut self.timer, &mut self.readback, self.time);
             for slot in Slot::STEP {
                 if flow || !slot.is_flow() {
                     Self::run_slot(slot, &mut e, &self.grid, &self.integrator, &mut self.stages)?;

@@ -17,10 +17,7 @@ use crate::sim::stats::StepReport;
 use crate::sim::{grid, pressure::dfsph, state};
 
 pub const REGISTRATION: Registration = Registration {
-    name: NAME,
-    when: "a probe of type force",
     category: None,
-    views: &[],
     plan,
 };
 

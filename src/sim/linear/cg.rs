@@ -38,16 +38,14 @@ pub struct CgScalars {
     pub rz_new: f32,
     pub rr: f32,
     pub pap: f32,
-    pub _pap: f32,
     pub bb: f32,
-    pub _bb: f32,
-    pub _pad: f32,
+    pub _pad: [f32; 3],
 }
 
-/// The scalar slots the dot products write (pairs).
+/// The scalar slots the dot products write: (rz_new, rr), pap, bb.
 const RZ_RR: u32 = 1;
 const PAP: u32 = 3;
-const BB: u32 = 5;
+const BB: u32 = 4;
 
 /// Keep in sync with `DotOut` in shaders/linear_dot.wgsl.
 #[repr(C)]
@@ -55,7 +53,8 @@ const BB: u32 = 5;
 struct DotOut {
     first: u32,
     groups: u32,
-    _pad: [u32; 2],
+    pair: u32,
+    _pad: u32,
 }
 
 impl CgFields {
@@ -146,14 +145,17 @@ impl ConjugateGradient {
         let close = pass("close", &[1, 8, 9]);
         let partial = shaders::pipeline(ctx, "linear_dot", "partial");
         let total = shaders::pipeline(ctx, "linear_dot", "total");
+        // (u0 . v0, u1 . v1) into the slots from `first`; one product where the pair repeats it
         let dot = |a: &str, b: &str, c: &str, d: &str, first: u32| {
+            let pair = (a, b) != (c, d);
             let out = buffers::uniform(
                 ctx,
                 "linear_dot.out",
                 &DotOut {
                     first,
                     groups: groups(n),
-                    _pad: [0; 2],
+                    pair: pair as u32,
+                    _pad: 0,
                 },
             );
             let partial_bg = buffers::bind(
@@ -162,6 +164,7 @@ impl ConjugateGradient {
                 "linear_dot.partial",
                 &[
                     (0, &count),
+                    (1, &out),
                     (2, f(a)),
                     (3, f(b)),
                     (4, f(c)),

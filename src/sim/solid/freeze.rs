@@ -11,10 +11,7 @@ use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
 use crate::sim::{state, thermal::enthalpy};
 
 pub const REGISTRATION: Registration = Registration {
-    name: NAME,
-    when: "[heat] with flow and a material with a melting range",
     category: None,
-    views: &[],
     plan,
 };
 

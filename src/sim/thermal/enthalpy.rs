@@ -32,10 +32,7 @@ use crate::sim::{boundary, grid, state};
 use bytemuck::{Pod, Zeroable};
 
 pub const REGISTRATION: Registration = Registration {
-    name: NAME,
-    when: "[heat]",
     category: None,
-    views: &["temperature", "enthalpy", "liquid_fraction"],
     plan,
 };
 
@@ -62,7 +59,8 @@ const PARTIALS: &str = "heat.partials";
 /// The same reduced over all particles.
 const TOTALS: &str = "heat.totals";
 
-/// The stats.csv columns of heat, and those conducting walls add.
+/// The stats.csv columns of heat, and those conducting walls add (`finish` fills them in this
+/// order).
 const COLUMNS: &[&str] = &[
     "temperature_min_K",
     "temperature_mean_K",
@@ -191,13 +189,12 @@ impl Method for Enthalpy {
         let wg = groups(n as u32) as u64;
         let mut out = vec![
             Field::new(NAME, ENTHALPY, Per::Fluid, n, 4).persistent(),
-            Field::new(NAME, THERMAL, Per::Fluid, n, 16).persistent(),
+            // follows from h and the tag (the `Initial` slot, also after a restore)
+            Field::new(NAME, THERMAL, Per::Fluid, n, 16).sorted(),
             Field::new(NAME, TAG, Per::Fluid, n, 4).persistent(),
             Field::new(NAME, TABLE, Per::Other, rows, 16),
             Field::new(NAME, VISCOSITY_ROWS, Per::Other, rows, 4),
-            Field::new(NAME, WALL_THERMAL, Per::Boundary, nb, 16)
-                .sorted()
-                .checkpointed(),
+            Field::new(NAME, WALL_THERMAL, Per::Boundary, nb, 16).sorted(),
             Field::new(NAME, WALL_ENTHALPY, Per::Boundary, nb, 4)
                 .sorted()
                 .checkpointed(),
@@ -216,6 +213,7 @@ impl Method for Enthalpy {
         out
     }
 
+    /// Temperature (K), specific enthalpy (J/kg), liquid fraction (0 solid .. 1 liquid).
     fn views(&self, _setup: &Setup) -> Vec<View> {
         let component = |c| ViewValue::Scalar {
             field: THERMAL,
@@ -225,12 +223,10 @@ impl Method for Enthalpy {
         vec![
             View {
                 name: "temperature",
-                unit: "K",
                 value: component(0),
             },
             View {
                 name: "enthalpy",
-                unit: "J/kg",
                 value: ViewValue::Scalar {
                     field: ENTHALPY,
                     words: 1,
@@ -239,7 +235,6 @@ impl Method for Enthalpy {
             },
             View {
                 name: "liquid_fraction",
-                unit: "1",
                 value: component(2),
             },
         ]
@@ -489,14 +484,15 @@ impl Stage for EnthalpyStage {
         let v = read.get(self.totals);
         let n = self.n.max(1) as f64;
         let (t_min, t_max) = (v[0][0] as f64, v[0][1] as f64);
-        r.columns.extend([
-            ("temperature_min_K", Cell::Real(t_min)),
-            ("temperature_mean_K", Cell::Real(v[0][2] as f64 / n)),
-            ("temperature_max_K", Cell::Real(t_max)),
-            ("enthalpy_J", Cell::Real(v[0][3] as f64 * self.mass)),
-            ("liquid_fraction", Cell::Real(v[1][0] as f64 / n)),
-            ("heat_iterations", Cell::Int(self.iterations as u64)),
-        ]);
+        let values = [
+            Cell::Real(t_min),
+            Cell::Real(v[0][2] as f64 / n),
+            Cell::Real(t_max),
+            Cell::Real(v[0][3] as f64 * self.mass),
+            Cell::Real(v[1][0] as f64 / n),
+            Cell::Int(self.iterations as u64),
+        ];
+        r.columns.extend(COLUMNS.iter().copied().zip(values));
         let bad = |lo: f64, hi: f64| !(lo.is_finite() && hi.is_finite()) || lo <= 0.0;
         let hint = if self.explicit_limit {
             "the explicit heat solver diverges above its stable step; lower heat.explicit_dt_factor"
@@ -508,11 +504,8 @@ impl Stage for EnthalpyStage {
             (w[0][0] as f64, w[0][1] as f64, w[0][3] as f64)
         });
         if let Some((lo, hi, h)) = walls {
-            r.columns.extend([
-                ("wall_temperature_min_K", Cell::Real(lo)),
-                ("wall_temperature_max_K", Cell::Real(hi)),
-                ("wall_enthalpy_J", Cell::Real(h)),
-            ]);
+            let values = [Cell::Real(lo), Cell::Real(hi), Cell::Real(h)];
+            r.columns.extend(WALL_COLUMNS.iter().copied().zip(values));
         }
         if bad(t_min, t_max) {
             return Err(format!(

@@ -18,9 +18,6 @@ use crate::sim::{grid, state, thermal::enthalpy};
 use bytemuck::{Pod, Zeroable};
 
 pub const REGISTRATION: Registration = Registration {
-    name: NAME,
-    when: "viscosity.method = \"monaghan2005\"",
-    views: &[],
     category: Some(("viscosity", "monaghan2005")),
     plan,
 };
@@ -52,9 +49,14 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     let varies = all
         .iter()
         .any(|v| matches!(v, Property::Table(_)) || *v != all[0]);
-    if varies && scene.heat.is_none() {
+    // without heat the fluids share one viscosity (scene::resolve): only a table can vary
+    let table = scene
+        .fluids
+        .iter()
+        .find(|b| matches!(viscosity(&b.material), Property::Table(_)));
+    if let (Some(body), None) = (table, &scene.heat) {
         return Check { file: &setup.file }.fail(
-            format!("materials.{first}.viscosity"),
+            format!("materials.{}.viscosity", body.material),
             "a table over temperature needs [heat] (the particles' temperatures); without heat \
              give a constant, e.g. --set materials.<name>.viscosity=2.23e-3",
         );

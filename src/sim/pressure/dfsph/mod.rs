@@ -28,10 +28,7 @@ pub use jacobi::Solver;
 pub use settings::Pressure;
 
 pub const REGISTRATION: Registration = Registration {
-    name: NAME,
-    when: "every scene",
     category: None,
-    views: &["pressure"],
     plan,
 };
 
@@ -180,10 +177,10 @@ impl Method for Dfsph {
         ]
     }
 
+    /// Pressure (Pa).
     fn views(&self, _setup: &Setup) -> Vec<View> {
         vec![View {
             name: "pressure",
-            unit: "Pa",
             value: ViewValue::Pressure {
                 kappa: KAPPA,
                 kappa_v: KAPPA_V,
