@@ -1,8 +1,9 @@
 //! include dfsph dfsph_divergence
 // DFSPH constant-density solver, initialisation (Bender & Koschier 2017, Alg. 3 lines 1-3):
 // predicted density rho*_i / rho0 = rho_i / rho0 + dt D_i(v*), source = 1 - rho*_i / rho0;
-// warm start kappa = w min(kappa_prev dt_prev^2, cap) / dt^2 where rho* > rho0, else 0
-// (w = pressure.warm_start, default 0.8; SPlisHSPlasH takes 1/2).
+// warm start kappa = w min(kappa_prev dt^2, cap) / dt^2 where rho* > rho0, else 0
+// (w = pressure.warm_start, default 0.8; SPlisHSPlasH takes 1/2 and rescales by
+// dt_prev^2 / dt^2, which a changed dt turns into a pressure jump: docs/design.md, Step control).
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<uniform> solver: SolverParams;
 @group(0) @binding(2) var<storage, read> pos: array<vec4<f32>>;
@@ -31,7 +32,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     alpha_source[i].y = 1.0 - predicted;
     var k = 0.0;
     if (predicted > 1.0) {
-        k = solver.warm_start * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
+        k = solver.warm_start * min(kappa[i] * solver_scale(), solver.warm_start_cap) / solver_scale();
     }
     kappa[i] = k;
     pos_kappa[i] = vec4<f32>(pos[i].xyz, k);

@@ -10,6 +10,7 @@ use crate::output::{
 };
 use crate::render::LiveRender;
 use crate::scene::Setup;
+use crate::sim::control::StepCounts;
 use crate::sim::stats::{Cell, StepReport};
 use crate::sim::{boundary, budget, thermal::enthalpy, MemoryEstimate, Simulation};
 use std::io::IsTerminal;
@@ -42,6 +43,8 @@ pub struct RunSummary {
     pub boundary_particles: u32,
     pub mean_pressure_iterations: f64,
     pub mean_divergence_iterations: f64,
+    /// What the step control did (sim::control).
+    pub step_control: StepCounts,
     pub stage_ms: std::collections::BTreeMap<String, f64>,
 }
 
@@ -59,6 +62,8 @@ pub const STATS_HEADER: &[&str] = &[
     "divergence_error_percent",
     "pressure_iterations",
     "divergence_iterations",
+    "retries",
+    "converged",
     "volume_m3",
     "v_max_m_s",
     "wall_ms",
@@ -76,6 +81,8 @@ fn stats_row(r: &StepReport) -> Vec<String> {
         num(100.0 * r.divergence_error),
         r.pressure_iterations.to_string(),
         r.divergence_iterations.to_string(),
+        r.retries.to_string(),
+        (r.converged as u8).to_string(),
         num(r.volume),
         num(r.v_max),
         format!("{:.3}", r.wall_ms),
@@ -108,6 +115,7 @@ struct Outputs {
     last_row: Option<f64>,
     /// Pressure and divergence iterations summed over the run's steps so far.
     iterations: [u64; 2],
+    step_control: StepCounts,
 }
 
 pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSummary, Error> {
@@ -130,27 +138,28 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             }
             .into());
         }
-        if header.time >= end - 1e-12 {
+        if header.clock.time >= end - 1e-12 {
             // nothing left to run: leave every output as the finished run wrote it
             if !opts.quiet {
                 eprintln!(
                     "smelt: {} already holds the run to t = {:.4} s (end time {end} s); nothing to do, outputs unchanged",
                     out.display(),
-                    header.time
+                    header.clock.time
                 );
             }
-            let steps = header.step.max(1) as f64;
+            let steps = header.clock.step.max(1) as f64;
             let mean = |k: usize| header.iterations[k] as f64 / steps;
             return Ok(RunSummary {
                 status: "completed".into(),
                 diagnosis: None,
-                steps: header.step,
-                time: header.time,
+                steps: header.clock.step,
+                time: header.clock.time,
                 wall_s: header.wall_s,
                 fluid_particles: header.particles,
                 boundary_particles: setup.boundary_positions.len() as u32,
                 mean_pressure_iterations: mean(0),
                 mean_divergence_iterations: mean(1),
+                step_control: header.step_control,
                 stage_ms: header.stage_ms,
             });
         }
@@ -185,7 +194,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         .collect();
     let mut wall_before = 0.0;
     let mut o = if let Some((header, state)) = resumed {
-        sim.restore_state(&state, header.step, header.time, header.dt, header.dt_prev)
+        sim.restore_state(&state, &header.clock)
             .map_err(|reason| OutputError::Checkpoint {
                 path: ck_path.clone(),
                 reason: format!(
@@ -209,6 +218,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             next_output: header.next_output,
             last_row: None,
             iterations: header.iterations,
+            step_control: header.step_control,
         }
     } else {
         let mut o = Outputs {
@@ -218,6 +228,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             next_output: 0,
             last_row: None,
             iterations: [0, 0],
+            step_control: StepCounts::default(),
         };
         // only once the simulation stands and its files are open: a run that cannot start
         // leaves the earlier run's frames
@@ -247,6 +258,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         }
         o.iterations[0] += report.pressure_iterations as u64;
         o.iterations[1] += report.divergence_iterations as u64;
+        o.step_control.add(report.retries, report.converged);
         o.stats.row(&stats_row(&report))?;
         if sim.time >= o.next_output as f64 * interval - 1e-12 {
             output_time(&mut sim, setup, &mut o, &mut frames)?;
@@ -299,6 +311,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         boundary_particles: sim.n_boundary(),
         mean_pressure_iterations: o.iterations[0] as f64 / n,
         mean_divergence_iterations: o.iterations[1] as f64 / n,
+        step_control: o.step_control,
         stage_ms: sim.timer.totals_ms.clone(),
     };
     write_run_json(ctx, setup, opts, &summary, &out.join("run.json"))?;
@@ -480,10 +493,7 @@ fn write_checkpoint(
     let header = checkpoint::Header {
         fingerprint: fingerprint(setup),
         particles: sim.n(),
-        step: sim.step,
-        time: sim.time,
-        dt: sim.dt,
-        dt_prev: sim.dt_prev,
+        clock: sim.clock(),
         stats_rows: o.stats.rows,
         probe_rows: o.probes.rows,
         next_output: o.next_output,
@@ -491,6 +501,7 @@ fn write_checkpoint(
         stage_ms: sim.timer.totals_ms.clone(),
         wall_s,
         iterations: o.iterations,
+        step_control: o.step_control,
         // from the state
         arrays: Vec::new(),
         stages: Default::default(),

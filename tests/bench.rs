@@ -127,8 +127,9 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         &st.join("stability.csv"),
         "sweep,method,parameter,value,dt_s,stable,steps,reason",
     );
-    // viscosity: 1 method x 2 values x 2 steps; heat and pressure: 2 methods x 1 value x 2 steps
-    assert_eq!(rows.len(), 12);
+    // viscosity: 1 method x 2 values x 2 steps; heat: 2 methods x 1 value x 2 steps; pressure:
+    // 3 methods x 1 value x 2 steps
+    assert_eq!(rows.len(), 14);
     let verdict_of = |sweep: &str, method: Option<&str>, value: &str, dt: &str| {
         rows.iter()
             .find(|r| {
@@ -158,6 +159,7 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         "stability_viscosity_1.png",
         "stability_pressure_1.png",
         "stability_pressure_2.png",
+        "stability_pressure_3.png",
     ] {
         chart(&st.join(f));
     }

@@ -131,7 +131,6 @@ fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
                     SolverStep {
                         solver: which,
                         dt,
-                        dt_prev: dt,
                         neighbour_threshold: if dim == 3 { 20 } else { 7 },
                         warm_start: 0.5,
                         warm_start_cap: 0.5,
@@ -147,7 +146,6 @@ fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
                     SolverStep {
                         solver: which,
                         dt,
-                        dt_prev: dt,
                         neighbour_threshold: 0,
                         warm_start: p.warm_start,
                         warm_start_cap: 2.5e-4,

@@ -191,19 +191,23 @@ fn unstable_run_stops_with_diagnosis_and_keeps_last_good_frame() {
     assert_eq!(json["summary"]["status"], "unstable");
 }
 
-/// A column too deep for its pressure solve: the 2D hydrostatic column at half its particle
-/// radius (R = 5 mm, 120 rows) and the default 5 ms step. 100 Jacobi iterations cannot build
-/// its pressure, it compresses and springs back, and the rebound's energy comes from the
-/// solver. Nothing is non-finite and the density error stays under the diverging limit, so
-/// only the energy check sees it: the run stops within its first 20 steps, names the energy
-/// and the way out, and keeps the last good frame. (Without the check this run went on to
-/// 2 s and 28 % more mechanical energy than it started with.)
+/// A column too deep for its pressure solve at the step it is given: the 2D hydrostatic
+/// column at half its particle radius (R = 5 mm, 60 rows) without step control, so at the
+/// CFL bound's 5 ms. 100 Jacobi iterations cannot build its pressure, it compresses and
+/// springs back, and the rebound's energy comes from the solver. Nothing is non-finite and
+/// the density error stays under the diverging limit, so only the energy check sees it: the
+/// run stops within its first 20 steps, names the energy and the way out, and keeps the last
+/// good frame. (Without the check this run went on to 2 s and 28 % more mechanical energy
+/// than it started with; with step control, the default, it runs: tests/validation.rs.)
 #[test]
 fn energy_growth_stops_the_run() {
     let Some(ctx) = common::gpu() else { return };
     let setup = scene::load(
         &common::repo_file("scenes/validation/hydrostatic_2d.toml"),
-        &["particle_radius=0.005".to_string()],
+        &[
+            "particle_radius=0.005".to_string(),
+            "time.control=false".to_string(),
+        ],
     )
     .unwrap();
     let out = common::temp_dir("energy-out");

@@ -201,6 +201,25 @@ fn warm_start_outside_zero_one_is_rejected() {
     }
 }
 
+/// The step control's settings are checked, each error naming its key and the range.
+#[test]
+fn step_control_settings_outside_their_ranges_are_rejected() {
+    for (setting, key, range) in [
+        ("retry_factor = 1.0", "time.retry_factor", "(0, 1)"),
+        ("retry_factor = 0.0", "time.retry_factor", "(0, 1)"),
+        ("max_retries = 11", "time.max_retries", "at most 10"),
+        ("growth = 0.9", "time.growth", "at least 1"),
+        ("grow_below = 0.0", "time.grow_below", "(0, 1]"),
+        ("grow_below = 1.5", "time.grow_below", "(0, 1]"),
+    ] {
+        let msg = error_of("step_control", &format!("{BASE}[time]\n{setting}\n"), &[]);
+        assert!(
+            msg.contains(&format!("`{key}`")) && msg.contains(range),
+            "{setting}: {msg}"
+        );
+    }
+}
+
 /// The solver passes read the lists four slots at a time: the capacity must be a multiple
 /// of 4 (and within 8..=4096).
 #[test]

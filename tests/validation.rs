@@ -3,15 +3,20 @@
 mod common;
 
 use smelt::bench::{accuracy, fit, reference};
-use smelt::run::{run, RunOptions};
+use smelt::run::{run, RunOptions, RunSummary};
 use smelt::scene;
 use std::path::{Path, PathBuf};
 
-/// Runs `setup` quietly to its end time into a fresh temporary folder `name`; returns it.
-fn run_to_end(ctx: &smelt::gpu::GpuContext, setup: &scene::Setup, name: &str) -> PathBuf {
+/// Runs `setup` quietly to its end time into a fresh temporary folder `name`; returns it
+/// and the run's summary.
+fn run_to_end(
+    ctx: &smelt::gpu::GpuContext,
+    setup: &scene::Setup,
+    name: &str,
+) -> (PathBuf, RunSummary) {
     let out = common::temp_dir(name);
-    run(ctx, setup, &common::quiet_run(&out)).unwrap();
-    out
+    let summary = run(ctx, setup, &common::quiet_run(&out)).unwrap();
+    (out, summary)
 }
 
 /// The mean of each named probes.csv column over the rows from `from` (s) on.
@@ -60,7 +65,7 @@ struct Column {
 fn hydrostatic_column(dim: i32, file: &str) -> Option<Column> {
     let ctx = common::gpu()?;
     let setup = scene::load(&common::repo_file(file), &[]).unwrap();
-    let out = run_to_end(&ctx, &setup, &format!("hydrostatic{dim}"));
+    let (out, _) = run_to_end(&ctx, &setup, &format!("hydrostatic{dim}"));
     let rows = stats(&out);
     let frames = accuracy::last_frames(&out, 10).unwrap();
     let profile = reference::hydrostatic_profile(&setup, &frames).unwrap();
@@ -164,7 +169,7 @@ fn wall_loads_match_hydrostatics(dim: u32, overrides: &[&str], (side_tol, floor_
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let setup = scene::load(&common::repo_file(&file), &overrides).unwrap();
     let volume_scale = setup.scene.pressure.boundary_volume_scale;
-    let out = run_to_end(&ctx, &setup, &format!("wall_load_{dim}d_{volume_scale}"));
+    let (out, _) = run_to_end(&ctx, &setup, &format!("wall_load_{dim}d_{volume_scale}"));
     // (probe, sign of the load on a wall pushed outwards)
     let sides: &[(&str, f64)] = if dim == 3 {
         &[
@@ -325,4 +330,39 @@ fn dam_break_2d_front_matches_martin_moyce() {
         "with the best delay T = {delay:.3} the front is {:+.1} % off the table",
         100.0 * delayed.worst_relative
     );
+}
+
+/// Step control (sim::control): the 2D dam break at half the scene's radius (R = 5 mm, 50
+/// particles across) runs at the default settings with every step's solves within their
+/// tolerances (without step control 6 steps end above it), and its front from T = 1.0 to 2.96
+/// lies within 2 % of the R = 10 mm run's (the lead over the experiment is converged, so this
+/// checks the solve; at R = 2.5 mm, in `smelt bench accuracy`, the same holds: README).
+#[test]
+fn dam_break_2d_at_half_the_radius_runs_within_tolerance_and_keeps_the_front() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::repo_file("scenes/validation/dam_break_2d.toml");
+    let front = |overrides: &[String], name: &str| {
+        let setup = scene::load(&file, overrides).unwrap();
+        let (out, summary) = run_to_end(&ctx, &setup, name);
+        (accuracy::dam_break_front(&setup, &out).unwrap(), summary)
+    };
+    let until = ["end_time=0.48".to_string()];
+    let (coarse, _) = front(&until, "dam-break-coarse");
+    let (fine, s) = front(
+        &[until[0].clone(), "particle_radius=0.005".to_string()],
+        "dam-break-fine",
+    );
+    assert_eq!(s.step_control.unconverged_steps, 0, "{:?}", s.step_control);
+    let mut compared = 0;
+    for &(t, z) in fine.iter().filter(|p| (1.0..=2.96).contains(&p.0)) {
+        let zc = fit::interpolate(&coarse, t).unwrap();
+        println!("T {t:.2}: Z {z:.3} at R = 5 mm, {zc:.3} at 10 mm");
+        assert!(
+            (z / zc - 1.0).abs() < 0.02,
+            "T {t:.2}: the front at R = 5 mm, {z:.3}, is {:+.2} % off the R = 10 mm run's",
+            100.0 * (z / zc - 1.0)
+        );
+        compared += 1;
+    }
+    assert!(compared >= 10, "{compared} front samples compared");
 }

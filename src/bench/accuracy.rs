@@ -50,8 +50,8 @@ pub struct Case {
     /// What the error is, for tables and charts.
     pub error_name: &'static str,
     /// Particle radii as multiples of the scene's: the full ladder, then the --quick one.
-    pub ladder: [f64; 3],
-    pub quick_ladder: [f64; 3],
+    pub ladder: &'static [f64],
+    pub quick_ladder: &'static [f64],
     /// Simulated time (s): None for the scene's end_time (full), and the --quick one.
     pub until: Option<f64>,
     pub quick_until: f64,
@@ -69,9 +69,10 @@ pub const CASES: &[Case] = &[
         name: "hydrostatic_2d",
         metric: Metric::HydrostaticPressure,
         error_name: "core pressure L2 (relative)",
-        ladder: [2.0, 1.5, 1.0],
+        // down to half the scene's radius (60 rows), which needs the step control
+        ladder: &[2.0, 1.5, 1.0, 0.5],
         // at most 2.5 R: the core (2h from each wall) needs a column 4h = 16 R wide
-        quick_ladder: [2.5, 2.25, 2.0],
+        quick_ladder: &[2.5, 2.25, 2.0],
         until: None,
         quick_until: 0.5,
         methods: DFSPH,
@@ -83,8 +84,8 @@ pub const CASES: &[Case] = &[
         name: "hydrostatic_3d",
         metric: Metric::HydrostaticPressure,
         error_name: "core pressure L2 (relative)",
-        ladder: [1.6, 1.25, 1.0],
-        quick_ladder: [1.6, 1.4, 1.25],
+        ladder: &[1.6, 1.25, 1.0],
+        quick_ladder: &[1.6, 1.4, 1.25],
         until: None,
         quick_until: 0.3,
         methods: DFSPH,
@@ -96,8 +97,10 @@ pub const CASES: &[Case] = &[
         name: "dam_break_2d",
         metric: Metric::MartinMoyceFront,
         error_name: "front position RMS (relative)",
-        ladder: [2.0, 1.5, 1.0],
-        quick_ladder: [3.0, 2.5, 2.0],
+        // down to a quarter of the scene's radius (100 particles across), which needs the
+        // step control
+        ladder: &[2.0, 1.5, 1.0, 0.5, 0.25],
+        quick_ladder: &[3.0, 2.5, 2.0],
         // T = t sqrt(2 g / a) = 3 with a = 0.5 m
         until: Some(0.48),
         quick_until: 0.45,
@@ -133,8 +136,8 @@ const HEAT_CASE: Case = Case {
     name: "",
     metric: Metric::SemiInfiniteErfc,
     error_name: "",
-    ladder: [2.0, 1.5, 1.0],
-    quick_ladder: [4.0, 3.0, 2.0],
+    ladder: &[2.0, 1.5, 1.0],
+    quick_ladder: &[4.0, 3.0, 2.0],
     until: None,
     quick_until: 20.0,
     methods: HEAT_SOLVERS,
@@ -190,7 +193,7 @@ pub fn run_case(
     let mut rows = Vec::new();
     for (m, (method, settings)) in case.methods.iter().enumerate() {
         for tol in case.tolerances {
-            for f in ladder {
+            for &f in ladder {
                 // to the micrometre, for readable file names and tables
                 let r = (base.radius * f * 1e6).round() / 1e6;
                 let mut overrides: Vec<String> = settings.iter().map(|s| s.to_string()).collect();

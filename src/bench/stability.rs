@@ -1,4 +1,5 @@
-//! `smelt bench stability`: the sweeps modules register, method x parameter x fixed time step,
+//! `smelt bench stability`: the sweeps modules register, method x parameter x fixed time step
+//! (the largest one, for a method under step control),
 //! each run judged stable or not by one stated criterion. Writes stability.csv and a
 //! stable/unstable map per sweep and method.
 
@@ -39,6 +40,10 @@ pub struct Sweep {
     pub until: f64,
     pub quick_until: f64,
 }
+
+/// A sweep's settings for a method under step control (sim::control): the swept dt is the
+/// largest step, smaller ones are allowed, and the run starts at 1 ms.
+const STEP_CONTROL: &[&str] = &["time.dt_min=1e-5", "time.dt_initial=1e-3"];
 
 /// The sweeps, by name. Modules add theirs here.
 pub const SWEEPS: &[Sweep] = &[
@@ -92,6 +97,9 @@ pub const SWEEPS: &[Sweep] = &[
                 "dfsph without divergence solver",
                 &["pressure.divergence_solver=false"],
             ),
+            // dt is the largest step: the step control redoes a step at half its dt where the
+            // solve does not converge
+            ("dfsph with step control", STEP_CONTROL),
         ],
         parameter: "pressure.density_error_percent",
         parameter_label: "density error tolerance (%)",
@@ -138,17 +146,18 @@ pub fn run_sweep(
     for (m, (method, settings)) in sweep.methods.iter().enumerate() {
         for &value in values {
             for &dt in dts {
-                let mut overrides: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
-                overrides.extend([
+                let mut overrides: Vec<String> = vec![
                     format!("particle_radius={}", base.radius * sweep.radius_factor),
                     format!("{}={value}", sweep.parameter),
-                    // a fixed step: the CFL bound never binds
+                    // a fixed step: the CFL bound never binds, and step control cannot
+                    // shorten a step below dt_min (a method's settings may allow it)
                     format!("time.dt_min={dt}"),
                     format!("time.dt_max={dt}"),
                     format!("time.dt_initial={dt}"),
                     "time.cfl_factor=1e9".into(),
                     format!("output.interval={until}"),
-                ]);
+                ];
+                overrides.extend(settings.iter().map(|s| s.to_string()));
                 let setup = scene::load(&file, &overrides)?;
                 let dir = out
                     .join("runs")
@@ -307,7 +316,7 @@ pub fn write(out: &Path, rows: &[StabilityRow], adapter: &str) -> Result<Vec<Pat
                 adapter,
                 sweep.parameter_label,
                 &values.iter().map(|v| format!("{v}")).collect::<Vec<_>>(),
-                "fixed time step (ms)",
+                "time step (ms; the largest one with step control)",
                 &dts.iter()
                     .map(|v| format!("{}", v * 1e3))
                     .collect::<Vec<_>>(),

@@ -89,6 +89,20 @@ fn print_check(s: &scene::Setup) {
         "time step:          CFL factor {}, dt in [{:.3e}, {:.3e}] s, first dt {:.3e} s (CFL at the initial velocity: {})",
         sc.time.cfl_factor, sc.time.dt_min, sc.time.dt_max, s.first_dt(), dt_cfl
     );
+    let t = &sc.time;
+    println!(
+        "step control:       {}",
+        if !sc.flow.enabled {
+            "none (no flow)".to_string()
+        } else if t.control {
+            format!(
+                "a step whose pressure solve does not converge is redone at {} of its dt (at most {} times); dt grows by at most {} per step, after solves within {} of their iteration limit",
+                t.retry_factor, t.max_retries, t.growth, t.grow_below
+            )
+        } else {
+            "off (time.control = false)".to_string()
+        }
+    );
     println!(
         "stages:             {} (schedule order)",
         s.schedule.methods.len()

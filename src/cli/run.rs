@@ -92,6 +92,22 @@ pub fn run_command(a: RunArgs) -> Result<()> {
             s.mean_pressure_iterations,
             s.mean_divergence_iterations
         );
+        let c = &s.step_control;
+        if c.retries > 0 {
+            eprintln!(
+                "smelt: {} step(s) redone at a smaller dt ({} attempts) because a pressure solve \
+                 did not converge (stats.csv, column retries)",
+                c.retried_steps, c.retries
+            );
+        }
+        if c.unconverged_steps > 0 {
+            eprintln!(
+                "smelt: warning: {} step(s) ended with a pressure solve above its tolerance \
+                 (stats.csv, column converged = 0): raise pressure.max_iterations, or \
+                 time.max_retries with time.control = true, or lower time.dt_max",
+                c.unconverged_steps
+            );
+        }
     }
     Ok(())
 }

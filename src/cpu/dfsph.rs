@@ -100,19 +100,18 @@ pub fn dfsph_factor(p: &Particles, kernel: &Kernel) -> Vec<Factor> {
         .collect()
 }
 
-/// What the solver passes read of SimParams (dt, dt_prev) and of their solver's SolverParams.
+/// What the solver passes read of SimParams (dt) and of their solver's SolverParams.
 #[derive(Clone, Copy, Debug)]
 pub struct SolverStep {
     /// SolverParams.mode: the divergence-free solver (0) or the constant-density one (1).
     pub solver: Solver,
-    /// This step and the previous one (s).
+    /// This step (s).
     pub dt: f64,
-    pub dt_prev: f64,
     /// Divergence-free solver: a particle with fewer fluid + boundary neighbours (j != i,
     /// |x_ij|^2 < h^2) has its residual left out (not read by the constant-density solver).
     pub neighbour_threshold: u32,
-    /// The warm start w min(kappa_prev c_prev, cap) / c: w (SolverParams.warm_start) and cap
-    /// (SolverParams.warm_start_cap, m^2/s or m^2).
+    /// The warm start w min(kappa_prev c, cap) / c of the constant-density solver: w
+    /// (SolverParams.warm_start) and cap (SolverParams.warm_start_cap, m^2).
     pub warm_start: f64,
     pub warm_start_cap: f64,
 }
@@ -124,14 +123,6 @@ impl SolverStep {
         match self.solver {
             Solver::Divergence => self.dt,
             Solver::Density => self.dt * self.dt,
-        }
-    }
-
-    /// c of the previous step (solver_prev_scale).
-    pub fn prev_scale(&self) -> f64 {
-        match self.solver {
-            Solver::Divergence => self.dt_prev,
-            Solver::Density => self.dt_prev * self.dt_prev,
         }
     }
 }
@@ -160,8 +151,9 @@ pub struct SolverStart {
 /// 2017, Alg. 3 lines 1-3):
 /// rho*_i / rho0 = rho_i / rho0 + dt D_i,  D_i = V sum_j (v_i - v_j) . grad W_ij + v_i . gb_i,
 /// source_i = 1 - rho*_i / rho0,
-/// kappa_i = w min(kappa_prev,i c_prev, cap) / c where rho*_i > rho0, else 0 (c = dt^2 for the
-/// constant-density solver that runs it; `step.scale()`).
+/// kappa_i = w min(kappa_prev,i c, cap) / c where rho*_i > rho0, else 0 (c = dt^2 for the
+/// constant-density solver that runs it, `step.scale()`: the last kappa is not rescaled by
+/// c_prev / c, docs/design.md "Step control").
 /// Reads p.x, p.v (m/s: v*, after the non-pressure forces and the divergence-free solve),
 /// p.mass, p.rho0; `boundary_grad` is gb_i from dfsph_factor (1/m), `rho` the density
 /// (kg/m^3), `kappa_prev` the solver's kappa of the last step (m^2/s^2).
@@ -178,7 +170,7 @@ pub fn dfsph_source(
             let predicted =
                 rho[i] / p.rho0 + step.dt * p.divergence(kernel, p.v, i, boundary_grad[i]);
             let k = if predicted > 1.0 {
-                step.warm_start * (kappa_prev[i] * step.prev_scale()).min(step.warm_start_cap)
+                step.warm_start * (kappa_prev[i] * step.scale()).min(step.warm_start_cap)
                     / step.scale()
             } else {
                 0.0
@@ -340,7 +332,6 @@ mod tests {
         SolverStep {
             solver,
             dt,
-            dt_prev: dt,
             neighbour_threshold: 20,
             warm_start: 0.8,
             warm_start_cap: 2.5e-4,
@@ -511,8 +502,8 @@ mod tests {
 
     /// A 3^3 block at 0.8 of the rest spacing moving uniformly (no fluid divergence) with a
     /// boundary gradient: source = 1 - rho / rho0 - dt v . gb (1e-12); the warm start is
-    /// w min(kappa_prev dt_prev^2, cap) / dt^2 where rho* > rho0 (the centre; the cap taken for
-    /// the larger kappa_prev) and 0 elsewhere (the corners).
+    /// w min(kappa_prev dt^2, cap) / dt^2 where rho* > rho0 (the centre; the cap taken for the
+    /// larger kappa_prev) and 0 elsewhere (the corners).
     #[test]
     fn source_and_warm_start() {
         let kr = kernel();
@@ -523,11 +514,8 @@ mod tests {
         let p = particles(&x, &v, &[], &[]);
         let rho: Vec<f64> = dfsph_factor(&p, &kr).iter().map(|f| f.rho).collect();
         let gb = vec![DVec3::new(2.0, 5.0, -1.0); n];
-        let st = SolverStep {
-            dt_prev: 1.5e-3,
-            ..step(Solver::Density, 1e-3)
-        };
-        for (kappa_prev, capped) in [(20.0, 20.0 * 1.5e-3 * 1.5e-3), (1e3, 2.5e-4)] {
+        let st = step(Solver::Density, 1e-3);
+        for (kappa_prev, capped) in [(20.0, 20.0 * 1e-3 * 1e-3), (1e3, 2.5e-4)] {
             let start = dfsph_source(&p, &st, &gb, &rho, &vec![kappa_prev; n], &kr);
             let (mut warm, mut cold) = (0, 0);
             for i in 0..n {

@@ -1,18 +1,20 @@
 //! Checkpoints: the persistent particle state and the run's counters, so that `--resume`
-//! continues exactly where the run stopped. Layout: b"SMELTCK2", u64 length of a JSON header,
+//! continues exactly where the run stopped. Layout: b"SMELTCK3", u64 length of a JSON header,
 //! the header, then the raw arrays in the header's order (`arrays`: each field marked
 //! `checkpoint` in the field registry, by name, entries and stride). The header also holds each
 //! stage's host state. A checkpoint whose arrays differ from the scene's is refused with the
-//! names that differ; one of the earlier layout (b"SMELTCK1", arrays unnamed) is refused too.
+//! names that differ; one of an earlier layout (b"SMELTCK1", b"SMELTCK2") is refused too.
 
 use super::write_atomic;
 use crate::error::OutputError;
-use crate::sim::readout::{SavedArray, SavedState};
+use crate::sim::control::StepCounts;
+use crate::sim::readout::{Clock, SavedArray, SavedState};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"SMELTCK2";
-const EARLIER: &[u8; 8] = b"SMELTCK1";
+const MAGIC: &[u8; 8] = b"SMELTCK3";
+/// Earlier layouts: arrays unnamed (1), no step control (2).
+const EARLIER: [&[u8; 8]; 2] = [b"SMELTCK1", b"SMELTCK2"];
 
 /// A checkpointed array as the header names it.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -28,10 +30,7 @@ pub struct Header {
     /// Hash of the resolved scene (without end_time), so a changed scene is not resumed.
     pub fingerprint: String,
     pub particles: u32,
-    pub step: u64,
-    pub time: f64,
-    pub dt: f64,
-    pub dt_prev: f64,
+    pub clock: Clock,
     pub stats_rows: u64,
     pub probe_rows: u64,
     /// Index of the next output time.
@@ -43,6 +42,8 @@ pub struct Header {
     pub wall_s: f64,
     /// Pressure and divergence iterations summed over the steps so far, for run.json's means.
     pub iterations: [u64; 2],
+    /// What the step control did so far, for run.json.
+    pub step_control: StepCounts,
     /// The arrays that follow the header, in order.
     pub arrays: Vec<ArrayHeader>,
     /// Each stage's host state (the force probes' means, the solvers' memory), by method.
@@ -86,10 +87,10 @@ pub fn read(
         reason,
     };
     let bytes = std::fs::read(path).map_err(OutputError::io(path))?;
-    if bytes.len() >= 8 && &bytes[..8] == EARLIER {
+    if bytes.len() >= 8 && EARLIER.iter().any(|m| &bytes[..8] == *m) {
         return Err(bad(
-            "was written by an earlier smelt, whose checkpoints do not name their arrays; \
-             run without --resume"
+            "was written by an earlier smelt (its checkpoints lack the step control's state \
+             or the arrays' names); run without --resume"
                 .into(),
         ));
     }

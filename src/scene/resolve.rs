@@ -369,6 +369,30 @@ fn check_time(c: &Check, scene: &Scene) -> Result<(), SceneError> {
             format!("{} s is above time.dt_max = {} s", t.dt_min, t.dt_max),
         );
     }
+    if !(t.retry_factor > 0.0 && t.retry_factor < 1.0) {
+        return c.fail(
+            "time.retry_factor",
+            format!("must be a fraction in (0, 1) (got {})", t.retry_factor),
+        );
+    }
+    if t.max_retries > 10 {
+        return c.fail(
+            "time.max_retries",
+            format!("must be at most 10 (got {})", t.max_retries),
+        );
+    }
+    if !(t.growth >= 1.0 && t.growth.is_finite()) {
+        return c.fail(
+            "time.growth",
+            format!("must be a factor of at least 1 (got {})", t.growth),
+        );
+    }
+    if !(t.grow_below > 0.0 && t.grow_below <= 1.0) {
+        return c.fail(
+            "time.grow_below",
+            format!("must be a fraction in (0, 1] (got {})", t.grow_below),
+        );
+    }
     Ok(())
 }
 

@@ -386,7 +386,8 @@ fn yes() -> bool {
     true
 }
 
-/// CFL time step: dt = clamp(cfl_factor * 0.4 * 2R / v_max, dt_min, dt_max).
+/// The time step: dt = clamp(cfl_factor * 0.4 * 2R / v_max, dt_min, dt_max), within the
+/// methods' limits and, with `control`, within what the pressure solves carry (sim::control).
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TimeStep {
@@ -399,6 +400,24 @@ pub struct TimeStep {
     /// First time step (s). Default 1e-3; no longer than the CFL bound at the fluid's initial
     /// velocity, then clamped to [dt_min, dt_max].
     pub dt_initial: f64,
+    /// Step control by the solvers (with flow): a step whose constant-density or
+    /// divergence-free solve ends at its iteration limit above its tolerance is redone from its
+    /// start at `retry_factor` times its dt (at most `max_retries` times, not below dt_min);
+    /// dt grows by at most `growth` per step, only after steps whose solves took at most
+    /// `grow_below` of their iteration limit, so that it also ramps up from dt_initial.
+    /// Default true; false: the CFL bound alone.
+    pub control: bool,
+    /// The time step of a redone step, a fraction of the failed one's, in (0, 1). Default 0.5.
+    pub retry_factor: f64,
+    /// Redone attempts per step, at most 10; then the step stands (counted as not converged)
+    /// and the solvers' diagnosis judges it. Default 3.
+    pub max_retries: u32,
+    /// The most dt grows from one step to the next, a factor of at least 1. Default 1.1 (as
+    /// SPlisHSPlasH's cflMethod 2).
+    pub growth: f64,
+    /// dt grows only after steps whose solves took at most this fraction of their iteration
+    /// limit, in (0, 1]. Default 0.5.
+    pub grow_below: f64,
 }
 
 impl Default for TimeStep {
@@ -408,6 +427,11 @@ impl Default for TimeStep {
             dt_min: 1e-5,
             dt_max: 5e-3,
             dt_initial: 1e-3,
+            control: true,
+            retry_factor: 0.5,
+            max_retries: 3,
+            growth: 1.1,
+            grow_below: 0.5,
         }
     }
 }

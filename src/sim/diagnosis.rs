@@ -49,9 +49,14 @@ impl Simulation<'_> {
     }
 
     /// The next step (s): with flow the CFL bound at the fastest speed plus the speed gravity
-    /// adds over this step, within [dt_min, dt_max] and the stages' limits (below dt_min the run
-    /// stops); without flow dt_max and the stages' limits.
-    pub(super) fn next_dt(&self, report: &StepReport) -> Result<f64, crate::error::Error> {
+    /// adds over this step, within [dt_min, dt_max], the stages' limits and the step
+    /// control's `limit` (below dt_min the run stops); without flow dt_max and the stages'
+    /// limits.
+    pub(super) fn next_dt(
+        &self,
+        report: &StepReport,
+        limit: f64,
+    ) -> Result<f64, crate::error::Error> {
         if !self.flow {
             // nothing moves: no CFL bound
             return Ok(self.dt_max.min(self.dt_limit));
@@ -65,6 +70,6 @@ impl Simulation<'_> {
                 self.dt_min, report.v_max, report.speed_max_id, dt_cfl
             )));
         }
-        Ok(dt_cfl.min(self.dt_max).min(self.dt_limit))
+        Ok(dt_cfl.min(self.dt_max).min(self.dt_limit).min(limit))
     }
 }

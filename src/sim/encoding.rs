@@ -70,6 +70,14 @@ impl<'a> Encoding<'a> {
         bytes
     }
 
+    /// Submits what is recorded without waiting and goes on in a new encoder (so that a
+    /// parameter written next applies only to what follows).
+    pub fn flush(&mut self) {
+        let encoder = self.encoder.take().expect("an open encoder");
+        self.ctx.queue.submit([encoder.finish()]);
+        self.encoder = Some(self.ctx.device.create_command_encoder(&Default::default()));
+    }
+
     /// Submits what is recorded with the timer's queries and `parts`, waits and returns the
     /// bytes of `parts` (the end of a step).
     pub fn finish(mut self, parts: &[(&wgpu::Buffer, u64)]) -> Result<Vec<Vec<u8>>, GpuError> {

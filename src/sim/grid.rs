@@ -327,6 +327,11 @@ impl CellGrid {
                 pass.dispatch_workgroups(groups(self.n), 1, 1);
             }
         }
+        self.encode_copy_back(encoder);
+    }
+
+    /// Copies every sorted field from its scratch copy, which holds the last sort's result.
+    fn encode_copy_back(&self, encoder: &mut wgpu::CommandEncoder) {
         for (src, dst, bytes) in &self.copies {
             encoder.copy_buffer_to_buffer(src, 0, dst, 0, *bytes);
         }
@@ -392,6 +397,12 @@ impl NeighbourGrid {
             n: fields.field(super::state::POS).entries as u32,
             capacity,
         }
+    }
+
+    /// Every sorted fluid field back to its value after this step's sort (a redone step,
+    /// sim::control): the scratch copies hold it until the next sort.
+    pub fn encode_restore(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.fluid.encode_copy_back(encoder);
     }
 
     /// The fluid's sort (every sorted fluid field into cell order), then the lists.

@@ -3,6 +3,7 @@
 
 pub mod boundary;
 pub mod budget;
+pub mod control;
 mod diagnosis;
 pub mod encoding;
 pub mod fields;

@@ -104,7 +104,29 @@ pub struct SavedState {
     pub stages: std::collections::BTreeMap<String, serde_json::Value>,
 }
 
+/// Where a run stands in time, for a checkpoint.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Clock {
+    /// Completed steps.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time: f64,
+    /// The next step and the last (s).
+    pub dt: f64,
+    pub dt_prev: f64,
+}
+
 impl Simulation<'_> {
+    /// Where the run stands.
+    pub fn clock(&self) -> Clock {
+        Clock {
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            dt_prev: self.dt_prev,
+        }
+    }
+
     /// Reads the views of the current state, or with `last_good` of the state at the start of
     /// the last step (the sorted fields' scratch copies), in particle id order.
     pub fn read_frame(&mut self, last_good: bool) -> Result<FrameData, GpuError> {
@@ -212,14 +234,7 @@ impl Simulation<'_> {
 
     /// Restores a checkpointed state (same layout: checked by the caller), then the state that
     /// follows from it (the `Initial` slot).
-    pub fn restore_state(
-        &mut self,
-        s: &SavedState,
-        step: u64,
-        time: f64,
-        dt: f64,
-        dt_prev: f64,
-    ) -> Result<(), String> {
+    pub fn restore_state(&mut self, s: &SavedState, clock: &Clock) -> Result<(), String> {
         for a in &s.arrays {
             self.ctx()
                 .queue
@@ -236,11 +251,11 @@ impl Simulation<'_> {
         let initial = self.submit(&[Slot::Initial]);
         self.timer = timer;
         initial.map_err(|e| e.to_string())?;
-        self.step = step;
-        self.time = time;
-        self.step_start = time;
-        self.dt = dt;
-        self.dt_prev = dt_prev;
+        self.step = clock.step;
+        self.time = clock.time;
+        self.step_start = clock.time;
+        self.dt = clock.dt;
+        self.dt_prev = clock.dt_prev;
         Ok(())
     }
 

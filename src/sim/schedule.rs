@@ -6,6 +6,7 @@
 //! neighbour grid at the start of `Neighbours`, v* = v + dt (g + a) at the start of `Integrate`,
 //! x += dt v with the step's statistics at the end of `Advect`.
 
+use super::control::SolveEnd;
 use super::fields::{Field, View};
 use super::readout::FrameData;
 use super::stats::StepReport;
@@ -136,6 +137,14 @@ pub trait Stage: AsAny {
     fn finish(&mut self, _read: &Readout, _report: &mut StepReport) -> Result<(), String> {
         Ok(())
     }
+    /// How the solves it ran in this attempt of the step, up to the end of `DensitySolve`,
+    /// ended: the step controller redoes the step when one did not converge (sim::control).
+    fn solves(&self) -> Vec<SolveEnd> {
+        Vec::new()
+    }
+    /// The step is redone from its start at a smaller dt: host state that this attempt
+    /// changed goes back to its value at the step's start (the sorted fields are restored).
+    fn redo(&mut self) {}
     /// After the last relaxation (the `Relax` slot), before the first step.
     fn relaxed(&mut self, _e: &mut super::encoding::Encoding) {}
     /// Adds what it keeps on the host to a frame read for output (the force probes' means).

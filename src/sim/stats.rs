@@ -61,6 +61,10 @@ pub struct StepReport {
     /// The largest speed (m/s) and its particle.
     pub v_max: f64,
     pub speed_max_id: u32,
+    /// Attempts of the step that were redone at a smaller dt (sim::control).
+    pub retries: u32,
+    /// Whether every solve of the step ended within its tolerance.
+    pub converged: bool,
     pub wall_ms: f64,
     /// The stages' columns, by name.
     pub columns: Vec<(&'static str, Cell)>,

@@ -13,6 +13,7 @@
 //! plan (the statistics, the list status, what the stages add; docs/design.md).
 
 use super::budget;
+use super::control::StepControl;
 use super::encoding::Encoding;
 use super::fields::{Fields, View};
 use super::grid::{self, NeighbourGrid};
@@ -55,6 +56,8 @@ pub struct Simulation<'a> {
     pub(super) dt_min: f64,
     pub(super) dt_max: f64,
     pub(super) gravity: f64,
+    /// The step control by the solvers.
+    control: StepControl,
     /// Completed steps.
     pub step: u64,
     /// Simulated time (s).
@@ -175,6 +178,7 @@ impl<'a> Simulation<'a> {
             dt_min: t.dt_min,
             dt_max: t.dt_max,
             gravity: setup.gravity.length(),
+            control: StepControl::new(&scene.time, scene.flow.enabled),
             step: 0,
             time: 0.0,
             step_start: 0.0,
@@ -206,11 +210,13 @@ impl<'a> Simulation<'a> {
     }
 
     fn write_params(&mut self) {
-        self.params.dt = self.dt as f32;
-        self.params.dt_prev = self.dt_prev as f32;
-        self.ctx
-            .queue
-            .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
+        upload(
+            self.ctx,
+            &self.params_buf,
+            &mut self.params,
+            self.dt,
+            self.dt_prev,
+        );
     }
 
     /// Records one slot: the simulation's own pass of the slot, then its stages in order.
@@ -301,17 +307,67 @@ impl<'a> Simulation<'a> {
         Ok(())
     }
 
-    /// Advances by one time step. On an unstable state the error names step, quantity and
-    /// particle; the state at the start of this step stays readable with `read_frame(true)`.
+    /// Advances by one time step. With flow, a step whose solves did not converge is redone
+    /// from its start at a smaller dt where the step control allows it (sim::control). On an
+    /// unstable state the error names step, quantity and particle; the state at the start of
+    /// this step stays readable with `read_frame(true)`.
     pub fn step(&mut self) -> Result<StepReport, crate::error::Error> {
         let start = Instant::now();
-        self.write_params();
-        let dt = self.dt;
+        let mut dt = self.dt;
+        upload(
+            self.ctx,
+            &self.params_buf,
+            &mut self.params,
+            dt,
+            self.dt_prev,
+        );
         self.step_start = self.time;
         let flow = self.flow;
+        // the slots up to the end of the solves, which a redone step runs again from `Factor`
+        let (solving, rest) = Slot::STEP.split_at(6);
+        debug_assert_eq!(solving.last(), Some(&Slot::DensitySolve));
+        let mut retries = 0;
+        let mut ends: Vec<super::control::SolveEnd>;
         let bytes = {
             let mut e = Encoding::new(self.ctx, &mut self.timer, &mut self.readback, self.time);
-            for slot in Slot::STEP {
+            loop {
+                let from = if retries == 0 { 0 } else { 1 };
+                for &slot in &solving[from..] {
+                    if flow || !slot.is_flow() {
+                        Self::run_slot(
+                            slot,
+                            &mut e,
+                            &self.grid,
+                            &self.integrator,
+                            &mut self.stages,
+                        )?;
+                    }
+                }
+                ends = self
+                    .stages
+                    .iter()
+                    .flat_map(|(_, _, s)| s.solves())
+                    .collect();
+                let Some(smaller) = self.control.retry(dt, &ends, retries) else {
+                    break;
+                };
+                // what this attempt recorded goes first; the new dt applies to what follows
+                e.flush();
+                self.grid.encode_restore(e.encoder());
+                for (_, _, stage) in self.stages.iter_mut() {
+                    stage.redo();
+                }
+                dt = smaller;
+                upload(
+                    self.ctx,
+                    &self.params_buf,
+                    &mut self.params,
+                    dt,
+                    self.dt_prev,
+                );
+                retries += 1;
+            }
+            for &slot in rest {
                 if flow || !slot.is_flow() {
                     Self::run_slot(slot, &mut e, &self.grid, &self.integrator, &mut self.stages)?;
                 }
@@ -335,6 +391,8 @@ impl<'a> Simulation<'a> {
             volume: s.volume as f64,
             v_max: (s.speed2_max as f64).sqrt(),
             speed_max_id: s.speed_max_id,
+            retries,
+            converged: ends.iter().all(|e| e.converged),
             ..Default::default()
         };
         self.diagnose(&s, status)?;
@@ -343,8 +401,9 @@ impl<'a> Simulation<'a> {
                 return Err(self.unstable(d));
             }
         }
+        let limit = self.control.next_limit(dt, &ends, retries);
         self.dt_prev = dt;
-        self.dt = self.next_dt(&report)?;
+        self.dt = self.next_dt(&report, limit)?;
         Ok(StepReport {
             wall_ms: start.elapsed().as_secs_f64() * 1e3,
             ..report
@@ -414,4 +473,13 @@ impl<'a> Simulation<'a> {
     ) -> impl Iterator<Item = (&'static str, &mut Box<dyn Stage>)> {
         self.stages.iter_mut().map(|(n, _, s)| (*n, s))
     }
+}
+
+/// Writes the parameters with this step's dt and the last step's (s) to the uniform; it takes
+/// effect from the next submission on.
+fn upload(ctx: &GpuContext, buffer: &wgpu::Buffer, params: &mut SimParams, dt: f64, dt_prev: f64) {
+    params.dt = dt as f32;
+    params.dt_prev = dt_prev as f32;
+    ctx.queue
+        .write_buffer(buffer, 0, bytemuck::bytes_of(params));
 }

@@ -14,6 +14,7 @@
 mod jacobi;
 mod settings;
 
+use super::super::control::SolveEnd;
 use super::super::encoding::Encoding;
 use super::super::fields::{Field, Per, View, ViewValue};
 use super::super::linear::{self, GpuDecides};
@@ -283,6 +284,13 @@ impl Method for Dfsph {
                 last: self.settings.min_iterations.max(1),
             },
             solved: [linear::Solved::default(); 2],
+            stops_at_start: (
+                GpuDecides { last: 1 },
+                GpuDecides {
+                    last: self.settings.min_iterations.max(1),
+                },
+            ),
+            convergence: [div_conv, den_conv],
             density_conv: den_conv,
             divergence_solver: self.settings.divergence_solver,
             relaxing: false,
@@ -316,6 +324,10 @@ pub struct DfsphStage {
     density_stop: GpuDecides,
     /// This step's solves: divergence, density.
     solved: [linear::Solved; 2],
+    /// The stopping rules at the start of the step's attempt, for a redone step.
+    stops_at_start: (GpuDecides, GpuDecides),
+    /// The step's convergence settings: divergence, density.
+    convergence: [linear::Convergence; 2],
     density_conv: linear::Convergence,
     divergence_solver: bool,
     /// Whether the relaxation's settings are in place.
@@ -364,7 +376,10 @@ impl DfsphStage {
 impl Stage for DfsphStage {
     fn encode(&mut self, slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
         match slot {
-            Slot::Factor => e.dispatch("dfsph.factor", &self.factor.0, &self.factor.1, self.n),
+            Slot::Factor => {
+                self.stops_at_start = (self.divergence_stop, self.density_stop);
+                e.dispatch("dfsph.factor", &self.factor.0, &self.factor.1, self.n)
+            }
             Slot::DivergenceSolve => {
                 self.solved[0] = linear::Solved::default();
                 if self.divergence_solver {
@@ -434,6 +449,24 @@ impl Stage for DfsphStage {
             ));
         }
         Ok(())
+    }
+
+    /// The divergence-free solve (where it runs) and the constant-density solve of the attempt.
+    fn solves(&self) -> Vec<SolveEnd> {
+        let ran = [self.divergence_solver, true];
+        (0..2)
+            .filter(|&k| self.flow && ran[k])
+            .map(|k| SolveEnd {
+                iterations: self.solved[k].control.iterations,
+                max_iterations: self.convergence[k].max_iterations,
+                // a NaN residual did not converge
+                converged: self.solved[k].control.residual <= self.convergence[k].tolerance,
+            })
+            .collect()
+    }
+
+    fn redo(&mut self) {
+        (self.divergence_stop, self.density_stop) = self.stops_at_start;
     }
 
     /// The step's settings back, no warm start.
