@@ -83,7 +83,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;
     var k = 0.0;
     if (enough && d > 0.0) {
-        k = solver.warm_start * min(kappa[i] * solver_prev_scale(), solver.warm_start_cap) / solver_scale();
+        k = solver.warm_start * min(kappa[i] * params.dt_prev, solver.warm_start_cap) / solver_scale();
     }
     kappa[i] = k;
     pos_kappa[i] = vec4<f32>(xi, k);

@@ -84,20 +84,7 @@ fn outputs_and_resume() {
         .unwrap()
         .parse::<f64>()
         .unwrap();
-    run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            until: Some(stop),
-            ..common::quiet_run(&part)
-        },
-    )
-    .unwrap();
-    let resume = RunOptions {
-        resume: true,
-        ..common::quiet_run(&part)
-    };
-    let r = run(&ctx, &setup, &resume).unwrap();
+    let r = common::stop_and_resume(&ctx, &setup, &part, stop, None);
     // the means of run.json cover the whole run, the part before the checkpoint included
     assert_eq!(r.steps, s.steps);
     assert_eq!(r.mean_pressure_iterations, s.mean_pressure_iterations);
@@ -136,6 +123,10 @@ fn outputs_and_resume() {
     ];
     let read = |d: &std::path::Path| files.map(|f| std::fs::read(d.join(f)).unwrap());
     let before = read(&part);
+    let resume = RunOptions {
+        resume: true,
+        ..common::quiet_run(&part)
+    };
     let again = run(&ctx, &setup, &resume).unwrap();
     assert_eq!(again.steps, r.steps);
     assert_eq!(again.mean_pressure_iterations, r.mean_pressure_iterations);
@@ -171,6 +162,35 @@ fn resume_without_checkpoint_says_so_and_creates_nothing() {
     );
 }
 
+/// A checkpoint of an earlier layout (SMELTCK1: arrays unnamed; SMELTCK2: without the step
+/// control's counts) is refused with the reason, not misread.
+#[test]
+fn a_checkpoint_of_an_earlier_layout_is_refused() {
+    let Some(ctx) = common::gpu() else { return };
+    let setup = scene::load(&common::scene_file("resume-old", SCENE), &[]).unwrap();
+    for magic in [b"SMELTCK1", b"SMELTCK2"] {
+        let out = common::temp_dir("resume-old-out");
+        let mut bytes = magic.to_vec();
+        bytes.extend_from_slice(&2u64.to_le_bytes());
+        bytes.extend_from_slice(b"{}");
+        std::fs::write(out.join("checkpoint.bin"), bytes).unwrap();
+        let err = run(
+            &ctx,
+            &setup,
+            &RunOptions {
+                resume: true,
+                ..common::quiet_run(&out)
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("earlier smelt") && err.contains("without --resume"),
+            "{err}"
+        );
+    }
+}
+
 #[test]
 fn unstable_run_stops_with_diagnosis_and_keeps_last_good_frame() {
     let Some(ctx) = common::gpu() else { return };
@@ -192,13 +212,14 @@ fn unstable_run_stops_with_diagnosis_and_keeps_last_good_frame() {
 }
 
 /// A column too deep for its pressure solve at the step it is given: the 2D hydrostatic
-/// column at half its particle radius (R = 5 mm, 60 rows) without step control, so at the
-/// CFL bound's 5 ms. 100 Jacobi iterations cannot build its pressure, it compresses and
+/// column at half its particle radius (R = 5 mm, 60 rows) without step control, so at
+/// dt_max = 5 ms. 100 Jacobi iterations cannot build its pressure, it compresses and
 /// springs back, and the rebound's energy comes from the solver. Nothing is non-finite and
 /// the density error stays under the diverging limit, so only the energy check sees it: the
 /// run stops within its first 20 steps, names the energy and the way out, and keeps the last
 /// good frame. (Without the check this run went on to 2 s and 28 % more mechanical energy
-/// than it started with; with step control, the default, it runs: tests/validation.rs.)
+/// than it started with. With step control, the default, it runs to its end, but not yet
+/// within tolerance: docs/design.md, "Step control".)
 #[test]
 fn energy_growth_stops_the_run() {
     let Some(ctx) = common::gpu() else { return };
@@ -489,11 +510,6 @@ fn heat_run_resumes_bitwise() {
         .table("output", "interval = 0.1\ncheckpoint_every = 10")
         .file("heat-resume");
     let setup = scene::load(&file, &[]).unwrap();
-    let opts = |out: &std::path::Path, until: Option<f64>, resume: bool| RunOptions {
-        until,
-        resume,
-        ..common::quiet_run(out)
-    };
     let rows = |dir: &std::path::Path| -> Vec<Vec<String>> {
         std::fs::read_to_string(dir.join("stats.csv"))
             .unwrap()
@@ -502,7 +518,15 @@ fn heat_run_resumes_bitwise() {
             .collect()
     };
     let full = common::temp_dir("heat-resume-full");
-    run(&ctx, &setup, &opts(&full, Some(0.3), false)).unwrap();
+    run(
+        &ctx,
+        &setup,
+        &RunOptions {
+            until: Some(0.3),
+            ..common::quiet_run(&full)
+        },
+    )
+    .unwrap();
     // the walls' thermal frames beside the fluid's: 0, 0.1, 0.2, 0.3 s
     let walls = std::fs::read_to_string(full.join("frames/walls.pvd")).unwrap();
     assert_eq!(walls.matches("walls_0000").count(), 4, "{walls}");
@@ -512,8 +536,7 @@ fn heat_run_resumes_bitwise() {
     let wall = a[0].iter().position(|c| c == "wall_ms").unwrap();
     let stop: f64 = a[35][1].parse().unwrap();
     let part = common::temp_dir("heat-resume-part");
-    run(&ctx, &setup, &opts(&part, Some(stop), false)).unwrap();
-    run(&ctx, &setup, &opts(&part, Some(0.3), true)).unwrap();
+    common::stop_and_resume(&ctx, &setup, &part, stop, Some(0.3));
     let b = rows(&part);
     assert_eq!(a.len(), b.len(), "same number of steps");
     for (ra, rb) in a.iter().zip(&b).skip(1) {

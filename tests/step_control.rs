@@ -4,9 +4,8 @@
 
 mod common;
 
-use smelt::run::{run, RunOptions, RunSummary};
 use smelt::scene;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The 2D dam break (R = 10 mm, 1250 particles) with a constant-density solve held to 4
 /// iterations, so that many steps end above its tolerance, for 0.1 s.
@@ -21,13 +20,6 @@ fn dam_break(settings: &[&str]) -> scene::Setup {
         &overrides,
     )
     .unwrap()
-}
-
-/// Runs `setup` into a fresh folder `name`.
-fn run_in(ctx: &smelt::gpu::GpuContext, setup: &scene::Setup, name: &str) -> (PathBuf, RunSummary) {
-    let out = common::temp_dir(name);
-    let s = run(ctx, setup, &common::quiet_run(&out)).unwrap();
-    (out, s)
 }
 
 /// stats.csv: the header and the rows, each split into its columns.
@@ -55,7 +47,7 @@ fn a_step_redone_at_the_same_dt_is_the_step_it_redoes() {
         "time.cfl_factor=1e9",
     ];
     let plain = dam_break(&[&fixed[..], &["time.control=false"]].concat());
-    let (plain, _) = run_in(&ctx, &plain, "same-dt-plain");
+    let (plain, _) = common::run_to_end(&ctx, &plain, "same-dt-plain");
     let redone = dam_break(
         &[
             &fixed[..],
@@ -63,7 +55,7 @@ fn a_step_redone_at_the_same_dt_is_the_step_it_redoes() {
         ]
         .concat(),
     );
-    let (redone, s) = run_in(&ctx, &redone, "same-dt-redone");
+    let (redone, s) = common::run_to_end(&ctx, &redone, "same-dt-redone");
     assert!(
         s.step_control.retries > 0,
         "no step was redone: {:?}",
@@ -89,29 +81,12 @@ fn a_step_redone_at_the_same_dt_is_the_step_it_redoes() {
 fn a_run_with_redone_steps_resumes_bitwise() {
     let Some(ctx) = common::gpu() else { return };
     let setup = dam_break(&["output.checkpoint_every=3"]);
-    let (full, s) = run_in(&ctx, &setup, "control-full");
+    let (full, s) = common::run_to_end(&ctx, &setup, "control-full");
     assert!(s.step_control.retried_steps > 0, "{:?}", s.step_control);
     let (_, rows) = stats(&full);
     let stop: f64 = rows[rows.len() / 2][1].parse().unwrap();
     let part = common::temp_dir("control-part");
-    run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            until: Some(stop),
-            ..common::quiet_run(&part)
-        },
-    )
-    .unwrap();
-    let r = run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            resume: true,
-            ..common::quiet_run(&part)
-        },
-    )
-    .unwrap();
+    let r = common::stop_and_resume(&ctx, &setup, &part, stop, None);
     assert_eq!(r.step_control, s.step_control);
     let (header, a) = stats(&full);
     let (_, b) = stats(&part);

@@ -3,21 +3,9 @@
 mod common;
 
 use smelt::bench::{accuracy, fit, reference};
-use smelt::run::{run, RunOptions, RunSummary};
+use smelt::run::{run, RunOptions};
 use smelt::scene;
-use std::path::{Path, PathBuf};
-
-/// Runs `setup` quietly to its end time into a fresh temporary folder `name`; returns it
-/// and the run's summary.
-fn run_to_end(
-    ctx: &smelt::gpu::GpuContext,
-    setup: &scene::Setup,
-    name: &str,
-) -> (PathBuf, RunSummary) {
-    let out = common::temp_dir(name);
-    let summary = run(ctx, setup, &common::quiet_run(&out)).unwrap();
-    (out, summary)
-}
+use std::path::Path;
 
 /// The mean of each named probes.csv column over the rows from `from` (s) on.
 fn probe_means(dir: &Path, names: &[&str], from: f64) -> Vec<f64> {
@@ -65,7 +53,7 @@ struct Column {
 fn hydrostatic_column(dim: i32, file: &str) -> Option<Column> {
     let ctx = common::gpu()?;
     let setup = scene::load(&common::repo_file(file), &[]).unwrap();
-    let (out, _) = run_to_end(&ctx, &setup, &format!("hydrostatic{dim}"));
+    let (out, _) = common::run_to_end(&ctx, &setup, &format!("hydrostatic{dim}"));
     let rows = stats(&out);
     let frames = accuracy::last_frames(&out, 10).unwrap();
     let profile = reference::hydrostatic_profile(&setup, &frames).unwrap();
@@ -169,7 +157,7 @@ fn wall_loads_match_hydrostatics(dim: u32, overrides: &[&str], (side_tol, floor_
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let setup = scene::load(&common::repo_file(&file), &overrides).unwrap();
     let volume_scale = setup.scene.pressure.boundary_volume_scale;
-    let (out, _) = run_to_end(&ctx, &setup, &format!("wall_load_{dim}d_{volume_scale}"));
+    let (out, _) = common::run_to_end(&ctx, &setup, &format!("wall_load_{dim}d_{volume_scale}"));
     // (probe, sign of the load on a wall pushed outwards)
     let sides: &[(&str, f64)] = if dim == 3 {
         &[
@@ -343,7 +331,7 @@ fn dam_break_2d_at_half_the_radius_runs_within_tolerance_and_keeps_the_front() {
     let file = common::repo_file("scenes/validation/dam_break_2d.toml");
     let front = |overrides: &[String], name: &str| {
         let setup = scene::load(&file, overrides).unwrap();
-        let (out, summary) = run_to_end(&ctx, &setup, name);
+        let (out, summary) = common::run_to_end(&ctx, &setup, name);
         (accuracy::dam_break_front(&setup, &out).unwrap(), summary)
     };
     let until = ["end_time=0.48".to_string()];

@@ -8,7 +8,8 @@ struct SolverParams {
     neighbour_threshold: u32,
     // 0: divergence-free solver (error scaled by dt), 1: constant-density solver
     mode: u32,
-    // cap of the warm-start value kappa_prev * dt_prev^c (c = 1 or 2)
+    // cap of the warm-start value: kappa_v,prev dt_prev (divergence-free solver), kappa_prev
+    // dt^2 (constant-density solver)
     warm_start_cap: f32,
     // fraction of the capped value it starts from
     warm_start: f32,
@@ -23,9 +24,3 @@ fn solver_scale() -> f32 {
     return params.dt * params.dt;
 }
 
-fn solver_prev_scale() -> f32 {
-    if (solver.mode == 0u) {
-        return params.dt_prev;
-    }
-    return params.dt_prev * params.dt_prev;
-}

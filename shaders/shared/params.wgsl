@@ -14,7 +14,7 @@ struct SimParams {
     mass: f32,              // fluid particle mass (kg)
     volume: f32,            // fluid rest volume m / rho0 (m^3)
     dt: f32,                // this step (s)
-    dt_prev: f32,           // previous step (s), scales the warm start
+    dt_prev: f32,           // previous step (s), scales the divergence-free warm start
     boundary_volume_scale: f32, // gamma: weight of the Akinci volumes in density and pressure force
     _pad0: f32,
     _pad1: f32,

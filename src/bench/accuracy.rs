@@ -69,7 +69,8 @@ pub const CASES: &[Case] = &[
         name: "hydrostatic_2d",
         metric: Metric::HydrostaticPressure,
         error_name: "core pressure L2 (relative)",
-        // down to half the scene's radius (60 rows), which needs the step control
+        // down to half the scene's radius (60 rows), which its pressure solve does not carry
+        // yet (docs/design.md, "Step control")
         ladder: &[2.0, 1.5, 1.0, 0.5],
         // at most 2.5 R: the core (2h from each wall) needs a column 4h = 16 R wide
         quick_ladder: &[2.5, 2.25, 2.0],

@@ -35,7 +35,7 @@ pub enum BenchSuite {
     /// against the reference, and the cost. Writes accuracy.csv, accuracy_<case>.png, accuracy.md.
     Accuracy {
         /// Cases by name (default: all): hydrostatic_2d, hydrostatic_3d, dam_break_2d,
-        /// semi_infinite_conduction_2d, stefan_2d.
+        /// semi_infinite_conduction_2d, stefan_2d, wall_contact_2d.
         cases: Vec<String>,
         #[command(flatten)]
         common: SuiteArgs,

@@ -403,7 +403,7 @@ pub struct TimeStep {
     /// Step control by the solvers (with flow): a step whose constant-density or
     /// divergence-free solve ends at its iteration limit above its tolerance is redone from its
     /// start at `retry_factor` times its dt (at most `max_retries` times, not below dt_min);
-    /// dt grows by at most `growth` per step, only after steps whose solves took at most
+    /// dt grows by at most `growth` per step, only after steps whose solves converged within
     /// `grow_below` of their iteration limit, so that it also ramps up from dt_initial.
     /// Default true; false: the CFL bound alone.
     pub control: bool,
@@ -415,8 +415,8 @@ pub struct TimeStep {
     /// The most dt grows from one step to the next, a factor of at least 1. Default 1.1 (as
     /// SPlisHSPlasH's cflMethod 2).
     pub growth: f64,
-    /// dt grows only after steps whose solves took at most this fraction of their iteration
-    /// limit, in (0, 1]. Default 0.5.
+    /// dt grows only after steps whose solves converged within this fraction of their
+    /// iteration limit, in (0, 1]. Default 0.5.
     pub grow_below: f64,
 }
 

@@ -60,15 +60,15 @@ impl StepControl {
 
     /// The longest next step (s) after a step of `dt` (s) that stands, its solves ended as
     /// `ends` after `retries` redone attempts: `growth` times as long if the step was not
-    /// redone and every solve took at most `grow_below` of its iteration limit, else as long;
-    /// no limit without control.
+    /// redone and every solve converged within `grow_below` of its iteration limit, else as
+    /// long; no limit without control.
     pub fn next_limit(&self, dt: f64, ends: &[SolveEnd], retries: u32) -> f64 {
         if !self.enabled {
             return f64::INFINITY;
         }
-        let light = ends
-            .iter()
-            .all(|e| e.iterations as f64 <= self.grow_below * e.max_iterations as f64);
+        let light = ends.iter().all(|e| {
+            e.converged && e.iterations as f64 <= self.grow_below * e.max_iterations as f64
+        });
         if retries == 0 && light {
             dt * self.growth
         } else {
@@ -132,6 +132,16 @@ mod tests {
         assert!((next - 1.1e-3).abs() < 1e-15);
         assert_eq!(c.next_limit(1e-3, &[end(1, true), end(51, true)], 0), 1e-3);
         assert_eq!(c.next_limit(5e-4, &[end(2, true)], 1), 5e-4);
+        // a step that stands above tolerance (no retry left) does not let dt grow, even where
+        // its iterations are within grow_below
+        let all = StepControl::new(
+            &TimeStep {
+                grow_below: 1.0,
+                ..Default::default()
+            },
+            true,
+        );
+        assert_eq!(all.next_limit(1e-3, &[end(100, false)], 0), 1e-3);
     }
 
     #[test]

@@ -7,7 +7,10 @@
 //!    (v* = v + dt (g + a) first); `DensitySolve`; `AfterSolve`
 //! 4. `Heat`, at the positions of the neighbour lists
 //! 5. `Advect`, then x += dt v with the statistics reduction (sim::integrate); the CFL time
-//!    step for the next step.
+//!    step for the next step, within the step control's limit.
+//!
+//! With flow, the step control (sim::control) may redo slots 2-3 up to the end of
+//! `DensitySolve` at a smaller dt, from the sorted fields as the sort left them.
 //!
 //! The host reads back the solvers' control blocks per chunk and, once per step, the readback
 //! plan (the statistics, the list status, what the stages add; docs/design.md).
@@ -314,24 +317,27 @@ impl<'a> Simulation<'a> {
     pub fn step(&mut self) -> Result<StepReport, crate::error::Error> {
         let start = Instant::now();
         let mut dt = self.dt;
-        upload(
-            self.ctx,
-            &self.params_buf,
-            &mut self.params,
-            dt,
-            self.dt_prev,
-        );
+        let (ctx, dt_prev) = (self.ctx, self.dt_prev);
+        let (buffer, params) = (&self.params_buf, &mut self.params);
+        let mut set_dt = |dt: f64| upload(ctx, buffer, params, dt, dt_prev);
+        set_dt(dt);
         self.step_start = self.time;
         let flow = self.flow;
         // the slots up to the end of the solves, which a redone step runs again from `Factor`
-        let (solving, rest) = Slot::STEP.split_at(6);
-        debug_assert_eq!(solving.last(), Some(&Slot::DensitySolve));
+        let at = |slot| {
+            Slot::STEP
+                .iter()
+                .position(|s| *s == slot)
+                .expect("a step slot")
+        };
+        let (solving, rest) = Slot::STEP.split_at(at(Slot::DensitySolve) + 1);
+        let factor = at(Slot::Factor);
         let mut retries = 0;
         let mut ends: Vec<super::control::SolveEnd>;
         let bytes = {
             let mut e = Encoding::new(self.ctx, &mut self.timer, &mut self.readback, self.time);
             loop {
-                let from = if retries == 0 { 0 } else { 1 };
+                let from = if retries == 0 { 0 } else { factor };
                 for &slot in &solving[from..] {
                     if flow || !slot.is_flow() {
                         Self::run_slot(
@@ -358,13 +364,7 @@ impl<'a> Simulation<'a> {
                     stage.redo();
                 }
                 dt = smaller;
-                upload(
-                    self.ctx,
-                    &self.params_buf,
-                    &mut self.params,
-                    dt,
-                    self.dt_prev,
-                );
+                set_dt(dt);
                 retries += 1;
             }
             for &slot in rest {

@@ -5,7 +5,8 @@
 pub mod case;
 
 use smelt::gpu::{AdapterChoice, GpuContext};
-use smelt::run::RunOptions;
+use smelt::run::{run, RunOptions, RunSummary};
+use smelt::scene::Setup;
 use std::path::{Path, PathBuf};
 
 /// The adapter for GPU tests; None (and a printed reason) when the machine has none.
@@ -46,6 +47,32 @@ pub fn quiet_run(out: &Path) -> RunOptions {
         quiet: true,
         ..Default::default()
     }
+}
+
+/// Runs `setup` quietly to its end time into a fresh temporary folder `name`; returns it and
+/// the run's summary.
+pub fn run_to_end(ctx: &GpuContext, setup: &Setup, name: &str) -> (PathBuf, RunSummary) {
+    let out = temp_dir(name);
+    let summary = run(ctx, setup, &quiet_run(&out)).unwrap();
+    (out, summary)
+}
+
+/// Runs `setup` into `out` until `stop` (s), then resumes it from its last checkpoint to `end`
+/// (s; None: the scene's end time): the resumed run's summary.
+pub fn stop_and_resume(
+    ctx: &GpuContext,
+    setup: &Setup,
+    out: &Path,
+    stop: f64,
+    end: Option<f64>,
+) -> RunSummary {
+    let opts = |until: Option<f64>, resume: bool| RunOptions {
+        until,
+        resume,
+        ..quiet_run(out)
+    };
+    run(ctx, setup, &opts(Some(stop), false)).unwrap();
+    run(ctx, setup, &opts(end, true)).unwrap()
 }
 
 pub fn repo_file(rel: &str) -> PathBuf {

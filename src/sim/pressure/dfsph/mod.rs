@@ -274,24 +274,22 @@ impl Method for Dfsph {
                 (11, f(POS_KAPPA)),
             ],
         );
+        let stops = (
+            GpuDecides { last: 1 },
+            GpuDecides {
+                last: den_conv.min_iterations.max(1),
+            },
+        );
         Box::new(DfsphStage {
             factor: (factor, factor_bg),
             source: (source, source_bg),
             divergence,
             density,
-            divergence_stop: GpuDecides { last: 1 },
-            density_stop: GpuDecides {
-                last: self.settings.min_iterations.max(1),
-            },
+            divergence_stop: stops.0,
+            density_stop: stops.1,
             solved: [linear::Solved::default(); 2],
-            stops_at_start: (
-                GpuDecides { last: 1 },
-                GpuDecides {
-                    last: self.settings.min_iterations.max(1),
-                },
-            ),
+            stops_at_start: stops,
             convergence: [div_conv, den_conv],
-            density_conv: den_conv,
             divergence_solver: self.settings.divergence_solver,
             relaxing: false,
             n: fields.field(state::POS).entries as u32,
@@ -324,11 +322,11 @@ pub struct DfsphStage {
     density_stop: GpuDecides,
     /// This step's solves: divergence, density.
     solved: [linear::Solved; 2],
-    /// The stopping rules at the start of the step's attempt, for a redone step.
+    /// The stopping rules at the start of the step's attempt, for a redone step (they set only
+    /// how many iterations are recorded before the first read).
     stops_at_start: (GpuDecides, GpuDecides),
     /// The step's convergence settings: divergence, density.
     convergence: [linear::Convergence; 2],
-    density_conv: linear::Convergence,
     divergence_solver: bool,
     /// Whether the relaxation's settings are in place.
     relaxing: bool,
@@ -391,7 +389,7 @@ impl Stage for DfsphStage {
             Slot::Relax => {
                 // positions only: from rest, without warm start, tighter than a step
                 if !self.relaxing {
-                    let tight = relaxation_convergence(&self.density_conv);
+                    let tight = relaxation_convergence(&self.convergence[1]);
                     self.density.set_convergence(e.ctx, &tight);
                     self.relaxing = true;
                 }
@@ -471,8 +469,8 @@ impl Stage for DfsphStage {
 
     /// The step's settings back, no warm start.
     fn relaxed(&mut self, e: &mut Encoding) {
-        self.density.set_convergence(e.ctx, &self.density_conv);
-        self.density_stop.last = self.density_conv.min_iterations.max(1);
+        self.density.set_convergence(e.ctx, &self.convergence[1]);
+        self.density_stop.last = self.convergence[1].min_iterations.max(1);
         self.relaxing = false;
         e.encoder().clear_buffer(&self.kappa, 0, None);
         e.encoder().clear_buffer(&self.kappa_v, 0, None);
