@@ -3,12 +3,14 @@
 // Sparse Linear Systems", 2003, Alg. 9.1) on vectors with one vec4 per unknown; the operator
 // A and the preconditioner M^-1 are passes of the method that owns the solve, and the dots
 // are linear_dot.wgsl's (src/sim/linear/cg.rs records the order):
-// start:      ap = A x0 (operator); `start`: r = b - ap; z = M^-1 r; dots r.z, r.r, b.b;
+// start:      ap = A x0 (operator); `start`: r = b - ap; z = M^-1 r; dots r.z, r.r, and b.b
+//             (x.x where the residual is measured against the solution) into `bb`;
 //             `begin`: p = z, the control block's start (done if |r| <= tolerance |b|)
 // iteration:  ap = A p; dot p.ap; `update`: alpha = r.z / p.ap, x += alpha p, r -= alpha ap;
-//             z = M^-1 r; dots r.z, r.r; `direction`: p = z + beta p, beta = (r.z)_new / r.z,
-//             unless this iteration ends the solve; `close`: the iteration counted,
-//             residual = |r| / |b|, done at convergence (after min_iterations) or the limit.
+//             z = M^-1 r; dots r.z, r.r (and x.x into `bb`); `direction`: p = z + beta p,
+//             beta = (r.z)_new / r.z, unless this iteration ends the solve; `close`: the
+//             iteration counted, residual = |r| / sqrt(bb), done at convergence (after
+//             min_iterations) or the limit.
 // Every pass but `start` and `begin` does nothing once the solve is done.
 @group(0) @binding(0) var<uniform> count: Count;
 @group(0) @binding(1) var<uniform> convergence: Convergence;

@@ -1,12 +1,11 @@
-//! include fluid_neighbours particles enthalpy
+//! include fluid_neighbours particles
 // Explicit SPH viscosity (Monaghan 2005, "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68,
 // doi 10.1088/0034-4885/68/8/R01; the Laplacian that Weiler et al. 2018 make implicit):
 // a_i += nu 2(d+2) sum_j (m_j / rho_j) (v_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 // Stable while nu dt / h^2 stays small; the implicit Weiler 2018 solver is its replacement.
-// `main`: one nu for all (visc.nu). With mu(T) from the material tables:
-// `nu_of_temperature` takes nu_i = mu(T_i) / rho0 from each particle's enthalpy (the viscosity
-// per row of the enthalpy table, interpolated as T is), and `main_nu` weighs each pair by the
-// mean (nu_i + nu_j) / 2, symmetric in the pair.
+// `main`: one nu for all (visc.nu). With mu(T) from the material tables
+// (viscosity_of_temperature.wgsl writes nu_i = mu(T_i) / rho0 first), `main_nu` weighs each
+// pair by the mean (nu_i + nu_j) / 2, symmetric in the pair.
 // Keep in step with src/cpu/viscosity.rs.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
@@ -15,14 +14,8 @@
 @group(0) @binding(4) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(6) var<storage, read_write> accel: array<vec4<f32>>;
-@group(0) @binding(7) var<storage, read> enthalpy_table: array<vec4<f32>>;
-// dynamic viscosity (Pa s) per row of enthalpy_table (0 on the header rows)
-@group(0) @binding(8) var<storage, read> viscosity_rows: array<f32>;
-@group(0) @binding(9) var<storage, read> enthalpy: array<f32>;
-// per particle: its thermal tag (shared/thermal.wgsl: the material above bit 0)
-@group(0) @binding(10) var<storage, read> tags: array<u32>;
 // per particle: nu = mu(T) / rho0 (m^2/s)
-@group(0) @binding(11) var<storage, read_write> nu: array<f32>;
+@group(0) @binding(11) var<storage, read> nu: array<f32>;
 // with one nu for the fluid. Keep in sync with src/sim/viscosity/monaghan2005.rs.
 struct ViscosityParams {
     // kinematic viscosity (m^2/s)
@@ -59,19 +52,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     // the one particle mass factored out of the sum (with per-particle masses it moves inside)
     let c = 2.0 * f32(params.dim + 2u) * visc.nu * fluid_mass(i);
     accel[i] = vec4<f32>(accel[i].xyz + c * lap, 0.0);
-}
-
-@compute @workgroup_size(WG_SIZE)
-fn nu_of_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = gid.x;
-    if (i >= params.n_fluid) {
-        return;
-    }
-    let h = enthalpy[i];
-    let r = enthalpy_interval(h, tags[i] >> 1u);
-    let f = clamp(interval_fraction(r, h), 0.0, 1.0);
-    let mu = viscosity_rows[r.lo] + (viscosity_rows[r.lo + 1u] - viscosity_rows[r.lo]) * f;
-    nu[i] = mu / fluid_rest_density(i);
 }
 
 @compute @workgroup_size(WG_SIZE)

@@ -127,9 +127,9 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         &st.join("stability.csv"),
         "sweep,method,parameter,value,dt_s,stable,steps,reason",
     );
-    // viscosity: 1 method x 2 values x 2 steps; heat: 2 methods x 1 value x 2 steps; pressure:
+    // viscosity: 3 methods x 2 values x 2 steps; heat: 2 methods x 1 value x 2 steps; pressure:
     // 3 methods x 1 value x 2 steps
-    assert_eq!(rows.len(), 14);
+    assert_eq!(rows.len(), 22);
     let verdict_of = |sweep: &str, method: Option<&str>, value: &str, dt: &str| {
         rows.iter()
             .find(|r| {
@@ -141,12 +141,23 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
             .map(|r| r["stable"] == "true")
             .unwrap()
     };
-    let verdict = |sweep: &str, value: &str, dt: &str| verdict_of(sweep, None, value, dt);
-    // explicit viscosity: stable at mu = 10 Pa s and a small step; at 10^4 Pa s (nu = 10 m^2/s,
-    // h^2 / nu = 0.6 ms for R = 20 mm) it blows up at either step
-    assert!(verdict("viscosity", "10", "0.00025"));
-    assert!(!verdict("viscosity", "10000", "0.00025"));
-    assert!(!verdict("viscosity", "10000", "0.004"));
+    // explicit viscosity, either form: stable at mu = 10 Pa s and a small step; at 10^4 Pa s
+    // (nu = 10 m^2/s, h^2 / nu = 0.6 ms for R = 20 mm) it blows up at either step; the
+    // implicit Weiler 2018 holds at both
+    for explicit in ["monaghan2005 (explicit)", "weiler2018 (explicit form)"] {
+        let verdict = |value: &str, dt: &str| verdict_of("viscosity", Some(explicit), value, dt);
+        assert!(verdict("10", "0.00025"), "{explicit}");
+        assert!(!verdict("10000", "0.00025"), "{explicit}");
+        assert!(!verdict("10000", "0.004"), "{explicit}");
+    }
+    for dt in ["0.00025", "0.004"] {
+        assert!(verdict_of(
+            "viscosity",
+            Some("weiler2018 (implicit)"),
+            "10000",
+            dt
+        ));
+    }
     // conduction at lambda = 1 W/(m K), R = 1 mm: explicit stable at 0.25 s, not at 4 s
     // (4 alpha dt / h^2 = 1); implicit stable at both
     let explicit = Some("explicit (uncapped)");
@@ -157,6 +168,8 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         "stability_heat_1.png",
         "stability_heat_2.png",
         "stability_viscosity_1.png",
+        "stability_viscosity_2.png",
+        "stability_viscosity_3.png",
         "stability_pressure_1.png",
         "stability_pressure_2.png",
         "stability_pressure_3.png",

@@ -10,7 +10,7 @@ use smelt::gpu::buffers::{self, Readback};
 use smelt::gpu::{shaders, timing::StageTimer, GpuContext};
 use smelt::sim::encoding::Encoding;
 use smelt::sim::fields::{Field, Fields, Per};
-use smelt::sim::linear::cg::{CgFields, ConjugateGradient, Operator};
+use smelt::sim::linear::cg::{CgFields, ConjugateGradient, Measure, Operator};
 use smelt::sim::linear::{Convergence, GpuDecides};
 use smelt::sim::params::Count;
 
@@ -129,9 +129,10 @@ fn chain_apply(x: &[[f64; 4]]) -> Vec<[f64; 4]> {
         .collect()
 }
 
-/// A random right-hand side, from a zero start and from a warm start: the GPU's iteration
-/// count within 2 of the CPU twin's, its solution within 1e-4 of the twin's, and its true
-/// residual |b - A x| / |b| (in f64) within twice the tolerance.
+/// A random right-hand side, from a zero start and from a warm start, the residual measured
+/// against b and against the solution: the GPU's iteration count within 2 of the CPU twin's,
+/// its solution within 1e-4 of the twin's, and its true residual |b - A x| / |b| (or / |x|, in
+/// f64) within twice the tolerance.
 #[test]
 fn conjugate_gradients_match_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
@@ -159,70 +160,77 @@ fn conjugate_gradients_match_the_cpu_twin() {
         tolerance: 1e-5,
         dt_power: 0,
     };
-    let cg = ConjugateGradient::new(&ctx, &fields, &NAMES, &conv);
     let chain = Chain::new(&ctx, &fields, n);
     let mut timer = StageTimer::disabled(&ctx);
     let mut readback = Readback::new();
-    let mut x_cpu = vec![[0.0f64; 4]; n as usize];
-    let mut gpu_stop = GpuDecides { last: 8 };
-    let mut cpu_stop = GpuDecides { last: 8 };
-    for start in ["zero", "warm"] {
-        if start == "warm" {
-            // half of the solution: the warm start of a solve
-            for x in &mut x_cpu {
-                *x = x.map(|c| 0.5 * c);
+    for measure in [Measure::RightHandSide, Measure::Solution] {
+        let cg = ConjugateGradient::new(&ctx, &fields, &NAMES, &conv, measure);
+        let mut x_cpu = vec![[0.0f64; 4]; n as usize];
+        let mut gpu_stop = GpuDecides { last: 8 };
+        let mut cpu_stop = GpuDecides { last: 8 };
+        for start in ["zero", "warm"] {
+            if start == "warm" {
+                // half of the solution: the warm start of a solve
+                for x in &mut x_cpu {
+                    *x = x.map(|c| 0.5 * c);
+                }
             }
-        }
-        let x32: Vec<[f32; 4]> = x_cpu.iter().map(|v| v.map(|c| c as f32)).collect();
-        ctx.queue
-            .write_buffer(fields.buffer(NAMES.x), 0, bytemuck::cast_slice(&x32));
-        let mut e = Encoding::new(&ctx, &mut timer, &mut readback, 0.0);
-        let gpu = cg.solve(&mut e, &chain, &mut gpu_stop).unwrap();
-        e.submit();
-        let cpu = cpu::linear::cg(
-            &mut cpu_stop,
-            &conv,
-            chain_apply,
-            |r| r.iter().map(|v| v.map(|c| c / (2.0 + SHIFT))).collect(),
-            &b,
-            &mut x_cpu,
-        );
-        let x_gpu: Vec<[f32; 4]> = {
-            let enc = ctx.device.create_command_encoder(&Default::default());
-            let bytes = readback
-                .read(&ctx, enc, &[(fields.buffer(NAMES.x), n as u64 * 16)])
-                .unwrap();
-            buffers::cast_vec(&bytes[0])
-        };
-        let x_gpu: Vec<[f64; 4]> = x_gpu.iter().map(|v| v.map(|c| c as f64)).collect();
-        let (gi, ci) = (gpu.control.iterations, cpu.control.iterations);
-        eprintln!(
-            "{start} start: GPU {gi} iterations, residual {:.3e}; CPU {ci}, {:.3e}",
+            let x32: Vec<[f32; 4]> = x_cpu.iter().map(|v| v.map(|c| c as f32)).collect();
+            ctx.queue
+                .write_buffer(fields.buffer(NAMES.x), 0, bytemuck::cast_slice(&x32));
+            let mut e = Encoding::new(&ctx, &mut timer, &mut readback, 0.0);
+            let gpu = cg.solve(&mut e, &chain, &mut gpu_stop).unwrap();
+            e.submit();
+            let cpu = cpu::linear::cg(
+                &mut cpu_stop,
+                &conv,
+                measure,
+                chain_apply,
+                |r| r.iter().map(|v| v.map(|c| c / (2.0 + SHIFT))).collect(),
+                &b,
+                &mut x_cpu,
+            );
+            let x_gpu: Vec<[f32; 4]> = {
+                let enc = ctx.device.create_command_encoder(&Default::default());
+                let bytes = readback
+                    .read(&ctx, enc, &[(fields.buffer(NAMES.x), n as u64 * 16)])
+                    .unwrap();
+                buffers::cast_vec(&bytes[0])
+            };
+            let x_gpu: Vec<[f64; 4]> = x_gpu.iter().map(|v| v.map(|c| c as f64)).collect();
+            let (gi, ci) = (gpu.control.iterations, cpu.control.iterations);
+            eprintln!(
+            "{measure:?}, {start} start: GPU {gi} iterations, residual {:.3e}; CPU {ci}, {:.3e}",
             gpu.control.residual, cpu.control.residual
         );
-        assert!(ci > 10, "{start}: {ci} iterations test little");
-        assert!(
-            gi.abs_diff(ci) <= 2,
-            "{start}: {gi} against {ci} iterations"
-        );
-        let norm = |v: &[[f64; 4]]| v.iter().flatten().map(|c| c * c).sum::<f64>().sqrt();
-        let diff: Vec<[f64; 4]> = x_gpu
-            .iter()
-            .zip(&x_cpu)
-            .map(|(g, c)| std::array::from_fn(|k| g[k] - c[k]))
-            .collect();
-        let e_x = norm(&diff) / norm(&x_cpu);
-        let ax = chain_apply(&x_gpu);
-        let r: Vec<[f64; 4]> = b
-            .iter()
-            .zip(&ax)
-            .map(|(b, a)| std::array::from_fn(|k| b[k] - a[k]))
-            .collect();
-        let true_residual = norm(&r) / norm(&b);
-        assert!(e_x < 1e-4, "{start}: x {e_x:.2e} off the CPU's");
-        assert!(
-            true_residual < 2.0 * conv.tolerance as f64,
-            "{start}: |b - A x| / |b| = {true_residual:.2e}"
-        );
+            assert!(ci > 10, "{start}: {ci} iterations test little");
+            assert!(
+                gi.abs_diff(ci) <= 2,
+                "{start}: {gi} against {ci} iterations"
+            );
+            let norm = |v: &[[f64; 4]]| v.iter().flatten().map(|c| c * c).sum::<f64>().sqrt();
+            let diff: Vec<[f64; 4]> = x_gpu
+                .iter()
+                .zip(&x_cpu)
+                .map(|(g, c)| std::array::from_fn(|k| g[k] - c[k]))
+                .collect();
+            let e_x = norm(&diff) / norm(&x_cpu);
+            let ax = chain_apply(&x_gpu);
+            let r: Vec<[f64; 4]> = b
+                .iter()
+                .zip(&ax)
+                .map(|(b, a)| std::array::from_fn(|k| b[k] - a[k]))
+                .collect();
+            let against = match measure {
+                Measure::RightHandSide => norm(&b),
+                Measure::Solution => norm(&x_gpu),
+            };
+            let true_residual = norm(&r) / against;
+            assert!(e_x < 1e-4, "{start}: x {e_x:.2e} off the CPU's");
+            assert!(
+                true_residual < 2.0 * conv.tolerance as f64,
+                "{measure:?}, {start}: |b - A x| / |b| or |x| = {true_residual:.2e}"
+            );
+        }
     }
 }

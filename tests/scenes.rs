@@ -220,6 +220,43 @@ fn step_control_settings_outside_their_ranges_are_rejected() {
     }
 }
 
+/// The implicit viscosity's settings are checked, each error naming its key and what it takes.
+#[test]
+fn weiler2018_settings_name_their_key() {
+    for (setting, key, reason) in [
+        ("tolerance = 0.0", "viscosity.tolerance", "between 0 and 1"),
+        ("tolerance = 1.5", "viscosity.tolerance", "between 0 and 1"),
+        (
+            "max_iterations = 0",
+            "viscosity.max_iterations",
+            "1 to 10000",
+        ),
+        (
+            "max_iterations = 20000",
+            "viscosity.max_iterations",
+            "1 to 10000",
+        ),
+        (
+            "form = \"semi\"",
+            "viscosity.form",
+            "\"implicit\" or \"explicit\"",
+        ),
+        (
+            "walls = \"sticky\"",
+            "viscosity.walls",
+            "\"no_slip\" or \"slip\"",
+        ),
+        ("iterations = 5", "viscosity.iterations", "unknown field"),
+    ] {
+        let text = format!("{BASE}[viscosity]\nmethod = \"weiler2018\"\n{setting}\n");
+        let msg = error_of("weiler2018", &text, &[]);
+        assert!(
+            msg.contains(&format!("`{key}`")) && msg.contains(reason),
+            "{setting}: {msg}"
+        );
+    }
+}
+
 /// The solver passes read the lists four slots at a time: the capacity must be a multiple
 /// of 4 (and within 8..=4096).
 #[test]

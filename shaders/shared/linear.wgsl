@@ -37,7 +37,7 @@ struct CgScalars {
     // r . z and r . r of this one
     rz_new: f32,
     rr: f32,
-    // p . A p, b . b
+    // p . A p; b . b, or x . x where the residual is measured against the solution
     pap: f32,
     bb: f32,
     _pad0: f32,

@@ -47,15 +47,29 @@ const STEP_CONTROL: &[&str] = &["time.dt_min=1e-5", "time.dt_initial=1e-3"];
 
 /// The sweeps, by name. Modules add theirs here.
 pub const SWEEPS: &[Sweep] = &[
-    // explicit viscosity is bounded by dt < C h^2 / nu: at high viscosity it fails first
+    // explicit viscosity is bounded by dt < C h^2 / nu: at high viscosity it fails first;
+    // Weiler 2018 integrates the same Laplacian by backward Euler
     Sweep {
         name: "viscosity",
         scene: "hydrostatic_2d",
         radius_factor: 2.0,
-        methods: &[(
-            "monaghan2005 (explicit)",
-            &["viscosity.method=\"monaghan2005\""],
-        )],
+        methods: &[
+            (
+                "monaghan2005 (explicit)",
+                &["viscosity.method=\"monaghan2005\""],
+            ),
+            (
+                "weiler2018 (explicit form)",
+                &[
+                    "viscosity.method=\"weiler2018\"",
+                    "viscosity.form=\"explicit\"",
+                ],
+            ),
+            (
+                "weiler2018 (implicit)",
+                &["viscosity.method=\"weiler2018\""],
+            ),
+        ],
         parameter: "materials.damped_water.viscosity",
         parameter_label: "dynamic viscosity mu (Pa s)",
         values: &[10.0, 100.0, 1000.0, 10000.0],

@@ -96,7 +96,7 @@ fn print_check(s: &scene::Setup) {
             "none (no flow)".to_string()
         } else if t.control {
             format!(
-                "a step whose constant-density or divergence-free solve does not converge is redone at {} of its dt (at most {} times); dt grows by a factor of at most {} per step, after solves converged within {} of their iteration limit",
+                "a step whose constant-density, divergence-free or implicit viscosity solve does not converge is redone at {} of its dt (at most {} times); dt grows by a factor of at most {} per step, after solves converged within {} of their iteration limit",
                 t.retry_factor, t.max_retries, t.growth, t.grow_below
             )
         } else {

@@ -95,16 +95,16 @@ pub fn run_command(a: RunArgs) -> Result<()> {
         let c = &s.step_control;
         if c.retries > 0 {
             eprintln!(
-                "smelt: {} step(s) redone at a smaller dt ({} attempts) because a constant-density \
-                 or divergence-free solve did not converge (stats.csv, column retries)",
+                "smelt: {} step(s) redone at a smaller dt ({} attempts) because a solve (pressure, \
+                 divergence or implicit viscosity) did not converge (stats.csv, column retries)",
                 c.retried_steps, c.retries
             );
         }
         if c.unconverged_steps > 0 {
             eprintln!(
-                "smelt: warning: {} step(s) ended with a constant-density or divergence-free \
-                 solve above its tolerance (stats.csv, column converged = 0): raise \
-                 pressure.max_iterations or pressure.divergence_max_iterations, or \
+                "smelt: warning: {} step(s) ended with a solve above its tolerance (stats.csv, \
+                 column converged = 0): raise pressure.max_iterations, \
+                 pressure.divergence_max_iterations or viscosity.max_iterations, or \
                  time.max_retries with time.control = true, or lower time.dt_max or time.dt_min",
                 c.unconverged_steps
             );

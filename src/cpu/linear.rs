@@ -4,6 +4,7 @@
 //! (shaders/linear_converge.wgsl) or as preconditioned conjugate gradients
 //! (src/sim/linear/cg.rs), in f64.
 
+use crate::sim::linear::cg::Measure;
 use crate::sim::linear::{Convergence, Solved, SolverControl, Stopping};
 
 /// The check after one iteration: residual = mean of the particles' residuals times dt^p;
@@ -71,10 +72,12 @@ fn dot(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
 
 /// Preconditioned conjugate gradients (shaders/linear_cg.wgsl) for A x = b from `x` (the warm
 /// start; the solution after), `apply` giving A p and `precondition` M^-1 r. Converged at
-/// |r| <= tolerance |b| after min_iterations; a start within the tolerance takes no iteration.
+/// |r| <= tolerance |b| (or |x|, as `measure` says) after min_iterations; a start within the
+/// tolerance takes no iteration.
 pub fn cg(
     stop: &mut dyn Stopping,
     conv: &Convergence,
+    measure: Measure,
     apply: impl Fn(&[[f64; 4]]) -> Vec<[f64; 4]>,
     precondition: impl Fn(&[[f64; 4]]) -> Vec<[f64; 4]>,
     b: &[[f64; 4]],
@@ -89,8 +92,11 @@ pub fn cg(
     let mut z = precondition(&r);
     let mut p = z.clone();
     let mut rz = dot(&r, &z);
-    let bb = dot(b, b).max(1e-30);
-    let residual = (dot(&r, &r) / bb).sqrt();
+    let norm = |x: &[[f64; 4]]| match measure {
+        Measure::RightHandSide => dot(b, b).max(1e-30),
+        Measure::Solution => dot(x, x).max(1e-30),
+    };
+    let residual = (dot(&r, &r) / norm(x)).sqrt();
     let start = SolverControl {
         done: (residual <= conv.tolerance as f64) as u32,
         residual: residual as f32,
@@ -109,7 +115,7 @@ pub fn cg(
         }
         z = precondition(&r);
         let rz_new = dot(&r, &z);
-        let residual = (dot(&r, &r) / bb).sqrt();
+        let residual = (dot(&r, &r) / norm(x)).sqrt();
         let it = control.iterations + 1;
         let converged = it >= conv.min_iterations && residual <= conv.tolerance as f64;
         let ends = converged || it >= conv.max_iterations;
@@ -198,6 +204,7 @@ mod tests {
         let plain = cg(
             &mut GpuDecides { last: 1 },
             &conv,
+            Measure::RightHandSide,
             apply,
             |r| r.to_vec(),
             &b,
@@ -219,6 +226,7 @@ mod tests {
         let exact = cg(
             &mut GpuDecides { last: 1 },
             &conv,
+            Measure::RightHandSide,
             apply,
             jacobi,
             &b,
@@ -229,6 +237,7 @@ mod tests {
         let again = cg(
             &mut GpuDecides { last: 1 },
             &conv,
+            Measure::RightHandSide,
             apply,
             jacobi,
             &b,

@@ -12,6 +12,7 @@ pub mod kernel;
 pub mod linear;
 pub mod neighbours;
 pub mod viscosity;
+pub mod weiler2018;
 
 /// The nodes of a lattice of spacing `s`, `n` nodes along each axis (n[2] = 1 for a square
 /// lattice in the plane z = origin.z), the first at `origin`.

@@ -43,9 +43,15 @@ pub struct Scene {
     /// Pressure solver settings (DFSPH).
     #[serde(default)]
     pub pressure: Pressure,
-    /// Viscosity: `method` names the model, the rest of the table is its settings
-    /// (`monaghan2005`: the explicit SPH Laplacian, no settings; its coefficient is each
-    /// material's dynamic viscosity). Default: none.
+    /// Viscosity: `method` names the model, the rest of the table is its settings; the
+    /// coefficient is each material's dynamic viscosity (Pa s). Default: none.
+    /// `monaghan2005`: the explicit SPH Laplacian, no settings.
+    /// `weiler2018`: the same Laplacian by backward Euler, solved for the velocity change dv
+    /// by conjugate gradients (src/sim/viscosity/weiler2018.rs): `tolerance` (converged at
+    /// |r| <= tolerance |dv|, between 0 and 1, default 0.01), `max_iterations` (1 to 10 000,
+    /// default 100), `form` ("implicit", default; "explicit": the same operator applied
+    /// explicitly, a baseline), `walls` ("no_slip", default: the boundary particles' viscous
+    /// term with the fluid particle's mu; "slip": none).
     #[serde(default)]
     pub viscosity: Option<toml::Table>,
     /// Time step control.

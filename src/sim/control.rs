@@ -1,6 +1,6 @@
 //! Step control by the solvers (`[time] control`, docs/design.md "Step control"). A step
-//! whose constant-density or divergence-free solve ends at its iteration limit above its
-//! tolerance is redone from its start at a smaller dt. Between steps dt grows by at most a
+//! whose constant-density, divergence-free or implicit viscosity solve ends at its iteration
+//! limit above its tolerance is redone from its start at a smaller dt. Between steps dt grows by at most a
 //! factor, and only after steps whose solves took well under their iteration limit; that
 //! also ramps it up from dt_initial at the start. It never shrinks but by a retry: shrinking
 //! it to save iterations, as SPlisHSPlasH's cflMethod 2 does above 10, measured worse on the

@@ -177,6 +177,7 @@ pub type Plan = fn(&Setup) -> Result<Option<Box<dyn Method>>, SceneError>;
 pub const REGISTRY: &[Registration] = &[
     super::pressure::dfsph::REGISTRATION,
     super::viscosity::monaghan2005::REGISTRATION,
+    super::viscosity::weiler2018::REGISTRATION,
     super::boundary::akinci2012_force::REGISTRATION,
     super::thermal::enthalpy::REGISTRATION,
     super::solid::freeze::REGISTRATION,

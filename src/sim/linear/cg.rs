@@ -4,8 +4,8 @@
 //! The unknowns are vec4 per entry (a vector per particle, w taking part like the others).
 //! The owner registers the solution `x` (its warm start) and the right-hand side `b`; `fields`
 //! adds the solve's own vectors and scalars. Convergence: |r| <= tolerance |b| after
-//! min_iterations, in the control block (residual = |r| / |b|). CPU twin: src/cpu/linear.rs
-//! `cg`.
+//! min_iterations, in the control block (residual = |r| / |b|), or |r| <= tolerance |x| where
+//! the owner measures against the solution (`Measure`). CPU twin: src/cpu/linear.rs `cg`.
 
 use super::{Convergence, Iterations, Solved, Stopping};
 use crate::error::GpuError;
@@ -14,6 +14,16 @@ use crate::sim::encoding::Encoding;
 use crate::sim::fields::{Field, Fields, Per};
 use crate::sim::params::Count;
 use bytemuck::{Pod, Zeroable};
+
+/// What the residual |r| is measured against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Measure {
+    /// |b|, once per solve.
+    RightHandSide,
+    /// |x|, the current solution, each iteration: for a solution much smaller than b (a stiff
+    /// system, A >= I), a bound on the solution's relative error (|e| <= |r| there).
+    Solution,
+}
 
 /// The names of a solve's fields (the owner's `x` and `b`, then the solve's own).
 pub struct CgFields {
@@ -42,7 +52,7 @@ pub struct CgScalars {
     pub _pad: [f32; 3],
 }
 
-/// The scalar slots the dot products write: (rz_new, rr), pap, bb.
+/// The scalar slots the dot products write: (rz_new, rr), pap, bb (b . b, or x . x).
 const RZ_RR: u32 = 1;
 const PAP: u32 = 3;
 const BB: u32 = 4;
@@ -99,7 +109,9 @@ pub struct ConjugateGradient {
     total: wgpu::ComputePipeline,
     rz_rr: Dot,
     pap: Dot,
-    bb: Dot,
+    /// b . b or x . x into the slot bb.
+    norm: Dot,
+    measure: Measure,
     x: wgpu::Buffer,
     p: wgpu::Buffer,
     control: wgpu::Buffer,
@@ -110,7 +122,13 @@ pub struct ConjugateGradient {
 }
 
 impl ConjugateGradient {
-    pub fn new(ctx: &GpuContext, fields: &Fields, names: &CgFields, conv: &Convergence) -> Self {
+    pub fn new(
+        ctx: &GpuContext,
+        fields: &Fields,
+        names: &CgFields,
+        conv: &Convergence,
+        measure: Measure,
+    ) -> Self {
         let f = |name: &str| fields.buffer(name);
         let n = fields.field(names.x).entries as u32;
         let count = buffers::uniform(ctx, "cg.count", &Count::new(n));
@@ -192,7 +210,11 @@ impl ConjugateGradient {
         };
         let rz_rr = dot(names.r, names.z, names.r, names.r, RZ_RR);
         let pap = dot(names.p, names.ap, names.p, names.ap, PAP);
-        let bb = dot(names.b, names.b, names.b, names.b, BB);
+        let against = match measure {
+            Measure::RightHandSide => names.b,
+            Measure::Solution => names.x,
+        };
+        let norm = dot(against, against, against, against, BB);
         ConjugateGradient {
             start,
             begin,
@@ -203,7 +225,8 @@ impl ConjugateGradient {
             total,
             rz_rr,
             pap,
-            bb,
+            norm,
+            measure,
             x: f(names.x).clone(),
             p: f(names.p).clone(),
             control: f(names.control).clone(),
@@ -251,7 +274,7 @@ impl ConjugateGradient {
         Self::run(e, &self.start, self.n);
         op.encode_precondition(e);
         self.dot(e, &self.rz_rr);
-        self.dot(e, &self.bb);
+        self.dot(e, &self.norm);
         Self::run(e, &self.begin, self.n);
         super::solve(e, &CgIterations { cg: self, op }, stop)
     }
@@ -273,6 +296,9 @@ impl Iterations for CgIterations<'_> {
             ConjugateGradient::run(e, &cg.update, cg.n);
             self.op.encode_precondition(e);
             cg.dot(e, &cg.rz_rr);
+            if cg.measure == Measure::Solution {
+                cg.dot(e, &cg.norm);
+            }
             ConjugateGradient::run(e, &cg.direction, cg.n);
             ConjugateGradient::run(e, &cg.close, 1);
         }

@@ -3,18 +3,18 @@
 //! (lap v)_i = 2(d+2) sum_j (m_j/rho_j) (v_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 //! that Weiler et al. 2018 make implicit, here applied explicitly with nu = mu / rho0:
 //! `[viscosity] method = "monaghan2005"`. One nu for the fluid (`viscosity.monaghan2005`),
-//! or with [heat] each particle's mu(T) from its material's table when a fluid material has a
-//! viscosity table or the fluid materials' viscosities differ (`viscosity.nu_of_temperature`,
+//! or with [heat] each particle's mu(T) (super::coefficient: `viscosity.nu_of_temperature`,
 //! then `viscosity.monaghan2005` with the pair mean of nu). The baseline for small
 //! viscosities; shader viscosity_monaghan2005.wgsl; CPU reference src/cpu/viscosity.rs.
 
+use super::{NuOfTemperature, NU};
 use crate::error::{GpuError, SceneError};
 use crate::gpu::{buffers, shaders};
-use crate::scene::{methods, Check, Property, Setup};
+use crate::scene::{methods, Setup};
 use crate::sim::encoding::Encoding;
-use crate::sim::fields::{Field, Per};
+use crate::sim::fields::Field;
 use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
-use crate::sim::{grid, state, thermal::enthalpy};
+use crate::sim::{grid, state};
 use bytemuck::{Pod, Zeroable};
 
 pub const REGISTRATION: Registration = Registration {
@@ -23,8 +23,6 @@ pub const REGISTRATION: Registration = Registration {
 };
 
 const NAME: &str = "viscosity.monaghan2005";
-/// With mu(T): nu = mu(T) / rho0 per particle (m^2/s).
-const NU: &str = "viscosity.nu";
 
 /// `[viscosity]` with `method = "monaghan2005"`: the coefficient is each material's viscosity.
 #[derive(serde::Deserialize)]
@@ -38,35 +36,8 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     let Some(Settings { .. }) = methods::settings(setup, "viscosity", "monaghan2005")? else {
         return Ok(None);
     };
-    let scene = &setup.scene;
-    let viscosity = |material: &str| &scene.materials[material].viscosity;
-    let first = &scene.fluids[0].material;
-    let all: Vec<&Property> = scene
-        .fluids
-        .iter()
-        .map(|b| viscosity(&b.material))
-        .collect();
-    let varies = all
-        .iter()
-        .any(|v| matches!(v, Property::Table(_)) || *v != all[0]);
-    // without heat the fluids share one viscosity (scene::resolve): only a table can vary
-    let table = scene
-        .fluids
-        .iter()
-        .find(|b| matches!(viscosity(&b.material), Property::Table(_)));
-    if let (Some(body), None) = (table, &scene.heat) {
-        return Check { file: &setup.file }.fail(
-            format!("materials.{}.viscosity", body.material),
-            "a table over temperature needs [heat] (the particles' temperatures); without heat \
-             give a constant, e.g. --set materials.<name>.viscosity=2.23e-3",
-        );
-    }
-    let mu = match viscosity(first) {
-        Property::Constant(v) => *v,
-        Property::Table(rows) => rows[0][1],
-    };
     Ok(Some(Box::new(Monaghan2005 {
-        nu: (!varies).then_some(mu / setup.rest_density),
+        nu: super::coefficient(setup)?,
     })))
 }
 
@@ -107,18 +78,12 @@ impl Method for Monaghan2005 {
     fn fields(&self, setup: &Setup) -> Vec<Field> {
         match self.nu {
             Some(_) => Vec::new(),
-            None => vec![Field::new(
-                NAME,
-                NU,
-                Per::Fluid,
-                setup.fluid_positions.len() as u64,
-                4,
-            )],
+            None => vec![super::nu_field(NAME, setup)],
         }
     }
 
     fn shaders(&self) -> &'static [&'static str] {
-        &["viscosity_monaghan2005"]
+        &["viscosity_monaghan2005", "viscosity_of_temperature"]
     }
 
     fn build(&self, b: &mut Build) -> Box<dyn Stage> {
@@ -155,20 +120,6 @@ impl Method for Monaghan2005 {
                 _uniform: uniform,
             });
         }
-        let nu_p = shaders::pipeline(ctx, "viscosity_monaghan2005", "nu_of_temperature");
-        let nu_bg = buffers::bind(
-            ctx,
-            &nu_p,
-            "viscosity.nu_of_temperature",
-            &[
-                (0, b.params),
-                (7, f(enthalpy::TABLE)),
-                (8, f(enthalpy::VISCOSITY_ROWS)),
-                (9, f(enthalpy::ENTHALPY)),
-                (10, f(enthalpy::TAG)),
-                (11, f(NU)),
-            ],
-        );
         let pipeline = shaders::pipeline(ctx, "viscosity_monaghan2005", "main_nu");
         let mut entries = common.to_vec();
         entries.push((11, f(NU)));
@@ -176,7 +127,7 @@ impl Method for Monaghan2005 {
         Box::new(Monaghan2005Stage {
             pipeline,
             bind_group,
-            nu_pass: Some((nu_p, nu_bg)),
+            nu_pass: Some(NuOfTemperature::new(b)),
             n,
             _uniform: uniform,
         })
@@ -187,7 +138,7 @@ pub struct Monaghan2005Stage {
     pipeline: wgpu::ComputePipeline,
     bind_group: wgpu::BindGroup,
     /// With mu(T): the pass that takes nu of each particle first.
-    nu_pass: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
+    nu_pass: Option<NuOfTemperature>,
     n: u32,
     _uniform: wgpu::Buffer,
 }
@@ -195,8 +146,8 @@ pub struct Monaghan2005Stage {
 impl Stage for Monaghan2005Stage {
     /// Adds the viscous acceleration to `fluid.accel`.
     fn encode(&mut self, _slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
-        if let Some((p, bg)) = &self.nu_pass {
-            e.dispatch("viscosity.nu_of_temperature", p, bg, self.n);
+        if let Some(nu) = &self.nu_pass {
+            nu.encode(e, self.n);
         }
         e.dispatch(
             "viscosity.monaghan2005",

@@ -1,0 +1,191 @@
+//! Implicit viscosity (Weiler et al. 2018), the CPU twin of shaders/viscosity_weiler2018.wgsl
+//! (src/sim/viscosity/weiler2018.rs), by brute force in f64:
+//! (A u)_i = u_i - dt/rho_i (L u)_i with
+//! (L u)_i = 2(d+2) [sum_j mu_ij (m/rho_j) (u_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
+//!          + sum_b mu_i (rho0 V_b / rho_i) (u_i . x_ib) / (|x_ib|^2 + 0.01 h^2) grad W_ib],
+//! mu_ij = (mu_i + mu_j) / 2, the walls' sum only with no-slip walls; the solve A dv = v - A v
+//! by the driver's conjugate gradients (super::linear::cg) with the 3x3 block-Jacobi
+//! preconditioner.
+
+use super::kernel::Kernel;
+use super::linear;
+use crate::sim::linear::cg::Measure;
+use crate::sim::linear::{Convergence, Solved, Stopping};
+use glam::{DMat3, DVec3};
+
+/// The operator's state: the particles, their densities and dynamic viscosities, the walls'
+/// particles (position, volume V_b; none for slip walls), the step.
+pub struct Weiler2018<'a> {
+    pub x: &'a [DVec3],
+    pub rho: &'a [f64],
+    /// mu_i (Pa s).
+    pub mu: &'a [f64],
+    pub walls: &'a [(DVec3, f64)],
+    pub mass: f64,
+    pub rest_density: f64,
+    pub kernel: Kernel,
+    pub dim: u32,
+    pub dt: f64,
+}
+
+impl Weiler2018<'_> {
+    /// The pairs' weights: for each particle, (neighbour or None for a wall particle, x_i - x_j,
+    /// w) with the term w (u . x) grad W(x) of L u / (2(d+2)), w scalar.
+    fn pairs(&self, i: usize) -> Vec<(Option<usize>, DVec3, f64)> {
+        let h2 = self.kernel.h * self.kernel.h;
+        let eta = 0.01 * h2;
+        let mut out = Vec::new();
+        for j in 0..self.x.len() {
+            let d = self.x[i] - self.x[j];
+            let r2 = d.length_squared();
+            if j != i && r2 < h2 {
+                let mu = 0.5 * (self.mu[i] + self.mu[j]);
+                out.push((Some(j), d, mu * self.mass / (self.rho[j] * (r2 + eta))));
+            }
+        }
+        for &(xb, vb) in self.walls {
+            let d = self.x[i] - xb;
+            let r2 = d.length_squared();
+            if r2 < h2 {
+                let w = self.mu[i] * self.rest_density * vb / (self.rho[i] * (r2 + eta));
+                out.push((None, d, w));
+            }
+        }
+        out
+    }
+
+    fn factor(&self, i: usize) -> f64 {
+        2.0 * (self.dim + 2) as f64 * self.dt / self.rho[i]
+    }
+
+    /// A u.
+    pub fn apply(&self, u: &[DVec3]) -> Vec<DVec3> {
+        (0..self.x.len())
+            .map(|i| {
+                let mut sum = DVec3::ZERO;
+                for (j, d, w) in self.pairs(i) {
+                    let uij = u[i] - j.map_or(DVec3::ZERO, |j| u[j]);
+                    sum += w * uij.dot(d) * self.kernel.grad(d);
+                }
+                u[i] - self.factor(i) * sum
+            })
+            .collect()
+    }
+
+    /// The inverse diagonal blocks of A (the preconditioner).
+    pub fn blocks(&self) -> Vec<DMat3> {
+        (0..self.x.len())
+            .map(|i| {
+                let mut sum = DMat3::ZERO;
+                for (_, d, w) in self.pairs(i) {
+                    let g = w * self.kernel.grad(d);
+                    sum += DMat3::from_cols(g * d.x, g * d.y, g * d.z);
+                }
+                (DMat3::IDENTITY - self.factor(i) * sum).inverse()
+            })
+            .collect()
+    }
+
+    /// The velocity change dv of velocities v: A dv = v - A v from the warm start `dv`
+    /// (the solution after), to the convergence of the GPU's solve.
+    pub fn solve(
+        &self,
+        v: &[DVec3],
+        dv: &mut [DVec3],
+        stop: &mut dyn Stopping,
+        conv: &Convergence,
+    ) -> Solved {
+        let four =
+            |u: &[DVec3]| -> Vec<[f64; 4]> { u.iter().map(|u| [u.x, u.y, u.z, 0.0]).collect() };
+        let three = |u: &[[f64; 4]]| -> Vec<DVec3> {
+            u.iter().map(|u| DVec3::new(u[0], u[1], u[2])).collect()
+        };
+        let av = self.apply(v);
+        let b: Vec<DVec3> = v.iter().zip(&av).map(|(v, a)| *v - *a).collect();
+        let blocks = self.blocks();
+        let mut x = four(dv);
+        let solved = linear::cg(
+            stop,
+            conv,
+            Measure::Solution,
+            |p| four(&self.apply(&three(p))),
+            |r| {
+                let r = three(r);
+                four(
+                    &blocks
+                        .iter()
+                        .zip(&r)
+                        .map(|(m, r)| *m * *r)
+                        .collect::<Vec<_>>(),
+                )
+            },
+            &four(&b),
+            &mut x,
+        );
+        dv.copy_from_slice(&three(&x));
+        solved
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a jittered lattice with random velocities and a wall row: A is symmetric
+    /// (u . A w = w . A u to round-off) and dissipates (v . (A v - v) > 0, so the viscous
+    /// change v - A v takes energy out), in 2D and 3D.
+    #[test]
+    fn the_operator_is_symmetric_and_dissipates() {
+        let mut seed = 0x9E3779B97F4A7C15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for dim in [2u32, 3] {
+            let n = [8, 8, if dim == 3 { 6 } else { 1 }];
+            let s = 0.01;
+            let x: Vec<DVec3> = super::super::lattice(n, s, DVec3::ZERO)
+                .into_iter()
+                .map(|p| p + 0.1 * s * DVec3::new(next(), next(), 0.0))
+                .collect();
+            let mut random = || -> Vec<DVec3> {
+                (0..x.len())
+                    .map(|_| DVec3::new(next(), next(), if dim == 3 { next() } else { 0.0 }))
+                    .collect()
+            };
+            let (u, w) = (random(), random());
+            let walls: Vec<(DVec3, f64)> = (0..8)
+                .map(|i| (DVec3::new(i as f64 * s, -s, 0.0), s.powi(dim as i32)))
+                .collect();
+            let rho = vec![1000.0; x.len()];
+            let mu = vec![10.0; x.len()];
+            let op = Weiler2018 {
+                x: &x,
+                rho: &rho,
+                mu: &mu,
+                walls: &walls,
+                mass: 1000.0 * s.powi(dim as i32),
+                rest_density: 1000.0,
+                kernel: Kernel::new(2.0 * s, dim),
+                dim,
+                dt: 1e-3,
+            };
+            let dot =
+                |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).map(|(a, b)| a.dot(*b)).sum::<f64>();
+            let (uaw, wau) = (dot(&u, &op.apply(&w)), dot(&w, &op.apply(&u)));
+            assert!(
+                (uaw - wau).abs() < 1e-12 * uaw.abs().max(1.0),
+                "{dim}D: {uaw} vs {wau}"
+            );
+            let au = op.apply(&u);
+            let change: Vec<DVec3> = u.iter().zip(&au).map(|(u, a)| *a - *u).collect();
+            let work = dot(&u, &change);
+            assert!(
+                work > 1e-3 * dot(&u, &u) * 1e-3,
+                "{dim}D: u . (A u - u) = {work}"
+            );
+        }
+    }
+}

@@ -1,0 +1,515 @@
+//! Implicit viscosity: Weiler, Koschier, Brand, Bender, "A Physically Consistent Implicit
+//! Viscosity Solver for SPH Fluids", Computer Graphics Forum 37(2), 2018, doi
+//! 10.1111/cgf.13349: backward Euler of the SPH velocity Laplacian (its Eq. 8, the operator of
+//! the explicit Monaghan 2005 stage), so that the step does not depend on mu.
+//! `[viscosity] method = "weiler2018"`. Each step it solves A dv = v - A v with
+//! A u = u - dt/rho L u (shaders/viscosity_weiler2018.wgsl) for the velocity change dv by
+//! conjugate gradients on the solver driver (sim::linear::cg) with the 3x3 block-Jacobi
+//! preconditioner, warm started from last step's dv (sorted with the particles and kept in
+//! checkpoints), and adds dv / dt to the acceleration. Converged at |r| <= tolerance |dv|: the
+//! residual relative to the velocity change (a bound on its relative error, A >= I), not to
+//! |v| as in SPlisHSPlasH (there a uniform motion loosens the solve, and a viscous change below
+//! the tolerance is not solved; docs/design.md has the measurements). Walls: no-slip (the reference's boundary term against the Akinci
+//! particles with mu_b = mu_i) or slip. `form = "explicit"` applies the same Laplacian
+//! explicitly (a = L v / rho), the baseline of the stability map. mu per particle as
+//! super::coefficient says, the pair value the arithmetic mean (as the explicit stage).
+//! CPU twin: src/cpu/weiler2018.rs.
+
+use super::{NuOfTemperature, NU};
+use crate::error::{GpuError, SceneError};
+use crate::gpu::{buffers, shaders, GpuContext};
+use crate::scene::{methods, Check, Setup};
+use crate::sim::control::SolveEnd;
+use crate::sim::encoding::Encoding;
+use crate::sim::fields::{Field, Fields, Per};
+use crate::sim::linear::cg::{CgFields, ConjugateGradient, Measure, Operator};
+use crate::sim::linear::{Convergence, GpuDecides, Solved};
+use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
+use crate::sim::stats::{Cell, StepReport};
+use crate::sim::{boundary, grid, state};
+use bytemuck::{Pod, Zeroable};
+
+pub const REGISTRATION: Registration = Registration {
+    category: Some(("viscosity", "weiler2018")),
+    plan,
+};
+
+const NAME: &str = "viscosity.weiler2018";
+/// The solve's fields; `DV` is its solution, the velocity change of the last step (m/s).
+pub const DV: &str = "viscosity.weiler2018.dv";
+pub const B: &str = "viscosity.weiler2018.b";
+pub const PRECONDITIONER: &str = "viscosity.weiler2018.preconditioner";
+const CG: CgFields = CgFields {
+    x: DV,
+    b: B,
+    r: "viscosity.weiler2018.r",
+    z: "viscosity.weiler2018.z",
+    p: "viscosity.weiler2018.p",
+    ap: "viscosity.weiler2018.ap",
+    partials: "viscosity.weiler2018.partials",
+    scalars: "viscosity.weiler2018.scalars",
+    control: "viscosity.weiler2018.control",
+};
+/// The stats.csv columns of the implicit form.
+pub const COLUMNS: [&str; 2] = ["viscosity_iterations", "viscosity_residual"];
+/// The most CG iterations a scene may ask for.
+const MAX_ITERATIONS: u32 = 10_000;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Form {
+    Implicit,
+    Explicit,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Walls {
+    NoSlip,
+    Slip,
+}
+
+/// `[viscosity]` with `method = "weiler2018"`; the coefficient is each material's viscosity.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Settings {
+    #[serde(rename = "method")]
+    _method: String,
+    /// Converged at |r| <= tolerance |dv| (dv: the velocity change). Default 0.01.
+    #[serde(default = "default_tolerance")]
+    tolerance: f64,
+    /// Default 100.
+    #[serde(default = "default_max_iterations")]
+    max_iterations: u32,
+    /// "implicit" (default) or "explicit" (the same Laplacian, a = L v / rho).
+    #[serde(default = "default_form")]
+    form: String,
+    /// "no_slip" (default) or "slip".
+    #[serde(default = "default_walls")]
+    walls: String,
+}
+
+fn default_tolerance() -> f64 {
+    0.01
+}
+
+fn default_max_iterations() -> u32 {
+    100
+}
+
+fn default_form() -> String {
+    "implicit".into()
+}
+
+fn default_walls() -> String {
+    "no_slip".into()
+}
+
+fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
+    let Some(settings) = methods::settings::<Settings>(setup, "viscosity", "weiler2018")? else {
+        return Ok(None);
+    };
+    let c = Check { file: &setup.file };
+    if !(settings.tolerance > 0.0 && settings.tolerance < 1.0) {
+        return c.fail(
+            "viscosity.tolerance",
+            format!(
+                "must lie between 0 and 1 (a fraction of the velocity change; got {})",
+                settings.tolerance
+            ),
+        );
+    }
+    if !(1..=MAX_ITERATIONS).contains(&settings.max_iterations) {
+        return c.fail(
+            "viscosity.max_iterations",
+            format!(
+                "must be 1 to {MAX_ITERATIONS} (got {})",
+                settings.max_iterations
+            ),
+        );
+    }
+    let form = match settings.form.as_str() {
+        "implicit" => Form::Implicit,
+        "explicit" => Form::Explicit,
+        other => {
+            return c.fail(
+                "viscosity.form",
+                format!("must be \"implicit\" or \"explicit\" (got \"{other}\")"),
+            )
+        }
+    };
+    let walls = match settings.walls.as_str() {
+        "no_slip" => Walls::NoSlip,
+        "slip" => Walls::Slip,
+        other => {
+            return c.fail(
+                "viscosity.walls",
+                format!("must be \"no_slip\" or \"slip\" (got \"{other}\")"),
+            )
+        }
+    };
+    Ok(Some(Box::new(Weiler2018 {
+        nu: super::coefficient(setup)?,
+        tolerance: settings.tolerance,
+        max_iterations: settings.max_iterations,
+        form,
+        walls,
+    })))
+}
+
+/// The implicit viscosity as a scene sets it: one nu (m^2/s) or None for each particle's mu(T).
+#[derive(Debug)]
+pub struct Weiler2018 {
+    nu: Option<f64>,
+    tolerance: f64,
+    max_iterations: u32,
+    form: Form,
+    walls: Walls,
+}
+
+/// Keep in sync with `WeilerParams` in shaders/viscosity_weiler2018.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct WeilerParams {
+    walls: f32,
+    _pad: [f32; 3],
+}
+
+impl Weiler2018 {
+    fn implicit(&self) -> bool {
+        self.form == Form::Implicit
+    }
+
+    fn convergence(&self) -> Convergence {
+        Convergence {
+            min_iterations: 1,
+            max_iterations: self.max_iterations,
+            tolerance: self.tolerance as f32,
+            dt_power: 0,
+        }
+    }
+}
+
+impl Method for Weiler2018 {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn slots(&self) -> &'static [Slot] {
+        &[Slot::Forces]
+    }
+
+    fn describe(&self) -> String {
+        let form = match self.form {
+            Form::Implicit => format!(
+                "implicit, conjugate gradients with block Jacobi to {:e} of the velocity change, \
+                 at most {} iterations",
+                self.tolerance, self.max_iterations
+            ),
+            Form::Explicit => "explicit form of the same Laplacian".into(),
+        };
+        let walls = match self.walls {
+            Walls::NoSlip => "no-slip walls",
+            Walls::Slip => "slip walls",
+        };
+        let nu = match self.nu {
+            Some(nu) => format!("nu = {nu:.3e} m^2/s"),
+            None => "nu = mu(T) / rho0 from the material tables".into(),
+        };
+        format!("viscosity: Weiler 2018 ({form}), {walls}, {nu}")
+    }
+
+    fn fields(&self, setup: &Setup) -> Vec<Field> {
+        let n = setup.fluid_positions.len() as u64;
+        let mut out = vec![
+            super::nu_field(NAME, setup),
+            Field::new(NAME, B, Per::Fluid, n, 16),
+        ];
+        if self.implicit() {
+            out.extend([
+                Field::new(NAME, DV, Per::Fluid, n, 16).persistent(),
+                Field::new(NAME, PRECONDITIONER, Per::Fluid, n, 48),
+            ]);
+            out.extend(CG.fields(NAME, Per::Fluid, n));
+        } else {
+            out.extend([
+                Field::new(NAME, CG.p, Per::Fluid, n, 16),
+                Field::new(NAME, CG.ap, Per::Fluid, n, 16),
+                Field::new(NAME, CG.control, Per::Other, 1, 16),
+            ]);
+        }
+        out
+    }
+
+    fn columns(&self, _setup: &Setup) -> Vec<&'static str> {
+        if self.implicit() {
+            COLUMNS.to_vec()
+        } else {
+            Vec::new()
+        }
+    }
+
+    fn shaders(&self) -> &'static [&'static str] {
+        &[
+            "viscosity_weiler2018",
+            "viscosity_of_temperature",
+            "linear_cg",
+            "linear_dot",
+        ]
+    }
+
+    fn init(&self, ctx: &GpuContext, setup: &Setup, fields: &Fields) {
+        if let Some(nu) = self.nu {
+            let values = vec![nu as f32; setup.fluid_positions.len()];
+            ctx.queue
+                .write_buffer(fields.buffer(NU), 0, bytemuck::cast_slice(&values));
+        }
+    }
+
+    fn build(&self, b: &mut Build) -> Box<dyn Stage> {
+        let ctx = b.ctx;
+        let f = |name: &str| b.fields.buffer(name);
+        let uniform = buffers::uniform(
+            ctx,
+            "viscosity.weiler2018.params",
+            &WeilerParams {
+                walls: (self.walls == Walls::NoSlip) as u32 as f32,
+                _pad: [0.0; 3],
+            },
+        );
+        let implicit = self.implicit();
+        let mut all: Vec<(u32, &wgpu::Buffer)> = vec![
+            (0, b.params),
+            (1, f(state::POS)),
+            (3, f(state::RHO)),
+            (4, f(grid::NBRS)),
+            (5, f(grid::NBR_COUNT)),
+            (6, f(state::ACCEL)),
+            (7, f(boundary::akinci2012::POS)),
+            (8, f(NU)),
+            (9, f(CG.p)),
+            (10, f(CG.ap)),
+            (14, f(grid::NBRS)),
+            (15, f(B)),
+            (17, &uniform),
+            (18, f(CG.control)),
+            // the solution: dv (implicit), or b for the explicit form (a += b / dt)
+            (16, f(if implicit { DV } else { B })),
+        ];
+        if implicit {
+            all.extend([(11, f(CG.r)), (12, f(CG.z)), (13, f(PRECONDITIONER))]);
+        }
+        let pass = |entry: &str, bindings: &[u32]| {
+            let pipeline = shaders::pipeline(ctx, "viscosity_weiler2018", entry);
+            let entries: Vec<(u32, &wgpu::Buffer)> = all
+                .iter()
+                .filter(|(k, _)| bindings.contains(k))
+                .copied()
+                .collect();
+            let bg = buffers::bind(ctx, &pipeline, "viscosity_weiler2018", &entries);
+            (pipeline, bg)
+        };
+        let pairs = [0, 1, 3, 4, 5, 7, 8, 14, 17];
+        let with = |extra: &[u32]| [&pairs[..], extra].concat();
+        let passes = Passes {
+            apply: pass("apply", &with(&[9, 10, 18])),
+            precondition: implicit.then(|| pass("precondition", &[0, 11, 12, 13, 18])),
+            n: b.fields.field(state::POS).entries as u32,
+        };
+        let rhs = pass("rhs", &[0, 9, 10, 15]);
+        let block = implicit.then(|| pass("block", &with(&[13])));
+        let accelerate = pass("accelerate", &[0, 6, 16]);
+        let conv = self.convergence();
+        Box::new(Weiler2018Stage {
+            nu_pass: self.nu.is_none().then(|| NuOfTemperature::new(b)),
+            cg: implicit
+                .then(|| ConjugateGradient::new(ctx, b.fields, &CG, &conv, Measure::Solution)),
+            passes,
+            rhs,
+            block,
+            accelerate,
+            stop: GpuDecides { last: 1 },
+            stop_at_start: GpuDecides { last: 1 },
+            solved: Solved::default(),
+            conv,
+            vel: f(state::VEL).clone(),
+            p: f(CG.p).clone(),
+            control: f(CG.control).clone(),
+            r: implicit.then(|| f(CG.r).clone()),
+            ids: f(state::IDS).clone(),
+            worst: None,
+            _uniform: uniform,
+        })
+    }
+}
+
+/// The method's part of the solve: the operator and the preconditioner.
+struct Passes {
+    apply: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// The implicit form's.
+    precondition: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
+    n: u32,
+}
+
+impl Operator for Passes {
+    fn encode_apply(&self, e: &mut Encoding) {
+        e.dispatch(
+            "viscosity.weiler2018.apply",
+            &self.apply.0,
+            &self.apply.1,
+            self.n,
+        );
+    }
+
+    fn encode_precondition(&self, e: &mut Encoding) {
+        if let Some((pipeline, bind_group)) = &self.precondition {
+            e.dispatch(
+                "viscosity.weiler2018.precondition",
+                pipeline,
+                bind_group,
+                self.n,
+            );
+        }
+    }
+}
+
+pub struct Weiler2018Stage {
+    nu_pass: Option<NuOfTemperature>,
+    /// The implicit form's solve.
+    cg: Option<ConjugateGradient>,
+    passes: Passes,
+    rhs: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// The implicit form's preconditioner.
+    block: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
+    accelerate: (wgpu::ComputePipeline, wgpu::BindGroup),
+    stop: GpuDecides,
+    /// The rule's memory at the start of the attempt (a redone step starts from it).
+    stop_at_start: GpuDecides,
+    solved: Solved,
+    conv: Convergence,
+    vel: wgpu::Buffer,
+    p: wgpu::Buffer,
+    control: wgpu::Buffer,
+    /// The implicit form's residual.
+    r: Option<wgpu::Buffer>,
+    ids: wgpu::Buffer,
+    /// A diverged solve's particle with the largest residual: (id, |r| in m/s).
+    worst: Option<(u32, f32)>,
+    _uniform: wgpu::Buffer,
+}
+
+impl Weiler2018Stage {
+    /// The solve ran away: its residual is not finite.
+    fn diverged(&self) -> bool {
+        !self.solved.control.residual.is_finite()
+    }
+
+    /// The particle with the largest residual (for the diagnosis).
+    fn find_worst(&mut self, e: &mut Encoding) -> Result<(), GpuError> {
+        let n = self.passes.n as u64;
+        let Some(r) = &self.r else { return Ok(()) };
+        let bytes = e.read(&[(r, n * 16), (&self.ids, n * 4)])?;
+        let r: Vec<[f32; 4]> = buffers::cast_vec(&bytes[0]);
+        let ids: Vec<u32> = buffers::cast_vec(&bytes[1]);
+        let size = |v: &[f32; 4]| {
+            let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if s.is_nan() {
+                f32::INFINITY
+            } else {
+                s
+            }
+        };
+        self.worst = r
+            .iter()
+            .zip(&ids)
+            .map(|(v, &id)| (id, size(v)))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        Ok(())
+    }
+}
+
+impl Stage for Weiler2018Stage {
+    /// b = dt/rho L v and the preconditioner, the solve for dv (implicit form), then a += dv / dt
+    /// (or b / dt, explicit form).
+    fn encode(&mut self, _slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
+        let n = self.passes.n;
+        if let Some(nu) = &self.nu_pass {
+            nu.encode(e, n);
+        }
+        // the operator's passes check the control block: the last solve left it done
+        e.encoder().clear_buffer(&self.control, 0, None);
+        e.encoder()
+            .copy_buffer_to_buffer(&self.vel, 0, &self.p, 0, n as u64 * 16);
+        self.passes.encode_apply(e);
+        e.dispatch("viscosity.weiler2018.rhs", &self.rhs.0, &self.rhs.1, n);
+        if let Some((pipeline, bind_group)) = &self.block {
+            e.dispatch("viscosity.weiler2018.block", pipeline, bind_group, n);
+        }
+        if let Some(cg) = &self.cg {
+            self.stop_at_start = self.stop;
+            self.solved = cg.solve(e, &self.passes, &mut self.stop)?;
+            self.worst = None;
+            if self.diverged() {
+                self.find_worst(e)?;
+            }
+        }
+        e.dispatch(
+            "viscosity.weiler2018.accelerate",
+            &self.accelerate.0,
+            &self.accelerate.1,
+            n,
+        );
+        Ok(())
+    }
+
+    fn finish(
+        &mut self,
+        _read: &crate::gpu::buffers::Readout,
+        r: &mut StepReport,
+    ) -> Result<(), String> {
+        if self.cg.is_none() {
+            return Ok(());
+        }
+        let c = self.solved.control;
+        let values = [
+            Cell::Int(c.iterations as u64),
+            Cell::Real(c.residual as f64),
+        ];
+        r.columns.extend(COLUMNS.iter().copied().zip(values));
+        if self.diverged() {
+            let (id, size) = self.worst.unwrap_or((0, f32::NAN));
+            return Err(format!(
+                "viscosity solve diverged: residual {:.3e} of the velocity change after {} \
+                 conjugate-gradient iterations (tolerance {:.1e}), largest at particle {id} \
+                 ({size:.3e} m/s): the system lost its definiteness, e.g. from particles that \
+                 overlap; lower time.dt_max",
+                c.residual, c.iterations, self.conv.tolerance
+            ));
+        }
+        Ok(())
+    }
+
+    fn solves(&self) -> Vec<SolveEnd> {
+        if self.cg.is_none() {
+            return Vec::new();
+        }
+        vec![SolveEnd {
+            iterations: self.solved.control.iterations,
+            max_iterations: self.conv.max_iterations,
+            converged: self.solved.control.residual <= self.conv.tolerance,
+        }]
+    }
+
+    fn redo(&mut self) {
+        self.stop = self.stop_at_start;
+    }
+
+    fn save(&self) -> serde_json::Value {
+        serde_json::to_value(self.stop).expect("the rule serialises")
+    }
+
+    fn restore(&mut self, state: &serde_json::Value) -> Result<(), String> {
+        if self.cg.is_some() {
+            self.stop = serde_json::from_value(state.clone()).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,274 @@
+//! Implicit viscosity (Weiler et al. 2018, src/sim/viscosity/weiler2018.rs): its passes and one
+//! solve against the CPU twin (src/cpu/weiler2018.rs), and rigid rotation, which the operator
+//! must not damp.
+
+mod common;
+
+use common::case::Case;
+use common::{d3, Rng};
+use glam::{DMat3, DVec3};
+use smelt::cpu::kernel::Kernel;
+use smelt::cpu::weiler2018::Weiler2018;
+use smelt::scene;
+use smelt::sim::linear::{Convergence, GpuDecides};
+use smelt::sim::schedule::Slot;
+use smelt::sim::viscosity::weiler2018::{B, DV, PRECONDITIONER};
+use smelt::sim::{boundary::akinci2012, state, Simulation};
+
+/// Of the largest entry of `want`: the largest difference of `got` from it.
+fn worst(got: &[DVec3], want: &[DVec3]) -> (f64, f64) {
+    let largest = want.iter().fold(0.0f64, |m, w| m.max(w.length()));
+    let diff = got
+        .iter()
+        .zip(want)
+        .fold(0.0f64, |m, (g, w)| m.max((*g - *w).length()));
+    (diff / largest, largest)
+}
+
+fn vectors(v: &[[f32; 4]]) -> Vec<DVec3> {
+    v.iter().map(|v| d3(v)).collect()
+}
+
+/// A block in a box, against its floor and left wall, in random motion (components in
+/// [-0.5, 0.5) m/s), with mu dt / (rho h^2) about 1: the GPU's explicit velocity change
+/// b = v - A v (the operator; the no-slip walls' term at least 1e-3 of it) and preconditioner
+/// blocks within 1e-5 of the CPU twin's largest,
+/// and after one solve to 1e-5 of the velocity change the acceleration dv / dt within 1e-3 of
+/// the largest, in 2D and 3D, with no-slip walls, with slip walls, and with mu(T) (two blocks
+/// at 320 K and 380 K on a table from 800 to 200 Pa s).
+#[test]
+fn weiler2018_matches_the_cpu_twin() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        for case in ["no-slip", "slip", "mu(T)"] {
+            let walls = if case == "slip" { "slip" } else { "no_slip" };
+            let depth = if dim == 3 { 0.04 } else { 0.1 };
+            let heated = case == "mu(T)";
+            let temperature = |t: f64| {
+                if heated {
+                    format!("\ntemperature = {t:?}")
+                } else {
+                    String::new()
+                }
+            };
+            let material = if heated {
+                "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+                 viscosity = [[300.0, 800.0], [400.0, 200.0]]"
+            } else {
+                "density = 1000.0\nviscosity = 500.0"
+            };
+            let mut c = Case::new(dim, 0.005, 1.0)
+                .domain(&[-0.05; 3], &[0.25; 3])
+                .table("pressure", "initial_relaxation = 0")
+                .table(
+                    "viscosity",
+                    &format!(
+                        "method = \"weiler2018\"\ntolerance = 1e-5\nmax_iterations = 500\n\
+                         walls = \"{walls}\""
+                    ),
+                )
+                .table("materials.melt", material)
+                .fluid_box(&[0.0; 3], &[0.05, 0.1, depth])
+                .line(&format!("material = \"melt\"{}", temperature(320.0)))
+                .fluid_box(&[0.05, 0.0, 0.0], &[0.1, 0.1, depth])
+                .line(&format!("material = \"melt\"{}", temperature(380.0)))
+                .boundary_box(&[0.0; 3], &[0.2; 3]);
+            if heated {
+                c = c.table("heat", "");
+            }
+            let file = c.file(&format!("weiler{dim}{walls}{}", case.len()));
+            let mut setup = scene::load(&file, &[]).unwrap();
+            let mut rng = Rng(11 + dim as u64);
+            for v in &mut setup.fluid_velocities {
+                *v = DVec3::new(
+                    rng.next() - 0.5,
+                    rng.next() - 0.5,
+                    if dim == 3 { rng.next() - 0.5 } else { 0.0 },
+                );
+            }
+            let mut sim = Simulation::new(&ctx, &setup).unwrap();
+            sim.prepare().unwrap();
+            sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
+            // the state the passes used, in slot order
+            let x = vectors(&sim.read_field(state::POS).unwrap());
+            let v = vectors(&sim.read_field(state::VEL).unwrap());
+            let rho: Vec<f64> = sim
+                .read_field::<f32>(state::RHO)
+                .unwrap()
+                .iter()
+                .map(|&r| r as f64)
+                .collect();
+            let mu: Vec<f64> = sim
+                .read_field::<f32>(smelt::sim::viscosity::NU)
+                .unwrap()
+                .iter()
+                .map(|&nu| nu as f64 * setup.rest_density)
+                .collect();
+            let (lo, hi) = mu
+                .iter()
+                .fold((f64::MAX, 0.0f64), |(a, b), &m| (a.min(m), b.max(m)));
+            let expect = if case == "mu(T)" {
+                (320.0, 680.0)
+            } else {
+                (500.0, 500.0)
+            };
+            assert!(
+                (lo - expect.0).abs() < 1e-3 && (hi - expect.1).abs() < 1e-3,
+                "{dim}D {case}: mu {lo}..{hi}"
+            );
+            let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
+            let walls: Vec<(DVec3, f64)> = if case == "slip" {
+                Vec::new()
+            } else {
+                bpos.iter().map(|b| (d3(b), b[3] as f64)).collect()
+            };
+            let dt = sim.params.dt as f64;
+            let op = Weiler2018 {
+                x: &x,
+                rho: &rho,
+                mu: &mu,
+                walls: &walls,
+                mass: setup.mass,
+                rest_density: setup.rest_density,
+                kernel: Kernel::new(setup.h, dim),
+                dim,
+                dt,
+            };
+            let av = op.apply(&v);
+            let b_cpu: Vec<DVec3> = v.iter().zip(&av).map(|(v, a)| *v - *a).collect();
+            let b_gpu = vectors(&sim.read_field(B).unwrap());
+            let (e_b, b_max) = worst(&b_gpu, &b_cpu);
+            // the walls' term is seen at this tolerance: without it the no-slip b differs
+            let slip = Weiler2018 { walls: &[], ..op };
+            let b_slip: Vec<DVec3> = v.iter().zip(slip.apply(&v)).map(|(v, a)| *v - a).collect();
+            let wall_term = worst(&b_gpu, &b_slip).0;
+            let p_gpu: Vec<[f32; 12]> = sim.read_field(PRECONDITIONER).unwrap();
+            let p_cpu = op.blocks();
+            let entries = |m: &DMat3| m.to_cols_array();
+            let p_max = p_cpu
+                .iter()
+                .flat_map(entries)
+                .fold(0.0f64, |m, e| m.max(e.abs()));
+            let e_p = p_gpu
+                .iter()
+                .zip(&p_cpu)
+                .flat_map(|(g, c)| {
+                    let c = entries(c);
+                    (0..3).flat_map(move |col| {
+                        (0..3).map(move |row| (g[4 * col + row] as f64 - c[3 * col + row]).abs())
+                    })
+                })
+                .fold(0.0f64, f64::max)
+                / p_max;
+            let conv = Convergence {
+                min_iterations: 1,
+                max_iterations: 500,
+                tolerance: 1e-5,
+                dt_power: 0,
+            };
+            let mut dv = vec![DVec3::ZERO; x.len()];
+            let cpu = op.solve(&v, &mut dv, &mut GpuDecides { last: 1 }, &conv);
+            let a_cpu: Vec<DVec3> = dv.iter().map(|d| *d / dt).collect();
+            let a_gpu = vectors(&sim.read_field(state::ACCEL).unwrap());
+            let (e_a, a_max) = worst(&a_gpu, &a_cpu);
+            let dv_gpu = vectors(&sim.read_field(DV).unwrap());
+            let (e_dv, _) = worst(&dv_gpu, &dv);
+            let stiffness = mu[0] * dt / (rho[0] * setup.h * setup.h);
+            eprintln!(
+                "{dim}D {case}: {} particles, mu dt / (rho h^2) = {stiffness:.2}; b {e_b:.1e} of \
+                 {b_max:.3e} m/s, preconditioner {e_p:.1e}, acceleration {e_a:.1e} of {a_max:.3e} \
+                 m/s^2 (dv {e_dv:.1e}), CPU {} iterations",
+                x.len(),
+                cpu.control.iterations
+            );
+            assert!(
+                stiffness > 0.3,
+                "{dim}D {case}: a weak system ({stiffness})"
+            );
+            assert!(cpu.control.iterations > 5, "{dim}D {case}: a trivial solve");
+            assert!(e_b < 1e-5, "{dim}D {case}: b {e_b:e}");
+            assert_eq!(
+                wall_term > 1e-3,
+                case != "slip",
+                "{dim}D {case}: the walls' term is {wall_term:e} of b"
+            );
+            assert!(e_p < 1e-5, "{dim}D {case}: preconditioner {e_p:e}");
+            assert!(
+                e_a < 1e-3 && e_dv < 1e-3,
+                "{dim}D {case}: acceleration {e_a:e}"
+            );
+        }
+    }
+}
+
+/// Rigid rotation has no viscous stress (v_ij . x_ij = 0 for every pair), so the operator must
+/// leave it alone: a disk (2D) and a sphere (3D) of radius 5 cm at mu = 100 Pa s without walls
+/// or gravity, turning at 0.05 rad/s, keep their kinetic energy and angular momentum within
+/// 0.1 % over 1 s.
+#[test]
+fn weiler2018_keeps_rigid_rotation() {
+    let Some(ctx) = common::gpu() else { return };
+    let omega = 0.05;
+    for (dim, radius) in [(2u32, 0.0025), (3, 0.005)] {
+        let zero = if dim == 2 {
+            "[0.0, 0.0]"
+        } else {
+            "[0.0, 0.0, 0.0]"
+        };
+        let file = Case::new(dim, radius, 1.0)
+            .line(&format!("gravity = {zero}"))
+            .domain(&[-0.1; 3], &[0.1; 3])
+            .table("pressure", "initial_relaxation = 0")
+            .table("viscosity", "method = \"weiler2018\"")
+            .table("materials.water", "density = 1000.0\nviscosity = 100.0")
+            .entry(
+                "fluid",
+                &format!("shape = {{ type = \"sphere\", center = {zero}, radius = 0.05 }}"),
+            )
+            .file(&format!("rotation{dim}"));
+        let mut setup = scene::load(&file, &[]).unwrap();
+        for (v, x) in setup
+            .fluid_velocities
+            .iter_mut()
+            .zip(&setup.fluid_positions)
+        {
+            *v = DVec3::new(-omega * x.y, omega * x.x, 0.0);
+        }
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        let m = setup.mass;
+        let moments = |sim: &mut Simulation| {
+            let f = sim.read_frame(false).unwrap();
+            let v = f.values("velocity");
+            let mut ke = 0.0;
+            let mut l = DVec3::ZERO;
+            for (k, p) in f.pos.iter().enumerate() {
+                let v = DVec3::new(v[3 * k] as f64, v[3 * k + 1] as f64, v[3 * k + 2] as f64);
+                ke += 0.5 * m * v.length_squared();
+                l += m * d3(p).cross(v);
+            }
+            (ke, l.z)
+        };
+        let (ke0, l0) = moments(&mut sim);
+        let mut iterations = 0;
+        let mut steps = 0;
+        while sim.time < 1.0 {
+            let r = sim.step().unwrap();
+            iterations += r.column("viscosity_iterations").unwrap() as u64;
+            steps += 1;
+        }
+        let (ke, l) = moments(&mut sim);
+        let (dke, dl) = (ke / ke0 - 1.0, l / l0 - 1.0);
+        eprintln!(
+            "{dim}D: {} particles, {steps} steps to {:.3} s, {:.1} CG iterations per step: kinetic \
+             energy {:+.2e}, angular momentum {:+.2e}",
+            sim.n(),
+            sim.time,
+            iterations as f64 / steps as f64,
+            dke,
+            dl
+        );
+        assert!(dke.abs() < 1e-3, "{dim}D: kinetic energy {dke:+e}");
+        assert!(dl.abs() < 1e-3, "{dim}D: angular momentum {dl:+e}");
+    }
+}
