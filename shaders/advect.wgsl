@@ -1,5 +1,6 @@
 //! include particles stats
-// Symplectic Euler, position half: x += dt v; then this workgroup's share of the step statistics.
+// Symplectic Euler, position half: x += dt v, back into the domain along its periodic axes;
+// then this workgroup's share of the step statistics.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> vel: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> rho: array<f32>;
@@ -21,14 +22,18 @@ fn main(
     var s = stats_empty();
     if (i < params.n_fluid) {
         let v = vel[i].xyz;
-        let x = pos[i].xyz + params.dt * v;
+        var x = pos[i].xyz + params.dt * v;
+        let period = params.period.xyz;
+        let lo = params.domain_min.xyz;
+        x = select(x, x - period * floor((x - lo) / period), period > vec3<f32>(0.0));
         pos[i] = vec4<f32>(x, pos[i].w);
         let id = ids[i];
         let v2 = dot(v, v);
         let m = fluid_mass(i);
         s.kinetic_energy = 0.5 * m * v2;
-        // measured from the domain's lowest corner, so it is >= 0 and its f32 sum is relative
-        let g = params.gravity.xyz;
+        // measured from the domain's lowest corner, so it is >= 0 and its f32 sum is relative;
+        // along a periodic axis gravity is a body force without potential
+        let g = select(params.gravity.xyz, vec3<f32>(0.0), period > vec3<f32>(0.0));
         let lowest = select(params.domain_max.xyz, params.domain_min.xyz, g < vec3<f32>(0.0));
         s.potential_energy = -m * dot(g, x - lowest);
         s.volume = m / rho[i];

@@ -52,7 +52,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             let b = walls.b;
             if (bslot[b] == s) {
                 let p = bpos[b];
-                let x = xi - p.xyz;
+                let x = separation(xi, p.xyz);
                 g += p.w * wall_grad(ki, b, x, length(x));
             }
         }

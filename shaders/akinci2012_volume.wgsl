@@ -22,7 +22,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         // loop bounds loaded once (a load in the condition runs every iteration)
         let end = bcell_start[rows.end];
         for (var k = bcell_start[rows.first]; k < end; k++) {
-            sum += boundary_pair_w(kb, k, length(xb - bpos_in[k].xyz));
+            sum += boundary_pair_w(kb, k, length(separation(xb, bpos_in[k].xyz)));
         }
     }
     bpos[b] = vec4<f32>(xb, 1.0 / sum);

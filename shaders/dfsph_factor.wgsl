@@ -47,7 +47,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         let j = n.j;
-        let x = xi - pos[j].xyz;
+        let x = separation(xi, pos[j].xyz);
         let r = length(x);
         // the padding j = i adds exactly 0 to the gradient sums, but W(0) to the density
         w_fluid += select(0.0, pair_w(ki, j, r), j != i);
@@ -62,7 +62,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var w = wall_neighbours(i);
     while (next_wall(&w)) {
         let b = bpos[w.b];
-        let x = xi - b.xyz;
+        let x = separation(xi, b.xyz);
         let r = length(x);
         w_boundary += b.w * wall_w(ki, w.b, r);
         grad_boundary += b.w * wall_grad(ki, w.b, x, r);

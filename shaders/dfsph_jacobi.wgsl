@@ -37,7 +37,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         // (a_i - a_j) . grad W_ij; 0 for the padding j = i
-        let x = xi - pos[n.j].xyz;
+        let x = separation(xi, pos[n.j].xyz);
         fluid += dot(ai - accel[n.j].xyz, pair_grad(ki, n.j, x, length(x)));
     }
     let boundary = dot(ai, boundary_grad[i].xyz);

@@ -39,7 +39,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     while (next_fluid(&n)) {
         let j = n.j;
         let sj = thermal[j];
-        let w = conduction_weight(ki, j, xi - pos[j].xyz);
+        let w = conduction_weight(ki, j, separation(xi, pos[j].xyz));
         sum += (fluid_mass(j) / rho[j]) * conduction_pair(si.y, sj.y) * w * (sj.x - si.x);
     }
     var walls = wall_neighbours(i);
@@ -50,7 +50,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             continue;
         }
         let p = bpos[b];
-        sum += p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, xi - p.xyz) * (sb.x - si.x);
+        sum += p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, separation(xi, p.xyz)) * (sb.x - si.x);
     }
     enthalpy[i] += params.dt * sum / rho[i];
 }

@@ -52,7 +52,7 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
     while (next_fluid(&n)) {
         let j = n.j;
         let lj = src[j].y;
-        let a = (fluid_mass(j) / rho[j]) * conduction_pair(si.y, lj) * conduction_weight(ki, j, xi - pos[j].xyz);
+        let a = (fluid_mass(j) / rho[j]) * conduction_pair(si.y, lj) * conduction_weight(ki, j, separation(xi, pos[j].xyz));
         a_sum += a;
     }
     var wall = 0.0;
@@ -64,7 +64,7 @@ fn setup(@builtin(global_invocation_id) gid: vec3<u32>) {
             continue;
         }
         let p = bpos[b];
-        let a = p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, xi - p.xyz);
+        let a = p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, separation(xi, p.xyz));
         a_sum += a;
         if (!wall_conducts(sb.w)) {
             wall += a * sb.x;
@@ -92,7 +92,7 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
     while (next_fluid(&n)) {
         let j = n.j;
         let sj = src[j];
-        let a = (fluid_mass(j) / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(ki, j, xi - pos[j].xyz);
+        let a = (fluid_mass(j) / rho[j]) * conduction_pair(si.y, sj.y) * conduction_weight(ki, j, separation(xi, pos[j].xyz));
         sum += a * sj.x;
     }
     var walls = wall_neighbours(i);
@@ -101,7 +101,7 @@ fn jacobi(@builtin(global_invocation_id) gid: vec3<u32>) {
         let sb = bsrc[b];
         if (wall_conducts(sb.w)) {
             let p = bpos[b];
-            sum += p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, xi - p.xyz) * sb.x;
+            sum += p.w * wall_pair(si.y, sb) * wall_conduction_weight(ki, b, separation(xi, p.xyz)) * sb.x;
         }
     }
     let cf = coeff[i];

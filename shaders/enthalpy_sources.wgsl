@@ -68,13 +68,13 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var g = vec3<f32>(0.0);
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
-        let x = xi - pos[n.j].xyz;
+        let x = separation(xi, pos[n.j].xyz);
         g += (fluid_mass(n.j) / rho[n.j]) * pair_grad(ki, n.j, x, length(x));
     }
     var walls = wall_neighbours(i);
     while (next_wall(&walls)) {
         let b = bpos[walls.b];
-        let x = xi - b.xyz;
+        let x = separation(xi, b.xyz);
         g += b.w * wall_grad(ki, walls.b, x, length(x));
     }
     let spacing = 2.0 * params.radius;

@@ -58,7 +58,7 @@ fn wall_sums(b: u32, sb: vec4<f32>) -> WallSums {
         // loop bounds loaded once (a load in the condition runs every iteration)
         let end = cell_start[rows.end];
         for (var j = cell_start[rows.first]; j < end; j++) {
-            let d = xb - pos[j].xyz;
+            let d = separation(xb, pos[j].xyz);
             if (dot(d, d) < h2) {
                 let sj = temps[j];
                 // the fluid side's pair (enthalpy_conduction.wgsl), so the exchange is conservative
@@ -71,7 +71,7 @@ fn wall_sums(b: u32, sb: vec4<f32>) -> WallSums {
         }
         let bend = bcell_start[rows.end];
         for (var k = bcell_start[rows.first]; k < bend; k++) {
-            let d = xb - bpos[k].xyz;
+            let d = separation(xb, bpos[k].xyz);
             let sk = btemps[k];
             if (k == b || dot(d, d) >= h2 || wall_insulated(sk)) {
                 continue;

@@ -31,7 +31,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         // iteration (grid.neighbours 4.1 -> 3.3 ms at 8000 particles on llvmpipe)
         let end = cell_start[rows.end];
         for (var j = cell_start[rows.first]; j < end; j++) {
-            let d = xi - pos[j].xyz;
+            let d = separation(xi, pos[j].xyz);
             if (j != i && dot(d, d) < h2) {
                 if (wf + wb < cap) {
                     nbr_slots[i * cap + wf] = j;
@@ -42,7 +42,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         let bend = bcell_start[rows.end];
         for (var b = bcell_start[rows.first]; b < bend; b++) {
-            let d = xi - bpos[b].xyz;
+            let d = separation(xi, bpos[b].xyz);
             if (dot(d, d) < h2) {
                 if (wf + wb < cap) {
                     nbr_slots[i * cap + cap - 1u - wb] = b;

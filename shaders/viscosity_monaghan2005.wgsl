@@ -29,7 +29,7 @@ struct ViscosityParams {
 // One pair's term of the Laplacian without nu and the constant factor.
 // 0 for the padding j = i (x = 0)
 fn pair_term(ki: Kernel, xi: vec3<f32>, vi: vec3<f32>, j: u32) -> vec3<f32> {
-    let x = xi - pos[j].xyz;
+    let x = separation(xi, pos[j].xyz);
     let r2 = dot(x, x);
     let eta = 0.01 * ki.h * ki.h;
     return (dot(vi - vel[j].xyz, x) / (rho[j] * (r2 + eta))) * pair_grad(ki, j, x, sqrt(r2));

@@ -1,8 +1,11 @@
-//! include fluid_neighbours wall_neighbours particles linear
+//! include fluid_neighbours wall_neighbours particles grid linear
 // Implicit viscosity: Weiler, Koschier, Brand, Bender, "A Physically Consistent Implicit
 // Viscosity Solver for SPH Fluids", Computer Graphics Forum 37(2), 2018, doi 10.1111/cgf.13349,
 // the Laplacian of its Eq. 8 (Monaghan's form with the 2(d+2) factor), integrated by backward
-// Euler and solved for the velocity change dv of the step (src/sim/viscosity/weiler2018.rs):
+// Euler and solved for the velocity change dv of the step (src/sim/viscosity/weiler2018.rs);
+// or, by `operator = "morris1997"`, the Laplacian of Morris, Fox & Zhu 1997 (J. Comput. Phys.
+// 136: 2 sum_j mu_ij (m_j/rho_j) (x_ij . grad W_ij) / (|x_ij|^2 + 0.01 h^2) u_ij, the
+// walls' term likewise with u_i) in the same solve:
 //   (A u)_i = u_i - dt/rho_i (L u)_i,
 //   (L u)_i = 2(d+2) [ sum_j mu_ij (m_j/rho_j) (u_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 //                    + w sum_b mu_i (rho0 V_b / rho_i) (u_i . x_ib) / (|x_ib|^2 + 0.01 h^2) grad W_ib ]
@@ -13,7 +16,13 @@
 // multiple of x_ij x_ij^T, grad W_ij pointing along x_ij), solved by conjugate gradients
 // (linear_cg.wgsl) with these passes:
 // `apply`:        ap = A p (the operator; the setup runs it once on p = v)
-// `rhs`:          b = p - ap with p = v
+// `mirror`:       per boundary particle v~_b = sum_j v_j W_bj / sum_j W_bj over the fluid around
+//                 it, for no-slip walls (Adami, Hu & Adams 2012, J. Comput. Phys. 231,
+//                 "A generalized wall boundary condition for SPH"): in the walls' term a wall
+//                 particle moves at 2 v_wall - v~_b = -v~_b, so the velocity vanishes at the
+//                 wall's surface; taken at this step's start (lagged), it adds
+//                 dt/rho_i 2(d+2) sum_b w_ib term(v~_b) to b (the walls at rest leave it out)
+// `rhs`:          b = p - ap with p = v (plus the mirrored walls' part)
 // `block`:        the inverse of each particle's 3x3 diagonal block of A (the block-Jacobi
 //                 preconditioner; 2D leaves the z row and column at 1)
 // `precondition`: z = P_i^-1 r
@@ -41,17 +50,47 @@
 @group(0) @binding(16) var<storage, read> x: array<vec4<f32>>;
 // Keep in sync with src/sim/viscosity/weiler2018.rs.
 struct WeilerParams {
-    // 1: no-slip walls (boundary viscosity mu_i), 0: slip
+    // 1: the walls' term (boundary viscosity mu_i), 0: slip walls
     walls: f32,
-    _pad0: f32,
-    _pad1: f32,
+    // 0: Weiler 2018's operator, 1: Morris, Fox & Zhu 1997's
+    morris: u32,
+    // 1: no-slip walls whose particles move at -v~_b (`mirror`), 0: at rest
+    mirror: u32,
     _pad2: f32,
 }
 @group(0) @binding(17) var<uniform> weiler: WeilerParams;
 @group(0) @binding(18) var<storage, read> control: SolverControl;
+@group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;
+// the fluid grid's cells (this step's sort)
+@group(0) @binding(19) var<storage, read> cell_start: array<u32>;
+// per boundary particle: v~_b, the Shepard mean of the fluid velocities around it (m/s)
+@group(0) @binding(20) var<storage, read_write> wall_mean: array<vec4<f32>>;
 
 fn mu(j: u32) -> f32 {
     return nu[j] * fluid_rest_density(j);
+}
+
+// One pair's term of L u without its weight: (u . d) grad W (Weiler 2018, a central force),
+// or (d . grad W) u (Morris 1997).
+fn pair_term(u: vec3<f32>, d: vec3<f32>, grad: vec3<f32>) -> vec3<f32> {
+    if (weiler.morris != 0u) {
+        return dot(d, grad) * u;
+    }
+    return dot(u, d) * grad;
+}
+
+// The same term's part on u_i, as a matrix: grad d^T, or (d . grad) I.
+fn pair_block(d: vec3<f32>, grad: vec3<f32>) -> mat3x3<f32> {
+    if (weiler.morris != 0u) {
+        let s = dot(d, grad);
+        return mat3x3<f32>(vec3<f32>(s, 0.0, 0.0), vec3<f32>(0.0, s, 0.0), vec3<f32>(0.0, 0.0, s));
+    }
+    return mat3x3<f32>(grad * d.x, grad * d.y, grad * d.z);
+}
+
+// 2(d+2) for Weiler 2018's operator, 2 for Morris 1997's.
+fn laplacian_factor() -> f32 {
+    return select(2.0 * f32(params.dim + 2u), 2.0, weiler.morris != 0u);
 }
 
 // (A p)_i.
@@ -65,24 +104,24 @@ fn a_times_p(i: u32) -> vec3<f32> {
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         let j = n.j;
-        let d = xi - pos[j].xyz;
+        let d = separation(xi, pos[j].xyz);
         let r2 = dot(d, d);
         let w = 0.5 * (mu_i + mu(j)) * fluid_mass(j) / (rho[j] * (r2 + eta));
         // 0 for the padding j = i (d = 0)
-        sum += (w * dot(pi - p[j].xyz, d)) * pair_grad(ki, j, d, sqrt(r2));
+        sum += w * pair_term(pi - p[j].xyz, d, pair_grad(ki, j, d, sqrt(r2)));
     }
     let rho_i = rho[i];
     if (weiler.walls != 0.0) {
-        let wall = mu_i * fluid_rest_density(i) / rho_i;
+        let wall = weiler.walls * mu_i * fluid_rest_density(i) / rho_i;
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
             let bp = bpos[m.b];
-            let d = xi - bp.xyz;
+            let d = separation(xi, bp.xyz);
             let r2 = dot(d, d);
-            sum += (wall * bp.w * dot(pi, d) / (r2 + eta)) * wall_grad(ki, m.b, d, sqrt(r2));
+            sum += (wall * bp.w / (r2 + eta)) * pair_term(pi, d, wall_grad(ki, m.b, d, sqrt(r2)));
         }
     }
-    let c = 2.0 * f32(params.dim + 2u) * params.dt / rho_i;
+    let c = laplacian_factor() * params.dt / rho_i;
     return pi - c * sum;
 }
 
@@ -114,7 +153,52 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_fluid) {
         return;
     }
-    b[i] = vec4<f32>(p[i].xyz - ap[i].xyz, 0.0);
+    var change = p[i].xyz - ap[i].xyz;
+    if (weiler.mirror != 0u) {
+        let ki = fluid_kernel(i);
+        let xi = pos[i].xyz;
+        let eta = 0.01 * ki.h * ki.h;
+        let rho_i = rho[i];
+        let wall = weiler.walls * mu(i) * fluid_rest_density(i) / rho_i;
+        var sum = vec3<f32>(0.0);
+        var m = wall_neighbours(i);
+        while (next_wall(&m)) {
+            let bp = bpos[m.b];
+            let d = separation(xi, bp.xyz);
+            let r2 = dot(d, d);
+            let grad = wall_grad(ki, m.b, d, sqrt(r2));
+            sum += (wall * bp.w / (r2 + eta)) * pair_term(wall_mean[m.b].xyz, d, grad);
+        }
+        change += laplacian_factor() * params.dt / rho_i * sum;
+    }
+    b[i] = vec4<f32>(change, 0.0);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn mirror(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let b = gid.x;
+    if (b >= params.n_boundary) {
+        return;
+    }
+    let xb = bpos[b].xyz;
+    let h2 = support_radius_max() * support_radius_max();
+    var sum = vec3<f32>(0.0);
+    var weight = 0.0;
+    var rows = cell_rows(xb);
+    while (next_row(&rows)) {
+        // loop bounds loaded once (a load in the condition runs every iteration)
+        let end = cell_start[rows.end];
+        for (var j = cell_start[rows.first]; j < end; j++) {
+            let d = separation(xb, pos[j].xyz);
+            let r2 = dot(d, d);
+            if (r2 < h2) {
+                let w = wall_w(fluid_kernel(j), b, sqrt(r2));
+                sum += w * vel[j].xyz;
+                weight += w;
+            }
+        }
+    }
+    wall_mean[b] = vec4<f32>(select(vec3<f32>(0.0), sum / weight, weight > 0.0), 0.0);
 }
 
 @compute @workgroup_size(WG_SIZE)
@@ -131,26 +215,23 @@ fn block(@builtin(global_invocation_id) gid: vec3<u32>) {
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         let j = n.j;
-        let d = xi - pos[j].xyz;
+        let d = separation(xi, pos[j].xyz);
         let r2 = dot(d, d);
         let w = 0.5 * (mu_i + mu(j)) * fluid_mass(j) / (rho[j] * (r2 + eta));
-        let g = w * pair_grad(ki, j, d, sqrt(r2));
-        // g d^T, column k = g d_k
-        sum += mat3x3<f32>(g * d.x, g * d.y, g * d.z);
+        sum += w * pair_block(d, pair_grad(ki, j, d, sqrt(r2)));
     }
     let rho_i = rho[i];
     if (weiler.walls != 0.0) {
-        let wall = mu_i * fluid_rest_density(i) / rho_i;
+        let wall = weiler.walls * mu_i * fluid_rest_density(i) / rho_i;
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
             let bp = bpos[m.b];
-            let d = xi - bp.xyz;
+            let d = separation(xi, bp.xyz);
             let r2 = dot(d, d);
-            let g = (wall * bp.w / (r2 + eta)) * wall_grad(ki, m.b, d, sqrt(r2));
-            sum += mat3x3<f32>(g * d.x, g * d.y, g * d.z);
+            sum += (wall * bp.w / (r2 + eta)) * pair_block(d, wall_grad(ki, m.b, d, sqrt(r2)));
         }
     }
-    let c = 2.0 * f32(params.dim + 2u) * params.dt / rho_i;
+    let c = laplacian_factor() * params.dt / rho_i;
     let one = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
     preconditioner[i] = inverse(one - c * sum);
 }

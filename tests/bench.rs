@@ -68,8 +68,9 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         &acc.join("accuracy.csv"),
         "case,method,resolution_m,tolerance,tolerance_key,particles,steps,wall_s,gpu_s,error,error_metric",
     );
-    // 3 fluid cases x 3 resolutions x 2 tolerances; 3 heat cases x 2 solvers x 3 x 2
-    assert_eq!(rows.len(), 18 + 36);
+    // 3 fluid cases x 3 resolutions x 2 tolerances; 3 heat cases x 2 solvers x 3 x 2;
+    // Poiseuille: 2 Laplacians x 1 resolution x 2 tolerances
+    assert_eq!(rows.len(), 18 + 36 + 4);
     for r in &rows {
         let e: f64 = r["error"].parse().unwrap();
         assert!(e.is_finite() && e > 0.0, "{r:?}");
@@ -83,6 +84,7 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         ("semi_infinite_conduction_2d", 12),
         ("stefan_2d", 12),
         ("wall_contact_2d", 12),
+        ("poiseuille_2d", 4),
     ] {
         chart(&acc.join(format!("accuracy_{case}.png")));
         assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), runs);

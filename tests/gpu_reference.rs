@@ -40,16 +40,24 @@ fn lattice_scene(dim: u32) -> Case {
 }
 
 /// GPU neighbour lists equal brute-force CPU sets, for random particles with duplicates and
-/// particles exactly on cell faces, in 2D and 3D.
+/// particles exactly on cell faces, in 2D and 3D; and in a domain periodic along x (2D) and
+/// along x and z (3D), the particles spread over the whole periodic length (1 m, 10 cells),
+/// where the sets hold the nearest images across the faces.
 #[test]
 fn grid_neighbours_match_brute_force() {
     let Some(ctx) = common::gpu() else { return };
-    for dim in [2u32, 3] {
-        let file = lattice_scene(dim).file(&format!("nbrs{dim}"));
+    for (dim, periodic) in [(2u32, ""), (3, ""), (2, "\"x\""), (3, "\"x\", \"z\"")] {
+        let file = lattice_scene(dim)
+            .replace(
+                "[domain]\n",
+                &format!("[domain]\nperiodic = [{periodic}]\n"),
+            )
+            .file(&format!("nbrs{dim}{}", periodic.len()));
         let mut setup = scene::load(&file, &["neighbours.capacity=200".into()]).unwrap();
         let mut rng = Rng(0x9E3779B97F4A7C15 ^ dim as u64);
         let h = setup.h;
         let n = if dim == 3 { 1500 } else { 400 };
+        let period = setup.period();
         let mut pts = Vec::new();
         for k in 0..n {
             let mut p = DVec3::new(
@@ -57,6 +65,10 @@ fn grid_neighbours_match_brute_force() {
                 rng.next(),
                 if dim == 3 { rng.next() } else { 0.0 },
             ) * 0.5;
+            for a in (0..3).filter(|&a| period[a] > 0.0) {
+                // over the whole periodic length
+                p[a] = setup.domain_min[a] + rng.next() * period[a];
+            }
             if k % 10 == 1 {
                 // on a cell face: the grid starts at -0.2 with cells of size h
                 p.x = -0.2 + h * ((p.x + 0.2) / h).round();
@@ -82,8 +94,17 @@ fn grid_neighbours_match_brute_force() {
             .map(|p| [p.x as f32, p.y as f32, p.z as f32])
             .collect();
         let bpts: Vec<[f32; 3]> = bpos.iter().map(|b| [b[0], b[1], b[2]]).collect();
-        let want_f = brute_force(&f32pts, &f32pts, h as f32, true);
-        let want_b = brute_force(&f32pts, &bpts, h as f32, false);
+        let period = period.as_vec3().to_array();
+        let want_f = brute_force(&f32pts, &f32pts, h as f32, true, period);
+        let want_b = brute_force(&f32pts, &bpts, h as f32, false, period);
+        let across = |i: usize, set: &[u32]| {
+            set.iter().any(|&j| {
+                (0..3).any(|a| {
+                    period[a] > 0.0 && (f32pts[i][a] - f32pts[j as usize][a]).abs() > h as f32
+                })
+            })
+        };
+        let mut crossing = 0;
         let mut total = 0;
         for slot in 0..n as usize {
             let id = ids[slot] as usize;
@@ -105,8 +126,9 @@ fn grid_neighbours_match_brute_force() {
             got_b.sort();
             assert_eq!(
                 got_f, want_f[id],
-                "{dim}D fluid neighbours of particle {id}"
+                "{dim}D (periodic [{periodic}]) fluid neighbours of particle {id}"
             );
+            crossing += across(id, &want_f[id]) as usize;
             assert_eq!(
                 got_b, want_b[id],
                 "{dim}D boundary neighbours of particle {id}"
@@ -116,6 +138,11 @@ fn grid_neighbours_match_brute_force() {
         assert!(
             total > 10 * n as usize,
             "{dim}D: too few neighbours ({total}) for a meaningful test"
+        );
+        assert_eq!(
+            crossing > n as usize / 20,
+            !periodic.is_empty(),
+            "{dim}D (periodic [{periodic}]): {crossing} particles with neighbours across a face"
         );
     }
 }

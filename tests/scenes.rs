@@ -244,7 +244,12 @@ fn weiler2018_settings_name_their_key() {
         (
             "walls = \"sticky\"",
             "viscosity.walls",
-            "\"no_slip\" or \"slip\"",
+            "\"no_slip\", \"at_rest\" or \"slip\"",
+        ),
+        (
+            "operator = \"sph\"",
+            "viscosity.operator",
+            "\"weiler2018\" or \"morris1997\"",
         ),
         ("iterations = 5", "viscosity.iterations", "unknown field"),
     ] {
@@ -255,6 +260,29 @@ fn weiler2018_settings_name_their_key() {
             "{setting}: {msg}"
         );
     }
+}
+
+/// Periodic axes are axes of the scene, named once, along which the domain is at least three
+/// support radii long (0.1 m at R = 0.01 m is under 0.12 m).
+#[test]
+fn periodic_axes_are_checked() {
+    for (periodic, reason) in [
+        ("[\"z\"]", "not an axis of this 2D scene"),
+        ("[\"x\", \"x\"]", "names `x` twice"),
+        ("[\"w\"]", "not an axis"),
+    ] {
+        let text = BASE.replace("[domain]\n", &format!("[domain]\nperiodic = {periodic}\n"));
+        let msg = error_of("periodic", &text, &[]);
+        assert!(
+            msg.contains("`domain.periodic`") && msg.contains(reason),
+            "{periodic}: {msg}"
+        );
+    }
+    let short = "dimension = 2\nparticle_radius = 0.01\nend_time = 0.1\n[domain]\n\
+                 min = [0.0, 0.0]\nmax = [0.1, 0.1]\nperiodic = [\"x\"]\n[[fluid]]\n\
+                 shape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.05] }\n";
+    let msg = error_of("periodic_short", short, &[]);
+    assert!(msg.contains("under three support radii"), "{msg}");
 }
 
 /// The solver passes read the lists four slots at a time: the capacity must be a multiple

@@ -12,7 +12,7 @@ use smelt::cpu::weiler2018::Weiler2018;
 use smelt::scene;
 use smelt::sim::linear::{Convergence, GpuDecides};
 use smelt::sim::schedule::Slot;
-use smelt::sim::viscosity::weiler2018::{B, DV, PRECONDITIONER};
+use smelt::sim::viscosity::weiler2018::{B, DV, PRECONDITIONER, WALL_MEAN};
 use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// Of the largest entry of `want`: the largest difference of `got` from it.
@@ -31,17 +31,22 @@ fn vectors(v: &[[f32; 4]]) -> Vec<DVec3> {
 
 /// A block in a box, against its floor and left wall, in random motion (components in
 /// [-0.5, 0.5) m/s), with mu dt / (rho h^2) about 1: the GPU's explicit velocity change
-/// b = v - A v (the operator; the no-slip walls' term at least 1e-3 of it) and preconditioner
-/// blocks within 1e-5 of the CPU twin's largest,
+/// b = v - A v (the operator; the walls' term at least 1e-3 of it) and preconditioner
+/// blocks within 1e-5 of the CPU twin's largest, and for no-slip walls their particles'
+/// mean fluid velocities within 1e-5,
 /// and after one solve to 1e-5 of the velocity change the acceleration dv / dt within 1e-3 of
-/// the largest, in 2D and 3D, with no-slip walls, with slip walls, and with mu(T) (two blocks
+/// the largest, in 2D and 3D, with no-slip walls, walls at rest, slip walls, and with mu(T) (two blocks
 /// at 320 K and 380 K on a table from 800 to 200 Pa s).
 #[test]
 fn weiler2018_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
     for dim in [2u32, 3] {
-        for case in ["no-slip", "slip", "mu(T)"] {
-            let walls = if case == "slip" { "slip" } else { "no_slip" };
+        for case in ["no-slip", "at rest", "slip", "mu(T)"] {
+            let walls = match case {
+                "slip" => "slip",
+                "at rest" => "at_rest",
+                _ => "no_slip",
+            };
             let depth = if dim == 3 { 0.04 } else { 0.1 };
             let heated = case == "mu(T)";
             let temperature = |t: f64| {
@@ -123,24 +128,45 @@ fn weiler2018_matches_the_cpu_twin() {
                 bpos.iter().map(|b| (d3(b), b[3] as f64)).collect()
             };
             let dt = sim.params.dt as f64;
+            let kernel = Kernel::new(setup.h, dim);
+            let resting = walls.is_empty() || case == "at rest";
+            let means = if resting {
+                Vec::new()
+            } else {
+                let xb: Vec<DVec3> = walls.iter().map(|w| w.0).collect();
+                smelt::cpu::weiler2018::wall_means(&xb, &x, &v, &kernel)
+            };
+            if !means.is_empty() {
+                let gpu = vectors(&sim.read_field(WALL_MEAN).unwrap());
+                let (e, largest) = worst(&gpu, &means);
+                assert!(
+                    largest > 0.1 && e < 1e-5,
+                    "{dim}D {case}: wall means {e:e} of {largest}"
+                );
+            }
             let op = Weiler2018 {
                 x: &x,
                 rho: &rho,
                 mu: &mu,
                 walls: &walls,
+                wall_means: &means,
                 mass: setup.mass,
                 rest_density: setup.rest_density,
-                kernel: Kernel::new(setup.h, dim),
+                kernel,
                 dim,
                 dt,
+                morris: false,
             };
-            let av = op.apply(&v);
-            let b_cpu: Vec<DVec3> = v.iter().zip(&av).map(|(v, a)| *v - *a).collect();
+            let b_cpu = op.rhs(&v);
             let b_gpu = vectors(&sim.read_field(B).unwrap());
             let (e_b, b_max) = worst(&b_gpu, &b_cpu);
             // the walls' term is seen at this tolerance: without it the no-slip b differs
-            let slip = Weiler2018 { walls: &[], ..op };
-            let b_slip: Vec<DVec3> = v.iter().zip(slip.apply(&v)).map(|(v, a)| *v - a).collect();
+            let slip = Weiler2018 {
+                walls: &[],
+                wall_means: &[],
+                ..op
+            };
+            let b_slip = slip.rhs(&v);
             let wall_term = worst(&b_gpu, &b_slip).0;
             let p_gpu: Vec<[f32; 12]> = sim.read_field(PRECONDITIONER).unwrap();
             let p_cpu = op.blocks();

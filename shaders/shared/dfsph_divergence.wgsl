@@ -11,7 +11,7 @@ fn velocity_divergence(i: u32, gb: vec3<f32>) -> f32 {
     var fluid = 0.0;
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
-        let x = xi - pos[n.j].xyz;
+        let x = separation(xi, pos[n.j].xyz);
         fluid += dot(vi - vel[n.j].xyz, pair_grad(ki, n.j, x, length(x)));
     }
     // the one rest volume factored out of the sum (with per-particle volumes it moves inside)

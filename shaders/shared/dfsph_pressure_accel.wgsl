@@ -17,7 +17,7 @@ fn pressure_accel(i: u32) -> vec3<f32> {
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         let pj = pos_kappa[n.j];
-        let x = xi - pj.xyz;
+        let x = separation(xi, pj.xyz);
         a -= (ki + pj.w) * pair_grad(kr, n.j, x, length(x));
     }
     // the one rest volume factored out of the sum (with per-particle volumes it moves inside)

@@ -7,7 +7,7 @@ struct SimParams {
     nbr_cap: u32,           // neighbour-list slots per fluid particle
     grid_min: vec4<f32>,    // xyz: lower corner of the neighbour grid (m)
     grid_dims: vec4<u32>,   // xyz: cells per axis, w: total cells
-    cell_size: f32,         // m, >= support radius
+    periodic: u32,          // bit a: axis a is periodic (params.period)
     h: f32,                 // support radius (m)
     radius: f32,            // particle radius R (m)
     rest_density: f32,      // rho0 (kg/m^3)
@@ -22,6 +22,8 @@ struct SimParams {
     gravity: vec4<f32>,     // m/s^2
     domain_min: vec4<f32>,  // m
     domain_max: vec4<f32>,  // m
+    cell: vec4<f32>,        // xyz: the grid's cell edges (m), each >= the support radius
+    period: vec4<f32>,      // xyz: the domain's length along a periodic axis (m), else 0
 }
 
 // Threads per workgroup of every per-particle pass; keep in sync with src/gpu/mod.rs (WORKGROUP_SIZE).

@@ -6,6 +6,17 @@
 // density (rho0(T)) changes these functions, not the passes. Keep in sync with
 // src/cpu/kernel.rs.
 
+// x_a - x_b between two particles: across the faces of a periodic axis (params.period) the
+// nearest image's.
+fn separation(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
+    let d = a - b;
+    if (params.periodic == 0u) {
+        return d;
+    }
+    let p = params.period.xyz;
+    return select(d, d - p * round(d / p), p > vec3<f32>(0.0));
+}
+
 // The kernel of fluid particle i.
 fn fluid_kernel(i: u32) -> Kernel {
     return kernel_for(params.h, params.dim);

@@ -32,6 +32,9 @@ pub enum Metric {
     /// Largest error of T in the body and its conducting wall against the contact solution,
     /// a fraction of T_1 - T_2 (reference::wall_contact_error).
     WallContact,
+    /// Relative L2 error of the velocity over every frame of the transient against Morris'
+    /// series (reference::poiseuille_error).
+    PoiseuilleVelocity,
 }
 
 /// A method of a case: its label and the scene settings that select it.
@@ -41,6 +44,12 @@ const DFSPH: &[Method] = &[("dfsph", &[])];
 const HEAT_SOLVERS: &[Method] = &[
     ("explicit", &["heat.solver=\"explicit\""]),
     ("implicit", &["heat.solver=\"implicit\""]),
+];
+
+/// The implicit viscosity (Weiler 2018) with each of its Laplacians: its own and Morris 1997's.
+const VISCOSITY_OPERATORS: &[Method] = &[
+    ("weiler2018", &[]),
+    ("morris1997", &["viscosity.operator=\"morris1997\""]),
 ];
 
 /// A validation case of scenes/validation/.
@@ -128,6 +137,20 @@ pub const CASES: &[Case] = &[
         error_name: "T error, body and wall (of T_1 - T_2)",
         ..HEAT_CASE
     },
+    Case {
+        name: "poiseuille_2d",
+        metric: Metric::PoiseuilleVelocity,
+        error_name: "velocity L2 over the transient (relative)",
+        // 20, 40 and 80 particles across the gap
+        ladder: &[2.0, 1.0, 0.5],
+        quick_ladder: &[2.0],
+        until: None,
+        quick_until: 0.1,
+        methods: VISCOSITY_OPERATORS,
+        tolerance_key: "viscosity.tolerance",
+        tolerance_unit: "",
+        tolerances: [0.001, 0.01],
+    },
 ];
 
 /// What the heat cases share: R = 2, 1.5, 1 times the scene's (0.5 mm; 1 mm for
@@ -195,8 +218,10 @@ pub fn run_case(
     for (m, (method, settings)) in case.methods.iter().enumerate() {
         for tol in case.tolerances {
             for &f in ladder {
-                // to the micrometre, for readable file names and tables
-                let r = (base.radius * f * 1e6).round() / 1e6;
+                // to six significant digits, for readable file names and tables
+                let r: f64 = format!("{:.5e}", base.radius * f)
+                    .parse()
+                    .expect("a number");
                 let mut overrides: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
                 overrides.extend([
                     format!("particle_radius={r}"),
@@ -280,7 +305,22 @@ pub fn measure(
                 reference::wall_contact_error(setup, &last_frame(dir)?, &last_walls(dir)?, time)?;
             Ok(fluid.max(wall))
         }
+        Metric::PoiseuilleVelocity => reference::poiseuille_error(setup, &timed_frames(dir)?),
     }
+}
+
+/// Every frame a run wrote with its time and velocities.
+fn timed_frames(dir: &Path) -> Result<Vec<(f64, FrameData)>, String> {
+    let pvd = dir.join("frames").join(vtk::FRAMES_COLLECTION);
+    vtk::read_collection(&pvd)?
+        .into_iter()
+        .map(|(t, file)| {
+            Ok((
+                t,
+                vtk::read_frame_data(&dir.join("frames").join(file), &["velocity"])?,
+            ))
+        })
+        .collect()
 }
 
 /// The walls' frame beside the last frame a run wrote (walls_NNNNN.vtp).

@@ -107,7 +107,7 @@ fn lattice(side: usize) -> Lattice {
         .collect();
     let h = 4.0 * radius;
     let xyz: Vec<[f32; 3]> = pos.iter().map(|p| [p[0], p[1], p[2]]).collect();
-    let lists = brute_force(&xyz, &xyz, h, true);
+    let lists = brute_force(&xyz, &xyz, h, true, [0.0; 3]);
     Lattice { pos, acc, lists, h }
 }
 

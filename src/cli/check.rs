@@ -81,9 +81,26 @@ fn print_check(s: &scene::Setup) {
         "rest density:       {} kg/m^3, particle mass {:.6e} kg",
         s.rest_density, s.mass
     );
+    let edges: Vec<String> = (0..s.dim as usize)
+        .map(|a| format!("{}", s.cell[a] as f32))
+        .collect();
+    let axes: Vec<&str> = ["x", "y", "z"]
+        .iter()
+        .zip(s.periodic)
+        .filter(|(_, p)| *p)
+        .map(|(a, _)| *a)
+        .collect();
     println!(
-        "grid:               {} x {} x {} cells of {} m",
-        s.grid_dims[0], s.grid_dims[1], s.grid_dims[2], s.h
+        "grid:               {} x {} x {} cells of {} m{}",
+        s.grid_dims[0],
+        s.grid_dims[1],
+        s.grid_dims[2],
+        edges.join(" x "),
+        if axes.is_empty() {
+            String::new()
+        } else {
+            format!(", periodic along {}", axes.join(" and "))
+        }
     );
     println!(
         "time step:          CFL factor {}, dt in [{:.3e}, {:.3e}] s, first dt {:.3e} s (CFL at the initial velocity: {})",

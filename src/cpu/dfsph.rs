@@ -242,8 +242,8 @@ pub fn dfsph_jacobi(
         Solver::Divergence => {
             let f32s = |x: &[DVec3]| x.iter().map(|x| x.as_vec3().to_array()).collect::<Vec<_>>();
             let (x, bx, h) = (f32s(p.x), f32s(p.bx), kernel.h as f32);
-            let fluid = brute_force(&x, &x, h, true);
-            let boundary = brute_force(&x, &bx, h, false);
+            let fluid = brute_force(&x, &x, h, true, [0.0; 3]);
+            let boundary = brute_force(&x, &bx, h, false, [0.0; 3]);
             fluid
                 .iter()
                 .zip(&boundary)

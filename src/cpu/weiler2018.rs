@@ -3,7 +3,10 @@
 //! (A u)_i = u_i - dt/rho_i (L u)_i with
 //! (L u)_i = 2(d+2) [sum_j mu_ij (m/rho_j) (u_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 //!          + sum_b mu_i (rho0 V_b / rho_i) (u_i . x_ib) / (|x_ib|^2 + 0.01 h^2) grad W_ib],
-//! mu_ij = (mu_i + mu_j) / 2, the walls' sum only with no-slip walls; the solve A dv = v - A v
+//! mu_ij = (mu_i + mu_j) / 2, the walls' sum only with no-slip walls (with `morris`, Morris
+//! 1997's 2 sum (m/rho_j) (x_ij . grad W_ij) / (|x_ij|^2 + 0.01 h^2) u_ij instead); no-slip
+//! walls move at minus the fluid's mean velocity around each wall particle (`wall_means`,
+//! lagged: a part of b); the solve A dv = v - A v
 //! by the driver's conjugate gradients (super::linear::cg) with the 3x3 block-Jacobi
 //! preconditioner.
 
@@ -21,11 +24,16 @@ pub struct Weiler2018<'a> {
     /// mu_i (Pa s).
     pub mu: &'a [f64],
     pub walls: &'a [(DVec3, f64)],
+    /// Per wall particle: the fluid's mean velocity around it, for no-slip walls (Adami 2012:
+    /// the particle moves at minus it); empty for walls at rest.
+    pub wall_means: &'a [DVec3],
     pub mass: f64,
     pub rest_density: f64,
     pub kernel: Kernel,
     pub dim: u32,
     pub dt: f64,
+    /// Morris 1997's Laplacian instead of Weiler 2018's.
+    pub morris: bool,
 }
 
 impl Weiler2018<'_> {
@@ -55,7 +63,31 @@ impl Weiler2018<'_> {
     }
 
     fn factor(&self, i: usize) -> f64 {
-        2.0 * (self.dim + 2) as f64 * self.dt / self.rho[i]
+        let c = if self.morris {
+            2.0
+        } else {
+            2.0 * (self.dim + 2) as f64
+        };
+        c * self.dt / self.rho[i]
+    }
+
+    /// A pair's term of L u without its weight, and its part on u_i as a matrix.
+    fn term(&self, u: DVec3, d: DVec3) -> DVec3 {
+        let g = self.kernel.grad(d);
+        if self.morris {
+            d.dot(g) * u
+        } else {
+            u.dot(d) * g
+        }
+    }
+
+    fn block(&self, d: DVec3) -> DMat3 {
+        let g = self.kernel.grad(d);
+        if self.morris {
+            d.dot(g) * DMat3::IDENTITY
+        } else {
+            DMat3::from_cols(g * d.x, g * d.y, g * d.z)
+        }
     }
 
     /// A u.
@@ -65,7 +97,7 @@ impl Weiler2018<'_> {
                 let mut sum = DVec3::ZERO;
                 for (j, d, w) in self.pairs(i) {
                     let uij = u[i] - j.map_or(DVec3::ZERO, |j| u[j]);
-                    sum += w * uij.dot(d) * self.kernel.grad(d);
+                    sum += w * self.term(uij, d);
                 }
                 u[i] - self.factor(i) * sum
             })
@@ -78,15 +110,38 @@ impl Weiler2018<'_> {
             .map(|i| {
                 let mut sum = DMat3::ZERO;
                 for (_, d, w) in self.pairs(i) {
-                    let g = w * self.kernel.grad(d);
-                    sum += DMat3::from_cols(g * d.x, g * d.y, g * d.z);
+                    sum += w * self.block(d);
                 }
                 (DMat3::IDENTITY - self.factor(i) * sum).inverse()
             })
             .collect()
     }
 
-    /// The velocity change dv of velocities v: A dv = v - A v from the warm start `dv`
+    /// The right-hand side b = v - A v, plus the mirrored walls' part
+    /// dt/rho_i c sum_b w_ib term(v~_b).
+    pub fn rhs(&self, v: &[DVec3]) -> Vec<DVec3> {
+        let av = self.apply(v);
+        (0..self.x.len())
+            .map(|i| {
+                let mut wall = DVec3::ZERO;
+                if !self.wall_means.is_empty() {
+                    let h2 = self.kernel.h * self.kernel.h;
+                    for (&(xb, vb), &mean) in self.walls.iter().zip(self.wall_means) {
+                        let d = self.x[i] - xb;
+                        let r2 = d.length_squared();
+                        if r2 < h2 {
+                            let w = self.mu[i] * self.rest_density * vb
+                                / (self.rho[i] * (r2 + 0.01 * h2));
+                            wall += w * self.term(mean, d);
+                        }
+                    }
+                }
+                v[i] - av[i] + self.factor(i) * wall
+            })
+            .collect()
+    }
+
+    /// The velocity change dv of velocities v: A dv = b from the warm start `dv`
     /// (the solution after), to the convergence of the GPU's solve.
     pub fn solve(
         &self,
@@ -100,8 +155,7 @@ impl Weiler2018<'_> {
         let three = |u: &[[f64; 4]]| -> Vec<DVec3> {
             u.iter().map(|u| DVec3::new(u[0], u[1], u[2])).collect()
         };
-        let av = self.apply(v);
-        let b: Vec<DVec3> = v.iter().zip(&av).map(|(v, a)| *v - *a).collect();
+        let b = self.rhs(v);
         let blocks = self.blocks();
         let mut x = four(dv);
         let solved = linear::cg(
@@ -125,6 +179,27 @@ impl Weiler2018<'_> {
         dv.copy_from_slice(&three(&x));
         solved
     }
+}
+
+/// Per wall particle at `walls`: sum_j v_j W_bj / sum_j W_bj over the fluid particles (x, v)
+/// within h (zero where none is).
+pub fn wall_means(walls: &[DVec3], x: &[DVec3], v: &[DVec3], kernel: &Kernel) -> Vec<DVec3> {
+    walls
+        .iter()
+        .map(|xb| {
+            let (mut sum, mut weight) = (DVec3::ZERO, 0.0);
+            for (xj, vj) in x.iter().zip(v) {
+                let w = kernel.w((*xb - *xj).length());
+                sum += w * *vj;
+                weight += w;
+            }
+            if weight > 0.0 {
+                sum / weight
+            } else {
+                DVec3::ZERO
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -166,11 +241,13 @@ mod tests {
                 rho: &rho,
                 mu: &mu,
                 walls: &walls,
+                wall_means: &[],
                 mass: 1000.0 * s.powi(dim as i32),
                 rest_density: 1000.0,
                 kernel: Kernel::new(2.0 * s, dim),
                 dim,
                 dt: 1e-3,
+                morris: false,
             };
             let dot =
                 |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).map(|(a, b)| a.dot(*b)).sum::<f64>();
@@ -186,6 +263,51 @@ mod tests {
                 work > 1e-3 * dot(&u, &u) * 1e-3,
                 "{dim}D: u . (A u - u) = {work}"
             );
+        }
+    }
+}
+
+#[cfg(test)]
+mod lattice {
+    use super::*;
+
+    /// (L u) at the middle of a square lattice (spacing s, h = 2s as in a scene) for the
+    /// shear u = (y^2, 0, 0), whose Laplacian is (2, 0, 0): Weiler 2018's projection form sees
+    /// a shear only through the diagonal pairs and returns 65 % (2D) and 70 % (3D) of it;
+    /// Morris 1997's form 98 % and 99 % (both short by the 0.01 h^2 in the denominator).
+    #[test]
+    fn a_square_lattice_sees_a_shear_through_its_diagonals() {
+        for (dim, weiler, morris) in [(2u32, 0.648, 0.980), (3, 0.698, 0.992)] {
+            let s = 1.0;
+            let n = [7, 7, if dim == 3 { 7 } else { 1 }];
+            let origin = -3.0 * s * DVec3::new(1.0, 1.0, if dim == 3 { 1.0 } else { 0.0 });
+            let x = super::super::lattice(n, s, origin);
+            let kernel = Kernel::new(2.0 * s, dim);
+            let mass = 1.0 / kernel.lattice_sum(dim, s);
+            let u: Vec<DVec3> = x.iter().map(|p| DVec3::new(p.y * p.y, 0.0, 0.0)).collect();
+            let middle = x.iter().position(|p| p.length() < 1e-9).unwrap();
+            let ones = vec![1.0; x.len()];
+            for (morris, expect) in [(false, weiler), (true, morris)] {
+                let op = Weiler2018 {
+                    x: &x,
+                    rho: &ones,
+                    mu: &ones,
+                    walls: &[],
+                    wall_means: &[],
+                    mass,
+                    rest_density: 1.0,
+                    kernel,
+                    dim,
+                    dt: 1.0,
+                    morris,
+                };
+                let lap = u[middle] - op.apply(&u)[middle];
+                let share = lap.x / 2.0;
+                assert!(
+                    (share - expect).abs() < 0.005 && lap.y.abs() < 1e-12,
+                    "{dim}D, Morris {morris}: {share} of the Laplacian"
+                );
+            }
         }
     }
 }

@@ -140,7 +140,7 @@ pub fn interpolate(setup: &Setup, frame: &FrameData, field: ProbeField, x: DVec3
     let (mut num, mut den) = (0.0, 0.0);
     for (i, (pos, &rho_i)) in frame.pos.iter().zip(rho).enumerate() {
         let p = DVec3::from_array(pos.map(f64::from));
-        let w = kernel.w((x - p).length());
+        let w = kernel.w(setup.separation(x, p).length());
         if w == 0.0 {
             continue;
         }

@@ -27,6 +27,7 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
         None => DVec3::new(0.0, -9.81, 0.0),
     };
     let (dmin, dmax) = resolve_domain(&c, &scene, h)?;
+    let periodic = resolve_periodic(&c, &scene, h, dmin, dmax)?;
     resolve_materials(&c, &mut scene)?;
     let Fluids {
         positions: fluid_positions,
@@ -34,7 +35,8 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
         bodies,
         material,
     } = resolve_fluids(&c, &mut scene, dmin, dmax)?;
-    let (boundary_positions, boundary_body) = resolve_boundaries(&c, &mut scene, h, dmin, dmax)?;
+    let (boundary_positions, boundary_body) =
+        resolve_boundaries(&c, &mut scene, h, (dmin, dmax), periodic)?;
     check_time(&c, &scene)?;
     check_neighbours(&c, &scene)?;
     check_render(file, &scene.render, scene.heat.is_some())?;
@@ -47,8 +49,19 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
         Some(heat) => Some(thermal_setup(&c, &scene, heat, &bodies, &boundary_body, h)?),
         None => None,
     };
-    let cells = |a: usize| (((dmax[a] - dmin[a]) / h).ceil() as u32).max(1);
+    // cells of edge h, or along a periodic axis as many as fit, so that they tile its length
+    let cells = |a: usize| {
+        let n = (dmax[a] - dmin[a]) / h;
+        (if periodic[a] { n.floor() } else { n.ceil() } as u32).max(1)
+    };
     let grid_dims = [cells(0), cells(1), if dim == 3 { cells(2) } else { 1 }];
+    let cell = DVec3::from_array(std::array::from_fn(|a| {
+        if periodic[a] {
+            (dmax[a] - dmin[a]) / grid_dims[a] as f64
+        } else {
+            h
+        }
+    }));
     let setup = Setup {
         file: file.to_path_buf(),
         dim,
@@ -78,6 +91,8 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
             .collect(),
         boundary_positions,
         grid_dims,
+        cell,
+        periodic,
         thermal,
         scene,
         schedule: Default::default(),
@@ -123,6 +138,51 @@ fn resolve_domain(c: &Check, scene: &Scene, h: f64) -> Result<(DVec3, DVec3), Sc
         }
     }
     Ok((dmin, dmax))
+}
+
+/// The periodic axes (domain.periodic), each a named axis of the scene, once, along which the
+/// domain is at least three support radii long.
+fn resolve_periodic(
+    c: &Check,
+    scene: &Scene,
+    h: f64,
+    dmin: DVec3,
+    dmax: DVec3,
+) -> Result<[bool; 3], SceneError> {
+    let dim = scene.dimension as usize;
+    let mut periodic = [false; 3];
+    for name in &scene.domain.periodic {
+        let a = match name.as_str() {
+            "x" => 0,
+            "y" => 1,
+            "z" if dim == 3 => 2,
+            _ => {
+                return c.fail(
+                    "domain.periodic",
+                    format!(
+                        "`{name}` is not an axis of this {dim}D scene (take {})",
+                        ["\"x\", \"y\"", "\"x\", \"y\", \"z\""][dim - 2]
+                    ),
+                )
+            }
+        };
+        if periodic[a] {
+            return c.fail("domain.periodic", format!("names `{name}` twice"));
+        }
+        let length = dmax[a] - dmin[a];
+        if length < 3.0 * h {
+            return c.fail(
+                "domain.periodic",
+                format!(
+                    "along {name} the domain is {length} m long, under three support radii \
+                     ({} m): the nearest images would not be the only neighbours",
+                    3.0 * h
+                ),
+            );
+        }
+        periodic[a] = true;
+    }
+    Ok(periodic)
 }
 
 /// The built-in materials added where the scene does not define them, and every material's
@@ -247,8 +307,8 @@ fn resolve_boundaries(
     c: &Check,
     scene: &mut Scene,
     h: f64,
-    dmin: DVec3,
-    dmax: DVec3,
+    (dmin, dmax): (DVec3, DVec3),
+    periodic: [bool; 3],
 ) -> Result<(Vec<DVec3>, Vec<usize>), SceneError> {
     let dim = scene.dimension;
     let radius = scene.particle_radius;
@@ -339,7 +399,7 @@ fn resolve_boundaries(
                 );
             }
         }
-        let pts: Vec<DVec3> = (0..body.layers)
+        let mut pts: Vec<DVec3> = (0..body.layers)
             .flat_map(|k| {
                 sampling::sample_boundary(&body.shape, dim, spacing, offset + k as f64 * spacing)
             })
@@ -350,6 +410,9 @@ fn resolve_boundaries(
                 (a.min(*p), b.max(*p))
             });
         c.inside(&format!("{key}.shape"), lo, hi, dmin, dmax, dim)?;
+        if periodic.contains(&true) {
+            pts = sampling::onto_lower_faces(pts, (dmin, dmax), periodic, spacing);
+        }
         boundary_body.extend(std::iter::repeat_n(i, pts.len()));
         boundary_positions.extend(pts);
     }

@@ -205,6 +205,30 @@ pub fn sample_boundary(shape: &BoundaryShape, dim: u32, spacing: f64, offset: f6
     out
 }
 
+/// A body's wall particles in a periodic domain: those on an upper face of a periodic axis
+/// moved onto the lower face, where the same particle sampled there is kept once (within a
+/// thousandth of the spacing).
+pub fn onto_lower_faces(
+    pts: Vec<DVec3>,
+    (lo, hi): (DVec3, DVec3),
+    periodic: [bool; 3],
+    spacing: f64,
+) -> Vec<DVec3> {
+    let grain = 1e-3 * spacing;
+    let mut seen = std::collections::HashSet::new();
+    pts.into_iter()
+        .map(|mut p| {
+            for a in (0..3).filter(|&a| periodic[a]) {
+                if p[a] >= hi[a] - grain {
+                    p[a] -= hi[a] - lo[a];
+                }
+            }
+            p
+        })
+        .filter(|p| seen.insert((*p / grain).round().as_i64vec3().to_array()))
+        .collect()
+}
+
 fn ring(out: &mut Vec<DVec3>, c: DVec3, u: DVec3, w: DVec3, r: f64, spacing: f64) {
     let n = ((2.0 * std::f64::consts::PI * r / spacing).round() as usize).max(3);
     for i in 0..n {

@@ -50,8 +50,13 @@ pub struct Scene {
     /// by conjugate gradients (src/sim/viscosity/weiler2018.rs): `tolerance` (converged at
     /// |r| <= tolerance |dv|, between 0 and 1, default 0.01), `max_iterations` (1 to 10 000,
     /// default 100), `form` ("implicit", default; "explicit": the same operator applied
-    /// explicitly, a baseline), `walls` ("no_slip", default: the boundary particles' viscous
-    /// term with the fluid particle's mu; "slip": none).
+    /// explicitly, a baseline), `walls` ("no_slip", default: the walls' particles in the
+    /// viscous term with the fluid particle's mu, each moving at minus the fluid's mean velocity
+    /// around it (Adami et al. 2012), so the velocity vanishes at the wall; "at_rest": the same
+    /// particles at rest, as SPlisHSPlasH's boundary viscosity; "slip": none), `operator`
+    /// ("weiler2018", default: central pair forces, keeps rigid rotation; "morris1997": each
+    /// velocity component diffused alone, exact for shear on a square lattice where Weiler's
+    /// sees 65 % of it, but damps rotation).
     #[serde(default)]
     pub viscosity: Option<toml::Table>,
     /// Time step control.
@@ -226,6 +231,15 @@ pub struct Domain {
     pub min: Vec<f64>,
     /// Upper corner (m). Required.
     pub max: Vec<f64>,
+    /// Axes along which the domain repeats ("x", "y", "z" of the scene's dimension): a
+    /// particle leaving through one face comes in through the other, and pairs across the
+    /// faces interact through their nearest images. Along such an axis the domain is at least
+    /// three support radii (12R) long, and sampling that fills it should fit it (a fluid box
+    /// or a wall plane of the domain's length at a spacing that divides it); wall particles on
+    /// the upper face are those of the lower face. Gravity along it is a body force with no
+    /// potential energy. Default: none.
+    #[serde(default)]
+    pub periodic: Vec<String>,
 }
 
 /// A material. Density is a constant in this version (rho(T) comes with volume contraction);

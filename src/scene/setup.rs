@@ -39,8 +39,13 @@ pub struct Setup {
     pub boundary_force_slot: Vec<u32>,
     /// The boundary bodies that force probes read, by name, in slot order.
     pub force_bodies: Vec<String>,
-    /// Neighbour grid: cells of size h over the domain.
+    /// Neighbour grid: cells over the domain, of edge h (along a periodic axis as many as fit,
+    /// so that they tile it).
     pub grid_dims: [u32; 3],
+    /// The cells' edges (m).
+    pub cell: DVec3,
+    /// The periodic axes (domain.periodic).
+    pub periodic: [bool; 3],
     /// With [heat]: what the thermal stage starts from.
     pub thermal: Option<ThermalSetup>,
     /// The methods the scene asks for, their settings checked (sim::schedule).
@@ -53,6 +58,31 @@ pub fn cfl_bound(cfl_factor: f64, radius: f64, speed: f64) -> f64 {
 }
 
 impl Setup {
+    /// x_a - x_b, across the faces of a periodic axis the nearest image's (as
+    /// shaders/shared/particles.wgsl `separation`).
+    pub fn separation(&self, a: DVec3, b: DVec3) -> DVec3 {
+        let (d, p) = (a - b, self.period());
+        DVec3::from_array(std::array::from_fn(|k| {
+            if p[k] > 0.0 {
+                d[k] - p[k] * (d[k] / p[k]).round()
+            } else {
+                d[k]
+            }
+        }))
+    }
+
+    /// The domain's length along each periodic axis (m), 0 along the others.
+    pub fn period(&self) -> DVec3 {
+        let length = self.domain_max - self.domain_min;
+        DVec3::from_array(std::array::from_fn(|a| {
+            if self.periodic[a] {
+                length[a]
+            } else {
+                0.0
+            }
+        }))
+    }
+
     /// The CFL bound on the first step (s) at the fluid's initial velocity; None where nothing
     /// moves (at rest, or flow.enabled = false, which holds the fluid still).
     pub fn initial_cfl_dt(&self) -> Option<f64> {

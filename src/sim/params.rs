@@ -12,7 +12,8 @@ pub struct SimParams {
     pub nbr_cap: u32,
     pub grid_min: [f32; 4],
     pub grid_dims: [u32; 4],
-    pub cell_size: f32,
+    /// Bit a: axis a is periodic.
+    pub periodic: u32,
     pub h: f32,
     pub radius: f32,
     pub rest_density: f32,
@@ -27,6 +28,10 @@ pub struct SimParams {
     pub gravity: [f32; 4],
     pub domain_min: [f32; 4],
     pub domain_max: [f32; 4],
+    /// xyz: the grid's cell edges (m).
+    pub cell: [f32; 4],
+    /// xyz: the domain's length along a periodic axis (m), else 0.
+    pub period: [f32; 4],
 }
 
 /// Keep in sync with `Count` in shaders/shared/params.wgsl.

@@ -106,7 +106,7 @@ impl<'a> Simulation<'a> {
                 setup.grid_dims[2],
                 cells,
             ],
-            cell_size: h,
+            periodic: (0..3).fold(0, |bits, a| bits | ((setup.periodic[a] as u32) << a)),
             h,
             radius: setup.radius as f32,
             rest_density: setup.rest_density as f32,
@@ -119,6 +119,8 @@ impl<'a> Simulation<'a> {
             gravity: vec4(setup.gravity, 0.0),
             domain_min: vec4(setup.domain_min, 0.0),
             domain_max: vec4(setup.domain_max, 0.0),
+            cell: vec4(setup.cell, 0.0),
+            period: vec4(setup.period(), 0.0),
         };
         let params_buf = buffers::uniform(ctx, "params", &params);
         let fields = Fields::allocate(ctx, &all);

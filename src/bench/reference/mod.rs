@@ -3,12 +3,14 @@
 
 mod conduction;
 mod hydrostatic;
+mod poiseuille;
 mod semi_infinite;
 mod stefan;
 mod wall_contact;
 
 pub use conduction::erfc;
 pub use hydrostatic::{hydrostatic_profile, HydrostaticProfile};
+pub use poiseuille::{poiseuille_error, poiseuille_velocity};
 pub use semi_infinite::semi_infinite_error;
 pub use stefan::{stefan_error, stefan_lambda};
 pub use wall_contact::{wall_contact_error, WallFrame};

@@ -9,10 +9,14 @@
 //! checkpoints), and adds dv / dt to the acceleration. Converged at |r| <= tolerance |dv|: the
 //! residual relative to the velocity change (a bound on its relative error, A >= I), not to
 //! |v| as in SPlisHSPlasH (there a uniform motion loosens the solve, and a viscous change below
-//! the tolerance is not solved; docs/design.md has the measurements). Walls: no-slip (the reference's boundary term against the Akinci
-//! particles with mu_b = mu_i) or slip. `form = "explicit"` applies the same Laplacian
-//! explicitly (a = L v / rho), the baseline of the stability map. mu per particle as
-//! super::coefficient says, the pair value the arithmetic mean (as the explicit stage).
+//! the tolerance is not solved; docs/design.md has the measurements).
+//! Walls (the reference's boundary term against the Akinci particles, mu_b = mu_i): no-slip,
+//! each wall particle moving at minus the fluid's mean velocity around it (Adami, Hu & Adams
+//! 2012), at rest (the reference's), or slip. `form = "explicit"` applies the same Laplacian
+//! explicitly (a = L v / rho), the baseline of the stability map; `operator = "morris1997"`
+//! takes Morris, Fox & Zhu 1997's Laplacian instead (docs/design.md: Weiler's sees a shear on a
+//! square lattice at 65 %). mu per particle as super::coefficient says, the pair value the
+//! arithmetic mean (as the explicit stage).
 //! CPU twin: src/cpu/weiler2018.rs.
 
 use super::{NuOfTemperature, NU};
@@ -39,6 +43,8 @@ const NAME: &str = "viscosity.weiler2018";
 pub const DV: &str = "viscosity.weiler2018.dv";
 pub const B: &str = "viscosity.weiler2018.b";
 pub const PRECONDITIONER: &str = "viscosity.weiler2018.preconditioner";
+/// Per boundary particle: the fluid's mean velocity around it (m/s), for no-slip walls.
+pub const WALL_MEAN: &str = "viscosity.weiler2018.wall_mean";
 const CG: CgFields = CgFields {
     x: DV,
     b: B,
@@ -61,9 +67,27 @@ pub enum Form {
     Explicit,
 }
 
+/// The Laplacian in the solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Laplacian {
+    /// Weiler 2018's (Monaghan's projection form): central pair forces, so rigid rotation
+    /// has no viscous stress and angular momentum is kept.
+    Weiler2018,
+    /// Morris, Fox & Zhu 1997's: each velocity component diffused alone; exact for a shear
+    /// on a square lattice, but it damps rigid rotation.
+    Morris1997,
+}
+
+/// What the walls' particles do in the viscous term.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Walls {
+    /// No-slip at the wall's surface: each wall particle moves at minus the fluid's mean
+    /// velocity around it (Adami, Hu & Adams 2012).
     NoSlip,
+    /// At rest (SPlisHSPlasH's boundary viscosity with mu_b = mu_i): the fluid slips by about
+    /// two particle radii (Morris' Laplacian) to eleven (Weiler's) behind the wall.
+    AtRest,
+    /// No viscous term with the walls.
     Slip,
 }
 
@@ -82,9 +106,12 @@ struct Settings {
     /// "implicit" (default) or "explicit" (the same Laplacian, a = L v / rho).
     #[serde(default = "default_form")]
     form: String,
-    /// "no_slip" (default) or "slip".
+    /// "no_slip" (default), "at_rest" or "slip".
     #[serde(default = "default_walls")]
     walls: String,
+    /// "weiler2018" (default) or "morris1997".
+    #[serde(default = "default_operator")]
+    operator: String,
 }
 
 fn default_tolerance() -> f64 {
@@ -101,6 +128,10 @@ fn default_form() -> String {
 
 fn default_walls() -> String {
     "no_slip".into()
+}
+
+fn default_operator() -> String {
+    "weiler2018".into()
 }
 
 fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
@@ -138,16 +169,28 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     };
     let walls = match settings.walls.as_str() {
         "no_slip" => Walls::NoSlip,
+        "at_rest" => Walls::AtRest,
         "slip" => Walls::Slip,
         other => {
             return c.fail(
                 "viscosity.walls",
-                format!("must be \"no_slip\" or \"slip\" (got \"{other}\")"),
+                format!("must be \"no_slip\", \"at_rest\" or \"slip\" (got \"{other}\")"),
+            )
+        }
+    };
+    let laplacian = match settings.operator.as_str() {
+        "weiler2018" => Laplacian::Weiler2018,
+        "morris1997" => Laplacian::Morris1997,
+        other => {
+            return c.fail(
+                "viscosity.operator",
+                format!("must be \"weiler2018\" or \"morris1997\" (got \"{other}\")"),
             )
         }
     };
     Ok(Some(Box::new(Weiler2018 {
         nu: super::coefficient(setup)?,
+        laplacian,
         tolerance: settings.tolerance,
         max_iterations: settings.max_iterations,
         form,
@@ -159,6 +202,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
 #[derive(Debug)]
 pub struct Weiler2018 {
     nu: Option<f64>,
+    laplacian: Laplacian,
     tolerance: f64,
     max_iterations: u32,
     form: Form,
@@ -170,7 +214,9 @@ pub struct Weiler2018 {
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 struct WeilerParams {
     walls: f32,
-    _pad: [f32; 3],
+    morris: u32,
+    mirror: u32,
+    _pad: f32,
 }
 
 impl Weiler2018 {
@@ -207,21 +253,28 @@ impl Method for Weiler2018 {
             Form::Explicit => "explicit form of the same Laplacian".into(),
         };
         let walls = match self.walls {
-            Walls::NoSlip => "no-slip walls",
+            Walls::NoSlip => "no-slip walls (mirrored velocities)",
+            Walls::AtRest => "walls at rest",
             Walls::Slip => "slip walls",
         };
         let nu = match self.nu {
             Some(nu) => format!("nu = {nu:.3e} m^2/s"),
             None => "nu = mu(T) / rho0 from the material tables".into(),
         };
-        format!("viscosity: Weiler 2018 ({form}), {walls}, {nu}")
+        let operator = match self.laplacian {
+            Laplacian::Weiler2018 => "",
+            Laplacian::Morris1997 => " with the Laplacian of Morris 1997",
+        };
+        format!("viscosity: Weiler 2018{operator} ({form}), {walls}, {nu}")
     }
 
     fn fields(&self, setup: &Setup) -> Vec<Field> {
         let n = setup.fluid_positions.len() as u64;
+        let nb = setup.boundary_positions.len() as u64;
         let mut out = vec![
             super::nu_field(NAME, setup),
             Field::new(NAME, B, Per::Fluid, n, 16),
+            Field::new(NAME, WALL_MEAN, Per::Boundary, nb, 16),
         ];
         if self.implicit() {
             out.extend([
@@ -271,8 +324,10 @@ impl Method for Weiler2018 {
             ctx,
             "viscosity.weiler2018.params",
             &WeilerParams {
-                walls: (self.walls == Walls::NoSlip) as u32 as f32,
-                _pad: [0.0; 3],
+                walls: (self.walls != Walls::Slip) as u32 as f32,
+                morris: (self.laplacian == Laplacian::Morris1997) as u32,
+                mirror: (self.walls == Walls::NoSlip) as u32,
+                _pad: 0.0,
             },
         );
         let implicit = self.implicit();
@@ -291,6 +346,9 @@ impl Method for Weiler2018 {
             (15, f(B)),
             (17, &uniform),
             (18, f(CG.control)),
+            (2, f(state::VEL)),
+            (19, f(grid::FLUID_GRID.cell_start)),
+            (20, f(WALL_MEAN)),
             // the solution: dv (implicit), or b for the explicit form (a += b / dt)
             (16, f(if implicit { DV } else { B })),
         ];
@@ -314,7 +372,8 @@ impl Method for Weiler2018 {
             precondition: implicit.then(|| pass("precondition", &[0, 11, 12, 13, 18])),
             n: b.fields.field(state::POS).entries as u32,
         };
-        let rhs = pass("rhs", &[0, 9, 10, 15]);
+        let rhs = pass("rhs", &[0, 1, 3, 5, 7, 8, 9, 10, 14, 15, 17, 20]);
+        let mirror = (self.walls == Walls::NoSlip).then(|| pass("mirror", &[0, 1, 2, 7, 19, 20]));
         let block = implicit.then(|| pass("block", &with(&[13])));
         let accelerate = pass("accelerate", &[0, 6, 16]);
         let conv = self.convergence();
@@ -323,6 +382,8 @@ impl Method for Weiler2018 {
             cg: implicit
                 .then(|| ConjugateGradient::new(ctx, b.fields, &CG, &conv, Measure::Solution)),
             passes,
+            mirror,
+            n_boundary: b.setup.boundary_positions.len() as u32,
             rhs,
             block,
             accelerate,
@@ -376,6 +437,9 @@ pub struct Weiler2018Stage {
     /// The implicit form's solve.
     cg: Option<ConjugateGradient>,
     passes: Passes,
+    /// No-slip walls: the fluid's mean velocity at each wall particle.
+    mirror: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
+    n_boundary: u32,
     rhs: (wgpu::ComputePipeline, wgpu::BindGroup),
     /// The implicit form's preconditioner.
     block: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
@@ -439,6 +503,14 @@ impl Stage for Weiler2018Stage {
         e.encoder()
             .copy_buffer_to_buffer(&self.vel, 0, &self.p, 0, n as u64 * 16);
         self.passes.encode_apply(e);
+        if let Some((pipeline, bind_group)) = &self.mirror {
+            e.dispatch(
+                "viscosity.weiler2018.mirror",
+                pipeline,
+                bind_group,
+                self.n_boundary,
+            );
+        }
         e.dispatch("viscosity.weiler2018.rhs", &self.rhs.0, &self.rhs.1, n);
         if let Some((pipeline, bind_group)) = &self.block {
             e.dispatch("viscosity.weiler2018.block", pipeline, bind_group, n);
