@@ -1,14 +1,16 @@
 //! include linear
 // Dot products of vectors with one vec4 per unknown (the w components take part), for the
-// conjugate gradients (src/sim/linear/cg.rs): `partial` sums u0 . v0 (and, for a pair,
-// u1 . v1) over each workgroup's entries into partials[group], `total` sums the partials in
-// one workgroup into scalars[out.first] (and scalars[out.first + 1]). Both do nothing once
-// the solve is done.
+// conjugate gradients (src/sim/linear/cg.rs): `partial` has each of out.partials invocations
+// sum u0 . v0 (and, for a pair, u1 . v1) over the entries t, t + out.partials, ... into
+// partials[t], with no barrier (on llvmpipe a workgroup barrier switches every invocation's
+// coroutine: a tree per workgroup made the dot products half of a CG iteration), and `total`
+// sums the partials in one workgroup into scalars[out.first] (and scalars[out.first + 1]).
+// Both do nothing once the solve is done.
 struct DotOut {
     // the first of the scalar slots written
     first: u32,
-    // workgroups of `partial` (the partials to sum)
-    groups: u32,
+    // invocations of `partial` (the partials to sum)
+    partials: u32,
     // 1: two dot products, 0: u0 . v0 alone
     pair: u32,
     _pad0: u32,
@@ -47,27 +49,19 @@ fn done(t: u32) -> bool {
 }
 
 @compute @workgroup_size(WG_SIZE)
-fn partial(
-    @builtin(global_invocation_id) gid: vec3<u32>,
-    @builtin(local_invocation_index) t: u32,
-    @builtin(workgroup_id) group: vec3<u32>,
-) {
-    if (done(t)) {
+fn partial(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let t = gid.x;
+    if (control.done != 0u || t >= out.partials) {
         return;
     }
-    let i = gid.x;
     var d = vec2<f32>(0.0);
-    if (i < count.n) {
-        d.x = dot(u0[i], v0[i]);
+    for (var i = t; i < count.n; i += out.partials) {
+        d.x += dot(u0[i], v0[i]);
         if (out.pair == 1u) {
-            d.y = dot(u1[i], v1[i]);
+            d.y += dot(u1[i], v1[i]);
         }
     }
-    wg[t] = d;
-    reduce(t, WG_SIZE);
-    if (t == 0u) {
-        partials[group.x] = wg[0];
-    }
+    partials[t] = d;
 }
 
 @compute @workgroup_size(TOTAL_THREADS)
@@ -76,7 +70,7 @@ fn total(@builtin(local_invocation_index) t: u32) {
         return;
     }
     var d = vec2<f32>(0.0);
-    for (var g = t; g < out.groups; g += TOTAL_THREADS) {
+    for (var g = t; g < out.partials; g += TOTAL_THREADS) {
         d += partials[g];
     }
     wg[t] = d;

@@ -211,4 +211,18 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
     }
     // a block of 8 visits the union of its members' neighbours: more than each one's own
     assert!(num(&rows[4], "loop_length") > num(&rows[0], "loop_length"));
+
+    // the implicit viscosity's cost: one coarse size; at nu = 5 m^2/s the CG iterates, and its
+    // stage takes part of the step's GPU time
+    let rows = csv(
+        &dir.join("viscosity").join("viscosity.csv"),
+        "radius_m,particles,steps,ms_per_step,cg_iterations,viscosity_ms_per_step,\
+         viscosity_share,ms_per_cg_iteration,pressure_iterations,ms_per_pressure_iteration",
+    );
+    assert_eq!(rows.len(), 1);
+    let r = &rows[0];
+    assert!(num(r, "cg_iterations") >= 1.0, "{r:?}");
+    let share = num(r, "viscosity_share");
+    assert!(share > 0.0 && share < 1.0, "{r:?}");
+    assert!(dir.join("viscosity").join("viscosity.md").exists());
 }

@@ -14,6 +14,7 @@ pub mod fit;
 pub mod pairs;
 pub mod reference;
 pub mod stability;
+pub mod viscosity;
 
 use crate::error::Error;
 use crate::gpu::GpuContext;

@@ -35,7 +35,7 @@ pub enum BenchSuite {
     /// against the reference, and the cost. Writes accuracy.csv, accuracy_<case>.png, accuracy.md.
     Accuracy {
         /// Cases by name (default: all): hydrostatic_2d, hydrostatic_3d, dam_break_2d,
-        /// semi_infinite_conduction_2d, stefan_2d, wall_contact_2d.
+        /// semi_infinite_conduction_2d, stefan_2d, wall_contact_2d, poiseuille_2d.
         cases: Vec<String>,
         #[command(flatten)]
         common: SuiteArgs,
@@ -56,6 +56,16 @@ pub enum BenchSuite {
         #[command(flatten)]
         common: SuiteArgs,
     },
+    /// The implicit viscosity (Weiler 2018) in a viscous 3D dam break (nu = 5 m^2/s, the
+    /// reference's block) at two sizes: CG iterations and GPU ms per step, its share of the
+    /// step, ms per CG iteration against ms per pressure iteration. Writes viscosity.csv and
+    /// viscosity.md.
+    Viscosity {
+        #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
+        scene: PathBuf,
+        #[command(flatten)]
+        common: SuiteArgs,
+    },
     /// One pass over the neighbours (a DFSPH Jacobi-type sum, 8000 particles on a jittered
     /// lattice, 1000 with --quick) read six ways: per-particle lists, indices only, vec4 lists in nested loops
     /// and through the pair passes' loop, union lists per 8 particles, textures; each checked
@@ -64,8 +74,8 @@ pub enum BenchSuite {
         #[command(flatten)]
         common: SuiteArgs,
     },
-    /// accuracy, scaling, stability and pairs in turn, into DIR/accuracy, DIR/scaling,
-    /// DIR/stability, DIR/pairs (the README's figures: `smelt bench all --out benches/results`).
+    /// accuracy, scaling, stability, pairs and viscosity in turn, into DIR/accuracy,
+    /// DIR/scaling, DIR/stability, DIR/pairs, DIR/viscosity (the README's figures: `smelt bench all --out benches/results`).
     All {
         #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
         scene: PathBuf,
@@ -159,6 +169,18 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
             println!("ms per step grows as N^{b:.3}");
             written.extend(bench::write_scaling(&out, &rows, &ctx.describe())?);
         }
+        BenchSuite::Viscosity { scene, common } => {
+            use smelt::bench::viscosity;
+            let ctx = common.adapter.context()?;
+            let out = common.out("viscosity")?;
+            let (radii, until) = if common.quick {
+                (&viscosity::QUICK_RADII[..], viscosity::QUICK_UNTIL)
+            } else {
+                (&viscosity::RADII[..], viscosity::UNTIL)
+            };
+            let rows = viscosity::run_sizes(&ctx, &scene, radii, until, &out)?;
+            written.extend(viscosity::write(&out, &rows, &ctx.describe())?);
+        }
         BenchSuite::All { scene, common } => {
             let root = common
                 .out
@@ -173,7 +195,7 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
                 common: inside("accuracy"),
             })?;
             bench_suite(BenchSuite::Scaling {
-                scene,
+                scene: scene.clone(),
                 common: inside("scaling"),
             })?;
             bench_suite(BenchSuite::Stability {
@@ -182,6 +204,10 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
             })?;
             bench_suite(BenchSuite::Pairs {
                 common: inside("pairs"),
+            })?;
+            bench_suite(BenchSuite::Viscosity {
+                scene,
+                common: inside("viscosity"),
             })?;
         }
         BenchSuite::Pairs { common } => {

@@ -33,7 +33,7 @@ pub struct CgFields {
     pub z: &'static str,
     pub p: &'static str,
     pub ap: &'static str,
-    /// Per workgroup of the dot products: two partial sums.
+    /// The dot products' partial sums, two per entry (up to DOT_PARTIALS entries).
     pub partials: &'static str,
     /// CgScalars (shaders/shared/linear.wgsl).
     pub scalars: &'static str,
@@ -57,12 +57,20 @@ const RZ_RR: u32 = 1;
 const PAP: u32 = 3;
 const BB: u32 = 4;
 
+/// The most partial sums of a dot product (invocations of linear_dot.wgsl `partial`).
+const DOT_PARTIALS: u32 = 8192;
+
+/// The partial sums of a dot product over `n` entries: one per entry up to DOT_PARTIALS.
+fn partials(n: u32) -> u32 {
+    n.clamp(1, DOT_PARTIALS)
+}
+
 /// Keep in sync with `DotOut` in shaders/linear_dot.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 struct DotOut {
     first: u32,
-    groups: u32,
+    partials: u32,
     pair: u32,
     _pad: u32,
 }
@@ -70,13 +78,13 @@ struct DotOut {
 impl CgFields {
     /// The solve's own fields for `n` unknowns (x and b are the owner's).
     pub fn fields(&self, stage: &'static str, per: Per, n: u64) -> Vec<Field> {
-        let wg = groups(n as u32) as u64;
+        let sums = partials(n as u32) as u64;
         let mut out: Vec<Field> = [self.r, self.z, self.p, self.ap]
             .iter()
             .map(|name| Field::new(stage, name, per, n, 16))
             .collect();
         out.extend([
-            Field::new(stage, self.partials, Per::Other, wg, 8),
+            Field::new(stage, self.partials, Per::Other, sums, 8),
             Field::new(stage, self.scalars, Per::Other, 1, 32),
             Field::new(stage, self.control, Per::Other, 1, 16),
         ]);
@@ -171,7 +179,7 @@ impl ConjugateGradient {
                 "linear_dot.out",
                 &DotOut {
                     first,
-                    groups: groups(n),
+                    partials: partials(n),
                     pair: pair as u32,
                     _pad: 0,
                 },
@@ -252,7 +260,7 @@ impl ConjugateGradient {
         let mut pass = e.pass("linear.dot");
         pass.set_pipeline(&self.partial);
         pass.set_bind_group(0, &d.partial, &[]);
-        pass.dispatch_workgroups(groups(self.n), 1, 1);
+        pass.dispatch_workgroups(groups(partials(self.n)), 1, 1);
         pass.set_pipeline(&self.total);
         pass.set_bind_group(0, &d.total, &[]);
         pass.dispatch_workgroups(1, 1, 1);
