@@ -88,6 +88,16 @@ fn pair_block(d: vec3<f32>, grad: vec3<f32>) -> mat3x3<f32> {
     return mat3x3<f32>(grad * d.x, grad * d.y, grad * d.z);
 }
 
+// A fluid pair's weight mu_ij (m_j/rho_j) / (|d|^2 + eta), mu_i of particle i.
+fn fluid_weight(mu_i: f32, j: u32, r2: f32, eta: f32) -> f32 {
+    return 0.5 * (mu_i + mu(j)) * fluid_mass(j) / (rho[j] * (r2 + eta));
+}
+
+// A wall pair's: w mu_i (rho0 V_b / rho_i) / (|d|^2 + eta), w = weiler.walls.
+fn wall_weight(i: u32, volume: f32, r2: f32, eta: f32) -> f32 {
+    return weiler.walls * mu(i) * fluid_rest_density(i) * volume / (rho[i] * (r2 + eta));
+}
+
 // 2(d+2) for Weiler 2018's operator, 2 for Morris 1997's.
 fn laplacian_factor() -> f32 {
     return select(2.0 * f32(params.dim + 2u), 2.0, weiler.morris != 0u);
@@ -106,19 +116,19 @@ fn a_times_p(i: u32) -> vec3<f32> {
         let j = n.j;
         let d = separation(xi, pos[j].xyz);
         let r2 = dot(d, d);
-        let w = 0.5 * (mu_i + mu(j)) * fluid_mass(j) / (rho[j] * (r2 + eta));
         // 0 for the padding j = i (d = 0)
-        sum += w * pair_term(pi - p[j].xyz, d, pair_grad(ki, j, d, sqrt(r2)));
+        let grad = pair_grad(ki, j, d, sqrt(r2));
+        sum += fluid_weight(mu_i, j, r2, eta) * pair_term(pi - p[j].xyz, d, grad);
     }
     let rho_i = rho[i];
     if (weiler.walls != 0.0) {
-        let wall = weiler.walls * mu_i * fluid_rest_density(i) / rho_i;
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
             let bp = bpos[m.b];
             let d = separation(xi, bp.xyz);
             let r2 = dot(d, d);
-            sum += (wall * bp.w / (r2 + eta)) * pair_term(pi, d, wall_grad(ki, m.b, d, sqrt(r2)));
+            let grad = wall_grad(ki, m.b, d, sqrt(r2));
+            sum += wall_weight(i, bp.w, r2, eta) * pair_term(pi, d, grad);
         }
     }
     let c = laplacian_factor() * params.dt / rho_i;
@@ -158,8 +168,6 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
         let ki = fluid_kernel(i);
         let xi = pos[i].xyz;
         let eta = 0.01 * ki.h * ki.h;
-        let rho_i = rho[i];
-        let wall = weiler.walls * mu(i) * fluid_rest_density(i) / rho_i;
         var sum = vec3<f32>(0.0);
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
@@ -167,9 +175,9 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
             let d = separation(xi, bp.xyz);
             let r2 = dot(d, d);
             let grad = wall_grad(ki, m.b, d, sqrt(r2));
-            sum += (wall * bp.w / (r2 + eta)) * pair_term(wall_mean[m.b].xyz, d, grad);
+            sum += wall_weight(i, bp.w, r2, eta) * pair_term(wall_mean[m.b].xyz, d, grad);
         }
-        change += laplacian_factor() * params.dt / rho_i * sum;
+        change += laplacian_factor() * params.dt / rho[i] * sum;
     }
     b[i] = vec4<f32>(change, 0.0);
 }
@@ -217,18 +225,17 @@ fn block(@builtin(global_invocation_id) gid: vec3<u32>) {
         let j = n.j;
         let d = separation(xi, pos[j].xyz);
         let r2 = dot(d, d);
-        let w = 0.5 * (mu_i + mu(j)) * fluid_mass(j) / (rho[j] * (r2 + eta));
-        sum += w * pair_block(d, pair_grad(ki, j, d, sqrt(r2)));
+        sum += fluid_weight(mu_i, j, r2, eta) * pair_block(d, pair_grad(ki, j, d, sqrt(r2)));
     }
     let rho_i = rho[i];
     if (weiler.walls != 0.0) {
-        let wall = weiler.walls * mu_i * fluid_rest_density(i) / rho_i;
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
             let bp = bpos[m.b];
             let d = separation(xi, bp.xyz);
             let r2 = dot(d, d);
-            sum += (wall * bp.w / (r2 + eta)) * pair_block(d, wall_grad(ki, m.b, d, sqrt(r2)));
+            let grad = wall_grad(ki, m.b, d, sqrt(r2));
+            sum += wall_weight(i, bp.w, r2, eta) * pair_block(d, grad);
         }
     }
     let c = laplacian_factor() * params.dt / rho_i;

@@ -4,7 +4,7 @@
 mod common;
 
 use common::case::{two_blocks, Case, CONDUCTING_WALL, HELD_WALL};
-use common::{d3, Rng};
+use common::{d3, random_velocities, Rng};
 use glam::DVec3;
 use smelt::cpu::enthalpy::{
     conduction, implicit_temperatures, wall_conduction, walls_at, HeatParticles, Thermal, Wall,
@@ -15,17 +15,6 @@ use smelt::sim::pressure::dfsph as gpu_dfsph;
 use smelt::sim::schedule::Slot;
 use smelt::sim::thermal::enthalpy;
 use smelt::sim::{boundary::akinci2012, grid, state, Simulation};
-
-/// Components uniform in [-0.5, 0.5) m/s (z = 0 in 2D).
-fn random_velocities(v: &mut [DVec3], rng: &mut Rng, dim: u32) {
-    for v in v {
-        *v = DVec3::new(
-            rng.next() - 0.5,
-            rng.next() - 0.5,
-            if dim == 3 { rng.next() - 0.5 } else { 0.0 },
-        );
-    }
-}
 
 /// The first three components of a GPU vector (f32), in f64.
 /// A fluid block in a box; the passes are compared on the sampled positions, so the initial

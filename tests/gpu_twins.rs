@@ -392,12 +392,7 @@ fn heat_sources_and_temperatures_match_the_cpu_twins() {
         .iter()
         .map(|p| d3(p))
         .collect();
-    let rho: Vec<f64> = sim
-        .read_field::<f32>(state::RHO)
-        .unwrap()
-        .iter()
-        .map(|&r| r as f64)
-        .collect();
+    let rho = common::scalars(&mut sim, state::RHO);
     let h0: Vec<f64> = sim
         .read_field::<f32>(enthalpy::ENTHALPY)
         .unwrap()

@@ -136,22 +136,31 @@ fn outputs_and_resume() {
     );
 }
 
+/// The error of resuming the run in `out`.
+fn resume_error(
+    ctx: &smelt::gpu::GpuContext,
+    setup: &scene::Setup,
+    out: &std::path::Path,
+) -> String {
+    run(
+        ctx,
+        setup,
+        &RunOptions {
+            resume: true,
+            ..common::quiet_run(out)
+        },
+    )
+    .unwrap_err()
+    .to_string()
+}
+
 #[test]
 fn resume_without_checkpoint_says_so_and_creates_nothing() {
     let Some(ctx) = common::gpu() else { return };
     let file = common::scene_file("resume-none", SCENE);
     let setup = scene::load(&file, &[]).unwrap();
     let out = common::temp_dir("resume-none-out").join("never-run");
-    let err = run(
-        &ctx,
-        &setup,
-        &RunOptions {
-            resume: true,
-            ..common::quiet_run(&out)
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let err = resume_error(&ctx, &setup, &out);
     assert!(
         err.contains("checkpoint.bin") && err.contains("no run to resume"),
         "{err}"
@@ -174,16 +183,7 @@ fn a_checkpoint_of_an_earlier_layout_is_refused() {
         bytes.extend_from_slice(&2u64.to_le_bytes());
         bytes.extend_from_slice(b"{}");
         std::fs::write(out.join("checkpoint.bin"), bytes).unwrap();
-        let err = run(
-            &ctx,
-            &setup,
-            &RunOptions {
-                resume: true,
-                ..common::quiet_run(&out)
-            },
-        )
-        .unwrap_err()
-        .to_string();
+        let err = resume_error(&ctx, &setup, &out);
         assert!(
             err.contains("earlier smelt") && err.contains("without --resume"),
             "{err}"

@@ -5,7 +5,7 @@
 mod common;
 
 use common::case::Case;
-use common::{d3, Rng};
+use common::{d3, random_velocities, scalars, Rng};
 use glam::{DMat3, DVec3};
 use smelt::cpu::kernel::Kernel;
 use smelt::cpu::weiler2018::Weiler2018;
@@ -83,31 +83,17 @@ fn weiler2018_matches_the_cpu_twin() {
             }
             let file = c.file(&format!("weiler{dim}{walls}{}", case.len()));
             let mut setup = scene::load(&file, &[]).unwrap();
-            let mut rng = Rng(11 + dim as u64);
-            for v in &mut setup.fluid_velocities {
-                *v = DVec3::new(
-                    rng.next() - 0.5,
-                    rng.next() - 0.5,
-                    if dim == 3 { rng.next() - 0.5 } else { 0.0 },
-                );
-            }
+            random_velocities(&mut setup.fluid_velocities, &mut Rng(11 + dim as u64), dim);
             let mut sim = Simulation::new(&ctx, &setup).unwrap();
             sim.prepare().unwrap();
             sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
             // the state the passes used, in slot order
             let x = vectors(&sim.read_field(state::POS).unwrap());
             let v = vectors(&sim.read_field(state::VEL).unwrap());
-            let rho: Vec<f64> = sim
-                .read_field::<f32>(state::RHO)
-                .unwrap()
+            let rho = scalars(&mut sim, state::RHO);
+            let mu: Vec<f64> = scalars(&mut sim, smelt::sim::viscosity::NU)
                 .iter()
-                .map(|&r| r as f64)
-                .collect();
-            let mu: Vec<f64> = sim
-                .read_field::<f32>(smelt::sim::viscosity::NU)
-                .unwrap()
-                .iter()
-                .map(|&nu| nu as f64 * setup.rest_density)
+                .map(|nu| nu * setup.rest_density)
                 .collect();
             let (lo, hi) = mu
                 .iter()

@@ -106,6 +106,30 @@ impl Rng {
     }
 }
 
+impl Rng {
+    /// Components uniform in [-0.5, 0.5) m/s (z = 0 in 2D).
+    pub fn velocity(&mut self, dim: u32) -> glam::DVec3 {
+        glam::DVec3::new(
+            self.next() - 0.5,
+            self.next() - 0.5,
+            if dim == 3 { self.next() - 0.5 } else { 0.0 },
+        )
+    }
+}
+
+/// Random velocities (Rng::velocity) for every particle.
+pub fn random_velocities(v: &mut [glam::DVec3], rng: &mut Rng, dim: u32) {
+    for v in v {
+        *v = rng.velocity(dim);
+    }
+}
+
+/// A fluid field of f32 scalars, in slot order, as f64.
+pub fn scalars(sim: &mut smelt::sim::Simulation, name: &str) -> Vec<f64> {
+    let values: Vec<f32> = sim.read_field(name).unwrap();
+    values.iter().map(|&v| v as f64).collect()
+}
+
 /// A point of f32 components as f64.
 pub fn d3(p: &[f32]) -> glam::DVec3 {
     glam::DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
