@@ -284,3 +284,57 @@ fn weiler2018_keeps_rigid_rotation() {
         assert!(dl.abs() < 1e-3, "{dim}D: angular momentum {dl:+e}");
     }
 }
+
+/// A viscous block (mu = 50 Pa s, 10 x 10 particles of R = 10 mm) slumping on the floor of a
+/// tank under gravity: its front (the outermost particle's x) after 0.25 s with the implicit
+/// solve at dt = 4, 1 and 0.4 ms approaches the explicit form's at 0.4 ms (nu dt / h^2 =
+/// 0.0125) as dt shrinks, within 1.5 % of the block's width at each, while the explicit form at
+/// 1 ms (nu dt / h^2 = 0.031) is already farther off than the implicit solve at 4 ms.
+#[test]
+fn weiler2018_agrees_with_the_explicit_form_as_dt_shrinks() {
+    let Some(ctx) = common::gpu() else { return };
+    let front = |form: &str, dt: f64| -> f64 {
+        let file = Case::new(2, 0.01, 0.25)
+            .domain(&[-0.05, -0.05], &[0.65, 0.35])
+            .table(
+                "viscosity",
+                &format!("method = \"weiler2018\"\nform = \"{form}\"\ntolerance = 1e-4"),
+            )
+            .table("materials.water", "density = 1000.0\nviscosity = 50.0")
+            .table(
+                "time",
+                &format!("dt_max = {dt:?}\ndt_initial = {dt:?}\ncontrol = false"),
+            )
+            .fluid_box(&[0.0, 0.0], &[0.2, 0.2])
+            .boundary_box(&[0.0, 0.0], &[0.6, 0.3])
+            .file(&format!("slump{form}{}", (dt * 1e5) as u32));
+        let setup = scene::load(&file, &[]).unwrap();
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        while sim.time < 0.25 - 1e-9 {
+            sim.step().unwrap();
+        }
+        let f = sim.read_frame(false).unwrap();
+        f.pos.iter().map(|p| p[0] as f64).fold(0.0, f64::max)
+    };
+    let reference = front("explicit", 4e-4);
+    let off = |x: f64| (x - reference).abs() / 0.2;
+    let errors: Vec<f64> = [4e-3, 1e-3, 4e-4]
+        .iter()
+        .map(|&dt| off(front("implicit", dt)))
+        .collect();
+    let explicit = off(front("explicit", 1e-3));
+    eprintln!(
+        "front of the explicit form at 0.4 ms: {reference:.4} m (from 0.2 m); the implicit \
+         solve's distance from it at 4, 1, 0.4 ms: {:.2e}, {:.2e}, {:.2e} of the width; the \
+         explicit form's at 1 ms: {explicit:.2e}",
+        errors[0], errors[1], errors[2]
+    );
+    assert!(reference > 0.25, "the block did not slump ({reference} m)");
+    assert!(errors.iter().all(|&e| e < 0.015), "{errors:?}");
+    assert!(errors[0] > errors[1] && errors[1] > errors[2], "{errors:?}");
+    assert!(
+        explicit > 2.0 * errors[0],
+        "the explicit form at 1 ms ({explicit:e}) against the implicit at 4 ms"
+    );
+}
