@@ -4,10 +4,11 @@
 // A and the preconditioner M^-1 are passes of the method that owns the solve, and the dots
 // are linear_dot.wgsl's (src/sim/linear/cg.rs records the order):
 // start:      ap = A x0 (operator); `start`: r = b - ap; z = M^-1 r; dots r.z, r.r, and b.b
-//             (x.x where the residual is measured against the solution) into `bb`;
-//             `begin`: p = z, the control block's start (done if |r| <= tolerance |b|)
+//             (x.x where the residual is measured against the solution) into `bb` with b.b
+//             into `b_norm2`; `begin`: p = z, the control block's start (done if |r| <=
+//             tolerance |b|; for b = 0, x = 0 and done)
 // iteration:  ap = A p; dot p.ap; `update`: alpha = r.z / p.ap, x += alpha p, r -= alpha ap;
-//             z = M^-1 r; dots r.z, r.r (and x.x into `bb`); `direction`: p = z + beta p,
+//             z = M^-1 r; dots r.z, r.r (and x.x, b.b); `direction`: p = z + beta p,
 //             beta = (r.z)_new / r.z, unless this iteration ends the solve; `close`: the
 //             iteration counted, residual = |r| / sqrt(bb), done at convergence (after
 //             min_iterations) or the limit.
@@ -23,8 +24,10 @@
 @group(0) @binding(8) var<storage, read_write> scalars: CgScalars;
 @group(0) @binding(9) var<storage, read_write> control: SolverControl;
 
+// |r| / |b|, or |r| / |x| against the solution but never against less than 1e-3 |b| (a
+// solution that small is zero to the solve's precision).
 fn relative_residual() -> f32 {
-    return sqrt(scalars.rr / max(scalars.bb, 1.0e-30));
+    return sqrt(scalars.rr / max(scalars.bb, max(1.0e-6 * scalars.b_norm2, 1.0e-30)));
 }
 
 // The iteration `it` (1 for the first) ends the solve.
@@ -44,12 +47,17 @@ fn start(@builtin(global_invocation_id) gid: vec3<u32>) {
 @compute @workgroup_size(WG_SIZE)
 fn begin(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
+    // b = 0: the solution is x = 0, whatever the warm start
+    let zero = scalars.b_norm2 == 0.0;
     if (i < count.n) {
         p[i] = z[i];
+        if (zero) {
+            x[i] = vec4<f32>(0.0);
+        }
     }
     if (i == 0u) {
         scalars.rz = scalars.rz_new;
-        let residual = relative_residual();
+        let residual = select(relative_residual(), 0.0, zero);
         // a start within the tolerance takes no iteration
         control = SolverControl(0u, select(0u, 1u, residual <= convergence.tolerance), residual, residual);
     }

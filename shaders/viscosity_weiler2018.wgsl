@@ -21,10 +21,11 @@
 //                 "A generalized wall boundary condition for SPH"): in the walls' term a wall
 //                 particle moves at 2 v_wall - v~_b = -v~_b, so the velocity vanishes at the
 //                 wall's surface; taken at this step's start (lagged), it adds
-//                 dt/rho_i 2(d+2) sum_b w_ib term(v~_b) to b (the walls at rest leave it out)
+//                 dt/rho_i c sum_b w_ib term(v~_b) to b, c the Laplacian's factor (the walls at
+//                 rest leave it out)
 // `rhs`:          b = p - ap with p = v (plus the mirrored walls' part)
 // `block`:        the inverse of each particle's 3x3 diagonal block of A (the block-Jacobi
-//                 preconditioner; 2D leaves the z row and column at 1)
+//                 preconditioner; in 2D its z row and column meet no residual)
 // `precondition`: z = P_i^-1 r
 // `accelerate`:   a_i += x_i / dt (x: the solution dv, or b for the explicit form of the same
 //                 Laplacian, a_i += (L v)_i / rho_i)

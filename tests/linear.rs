@@ -132,11 +132,12 @@ fn chain_apply(x: &[[f64; 4]]) -> Vec<[f64; 4]> {
 /// A random right-hand side, from a zero start and from a warm start, the residual measured
 /// against b and against the solution: the GPU's iteration count within 2 of the CPU twin's,
 /// its solution within 1e-4 of the twin's, and its true residual |b - A x| / |b| (or / |x|, in
-/// f64) within twice the tolerance.
+/// f64) within twice the tolerance; then b = 0 from a warm start gives x = 0 at once.
 #[test]
 fn conjugate_gradients_match_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
-    let n = 1000u32;
+    // more entries than the dot products' partial sums (8192): each sums a strided share
+    let n = 20000u32;
     let mut fields = vec![
         Field::new("test", NAMES.x, Per::Other, n as u64, 16),
         Field::new("test", NAMES.b, Per::Other, n as u64, 16),
@@ -232,5 +233,32 @@ fn conjugate_gradients_match_the_cpu_twin() {
                 "{measure:?}, {start}: |b - A x| / |b| or |x| = {true_residual:.2e}"
             );
         }
+        // b = 0 from the last solution as the warm start: x = 0 at once, converged
+        let zero = vec![[0.0f32; 4]; n as usize];
+        ctx.queue
+            .write_buffer(fields.buffer(NAMES.b), 0, bytemuck::cast_slice(&zero));
+        let mut e = Encoding::new(&ctx, &mut timer, &mut readback, 0.0);
+        let gpu = cg.solve(&mut e, &chain, &mut gpu_stop).unwrap();
+        e.submit();
+        let enc = ctx.device.create_command_encoder(&Default::default());
+        let bytes = readback
+            .read(&ctx, enc, &[(fields.buffer(NAMES.x), n as u64 * 16)])
+            .unwrap();
+        let x: Vec<[f32; 4]> = buffers::cast_vec(&bytes[0]);
+        assert!(
+            x.iter().flatten().all(|&c| c == 0.0),
+            "{measure:?}: b = 0 left x"
+        );
+        assert_eq!(
+            (
+                gpu.control.done,
+                gpu.control.iterations,
+                gpu.control.residual
+            ),
+            (1, 0, 0.0),
+            "{measure:?}"
+        );
+        ctx.queue
+            .write_buffer(fields.buffer(NAMES.b), 0, bytemuck::cast_slice(&b32));
     }
 }

@@ -35,13 +35,14 @@ fn vectors(v: &[[f32; 4]]) -> Vec<DVec3> {
 /// blocks within 1e-5 of the CPU twin's largest, and for no-slip walls their particles'
 /// mean fluid velocities within 1e-5,
 /// and after one solve to 1e-5 of the velocity change the acceleration dv / dt within 1e-3 of
-/// the largest, in 2D and 3D, with no-slip walls, walls at rest, slip walls, and with mu(T) (two blocks
+/// the largest, in 2D and 3D, with no-slip walls, walls at rest, slip walls, Morris 1997's
+/// Laplacian, and with mu(T) (two blocks
 /// at 320 K and 380 K on a table from 800 to 200 Pa s).
 #[test]
 fn weiler2018_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
     for dim in [2u32, 3] {
-        for case in ["no-slip", "at rest", "slip", "mu(T)"] {
+        for case in ["no-slip", "at rest", "slip", "mu(T)", "Morris 1997"] {
             let walls = match case {
                 "slip" => "slip",
                 "at rest" => "at_rest",
@@ -49,6 +50,8 @@ fn weiler2018_matches_the_cpu_twin() {
             };
             let depth = if dim == 3 { 0.04 } else { 0.1 };
             let heated = case == "mu(T)";
+            let morris = case == "Morris 1997";
+            let operator = if morris { "morris1997" } else { "weiler2018" };
             let temperature = |t: f64| {
                 if heated {
                     format!("\ntemperature = {t:?}")
@@ -69,7 +72,7 @@ fn weiler2018_matches_the_cpu_twin() {
                     "viscosity",
                     &format!(
                         "method = \"weiler2018\"\ntolerance = 1e-5\nmax_iterations = 500\n\
-                         walls = \"{walls}\""
+                         walls = \"{walls}\"\noperator = \"{operator}\""
                     ),
                 )
                 .table("materials.melt", material)
@@ -141,7 +144,7 @@ fn weiler2018_matches_the_cpu_twin() {
                 kernel,
                 dim,
                 dt,
-                morris: false,
+                morris,
             };
             let b_cpu = op.rhs(&v);
             let b_gpu = vectors(&sim.read_field(B).unwrap());

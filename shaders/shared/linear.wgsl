@@ -40,7 +40,8 @@ struct CgScalars {
     // p . A p; b . b, or x . x where the residual is measured against the solution
     pap: f32,
     bb: f32,
-    _pad0: f32,
+    // b . b
+    b_norm2: f32,
     _pad1: f32,
     _pad2: f32,
 }

@@ -43,8 +43,11 @@ pub struct ViscosityRow {
     /// step's GPU ms.
     pub viscosity_ms: f64,
     pub viscosity_share: f64,
+    /// GPU ms of one CG iteration's passes (operator, preconditioner, the CG's own).
     pub ms_per_cg_iteration: f64,
     pub pressure_iterations: f64,
+    /// GPU ms of the constant-density solve over its iterations (its cost depends on the flow:
+    /// 5.3 ms at 8000 particles in the plain dam break, under 1 ms in this one).
     pub ms_per_pressure_iteration: f64,
 }
 
@@ -101,6 +104,13 @@ pub fn run_sizes(
         let viscosity_ms = stage(&["viscosity.", "linear."]);
         let cg_iterations = column_mean(&dir.join("stats.csv"), "viscosity_iterations")?;
         let density_ms = stage(&["dfsph.density"]);
+        // one CG iteration's passes: the CG's own, a preconditioning of the it + 1 per step
+        // and an operator of the it + 2 (the setup's and the CG start's besides)
+        let it = cg_iterations.max(1.0);
+        let iteration_ms = (stage(&["linear."])
+            + stage(&["viscosity.weiler2018.precondition"]) * it / (it + 1.0)
+            + stage(&["viscosity.weiler2018.apply"]) * it / (it + 2.0))
+            / it;
         rows.push(ViscosityRow {
             radius: r,
             particles: s.fluid_particles,
@@ -109,7 +119,7 @@ pub fn run_sizes(
             cg_iterations,
             viscosity_ms,
             viscosity_share: viscosity_ms / all.max(1e-12),
-            ms_per_cg_iteration: viscosity_ms / cg_iterations.max(1.0),
+            ms_per_cg_iteration: iteration_ms,
             pressure_iterations: s.mean_pressure_iterations,
             ms_per_pressure_iteration: density_ms / s.mean_pressure_iterations.max(1.0),
         });
@@ -126,7 +136,8 @@ pub fn write(out: &Path, rows: &[ViscosityRow], adapter: &str) -> Result<Vec<Pat
     let mut md = format!(
         "# Implicit viscosity (Weiler 2018) in a viscous dam break\n\nadapter: {adapter}\n\n\
          nu = {NU} m^2/s, the reference DamBreakModel's block; GPU ms per step from the \
-         timestamp queries.\n\n| R (m) | fluid | steps | ms/step | CG it./step | viscosity ms/step \
+         timestamp queries; ms/CG it. counts one iteration's passes, ms/pressure it. the \
+         constant-density solve's ms over its iterations.\n\n| R (m) | fluid | steps | ms/step | CG it./step | viscosity ms/step \
          | share of the GPU time | ms/CG it. | pressure it./step | ms/pressure it. |\n\
          |---|---|---|---|---|---|---|---|---|---|\n"
     );

@@ -72,8 +72,8 @@ fn dot(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
 
 /// Preconditioned conjugate gradients (shaders/linear_cg.wgsl) for A x = b from `x` (the warm
 /// start; the solution after), `apply` giving A p and `precondition` M^-1 r. Converged at
-/// |r| <= tolerance |b| (or |x|, as `measure` says) after min_iterations; a start within the
-/// tolerance takes no iteration.
+/// |r| <= tolerance |b| (or |x| but at least 1e-3 |b|, as `measure` says) after
+/// min_iterations; a start within the tolerance takes no iteration; b = 0 gives x = 0 at once.
 pub fn cg(
     stop: &mut dyn Stopping,
     conv: &Convergence,
@@ -92,10 +92,24 @@ pub fn cg(
     let mut z = precondition(&r);
     let mut p = z.clone();
     let mut rz = dot(&r, &z);
+    let b_norm2 = dot(b, b);
+    // against the solution, never against less than 1e-3 |b| (linear_cg.wgsl)
     let norm = |x: &[[f64; 4]]| match measure {
-        Measure::RightHandSide => dot(b, b).max(1e-30),
-        Measure::Solution => dot(x, x).max(1e-30),
+        Measure::RightHandSide => b_norm2.max(1e-30),
+        Measure::Solution => dot(x, x).max(1e-6 * b_norm2).max(1e-30),
     };
+    if b_norm2 == 0.0 {
+        // b = 0: x = 0, whatever the warm start
+        x.iter_mut().for_each(|v| *v = [0.0; 4]);
+        let done = SolverControl {
+            done: 1,
+            ..Default::default()
+        };
+        return Solved {
+            control: done,
+            recorded: 0,
+        };
+    }
     let residual = (dot(&r, &r) / norm(x)).sqrt();
     let start = SolverControl {
         done: (residual <= conv.tolerance as f64) as u32,

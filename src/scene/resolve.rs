@@ -170,7 +170,8 @@ fn resolve_periodic(
             return c.fail("domain.periodic", format!("names `{name}` twice"));
         }
         let length = dmax[a] - dmin[a];
-        if length < 3.0 * h {
+        // as many cells as fit (the grid's count), at least three
+        if (length / h).floor() < 3.0 {
             return c.fail(
                 "domain.periodic",
                 format!(

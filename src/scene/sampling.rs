@@ -220,7 +220,7 @@ pub fn onto_lower_faces(
         .map(|mut p| {
             for a in (0..3).filter(|&a| periodic[a]) {
                 if p[a] >= hi[a] - grain {
-                    p[a] -= hi[a] - lo[a];
+                    p[a] = (p[a] - (hi[a] - lo[a])).max(lo[a]);
                 }
             }
             p

@@ -64,7 +64,7 @@ impl Setup {
         let (d, p) = (a - b, self.period());
         DVec3::from_array(std::array::from_fn(|k| {
             if p[k] > 0.0 {
-                d[k] - p[k] * (d[k] / p[k]).round()
+                d[k] - p[k] * (d[k] / p[k]).round_ties_even()
             } else {
                 d[k]
             }

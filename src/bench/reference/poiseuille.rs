@@ -8,16 +8,16 @@ use std::f64::consts::PI;
 
 /// u_x(y, t) = F/(2 nu) y (L - y) - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L)
 /// exp(-(2n+1)^2 pi^2 nu t / L^2) (m/s), y from the lower plate; the series to 1e-12 of the
-/// steady peak.
+/// steady peak (by the modes' amplitudes).
 pub fn poiseuille_velocity(f: f64, nu: f64, l: f64, y: f64, t: f64) -> f64 {
     let mut u = f / (2.0 * nu) * y * (l - y);
     for n in 0..1000 {
         let k = (2 * n + 1) as f64;
-        let term = 4.0 * f * l * l / (nu * PI.powi(3) * k.powi(3))
-            * (k * PI * y / l).sin()
+        // the mode's amplitude decides where the series ends (its sine vanishes at some y)
+        let amplitude = 4.0 * f * l * l / (nu * PI.powi(3) * k.powi(3))
             * (-k * k * PI * PI * nu * t / (l * l)).exp();
-        u -= term;
-        if term.abs() < 1e-12 * f * l * l / nu {
+        u -= amplitude * (k * PI * y / l).sin();
+        if amplitude < 1e-12 * f * l * l / nu {
             break;
         }
     }

@@ -49,10 +49,12 @@ pub struct CgScalars {
     pub rr: f32,
     pub pap: f32,
     pub bb: f32,
-    pub _pad: [f32; 3],
+    pub b_norm2: f32,
+    pub _pad: [f32; 2],
 }
 
-/// The scalar slots the dot products write: (rz_new, rr), pap, bb (b . b, or x . x).
+/// The scalar slots the dot products write: (rz_new, rr), pap, (bb, b_norm2): (b . b or x . x,
+/// b . b).
 const RZ_RR: u32 = 1;
 const PAP: u32 = 3;
 const BB: u32 = 4;
@@ -117,7 +119,7 @@ pub struct ConjugateGradient {
     total: wgpu::ComputePipeline,
     rz_rr: Dot,
     pap: Dot,
-    /// b . b or x . x into the slot bb.
+    /// (b . b or x . x, b . b) into the slots (bb, b_norm2).
     norm: Dot,
     measure: Measure,
     x: wgpu::Buffer,
@@ -165,15 +167,16 @@ impl ConjugateGradient {
             (pipeline, bg)
         };
         let start = pass("start", &[0, 3, 4, 7]);
-        let begin = pass("begin", &[0, 1, 5, 6, 8, 9]);
+        let begin = pass("begin", &[0, 1, 2, 5, 6, 8, 9]);
         let update = pass("update", &[0, 2, 4, 6, 7, 8, 9]);
         let direction = pass("direction", &[0, 1, 5, 6, 8, 9]);
         let close = pass("close", &[1, 8, 9]);
         let partial = shaders::pipeline(ctx, "linear_dot", "partial");
         let total = shaders::pipeline(ctx, "linear_dot", "total");
         // (u0 . v0, u1 . v1) into the slots from `first`; one product where the pair repeats it
-        let dot = |a: &str, b: &str, c: &str, d: &str, first: u32| {
-            let pair = (a, b) != (c, d);
+        // and the second slot is not asked for
+        let dot = |a: &str, b: &str, c: &str, d: &str, first: u32, both: bool| {
+            let pair = both || (a, b) != (c, d);
             let out = buffers::uniform(
                 ctx,
                 "linear_dot.out",
@@ -216,13 +219,13 @@ impl ConjugateGradient {
                 _out: out,
             }
         };
-        let rz_rr = dot(names.r, names.z, names.r, names.r, RZ_RR);
-        let pap = dot(names.p, names.ap, names.p, names.ap, PAP);
+        let rz_rr = dot(names.r, names.z, names.r, names.r, RZ_RR, false);
+        let pap = dot(names.p, names.ap, names.p, names.ap, PAP, false);
         let against = match measure {
             Measure::RightHandSide => names.b,
             Measure::Solution => names.x,
         };
-        let norm = dot(against, against, against, against, BB);
+        let norm = dot(against, against, names.b, names.b, BB, true);
         ConjugateGradient {
             start,
             begin,

@@ -24,6 +24,7 @@ use crate::error::{GpuError, SceneError};
 use crate::gpu::{buffers, shaders};
 use crate::scene::{Check, Setup};
 use bytemuck::{Pod, Zeroable};
+use glam::DVec3;
 use jacobi::Jacobi;
 pub use jacobi::Solver;
 pub use settings::Pressure;
@@ -68,7 +69,16 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         flow: setup.scene.flow.enabled,
         dim: setup.dim,
         rest_density: setup.rest_density as f32,
-        gravity: setup.gravity.length(),
+        // along a periodic axis gravity has no potential energy (advect.wgsl): the check
+        // judges the rest
+        gravity: DVec3::from_array(std::array::from_fn(|a| {
+            if setup.periodic[a] {
+                0.0
+            } else {
+                setup.gravity[a]
+            }
+        }))
+        .length(),
     })))
 }
 
