@@ -136,6 +136,53 @@ fn outputs_and_resume() {
     );
 }
 
+/// The same column with implicit viscosity (Weiler 2018, mu = 5 Pa s, so that its CG iterates):
+/// stopped at step 50 and resumed from the checkpoint before it, every simulated column of
+/// stats.csv (CG iterations and residual included) is bitwise the same as the uninterrupted
+/// run's: the solve's warm start (dv) is sorted with the particles and kept in the checkpoint.
+#[test]
+fn a_run_with_implicit_viscosity_resumes_bitwise() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::scene_file("resume-viscous", SCENE);
+    let overrides = [
+        "viscosity={method=\"weiler2018\"}".to_string(),
+        "materials.water.viscosity=5.0".to_string(),
+    ];
+    let setup = scene::load(&file, &overrides).unwrap();
+    let (full, _) = common::run_to_end(&ctx, &setup, "resume-viscous-full");
+    let a = rows(&full.join("stats.csv"));
+    let header: Vec<&str> = a[0].split(',').collect();
+    let wall = header.iter().position(|h| *h == "wall_ms").unwrap();
+    let iterations = header
+        .iter()
+        .position(|h| *h == "viscosity_iterations")
+        .unwrap();
+    let stop: f64 = a[50].split(',').nth(1).unwrap().parse().unwrap();
+    let part = common::temp_dir("resume-viscous-part");
+    common::stop_and_resume(&ctx, &setup, &part, stop, None);
+    let b = rows(&part.join("stats.csv"));
+    assert_eq!(a.len(), b.len(), "same number of steps");
+    let simulated = |row: &str| -> Vec<String> {
+        row.split(',')
+            .enumerate()
+            .filter(|(k, _)| *k != wall)
+            .map(|(_, v)| v.to_string())
+            .collect()
+    };
+    let mut solved = 0;
+    for (ra, rb) in a.iter().zip(&b).skip(1) {
+        assert_eq!(simulated(ra), simulated(rb), "resumed run differs: {rb}");
+        solved += (ra
+            .split(',')
+            .nth(iterations)
+            .unwrap()
+            .parse::<u32>()
+            .unwrap()
+            > 0) as u32;
+    }
+    assert!(solved > 40, "the CG iterated in only {solved} steps");
+}
+
 /// The error of resuming the run in `out`.
 fn resume_error(
     ctx: &smelt::gpu::GpuContext,
