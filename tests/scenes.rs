@@ -263,7 +263,8 @@ fn weiler2018_settings_name_their_key() {
 }
 
 /// Periodic axes are axes of the scene, named once, along which the domain is at least three
-/// support radii long (0.1 m at R = 0.01 m is under 0.12 m).
+/// support radii long (0.1 m at R = 0.01 m is under 0.12 m); a fluid box filling a periodic
+/// length the spacing does not divide is warned of.
 #[test]
 fn periodic_axes_are_checked() {
     for (periodic, reason) in [
@@ -283,6 +284,21 @@ fn periodic_axes_are_checked() {
                  shape = { type = \"box\", min = [0.0, 0.0], max = [0.1, 0.05] }\n";
     let msg = error_of("periodic_short", short, &[]);
     assert!(msg.contains("under three support radii"), "{msg}");
+    // a fluid box filling the periodic length: 0.2 m is 10 spacings of 0.02 m, 0.21 m is not
+    for (length, warned) in [(0.2, false), (0.21, true)] {
+        let text = format!(
+            "dimension = 2\nparticle_radius = 0.01\nend_time = 0.1\n[domain]\n\
+             min = [0.0, 0.0]\nmax = [{length}, 0.2]\nperiodic = [\"x\"]\n[[fluid]]\n\
+             shape = {{ type = \"box\", min = [0.0, 0.0], max = [{length}, 0.1] }}\n"
+        );
+        let setup = scene::load(&common::scene_file("periodic_fit", &text), &[]).unwrap();
+        let w = scene::warnings(&setup);
+        assert_eq!(
+            !w.is_empty() && w[0].contains("fluid[0]") && w[0].contains("along x"),
+            warned,
+            "{length}: {w:?}"
+        );
+    }
 }
 
 /// The solver passes read the lists four slots at a time: the capacity must be a multiple

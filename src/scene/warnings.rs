@@ -1,6 +1,6 @@
 //! Warnings: what a valid scene may still do other than its user expects.
 
-use super::schema::HeatSource;
+use super::schema::{FluidShape, HeatSource};
 use super::setup::Setup;
 
 /// What a valid scene may still do other than its user expects, one line each (printed by
@@ -8,7 +8,8 @@ use super::setup::Setup;
 /// than 1.25 R (its standard deviation: r_q, or a Goldak semi-axis / sqrt 6) is sampled by few
 /// particles, which then receive only part of its power (3D slab at R = 0.5 mm, 500 W: a
 /// Goldak source of 1 mm semi-axes, sigma = 0.8 R, delivered 396 W; 1.25 mm, sigma = 1.02 R,
-/// 483 W; 2 mm, sigma = 1.6 R, 500 W).
+/// 483 W; 2 mm, sigma = 1.6 R, 500 W); and a fluid box that fills a periodic length the
+/// spacing 2R does not divide, whose lattice meets its images across the face off its spacing.
 pub fn warnings(setup: &Setup) -> Vec<String> {
     let limit = 1.25 * setup.radius;
     let mut out = Vec::new();
@@ -29,6 +30,28 @@ pub fn warnings(setup: &Setup) -> Vec<String> {
                  1.25 R = {limit:.3e} m: few particles sample it and they receive only part of \
                  its power; use smaller particles or a wider source"
             ));
+        }
+    }
+    let spacing = 2.0 * setup.radius;
+    let period = setup.period();
+    for (i, body) in setup.scene.fluids.iter().enumerate() {
+        let FluidShape::Box { min, max } = &body.shape else {
+            continue;
+        };
+        for (a, axis) in ["x", "y", "z"].iter().enumerate().take(setup.dim as usize) {
+            let fills = period[a] > 0.0
+                && min[a] <= setup.domain_min[a] + setup.radius
+                && max[a] >= setup.domain_max[a] - setup.radius;
+            let rows = period[a] / spacing;
+            if fills && (rows - rows.round()).abs() > 1e-6 * rows {
+                out.push(format!(
+                    "fluid[{i}]: it fills the periodic length along {axis} ({:.6e} m), which the \
+                     spacing 2R = {spacing:.6e} m divides {rows:.3} times: across the face the \
+                     particles meet their images off the spacing; make the length a multiple \
+                     of 2R",
+                    period[a]
+                ));
+            }
         }
     }
     out
