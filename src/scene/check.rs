@@ -29,6 +29,26 @@ impl Check<'_> {
         }
     }
 
+    /// The option `value` names among `options` (name, value), or an error listing them.
+    pub fn one_of<T: Copy>(
+        &self,
+        key: &str,
+        value: &str,
+        options: &[(&str, T)],
+    ) -> Result<T, SceneError> {
+        if let Some((_, v)) = options.iter().find(|(name, _)| *name == value) {
+            return Ok(*v);
+        }
+        let names: Vec<String> = options.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+        let (last, rest) = names.split_last().expect("at least one option");
+        let list = if rest.is_empty() {
+            last.clone()
+        } else {
+            format!("{} or {last}", rest.join(", "))
+        };
+        self.fail(key, format!("must be {list} (got \"{value}\")"))
+    }
+
     pub fn positive(&self, key: &str, v: f64) -> Result<(), SceneError> {
         if v.is_finite() && v > 0.0 {
             Ok(())

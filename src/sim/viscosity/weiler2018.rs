@@ -157,37 +157,28 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
             ),
         );
     }
-    let form = match settings.form.as_str() {
-        "implicit" => Form::Implicit,
-        "explicit" => Form::Explicit,
-        other => {
-            return c.fail(
-                "viscosity.form",
-                format!("must be \"implicit\" or \"explicit\" (got \"{other}\")"),
-            )
-        }
-    };
-    let walls = match settings.walls.as_str() {
-        "no_slip" => Walls::NoSlip,
-        "at_rest" => Walls::AtRest,
-        "slip" => Walls::Slip,
-        other => {
-            return c.fail(
-                "viscosity.walls",
-                format!("must be \"no_slip\", \"at_rest\" or \"slip\" (got \"{other}\")"),
-            )
-        }
-    };
-    let laplacian = match settings.operator.as_str() {
-        "weiler2018" => Laplacian::Weiler2018,
-        "morris1997" => Laplacian::Morris1997,
-        other => {
-            return c.fail(
-                "viscosity.operator",
-                format!("must be \"weiler2018\" or \"morris1997\" (got \"{other}\")"),
-            )
-        }
-    };
+    let form = c.one_of(
+        "viscosity.form",
+        &settings.form,
+        &[("implicit", Form::Implicit), ("explicit", Form::Explicit)],
+    )?;
+    let walls = c.one_of(
+        "viscosity.walls",
+        &settings.walls,
+        &[
+            ("no_slip", Walls::NoSlip),
+            ("at_rest", Walls::AtRest),
+            ("slip", Walls::Slip),
+        ],
+    )?;
+    let laplacian = c.one_of(
+        "viscosity.operator",
+        &settings.operator,
+        &[
+            ("weiler2018", Laplacian::Weiler2018),
+            ("morris1997", Laplacian::Morris1997),
+        ],
+    )?;
     Ok(Some(Box::new(Weiler2018 {
         nu: super::coefficient(setup)?,
         laplacian,
