@@ -23,6 +23,13 @@ pub enum SceneError {
     },
     #[error("--set {assignment}: {reason}")]
     Override { assignment: String, reason: String },
+    /// One point of a sweep (`smelt sweep`) that its scene refuses.
+    #[error("{file}: point {point}: {reason}")]
+    Point {
+        file: PathBuf,
+        point: String,
+        reason: String,
+    },
 }
 
 /// Adapter, device or resource problems.

@@ -1,10 +1,10 @@
-//! The `smelt` command line: run | check | render | info | bench.
+//! The `smelt` command line: run | check | render | info | bench | sweep.
 
 mod cli;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use cli::{bench, check, info, render, run};
+use cli::{bench, check, info, render, run, sweep};
 
 #[derive(Parser)]
 #[command(
@@ -30,6 +30,9 @@ enum Command {
     /// Run the reference 3D dam break at three sizes and print the speed figures; or a suite:
     /// accuracy, scaling, stability, pairs, or all of them.
     Bench(bench::BenchArgs),
+    /// A parameter study: a base scene and axes over its keys, one run per point, one table
+    /// and one montage; locally or as a Slurm job array.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() {
@@ -49,5 +52,6 @@ fn real_main() -> Result<()> {
             Ok(())
         }
         Command::Bench(args) => bench::bench_command(args),
+        Command::Sweep(args) => sweep::sweep_command(args),
     }
 }

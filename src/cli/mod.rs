@@ -5,6 +5,7 @@ pub mod check;
 pub mod info;
 pub mod render;
 pub mod run;
+pub mod sweep;
 
 use anyhow::Result;
 use smelt::gpu::{AdapterChoice, GpuContext};
@@ -17,12 +18,16 @@ pub struct AdapterArg {
 }
 
 impl AdapterArg {
-    pub fn context(&self) -> Result<GpuContext> {
-        let choice = match self.adapter {
+    /// The choice given, else the environment's.
+    pub fn choice(&self) -> Result<AdapterChoice> {
+        Ok(match self.adapter {
             Some(c) => c,
             None => AdapterChoice::from_env()?,
-        };
-        Ok(GpuContext::new(choice)?)
+        })
+    }
+
+    pub fn context(&self) -> Result<GpuContext> {
+        Ok(GpuContext::new(self.choice()?)?)
     }
 }
 

@@ -26,6 +26,15 @@ impl AdapterChoice {
             }),
         }
     }
+
+    /// The name `--adapter` and `SMELT_ADAPTER` take.
+    pub fn name(self) -> &'static str {
+        match self {
+            AdapterChoice::Auto => "auto",
+            AdapterChoice::Gpu => "gpu",
+            AdapterChoice::Software => "software",
+        }
+    }
 }
 
 pub struct GpuContext {
@@ -68,11 +77,11 @@ fn mesa_major(driver_info: &str) -> Option<u32> {
 }
 
 /// For the notice on a software adapter: lavapipe (Vulkan) before Mesa 25 runs smelt's step
-/// 1.3-1.5x slower than Mesa 25.0 on the same machine (README, Speed).
+/// 1.3-1.5x slower than Mesa 25.0 on the same machine (docs/speed.md).
 fn older_mesa_hint(info: &wgpu::AdapterInfo) -> &'static str {
     match mesa_major(&info.driver_info) {
         Some(major) if major < 25 && info.backend == wgpu::Backend::Vulkan => {
-            "; Mesa 25 runs smelt 1.3-1.5x faster, see the README"
+            "; Mesa 25 runs smelt 1.3-1.5x faster, see docs/speed.md"
         }
         _ => "",
     }
@@ -165,7 +174,7 @@ impl GpuContext {
 
     /// "name, driver (backend, type)", for logs, run.json and benchmark tables: the driver's
     /// version is part of a timing's provenance (two Mesa versions of the same llvmpipe differ
-    /// by 1.3-1.5x, README "Speed").
+    /// by 1.3-1.5x, docs/speed.md).
     pub fn describe(&self) -> String {
         format!(
             "{} ({:?}, {:?})",

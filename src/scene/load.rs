@@ -11,6 +11,12 @@ use std::path::Path;
 
 /// Reads a scene file, applies `--set KEY=VALUE` overrides in order and validates the result.
 pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
+    load_from(file, overrides, "on the command line")
+}
+
+/// `load` with overrides that came from `origin` ("on the command line", "in the sweep"),
+/// as an error about a value they set says.
+pub fn load_from(file: &Path, overrides: &[String], origin: &str) -> Result<Setup, SceneError> {
     let text = std::fs::read_to_string(file).map_err(|cause| SceneError::Read {
         file: file.to_path_buf(),
         cause,
@@ -28,13 +34,13 @@ pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
     }
-    resolve(file, scene).map_err(|e| from_command_line(e, overrides))
+    resolve(file, scene).map_err(|e| named_origin(e, overrides, origin))
 }
 
-/// A value that an assignment on the command line set (the key itself or a table holding it;
-/// the last such assignment) is named as such: `key `particle_radius`: must be a positive
-/// number (got -1), set on the command line by particle_radius=-1`.
-fn from_command_line(e: SceneError, overrides: &[String]) -> SceneError {
+/// A value that an assignment set (the key itself or a table holding it; the last such
+/// assignment) is named as such: `key `particle_radius`: must be a positive number (got -1),
+/// set on the command line by particle_radius=-1`.
+fn named_origin(e: SceneError, overrides: &[String], origin: &str) -> SceneError {
     let SceneError::Invalid { file, key, reason } = e else {
         return e;
     };
@@ -44,7 +50,7 @@ fn from_command_line(e: SceneError, overrides: &[String]) -> SceneError {
         let target = a.split('=').next().unwrap_or("").trim();
         path == target || path.starts_with(&format!("{target}."))
     }) {
-        Some(a) => format!("{reason}, set on the command line by {}", a.trim()),
+        Some(a) => format!("{reason}, set {origin} by {}", a.trim()),
         None => reason,
     };
     SceneError::Invalid { file, key, reason }
@@ -69,7 +75,7 @@ fn apply_overrides(mut table: toml::Table, overrides: &[String]) -> Result<Scene
 /// "line 4, column 12 (`end_time = "soon"`): invalid type: string "soon", expected f64": the
 /// place, the line as written (it names the key) and toml's reason, on one line (toml's own
 /// text spreads a source excerpt with a caret over several).
-fn parse_error(text: &str, e: &toml::de::Error) -> String {
+pub fn parse_error(text: &str, e: &toml::de::Error) -> String {
     let message = one_line(e.message());
     let Some(span) = e.span() else {
         return message;
@@ -193,6 +199,6 @@ pub fn override_render(
         apply_overrides(table, overrides)?
     };
     check_render(file, &scene.render, scene.heat.is_some())
-        .map_err(|e| from_command_line(e, overrides))?;
+        .map_err(|e| named_origin(e, overrides, "on the command line"))?;
     Ok(scene)
 }

@@ -16,7 +16,7 @@ mod thermal;
 mod warnings;
 
 pub use check::Check;
-pub use load::{load, override_render};
+pub use load::{load, load_from, override_render, parse_error};
 pub use materials::{water, EnthalpyTable};
 pub use render::check_render;
 pub use schema::*;
