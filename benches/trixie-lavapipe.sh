@@ -1,5 +1,5 @@
 #!/bin/sh
-# A newer software adapter beside the system's, for the README's speed figures: Mesa's lavapipe
+# A newer software adapter beside the system's, for the speed figures of docs/speed.md: Mesa's lavapipe
 # from Debian 13's backports (trixie-backports) with the libraries it needs, Debian 13's C
 # library among them, unpacked into DIR. Nothing is installed: apt runs on its own sources,
 # lists, state and settings under DIR (the system's apt settings are not read), and the

@@ -149,7 +149,7 @@ fn hydrostatic_column_2d_comes_to_rest_at_hydrostatic_pressure() {
 /// pull the fluid down and the floor carries that too). Tolerances (side walls, floor) come
 /// with the case: at the default boundary volume scale 1 %, 2 % in 2D and 5 %, 6 % in 3D (a
 /// column 10 particles wide: the particles along the other walls carry 28-48 % too much
-/// pressure, see the README); at scale 6 in 3D 1 % and 1.5 %, with `overrides` that close the
+/// pressure, docs/validation.md); at scale 6 in 3D 1 % and 1.5 %, with `overrides` that close the
 /// tank's corners again around its layers, now 1.9 R behind the surfaces.
 fn wall_loads_match_hydrostatics(dim: u32, overrides: &[&str], (side_tol, floor_tol): (f64, f64)) {
     let Some(ctx) = common::gpu() else { return };
@@ -252,7 +252,7 @@ fn wall_loads_3d_match_hydrostatics_at_boundary_volume_scale_6() {
 
 /// The surge front against Martin & Moyce. Released at t = 0, the front runs 10-20 % ahead of
 /// the table, by 0.26-0.36 a at every time from T = 1.19 on; it is converged in particle size
-/// and time step (README). The experiment opened a gate: with one start delay fitted (at most
+/// and time step (docs/validation.md). The experiment opened a gate: with one start delay fitted (at most
 /// T = 0.35), the front must lie within 5 % of every table point from T = 1.0 on, and its speed
 /// dZ/dT over T = 1.4 .. 2.96 within 5 % of the table's.
 #[test]
@@ -324,7 +324,7 @@ fn dam_break_2d_front_matches_martin_moyce() {
 /// particles across) runs at the default settings with every step's solves within their
 /// tolerances (without step control 6 steps end above it), and its front from T = 1.0 to 2.96
 /// lies within 2 % of the R = 10 mm run's (the lead over the experiment is converged, so this
-/// checks the solve; at R = 2.5 mm, in `smelt bench accuracy`, the same holds: README).
+/// checks the solve; at R = 2.5 mm, in `smelt bench accuracy`, the same holds: docs/validation.md).
 #[test]
 fn dam_break_2d_at_half_the_radius_runs_within_tolerance_and_keeps_the_front() {
     let Some(ctx) = common::gpu() else { return };

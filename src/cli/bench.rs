@@ -75,7 +75,7 @@ pub enum BenchSuite {
         common: SuiteArgs,
     },
     /// accuracy, scaling, stability, pairs and viscosity in turn, into DIR/accuracy,
-    /// DIR/scaling, DIR/stability, DIR/pairs, DIR/viscosity (the README's figures: `smelt bench all --out benches/results`).
+    /// DIR/scaling, DIR/stability, DIR/pairs, DIR/viscosity (the committed figures: `smelt bench all --out benches/results`).
     All {
         #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
         scene: PathBuf,
@@ -86,7 +86,7 @@ pub enum BenchSuite {
 
 #[derive(clap::Args, Clone)]
 pub struct SuiteArgs {
-    /// Sizes for a quick check (CI): coarse, short, few runs. The README's figures come from
+    /// Sizes for a quick check (CI): coarse, short, few runs. The committed figures come from
     /// the full mode.
     #[arg(long)]
     quick: bool,
