@@ -186,6 +186,53 @@ fn scene_over_adapter_limits_is_rejected() {
     );
 }
 
+/// A scene of 1e12 particles is refused from its shapes' sizes, before any particle is
+/// sampled (sampling would run out of memory first), naming the count and the limit.
+#[test]
+fn scene_of_too_many_particles_is_refused_before_sampling() {
+    let e = error_of("too_many", BASE, &["particle_radius=1e-7"]);
+    assert!(
+        e.contains("key `particle_radius`")
+            && e.contains("about 1.")
+            && e.contains("e12 particles")
+            && e.contains("at most 2.0e9"),
+        "{e}"
+    );
+}
+
+/// A `[viscosity]` setting without a method would be read by nothing: it is refused.
+#[test]
+fn viscosity_setting_without_a_method_is_refused() {
+    let text = format!("{BASE}[viscosity]\ntolerance = 0.1\n");
+    let e = error_of("viscosity_no_method", &text, &[]);
+    assert!(
+        e.contains("key `viscosity.tolerance`") && e.contains("monaghan2005, weiler2018"),
+        "{e}"
+    );
+    let e = error_of(
+        "viscosity_none",
+        &text.replace("[viscosity]\n", "[viscosity]\nmethod = \"none\"\n"),
+        &[],
+    );
+    assert!(e.contains("key `viscosity.tolerance`"), "{e}");
+}
+
+/// A fluid cylinder reaches its radius across its axis, not along it: one that ends R short
+/// of the domain's face along its axis is inside.
+#[test]
+fn fluid_cylinder_bounds_follow_its_axis() {
+    let cylinder = |top: f64| {
+        BASE.replace(
+            "shape = { type = \"box\", min = [0.0, 0.0], max = [0.2, 0.2] }",
+            &format!("shape = {{ type = \"cylinder\", base = [0.5, 0.0], axis = [0.0, {top}], radius = 0.1 }}"),
+        )
+    };
+    let file = common::scene_file("cylinder_inside", &cylinder(1.09));
+    scene::load(&file, &[]).unwrap();
+    let e = error_of("cylinder_outside", &cylinder(1.2), &[]);
+    assert!(e.contains("fluid[0].shape"), "{e}");
+}
+
 #[test]
 fn warm_start_outside_zero_one_is_rejected() {
     for bad in ["1.5", "-0.1"] {

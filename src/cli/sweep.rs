@@ -104,15 +104,7 @@ fn default_jobs(ctx: &GpuContext, sweep: &Sweep) -> usize {
     if ctx.info.device_type == wgpu::DeviceType::Cpu {
         return 1;
     }
-    let available_mib = std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("MemAvailable:"))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|kb| kb.parse::<u64>().ok())
-        })
-        .map(|kb| kb / 1024);
+    let available_mib = smelt::sim::host_available_bytes().map(|b| b >> 20);
     match available_mib {
         Some(m) => ((m / slurm::task_memory_mib(sweep)) as usize).clamp(1, 4),
         None => 1,

@@ -148,6 +148,14 @@ fn cylinder_bounds(
         return c.fail(format!("{key}.shape.axis"), "must not be zero");
     }
     c.positive(&format!("{key}.shape.radius"), radius)?;
-    let r = DVec3::new(radius, radius, if dim == 3 { radius } else { 0.0 });
+    // the disc at each end reaches radius sqrt(1 - e_k^2) along axis k (e = the unit axis):
+    // nothing along the cylinder's own axis
+    let e = a.normalize();
+    let reach = |k: f64| radius * (1.0 - k * k).max(0.0).sqrt();
+    let r = DVec3::new(
+        reach(e.x),
+        reach(e.y),
+        if dim == 3 { reach(e.z) } else { 0.0 },
+    );
     Ok((b.min(b + a) - r, b.max(b + a) + r))
 }

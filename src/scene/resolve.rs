@@ -29,6 +29,7 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
     let (dmin, dmax) = resolve_domain(&c, &scene, h)?;
     let periodic = resolve_periodic(&c, &scene, h, dmin, dmax)?;
     resolve_materials(&c, &mut scene)?;
+    check_particle_counts(&c, &scene)?;
     let Fluids {
         positions: fluid_positions,
         velocities: fluid_velocities,
@@ -232,6 +233,61 @@ struct Fluids {
 }
 
 /// Each fluid body named, checked and sampled.
+/// Particles smelt indexes at most (32-bit indices, with room for the grid's sentinels).
+const MAX_PARTICLES: f64 = 2_000_000_000.0;
+/// Host memory per particle while a scene is sampled and uploaded (bytes): positions and
+/// velocities in f64, their f32 copies for the GPU, ids; a scene of 15.6 million particles
+/// held 1.1 GB when the adapter refused it.
+const HOST_BYTES_PER_PARTICLE: f64 = 100.0;
+
+/// The particle counts estimated from the shapes, before any is sampled, so that a scene too
+/// large for 32-bit indices or for the host's memory is refused at once (sampling it would
+/// take minutes and then the machine's memory) and names the count, the bytes and the limit.
+fn check_particle_counts(c: &Check, scene: &Scene) -> Result<(), SceneError> {
+    let (dim, r) = (scene.dimension, scene.particle_radius);
+    if r.is_nan() || r <= 0.0 {
+        // refused with its own message where it is checked
+        return Ok(());
+    }
+    let fluid: f64 = scene
+        .fluids
+        .iter()
+        .map(|b| sampling::fluid_count(&b.shape, dim, r))
+        .sum();
+    let boundary: f64 = scene
+        .boundaries
+        .iter()
+        .map(|b| match b.spacing.unwrap_or(2.0 * r) {
+            s if s > 0.0 => b.layers as f64 * sampling::boundary_count(&b.shape, dim, s),
+            _ => 0.0,
+        })
+        .sum();
+    let total = fluid + boundary;
+    let counts = format!(
+        "about {total:.3e} particles ({fluid:.3e} fluid, {boundary:.3e} boundary) at R = {r} m"
+    );
+    if total > MAX_PARTICLES {
+        return c.fail(
+            "particle_radius",
+            format!("{counts}; smelt holds at most {MAX_PARTICLES:.1e}: use a larger particle_radius or smaller bodies"),
+        );
+    }
+    if let Some(available) = crate::sim::host_available_bytes() {
+        let needed = total * HOST_BYTES_PER_PARTICLE;
+        if needed > 0.8 * available as f64 {
+            return c.fail(
+                "particle_radius",
+                format!(
+                    "{counts}; sampling them needs about {:.1} GB of host memory ({HOST_BYTES_PER_PARTICLE} B each) and this machine has {:.1} GB available: use a larger particle_radius or smaller bodies",
+                    needed / 1e9,
+                    available as f64 / 1e9
+                ),
+            );
+        }
+    }
+    Ok(())
+}
+
 fn resolve_fluids(
     c: &Check,
     scene: &mut Scene,

@@ -68,6 +68,80 @@ pub fn sample_fluid(shape: &FluidShape, dim: u32, radius: f64) -> Vec<DVec3> {
     out
 }
 
+/// About how many particles `sample_fluid` puts into a shape, from its volume, without
+/// sampling it (a shape with missing or negative sizes counts 0; the scene check refuses it).
+pub fn fluid_count(shape: &FluidShape, dim: u32, radius: f64) -> f64 {
+    let d = 2.0 * radius;
+    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+    let pi = std::f64::consts::PI;
+    let n = match shape {
+        FluidShape::Box { min, max } => (0..dim as usize)
+            .map(|a| ((at(max, a) - at(min, a)) / d + 1e-9).floor().max(0.0))
+            .product(),
+        FluidShape::Sphere { radius: r, .. } => {
+            let q = (r / d).max(0.0);
+            if dim == 3 {
+                4.0 / 3.0 * pi * q.powi(3)
+            } else {
+                pi * q * q
+            }
+        }
+        FluidShape::Cylinder {
+            axis, radius: r, ..
+        } => {
+            let len = (0..dim as usize)
+                .map(|a| at(axis, a).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let q = (r / d).max(0.0);
+            (len / d).floor() * if dim == 3 { pi * q * q } else { 2.0 * q }
+        }
+    };
+    if n.is_finite() {
+        n
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// About how many particles one layer of `sample_boundary` at `spacing` holds, from the
+/// shape's surface, without sampling it.
+pub fn boundary_count(shape: &BoundaryShape, dim: u32, spacing: f64) -> f64 {
+    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0).abs();
+    let pi = std::f64::consts::PI;
+    // a surface of these sides (m) in units of the spacing: lengths in 2D, areas in 3D
+    let cells = |sides: f64| sides / spacing.powi(dim as i32 - 1);
+    let n = match shape {
+        BoundaryShape::Box { min, max, .. } => {
+            let e: Vec<f64> = (0..dim as usize).map(|a| at(max, a) - at(min, a)).collect();
+            if dim == 3 {
+                cells(2.0 * (e[0] * e[1] + e[1] * e[2] + e[0] * e[2]))
+            } else {
+                cells(2.0 * (e[0] + e[1]))
+            }
+        }
+        BoundaryShape::Plane { size, .. } => cells(if dim == 3 {
+            at(size, 0) * at(size, 1)
+        } else {
+            at(size, 0)
+        }),
+        BoundaryShape::Sphere { radius, .. } => cells(if dim == 3 {
+            4.0 * pi * radius * radius
+        } else {
+            2.0 * pi * radius.abs()
+        }),
+        BoundaryShape::Cylinder { axis, radius, .. } => {
+            let len = (0..3).map(|a| at(axis, a).powi(2)).sum::<f64>().sqrt();
+            cells(2.0 * pi * radius.abs() * (len + radius.abs()))
+        }
+    };
+    if n.is_finite() {
+        n.max(1.0)
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// One layer of boundary particles about `spacing` apart, `offset` behind the wall surface
 /// (on the side away from the fluid).
 pub fn sample_boundary(shape: &BoundaryShape, dim: u32, spacing: f64, offset: f64) -> Vec<DVec3> {
@@ -255,6 +329,67 @@ pub fn vec(v: &[f64]) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_from_the_shapes_match_the_sampling() {
+        let fluids = [
+            FluidShape::Box {
+                min: vec![0.0, 0.0, 0.0],
+                max: vec![1.0, 0.5, 0.3],
+            },
+            FluidShape::Sphere {
+                center: vec![0.0, 0.0, 0.0],
+                radius: 0.3,
+            },
+            FluidShape::Cylinder {
+                base: vec![0.0, 0.0, 0.0],
+                axis: vec![0.0, 0.4, 0.0],
+                radius: 0.2,
+            },
+        ];
+        for dim in [2, 3] {
+            for s in &fluids {
+                let (n, estimate) = (
+                    sample_fluid(s, dim, 0.01).len() as f64,
+                    fluid_count(s, dim, 0.01),
+                );
+                assert!(
+                    (estimate / n - 1.0).abs() < 0.1,
+                    "{s:?} {dim}D: {n} sampled, {estimate} estimated"
+                );
+            }
+        }
+        let walls = [
+            BoundaryShape::Box {
+                min: vec![0.0, 0.0, 0.0],
+                max: vec![1.0, 0.5, 0.3],
+                inside: true,
+                open_top: false,
+            },
+            BoundaryShape::Plane {
+                point: vec![0.0, 0.0, 0.0],
+                normal: vec![0.0, 1.0, 0.0],
+                size: vec![1.0, 0.5],
+            },
+            BoundaryShape::Sphere {
+                center: vec![0.0, 0.0, 0.0],
+                radius: 0.3,
+                inside: false,
+            },
+        ];
+        for dim in [2, 3] {
+            for s in &walls {
+                let (n, estimate) = (
+                    sample_boundary(s, dim, 0.02, 0.0).len() as f64,
+                    boundary_count(s, dim, 0.02),
+                );
+                assert!(
+                    (estimate / n - 1.0).abs() < 0.15,
+                    "{s:?} {dim}D: {n} sampled, {estimate} estimated"
+                );
+            }
+        }
+    }
 
     #[test]
     fn box_fill_tiles_the_box() {

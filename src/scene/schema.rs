@@ -420,8 +420,8 @@ pub struct TimeStep {
     /// First time step (s). Default 1e-3; no longer than the CFL bound at the fluid's initial
     /// velocity, then clamped to [dt_min, dt_max].
     pub dt_initial: f64,
-    /// Step control by the solvers (with flow): a step whose constant-density or
-    /// divergence-free solve ends at its iteration limit above its tolerance is redone from its
+    /// Step control by the solvers (with flow): a step whose constant-density,
+    /// divergence-free or implicit viscosity solve ends at its iteration limit above its tolerance is redone from its
     /// start at `retry_factor` times its dt (at most `max_retries` times, not below dt_min);
     /// dt grows by at most `growth` per step, only after steps whose solves converged within
     /// `grow_below` of their iteration limit, so that it also ramps up from dt_initial.
@@ -528,9 +528,9 @@ pub enum Probe {
     /// `axis` (x, y or z) in N (in 2D N per metre of depth): the reaction of the Akinci 2012
     /// boundary term, sum_i m (kappa_i + kappa_v,i) sum_b V_b grad W_ib over that body's
     /// particles b, each step's value averaged over the output interval (NaN at t = 0, before
-    /// any step). Walls are free-slip (no viscous term), so this is the whole load. Needs
-    /// flow. Read wall loads here rather than from the pressure of the particles that touch
-    /// the wall (see the README, Validation).
+    /// any step). The viscous shear of walls with `viscosity.walls` no_slip or at_rest
+    /// (weiler2018) is not in it. Needs flow. Read wall loads here rather than from the pressure of the particles that touch
+    /// the wall (docs/validation.md).
     Force {
         name: String,
         body: String,

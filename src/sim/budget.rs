@@ -27,6 +27,20 @@ pub fn fields(setup: &Setup, schedule: &Schedule) -> Vec<Field> {
     all
 }
 
+/// The host memory available to new allocations (bytes): Linux's MemAvailable; None where it
+/// cannot be read.
+pub fn host_available_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb: u64 = text
+        .lines()
+        .find(|l| l.starts_with("MemAvailable:"))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()?;
+    Some(kb * 1024)
+}
+
 /// GPU memory the simulation allocates, by stage.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct MemoryEstimate {

@@ -214,6 +214,21 @@ impl Schedule {
                     format!("no method `{chosen}`; known: {}", known.join(", ")),
                 );
             }
+            // without a method nothing reads the rest of the table: refuse it, not ignore it
+            let table = crate::scene::methods::categories(&setup.scene)
+                .into_iter()
+                .find_map(|(k, t)| (k == category).then_some(t).flatten());
+            if let (Some(t), "none") = (table, chosen) {
+                if let Some(key) = t.keys().find(|k| *k != "method") {
+                    return c.fail(
+                        format!("{category}.{key}"),
+                        format!(
+                            "a setting without a method (`{category}.method` is none): choose one of {}, or remove it",
+                            known[1..].join(", ")
+                        ),
+                    );
+                }
+            }
         }
         let mut methods = Vec::new();
         for r in registry {
