@@ -4,10 +4,12 @@
 //! (`smelt run --render`) or from saved frames (`smelt render DIR`), through the same draw.
 //!
 //! camera.rs: the view; gpu.rs: pipelines, targets, the draw; colormap.rs: the colour tables;
-//! overlay.rs: text and colour bar on the host; this file: pictures, saved runs, montages.
+//! font.rs: the embedded font and its rasteriser; overlay.rs: text and colour bar on the host;
+//! this file: pictures, saved runs, montages.
 
 pub mod camera;
 pub mod colormap;
+pub mod font;
 pub mod gpu;
 pub mod overlay;
 
