@@ -478,7 +478,8 @@ pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<Path
             .into_iter()
             .map(|k| points[k])
             .collect();
-        let img = chart::lines(
+        let png = out.join(format!("accuracy_{}.png", case.name));
+        let chart = chart::lines(
             &format!("{}: {} against wall time", case.name, case.error_name),
             adapter,
             Axis {
@@ -492,9 +493,7 @@ pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<Path
             &series,
             &front,
         );
-        let png = out.join(format!("accuracy_{}.png", case.name));
-        crate::render::write_png(&png, &img)?;
-        written.push(png);
+        written.extend(chart.write(&png)?);
         writeln!(md, "## {}\n\n{}\n", case.name, case.error_name).expect("write to a String");
         writeln!(
             md,

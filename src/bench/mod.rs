@@ -6,9 +6,10 @@
 //! accuracy.rs: error against cost over the validation cases; stability.rs: stable/unstable
 //! maps; pairs.rs: the cost of one pass over the neighbours, read five ways; reference/: the
 //! validation cases' reference solutions and errors; fit.rs: fits and curve comparisons;
-//! chart.rs: the PNG charts.
+//! chart.rs: the charts (PNG and SVG); bitmap.rs: the charts' PNG backend.
 
 pub mod accuracy;
+mod bitmap;
 pub mod chart;
 pub mod fit;
 pub mod pairs;
@@ -188,7 +189,8 @@ pub fn write_scaling(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<Vec
             points: vec![(n_lo, a * n_lo.powf(b)), (n_hi, a * n_hi.powf(b))],
         },
     ];
-    let img = chart::lines(
+    let mut written = vec![csv_path];
+    let chart = chart::lines(
         &format!("3D dam break: ms per step against particles, fit ms = {a:.3e} N^{b:.3}"),
         adapter,
         chart::Axis {
@@ -202,8 +204,7 @@ pub fn write_scaling(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<Vec
         &series,
         &[],
     );
-    let png = out.join("scaling.png");
-    crate::render::write_png(&png, &img)?;
+    written.extend(chart.write(&out.join("scaling.png"))?);
     let updates = [chart::Series {
         label: "particle updates/s".into(),
         points: rows
@@ -211,7 +212,7 @@ pub fn write_scaling(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<Vec
             .map(|r| (r.particles as f64, r.neighbour_updates_per_s))
             .collect(),
     }];
-    let img = chart::lines(
+    let chart = chart::lines(
         "3D dam break: neighbour-pass particle updates per second",
         adapter,
         chart::Axis {
@@ -225,14 +226,13 @@ pub fn write_scaling(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<Vec
         &updates,
         &[],
     );
-    let updates_png = out.join("scaling_updates.png");
-    crate::render::write_png(&updates_png, &img)?;
-    let stages = write_stages(out, rows, adapter)?;
-    Ok(vec![csv_path, png, updates_png, stages])
+    written.extend(chart.write(&out.join("scaling_updates.png"))?);
+    written.extend(write_stages(out, rows, adapter)?);
+    Ok(written)
 }
 
-/// stages.png: GPU ms per step by stage, one stacked bar per size.
-pub fn write_stages(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<PathBuf, Error> {
+/// stages.png and stages.svg: GPU ms per step by stage, one stacked bar per size.
+pub fn write_stages(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<Vec<PathBuf>, Error> {
     let bars: Vec<(String, Vec<(String, f64)>)> = rows
         .iter()
         .map(|r| {
@@ -245,15 +245,13 @@ pub fn write_stages(out: &Path, rows: &[BenchRow], adapter: &str) -> Result<Path
             )
         })
         .collect();
-    let img = chart::stacked_bars(
+    let chart = chart::stacked_bars(
         "3D dam break: GPU ms per step by stage (timestamp queries)",
         adapter,
         "ms per step",
         &bars,
     );
-    let path = out.join("stages.png");
-    crate::render::write_png(&path, &img)?;
-    Ok(path)
+    Ok(chart.write(&out.join("stages.png"))?)
 }
 
 /// Timing of offscreen pictures: `particles` spheres at random in a unit cube.

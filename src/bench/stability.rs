@@ -325,7 +325,7 @@ pub fn write(out: &Path, rows: &[StabilityRow], adapter: &str) -> Result<Vec<Pat
                     (i, j, r.stable)
                 })
                 .collect();
-            let img = chart::stability_map(
+            let chart = chart::stability_map(
                 &format!("{}: {method}", sweep.name),
                 adapter,
                 sweep.parameter_label,
@@ -337,8 +337,7 @@ pub fn write(out: &Path, rows: &[StabilityRow], adapter: &str) -> Result<Vec<Pat
                 &cells,
             );
             let png = out.join(format!("stability_{}_{}.png", sweep.name, m + 1));
-            crate::render::write_png(&png, &img)?;
-            written.push(png);
+            written.extend(chart.write(&png)?);
         }
     }
     Ok(written)

@@ -32,7 +32,8 @@ pub struct BenchArgs {
 #[derive(Subcommand)]
 pub enum BenchSuite {
     /// Each validation case over a ladder of resolutions and solver tolerances: its error
-    /// against the reference, and the cost. Writes accuracy.csv, accuracy_<case>.png, accuracy.md.
+    /// against the reference, and the cost. Writes accuracy.csv, accuracy_<case>.png (and .svg),
+    /// accuracy.md.
     Accuracy {
         /// Cases by name (default: all): hydrostatic_2d, hydrostatic_3d, dam_break_2d,
         /// semi_infinite_conduction_2d, stefan_2d, wall_contact_2d, poiseuille_2d.
@@ -41,7 +42,7 @@ pub enum BenchSuite {
         common: SuiteArgs,
     },
     /// The 3D dam break over particle counts: ms/step and particle updates/s against N with
-    /// the fitted growth exponent, GPU ms per stage. Writes scaling.csv and charts.
+    /// the fitted growth exponent, GPU ms per stage. Writes scaling.csv and charts (PNG and SVG).
     Scaling {
         #[arg(long, default_value = "scenes/bench/dam_break_3d.toml")]
         scene: PathBuf,
@@ -49,7 +50,7 @@ pub enum BenchSuite {
         common: SuiteArgs,
     },
     /// The registered stability sweeps (method x parameter x fixed dt): a stable/unstable map
-    /// per method. Writes stability.csv and stability_<sweep>_<n>.png.
+    /// per method. Writes stability.csv and stability_<sweep>_<n>.png (and .svg).
     Stability {
         /// Sweeps by name (default: all): viscosity, heat, pressure.
         sweeps: Vec<String>,
@@ -289,7 +290,8 @@ pub fn bench_command(a: BenchArgs) -> Result<()> {
     println!("{}", smelt::bench::table(&rows, &ctx.describe()));
     let json = serde_json::json!({ "adapter": ctx.describe(), "rows": rows });
     std::fs::write(out.join("bench.json"), serde_json::to_string_pretty(&json)?)?;
-    let stages = smelt::bench::write_stages(&out, &rows, &ctx.describe())?;
-    println!("{}", stages.display());
+    for f in smelt::bench::write_stages(&out, &rows, &ctx.describe())? {
+        println!("{}", f.display());
+    }
     Ok(())
 }
