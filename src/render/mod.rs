@@ -354,9 +354,9 @@ pub fn montage(tiles: &[(RgbaImage, String)], columns: u32, background: [f64; 3]
     let (tw, th) = tiles.iter().fold((1, 1), |(w, h), (t, _)| {
         (w.max(t.width()), h.max(t.height()))
     });
-    let s = overlay::scale_for(th);
-    let label_h = 12 * s;
-    let gap = 4 * s;
+    let px = overlay::text_px(th);
+    let label_h = (px * 1.4).ceil() as u32;
+    let gap = (px / 3.0).ceil() as u32;
     let bg = Rgba([
         colormap::to_u8(background[0] as f32),
         colormap::to_u8(background[1] as f32),
@@ -374,8 +374,9 @@ pub fn montage(tiles: &[(RgbaImage, String)], columns: u32, background: [f64; 3]
         let x = gap + col * (tw + gap);
         let y = gap + row * (th + label_h + gap);
         image::imageops::replace(&mut img, tile, x as i64, y as i64);
-        let lx = x + tw.saturating_sub(overlay::text_width(label, s)) / 2;
-        overlay::text(&mut img, lx as i64, (y + th + 2 * s) as i64, label, s, ink);
+        let lx = x + tw.saturating_sub(font::text_width(label, px)) / 2;
+        let ly = y + th + (px * 0.2).round() as u32;
+        font::draw(&mut img, lx as i64, ly as i64, label, px, ink);
     }
     img
 }
