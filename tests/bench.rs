@@ -43,6 +43,7 @@ fn csv(path: &Path, header: &str) -> Vec<std::collections::HashMap<String, Strin
         .collect()
 }
 
+/// A chart's PNG of 800 x 500 and, beside it, its SVG.
 fn chart(path: &Path) {
     let img = image::open(path).unwrap();
     assert_eq!(
@@ -50,6 +51,13 @@ fn chart(path: &Path) {
         (800, 500),
         "{}",
         path.display()
+    );
+    let svg = path.with_extension("svg");
+    let text = std::fs::read_to_string(&svg).unwrap_or_else(|e| panic!("{}: {e}", svg.display()));
+    assert!(
+        text.starts_with("<svg") && text.trim_end().ends_with("</svg>"),
+        "{}",
+        svg.display()
     );
 }
 
