@@ -1,5 +1,6 @@
 //! Embeds every WGSL file of shaders/ (stages) and shaders/shared/ (included definitions): writes
-//! `$OUT_DIR/shaders.rs` with one `include_str!` per file, so adding a shader needs no list.
+//! `$OUT_DIR/shaders.rs` with one `include_str!` per file, so adding a shader needs no list; and
+//! sets SMELT_COMMIT, the commit the charts name.
 
 use std::path::Path;
 
@@ -31,7 +32,31 @@ fn table(name: &str, entries: &[(String, String)]) -> String {
     s
 }
 
+/// The commit the binary is built from (`git describe --always --dirty`), for the benchmark
+/// charts; "unknown" outside a git checkout.
+fn commit() -> String {
+    let git = Path::new(env!("CARGO_MANIFEST_DIR")).join(".git");
+    for f in ["HEAD", "index"] {
+        println!("cargo:rerun-if-changed={}", git.join(f).display());
+    }
+    if let Ok(head) = std::fs::read_to_string(git.join("HEAD")) {
+        if let Some(r) = head.trim().strip_prefix("ref: ") {
+            println!("cargo:rerun-if-changed={}", git.join(r).display());
+        }
+    }
+    std::process::Command::new("git")
+        .args(["describe", "--always", "--dirty", "--abbrev=10"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "unknown".into())
+}
+
 fn main() {
+    println!("cargo:rustc-env=SMELT_COMMIT={}", commit());
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
     println!("cargo:rerun-if-changed={}", root.display());
     println!("cargo:rerun-if-changed={}", root.join("shared").display());

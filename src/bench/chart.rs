@@ -528,7 +528,7 @@ impl Chart {
             text(TITLE_PX, INK),
         ))?;
         root.draw(&Text::new(
-            self.subtitle.as_str(),
+            format!("{}, smelt {}", self.subtitle, env!("SMELT_COMMIT")),
             (10, 30),
             text(LABEL_PX, GREY),
         ))?;
