@@ -233,6 +233,29 @@ fn fluid_cylinder_bounds_follow_its_axis() {
     assert!(e.contains("fluid[0].shape"), "{e}");
 }
 
+/// A scene whose neighbour lists would be ten times the adapter's largest storage binding
+/// is refused from its shapes, before its particles are sampled, naming the estimate, the
+/// bytes, the limit and the count the adapter holds.
+#[test]
+fn scene_over_adapter_limits_is_refused_before_sampling() {
+    let Some(ctx) = common::gpu() else { return };
+    let most = smelt::sim::max_fluid_particles(&ctx, 64) as f64;
+    // a 0.2 m square of (0.2 / 2R)^2 particles, ten times what the adapter holds
+    let radius = 0.1 / (10.0 * most).sqrt();
+    let file = common::scene_file("over_adapter", BASE);
+    let parsed = scene::parse(&file, &[format!("particle_radius={radius}")]).unwrap();
+    let e = smelt::sim::precheck(&ctx, &parsed).unwrap_err().to_string();
+    assert!(
+        e.contains("estimated from the shapes")
+            && e.contains("max_storage_buffer_binding_size")
+            && e.contains(&format!("holds about {} fluid particles", most as u64)),
+        "{e}"
+    );
+    // at a tenth of the limit it passes
+    let parsed = scene::parse(&file, &[format!("particle_radius={}", radius * 10.0)]).unwrap();
+    smelt::sim::precheck(&ctx, &parsed).unwrap();
+}
+
 #[test]
 fn warm_start_outside_zero_one_is_rejected() {
     for bad in ["1.5", "-0.1"] {

@@ -23,22 +23,34 @@ pub fn check_command(a: CheckArgs) -> Result<()> {
         set,
         adapter,
     } = a;
+    let parsed = scene::parse(&scene, &set)?;
+    let ctx = match adapter.context() {
+        Ok(ctx) => Some(ctx),
+        // no adapter on this machine: the scene itself is still checked
+        Err(e) if matches!(e.downcast_ref(), Some(GpuError::NoAdapter { .. })) => {
+            println!("adapter check:      skipped ({e})");
+            None
+        }
+        Err(e) => return Err(e),
+    };
+    if let Some(ctx) = &ctx {
+        // sized from the shapes before any particle is sampled
+        smelt::sim::precheck(ctx, &parsed)?;
+    }
     let setup = scene::load(&scene, &set)?;
     print_check(&setup);
     for w in scene::warnings(&setup) {
         println!("warning:            {w}");
     }
-    match adapter.context() {
-        Ok(ctx) => {
-            // build the simulation's buffers once: proves the scene fits the adapter
-            smelt::sim::Simulation::new(&ctx, &setup)?;
-            println!("fits the adapter:   {}", ctx.describe());
-        }
-        // no adapter on this machine: the scene itself was still checked
-        Err(e) if matches!(e.downcast_ref(), Some(GpuError::NoAdapter { .. })) => {
-            println!("adapter check:      skipped ({e})")
-        }
-        Err(e) => return Err(e),
+    if let Some(ctx) = &ctx {
+        println!(
+            "adapter holds:      about {} fluid particles at neighbours.capacity = {} (one storage binding of neighbour lists)",
+            smelt::sim::max_fluid_particles(ctx, setup.scene.neighbours.capacity),
+            setup.scene.neighbours.capacity
+        );
+        // build the simulation's buffers once: proves the scene fits the adapter
+        smelt::sim::Simulation::new(ctx, &setup)?;
+        println!("fits the adapter:   {}", ctx.describe());
     }
     Ok(())
 }

@@ -44,16 +44,19 @@ pub fn run_command(a: RunArgs) -> Result<()> {
         render,
         adapter,
     } = a;
-    let setup = scene::load(&scene, &set)?;
-    for w in scene::warnings(&setup) {
-        eprintln!("smelt: warning: {w}");
-    }
-    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&setup.scene.name));
+    let parsed = scene::parse(&scene, &set)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&parsed.name));
     if resume {
         // before the adapter starts: nothing to resume is said at once
         smelt::run::resume_checkpoint(&out)?;
     }
     let ctx = adapter.context()?;
+    // sized from the shapes before any particle is sampled
+    smelt::sim::precheck(&ctx, &parsed)?;
+    let setup = scene::load(&scene, &set)?;
+    for w in scene::warnings(&setup) {
+        eprintln!("smelt: warning: {w}");
+    }
     if !quiet {
         eprintln!(
             "smelt: {} on {}: {} fluid + {} boundary particles, until t = {} s -> {}",

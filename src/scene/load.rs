@@ -17,6 +17,13 @@ pub fn load(file: &Path, overrides: &[String]) -> Result<Setup, SceneError> {
 /// `load` with overrides that came from `origin` ("on the command line", "in the sweep"),
 /// as an error about a value they set says.
 pub fn load_from(file: &Path, overrides: &[String], origin: &str) -> Result<Setup, SceneError> {
+    let scene = parse(file, overrides)?;
+    resolve(file, scene).map_err(|e| named_origin(e, overrides, origin))
+}
+
+/// The scene file with its overrides applied, parsed but not resolved: no particle sampled
+/// (so that a scene can be sized against an adapter first, `sim::budget::precheck`).
+pub fn parse(file: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(file).map_err(|cause| SceneError::Read {
         file: file.to_path_buf(),
         cause,
@@ -34,7 +41,7 @@ pub fn load_from(file: &Path, overrides: &[String], origin: &str) -> Result<Setu
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
     }
-    resolve(file, scene).map_err(|e| named_origin(e, overrides, origin))
+    Ok(scene)
 }
 
 /// A value that an assignment set (the key itself or a table holding it; the last such

@@ -16,10 +16,11 @@ mod thermal;
 mod warnings;
 
 pub use check::Check;
-pub use load::{load, load_from, override_render, parse_error};
+pub use load::{load, load_from, override_render, parse, parse_error};
 pub use materials::{water, EnthalpyTable};
 pub use render::check_render;
+pub use resolve::particle_estimate;
 pub use schema::*;
-pub use setup::{cfl_bound, BodyRange, Setup};
+pub use setup::{cfl_bound, nearest_image, BodyRange, Setup};
 pub use thermal::{SourceSetup, ThermalSetup, DEFAULT_TEMPERATURE};
 pub use warnings::warnings;

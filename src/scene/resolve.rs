@@ -233,6 +233,26 @@ struct Fluids {
 }
 
 /// Each fluid body named, checked and sampled.
+/// About how many (fluid, boundary) particles the scene's shapes hold, from their sizes,
+/// without sampling them (sampling::fluid_count, boundary_count).
+pub fn particle_estimate(scene: &Scene) -> (f64, f64) {
+    let (dim, r) = (scene.dimension, scene.particle_radius);
+    let fluid = scene
+        .fluids
+        .iter()
+        .map(|b| sampling::fluid_count(&b.shape, dim, r))
+        .sum();
+    let boundary = scene
+        .boundaries
+        .iter()
+        .map(|b| match b.spacing.unwrap_or(2.0 * r) {
+            s if s > 0.0 => b.layers as f64 * sampling::boundary_count(&b.shape, dim, s),
+            _ => 0.0,
+        })
+        .sum();
+    (fluid, boundary)
+}
+
 /// Particles smelt indexes at most (32-bit indices, with room for the grid's sentinels).
 const MAX_PARTICLES: f64 = 2_000_000_000.0;
 /// Host memory per particle while a scene is sampled and uploaded (bytes): positions and
@@ -244,24 +264,12 @@ const HOST_BYTES_PER_PARTICLE: f64 = 100.0;
 /// large for 32-bit indices or for the host's memory is refused at once (sampling it would
 /// take minutes and then the machine's memory) and names the count, the bytes and the limit.
 fn check_particle_counts(c: &Check, scene: &Scene) -> Result<(), SceneError> {
-    let (dim, r) = (scene.dimension, scene.particle_radius);
+    let r = scene.particle_radius;
     if r.is_nan() || r <= 0.0 {
         // refused with its own message where it is checked
         return Ok(());
     }
-    let fluid: f64 = scene
-        .fluids
-        .iter()
-        .map(|b| sampling::fluid_count(&b.shape, dim, r))
-        .sum();
-    let boundary: f64 = scene
-        .boundaries
-        .iter()
-        .map(|b| match b.spacing.unwrap_or(2.0 * r) {
-            s if s > 0.0 => b.layers as f64 * sampling::boundary_count(&b.shape, dim, s),
-            _ => 0.0,
-        })
-        .sum();
+    let (fluid, boundary) = particle_estimate(scene);
     let total = fluid + boundary;
     let counts = format!(
         "about {total:.3e} particles ({fluid:.3e} fluid, {boundary:.3e} boundary) at R = {r} m"

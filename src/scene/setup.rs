@@ -61,14 +61,7 @@ impl Setup {
     /// x_a - x_b, across the faces of a periodic axis the nearest image's (as
     /// shaders/shared/particles.wgsl `separation`).
     pub fn separation(&self, a: DVec3, b: DVec3) -> DVec3 {
-        let (d, p) = (a - b, self.period());
-        DVec3::from_array(std::array::from_fn(|k| {
-            if p[k] > 0.0 {
-                d[k] - p[k] * (d[k] / p[k]).round_ties_even()
-            } else {
-                d[k]
-            }
-        }))
+        nearest_image(a - b, self.period())
     }
 
     /// The domain's length along each periodic axis (m), 0 along the others.
@@ -110,4 +103,16 @@ impl Setup {
         let cfl = self.initial_cfl_dt().unwrap_or(f64::INFINITY);
         t.dt_initial.min(cfl).clamp(t.dt_min, t.dt_max).min(limit)
     }
+}
+
+/// The separation `d` of two points, taken to its nearest image along each axis whose period
+/// (the domain's length there) is above 0, as shared/particles.wgsl `separation` does.
+pub fn nearest_image(d: DVec3, period: DVec3) -> DVec3 {
+    DVec3::from_array(std::array::from_fn(|k| {
+        if period[k] > 0.0 {
+            d[k] - period[k] * (d[k] / period[k]).round_ties_even()
+        } else {
+            d[k]
+        }
+    }))
 }

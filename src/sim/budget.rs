@@ -78,6 +78,50 @@ impl MemoryEstimate {
     }
 }
 
+/// The most fluid particles whose neighbour lists (`capacity` slots of 4 bytes each, the
+/// largest per-particle array) fit one storage binding of the adapter.
+pub fn max_fluid_particles(ctx: &GpuContext, capacity: u32) -> u64 {
+    let limit = ctx
+        .limits
+        .max_storage_buffer_binding_size
+        .min(ctx.limits.max_buffer_size);
+    limit / (capacity.max(1) as u64 * 4)
+}
+
+/// A parsed scene sized against the adapter from its shapes (`scene::particle_estimate`),
+/// before any particle is sampled: refused at once where the estimated neighbour lists
+/// exceed the adapter's storage binding by more than the estimate's error (10 %); nearer the
+/// limit the exact check after sampling (`check_limits`) decides.
+pub fn precheck(ctx: &GpuContext, scene: &crate::scene::Scene) -> Result<(), GpuError> {
+    let r = scene.particle_radius;
+    if r.is_nan() || r <= 0.0 {
+        // refused with its own message by the scene check
+        return Ok(());
+    }
+    let (fluid, _) = crate::scene::particle_estimate(scene);
+    let capacity = scene.neighbours.capacity;
+    let most = max_fluid_particles(ctx, capacity);
+    if fluid > 1.1 * most as f64 {
+        let bytes = (fluid * capacity as f64 * 4.0) as u64;
+        return Err(GpuError::Limit {
+            what: format!(
+                "the neighbour-list array of about {fluid:.3e} fluid particles (estimated from the \
+                 shapes; {capacity} slots each)"
+            ),
+            needed: bytes,
+            limit: most * capacity as u64 * 4,
+            unit: "bytes",
+            limit_name: "max_storage_buffer_binding_size",
+            adapter: ctx.info.name.clone(),
+            hint: format!(
+                "it holds about {most} fluid particles at this neighbours.capacity: use a larger \
+                 particle_radius or a smaller scene"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Fails with the adapter's limit, the quantity and a hint where the scene needs more.
 pub fn check_limits(
     ctx: &GpuContext,

@@ -21,6 +21,6 @@ pub mod step;
 pub mod thermal;
 pub mod viscosity;
 
-pub use budget::{host_available_bytes, MemoryEstimate};
+pub use budget::{host_available_bytes, max_fluid_particles, precheck, MemoryEstimate};
 pub use readout::{Column, FrameData, Reduce};
 pub use step::Simulation;
