@@ -245,17 +245,26 @@ fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
 /// One step's advection: x = x_start + dt v with the velocities after the step, and its
 /// statistics (kinetic energy, volume, fastest particle, largest compression) against the
 /// CPU twin on the same inputs: positions within 1e-6 m, sums within 1e-5, the compression
-/// within 1e-6.
+/// within 1e-6; also in a domain periodic along x, where the block crosses the face at
+/// x = 0.9 and its particles come back at x = -0.1.
 #[test]
 fn advection_and_its_statistics_match_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
-    for dim in [2u32, 3] {
-        let file = Case::new(dim, 0.02, 0.0)
-            .domain(&[-0.1; 3], &[0.9; 3])
-            .fluid_box(&[0.0; 3], &[0.3, 0.4, 0.2])
-            .vector("velocity", &[0.5, 0.1, 0.2])
-            .boundary_box(&[0.0; 3], &[0.8; 3])
-            .file(&format!("advect{dim}"));
+    for (dim, periodic) in [(2u32, false), (3, false), (2, true), (3, true)] {
+        let case = Case::new(dim, 0.02, 0.0).domain(&[-0.1; 3], &[0.9; 3]);
+        let file = if periodic {
+            case.line("periodic = [\"x\"]")
+                .fluid_box(&[0.58, 0.0, 0.0], &[0.9, 0.4, 0.2])
+                .vector("velocity", &[5.0, 0.1, 0.2])
+                .boundary_plane(&[0.4, 0.0, 0.4], &[0.0, 1.0, 0.0], &[1.0, 0.8])
+                // 3 ms steps at 5 m/s: 15 mm each, so that the last column (at 0.88) crosses in step 2
+                .table("time", "cfl_factor = 100.0\ndt_initial = 0.003")
+        } else {
+            case.fluid_box(&[0.0; 3], &[0.3, 0.4, 0.2])
+                .vector("velocity", &[0.5, 0.1, 0.2])
+                .boundary_box(&[0.0; 3], &[0.8; 3])
+        }
+        .file(&format!("advect{dim}{periodic}"));
         let setup = scene::load(&file, &[]).unwrap();
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
@@ -281,8 +290,13 @@ fn advection_and_its_statistics_match_the_cpu_twin() {
             gravity: setup.gravity,
             domain_min: setup.domain_min,
             domain_max: setup.domain_max,
+            period: setup.period(),
         };
         let (x_cpu, s) = cpu::advect::advect(&params, &v, &rho, &ids, &x);
+        if periodic {
+            let wrapped = x.iter().zip(&x_cpu).filter(|(a, b)| b.x < a.x).count();
+            assert!(wrapped > 0, "{dim}D periodic: no particle crossed the face");
+        }
         let worst = end
             .iter()
             .zip(&x_cpu)

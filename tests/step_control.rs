@@ -38,24 +38,24 @@ fn stats(dir: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 /// 1 - 1e-11 leaves the f32 dt of the GPU unchanged; with growth 1 and a fixed 3 ms step (no
 /// CFL bound) both runs step at 3 ms. Every simulated column but the step's time and length
 /// (in f64, 1e-11 apart) and the retries matches the run without step control.
-#[test]
-fn a_step_redone_at_the_same_dt_is_the_step_it_redoes() {
+fn assert_redone_steps_are_the_steps_they_redo(settings: &[&str], name: &str) {
     let Some(ctx) = common::gpu() else { return };
     let fixed = [
         "time.dt_max=3e-3",
         "time.dt_initial=3e-3",
         "time.cfl_factor=1e9",
     ];
-    let plain = dam_break(&[&fixed[..], &["time.control=false"]].concat());
-    let (plain, _) = common::run_to_end(&ctx, &plain, "same-dt-plain");
+    let plain = dam_break(&[&fixed[..], settings, &["time.control=false"]].concat());
+    let (plain, _) = common::run_to_end(&ctx, &plain, &format!("{name}-plain"));
     let redone = dam_break(
         &[
             &fixed[..],
+            settings,
             &["time.retry_factor=0.99999999999", "time.growth=1"],
         ]
         .concat(),
     );
-    let (redone, s) = common::run_to_end(&ctx, &redone, "same-dt-redone");
+    let (redone, s) = common::run_to_end(&ctx, &redone, &format!("{name}-redone"));
     assert!(
         s.step_control.retries > 0,
         "no step was redone: {:?}",
@@ -72,6 +72,26 @@ fn a_step_redone_at_the_same_dt_is_the_step_it_redoes() {
             }
         }
     }
+}
+
+#[test]
+fn a_step_redone_at_the_same_dt_is_the_step_it_redoes() {
+    assert_redone_steps_are_the_steps_they_redo(&[], "same-dt");
+}
+
+/// The same with the implicit viscosity's CG held to 2 iterations, so that its solve ends
+/// above tolerance: a redone attempt starts from the step's warm start dv (sorted, restored
+/// with the other fields), not from the failed attempt's solution.
+#[test]
+fn a_step_redone_with_implicit_viscosity_is_the_step_it_redoes() {
+    assert_redone_steps_are_the_steps_they_redo(
+        &[
+            "viscosity.method=\"weiler2018\"",
+            "viscosity.max_iterations=2",
+            "materials.water.viscosity=20.0",
+        ],
+        "same-dt-weiler2018",
+    );
 }
 
 /// A run whose steps are redone and whose dt the control holds resumes bitwise (the

@@ -36,13 +36,20 @@ fn vectors(v: &[[f32; 4]]) -> Vec<DVec3> {
 /// mean fluid velocities within 1e-5,
 /// and after one solve to 1e-5 of the velocity change the acceleration dv / dt within 1e-3 of
 /// the largest, in 2D and 3D, with no-slip walls, walls at rest, slip walls, Morris 1997's
-/// Laplacian, and with mu(T) (two blocks
-/// at 320 K and 380 K on a table from 800 to 200 Pa s).
+/// Laplacian, with mu(T) (two blocks at 320 K and 380 K on a table from 800 to 200 Pa s), and
+/// in a domain periodic along x (the twin takes the nearest images).
 #[test]
 fn weiler2018_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
     for dim in [2u32, 3] {
-        for case in ["no-slip", "at rest", "slip", "mu(T)", "Morris 1997"] {
+        for case in [
+            "no-slip",
+            "at rest",
+            "slip",
+            "mu(T)",
+            "Morris 1997",
+            "periodic",
+        ] {
             let walls = match case {
                 "slip" => "slip",
                 "at rest" => "at_rest",
@@ -65,22 +72,34 @@ fn weiler2018_matches_the_cpu_twin() {
             } else {
                 "density = 1000.0\nviscosity = 500.0"
             };
-            let mut c = Case::new(dim, 0.005, 1.0)
-                .domain(&[-0.05; 3], &[0.25; 3])
-                .table("pressure", "initial_relaxation = 0")
-                .table(
-                    "viscosity",
-                    &format!(
-                        "method = \"weiler2018\"\ntolerance = 1e-5\nmax_iterations = 500\n\
+            let periodic = case == "periodic";
+            // periodic along x: the two blocks fill the period, pairs across x = 0 and 0.1,
+            // on a floor that spans it
+            let mut c = if periodic {
+                Case::new(dim, 0.005, 1.0)
+                    .domain(&[0.0, -0.05, -0.05], &[0.1, 0.25, 0.25])
+                    .line("periodic = [\"x\"]")
+            } else {
+                Case::new(dim, 0.005, 1.0).domain(&[-0.05; 3], &[0.25; 3])
+            }
+            .table("pressure", "initial_relaxation = 0")
+            .table(
+                "viscosity",
+                &format!(
+                    "method = \"weiler2018\"\ntolerance = 1e-5\nmax_iterations = 500\n\
                          walls = \"{walls}\"\noperator = \"{operator}\""
-                    ),
-                )
-                .table("materials.melt", material)
-                .fluid_box(&[0.0; 3], &[0.05, 0.1, depth])
-                .line(&format!("material = \"melt\"{}", temperature(320.0)))
-                .fluid_box(&[0.05, 0.0, 0.0], &[0.1, 0.1, depth])
-                .line(&format!("material = \"melt\"{}", temperature(380.0)))
-                .boundary_box(&[0.0; 3], &[0.2; 3]);
+                ),
+            )
+            .table("materials.melt", material)
+            .fluid_box(&[0.0; 3], &[0.05, 0.1, depth])
+            .line(&format!("material = \"melt\"{}", temperature(320.0)))
+            .fluid_box(&[0.05, 0.0, 0.0], &[0.1, 0.1, depth])
+            .line(&format!("material = \"melt\"{}", temperature(380.0)));
+            c = if periodic {
+                c.boundary_plane(&[0.05, 0.0, depth / 2.0], &[0.0, 1.0, 0.0], &[0.1, depth])
+            } else {
+                c.boundary_box(&[0.0; 3], &[0.2; 3])
+            };
             if heated {
                 c = c.table("heat", "");
             }
@@ -123,7 +142,7 @@ fn weiler2018_matches_the_cpu_twin() {
                 Vec::new()
             } else {
                 let xb: Vec<DVec3> = walls.iter().map(|w| w.0).collect();
-                smelt::cpu::weiler2018::wall_means(&xb, &x, &v, &kernel)
+                smelt::cpu::weiler2018::wall_means(&xb, &x, &v, &kernel, setup.period())
             };
             if !means.is_empty() {
                 let gpu = vectors(&sim.read_field(WALL_MEAN).unwrap());
@@ -145,6 +164,7 @@ fn weiler2018_matches_the_cpu_twin() {
                 dim,
                 dt,
                 morris,
+                period: setup.period(),
             };
             let b_cpu = op.rhs(&v);
             let b_gpu = vectors(&sim.read_field(B).unwrap());

@@ -1,10 +1,11 @@
 //! Symplectic Euler, position half, and the step statistics: the CPU twin of
 //! shaders/advect.wgsl with shared/stats.wgsl and stats_reduce.wgsl:
-//! x_i <- x_i + dt v_i, then over the fluid particles
+//! x_i <- x_i + dt v_i, wrapped back into the domain along its periodic axes, then over the
+//! fluid particles
 //! - kinetic energy sum 1/2 m |v_i|^2 (J; J/m in 2D),
 //! - potential energy sum -m g . (x_i - x_low) with the new x_i, x_low the domain's corner
 //!   lowest along g (per axis: domain_min where g < 0, else domain_max), so each term is >= 0
-//!   inside the domain,
+//!   inside the domain; g's components along periodic axes left out (a body force there),
 //! - volume sum m / rho_i (m^3; m^2 in 2D),
 //! - max |v_i|^2 and the id of that particle, max rho_i / rho0 - 1 and its id (rho at the start
 //!   of the step),
@@ -36,6 +37,8 @@ pub struct AdvectParams {
     /// The domain's corners (m).
     pub domain_min: DVec3,
     pub domain_max: DVec3,
+    /// The domain's length along each periodic axis (m), 0 along the others (Setup::period).
+    pub period: DVec3,
 }
 
 /// The step statistics, the fields of shared/stats.wgsl `Stats` in f64.
@@ -97,12 +100,15 @@ pub fn advect(
     x: &[DVec3],
 ) -> (Vec<DVec3>, AdvectStats) {
     let finite = |a: f64| a.abs() <= 3.0e38;
-    let g = params.gravity;
+    let periodic = params.period.cmpgt(DVec3::ZERO);
+    let g = DVec3::select(periodic, DVec3::ZERO, params.gravity);
     let lowest = DVec3::select(g.cmplt(DVec3::ZERO), params.domain_min, params.domain_max);
     let mut stats: Option<AdvectStats> = None;
     let moved = (0..x.len())
         .map(|i| {
             let xi = x[i] + params.dt * v[i];
+            let wrapped = xi - params.period * ((xi - params.domain_min) / params.period).floor();
+            let xi = DVec3::select(periodic, wrapped, xi);
             let v2 = v[i].length_squared();
             let inside = xi.cmpge(params.domain_min).all() && xi.cmple(params.domain_max).all();
             let ok = finite(v2) && finite(xi.x + xi.y + xi.z) && finite(rho[i]) && inside;
@@ -136,6 +142,7 @@ mod tests {
             gravity: DVec3::new(0.0, -10.0, 0.0),
             domain_min: DVec3::ZERO,
             domain_max: DVec3::ONE,
+            period: DVec3::ZERO,
         }
     }
 
@@ -175,6 +182,28 @@ mod tests {
         assert_eq!((s.speed2_max, s.speed_max_id), (9.0, 5));
         assert!(close(s.compression_max, 0.01) && s.compression_max_id == 3);
         assert_eq!((s.bad, s.bad_id), (2, 3));
+    }
+
+    /// Along a periodic x a particle leaving through x = 1 comes back at x = 0 + what it went
+    /// beyond, one leaving through x = 0 at 1 - it, and gravity along x adds no potential.
+    #[test]
+    fn periodic_axes_wrap_and_carry_no_potential() {
+        let p = AdvectParams {
+            gravity: DVec3::new(4.0, -10.0, 0.0),
+            period: DVec3::new(1.0, 0.0, 0.0),
+            ..params()
+        };
+        let x = [DVec3::new(0.95, 0.5, 0.5), DVec3::new(0.02, 0.5, 0.5)];
+        let v = [DVec3::new(1.0, 0.0, 0.0), DVec3::new(-1.0, 0.0, 0.0)];
+        let (moved, s) = advect(&p, &v, &[1000.0; 2], &[0, 1], &x);
+        assert!((moved[0].x - 0.05).abs() < 1e-12 && (moved[1].x - 0.92).abs() < 1e-12);
+        assert_eq!(s.bad, 0);
+        // 2 kg at y = 0.5 above y = 0 under 10 m/s^2, twice; nothing from g_x
+        assert!(
+            (s.potential_energy - 20.0).abs() < 1e-12,
+            "{}",
+            s.potential_energy
+        );
     }
 
     /// Gravity along +x measures from domain_max.x; a tie in speed keeps the lowest index's id;

@@ -12,6 +12,7 @@
 
 use super::kernel::Kernel;
 use super::linear;
+use crate::scene::nearest_image;
 use crate::sim::linear::cg::Measure;
 use crate::sim::linear::{Convergence, Solved, Stopping};
 use glam::{DMat3, DVec3};
@@ -34,6 +35,9 @@ pub struct Weiler2018<'a> {
     pub dt: f64,
     /// Morris 1997's Laplacian instead of Weiler 2018's.
     pub morris: bool,
+    /// The domain's length along each periodic axis (m), 0 along the others: pairs are taken
+    /// to their nearest image (Setup::period).
+    pub period: DVec3,
 }
 
 impl Weiler2018<'_> {
@@ -44,7 +48,7 @@ impl Weiler2018<'_> {
         let eta = 0.01 * h2;
         let mut out = Vec::new();
         for j in 0..self.x.len() {
-            let d = self.x[i] - self.x[j];
+            let d = nearest_image(self.x[i] - self.x[j], self.period);
             let r2 = d.length_squared();
             if j != i && r2 < h2 {
                 let mu = 0.5 * (self.mu[i] + self.mu[j]);
@@ -52,7 +56,7 @@ impl Weiler2018<'_> {
             }
         }
         for &(xb, vb) in self.walls {
-            let d = self.x[i] - xb;
+            let d = nearest_image(self.x[i] - xb, self.period);
             let r2 = d.length_squared();
             if r2 < h2 {
                 let w = self.mu[i] * self.rest_density * vb / (self.rho[i] * (r2 + eta));
@@ -127,7 +131,7 @@ impl Weiler2018<'_> {
                 if !self.wall_means.is_empty() {
                     let h2 = self.kernel.h * self.kernel.h;
                     for (&(xb, vb), &mean) in self.walls.iter().zip(self.wall_means) {
-                        let d = self.x[i] - xb;
+                        let d = nearest_image(self.x[i] - xb, self.period);
                         let r2 = d.length_squared();
                         if r2 < h2 {
                             let w = self.mu[i] * self.rest_density * vb
@@ -182,14 +186,20 @@ impl Weiler2018<'_> {
 }
 
 /// Per wall particle at `walls`: sum_j v_j W_bj / sum_j W_bj over the fluid particles (x, v)
-/// within h (zero where none is).
-pub fn wall_means(walls: &[DVec3], x: &[DVec3], v: &[DVec3], kernel: &Kernel) -> Vec<DVec3> {
+/// within h (zero where none is), at their nearest images along periodic axes (`period`).
+pub fn wall_means(
+    walls: &[DVec3],
+    x: &[DVec3],
+    v: &[DVec3],
+    kernel: &Kernel,
+    period: DVec3,
+) -> Vec<DVec3> {
     walls
         .iter()
         .map(|xb| {
             let (mut sum, mut weight) = (DVec3::ZERO, 0.0);
             for (xj, vj) in x.iter().zip(v) {
-                let w = kernel.w((*xb - *xj).length());
+                let w = kernel.w(nearest_image(*xb - *xj, period).length());
                 sum += w * *vj;
                 weight += w;
             }
@@ -248,6 +258,7 @@ mod tests {
                 dim,
                 dt: 1e-3,
                 morris: false,
+                period: DVec3::ZERO,
             };
             let dot =
                 |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).map(|(a, b)| a.dot(*b)).sum::<f64>();
@@ -300,6 +311,7 @@ mod lattice {
                     dim,
                     dt: 1.0,
                     morris,
+                    period: DVec3::ZERO,
                 };
                 let lap = u[middle] - op.apply(&u)[middle];
                 let share = lap.x / 2.0;
