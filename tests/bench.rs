@@ -96,6 +96,20 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
     ] {
         chart(&acc.join(format!("accuracy_{case}.png")));
         assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), runs);
+        // the solution against the reference where it is a curve
+        let solution = acc.join(format!("solution_{case}.png"));
+        if [
+            "hydrostatic_2d",
+            "hydrostatic_3d",
+            "dam_break_2d",
+            "stefan_2d",
+        ]
+        .contains(&case)
+        {
+            chart(&solution);
+        } else {
+            assert!(!solution.exists(), "{}", solution.display());
+        }
     }
     let md = std::fs::read_to_string(acc.join("accuracy.md")).unwrap();
     assert!(

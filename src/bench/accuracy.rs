@@ -1,7 +1,8 @@
 //! `smelt bench accuracy`: each validation case over a ladder of resolutions and solver
 //! tolerances, its error against the case's reference, and what the error cost. Writes
-//! accuracy.csv, one chart per case (error against wall time, log-log, the Pareto front ringed)
-//! and accuracy.md.
+//! accuracy.csv, one chart per case (error against wall time, log-log, the Pareto front ringed),
+//! for the cases whose solution is a curve one chart of it against the reference at each
+//! resolution (solution_<case>.png), and accuracy.md.
 
 use super::chart::{self, Axis, Series};
 use super::{fit, reference};
@@ -192,6 +193,20 @@ pub struct AccuracyRow {
     /// The case's error metric; NaN where it could not be taken (see `note`).
     pub error: f64,
     pub note: String,
+    /// The run's solution beside the reference, for the cases that draw one (`solution`);
+    /// drawn, not written to the tables.
+    #[serde(skip)]
+    pub solution: Option<Solution>,
+}
+
+/// A run's solution as a curve, with the case's reference on the same axes.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    pub x_label: &'static str,
+    pub y_label: &'static str,
+    pub curve: Vec<(f64, f64)>,
+    pub reference_label: &'static str,
+    pub reference: Vec<(f64, f64)>,
 }
 
 /// The case's scene in `cases_dir`.
@@ -247,7 +262,12 @@ pub fn run_case(
                     Ok(e) => (e, String::new()),
                     Err(reason) => (f64::NAN, reason),
                 };
-                rows.push(row(case, method, &s, r, tol, error, note));
+                let mut row = row(case, method, &s, r, tol, error, note);
+                // the curves of the first method at the default tolerance
+                if m == 0 && tol == case.tolerances[1] {
+                    row.solution = solution(case, &setup, &dir, cases_dir).unwrap_or(None);
+                }
+                rows.push(row);
             }
         }
     }
@@ -276,6 +296,7 @@ fn row(
         gpu_s: timed_on_gpu.then_some(gpu_ms * 1e-3),
         error,
         note,
+        solution: None,
     }
 }
 
@@ -305,25 +326,87 @@ pub fn measure(
                 reference::wall_contact_error(setup, &last_frame(dir)?, &last_walls(dir)?, time)?;
             Ok(fluid.max(wall))
         }
-        Metric::PoiseuilleVelocity => reference::poiseuille_error(setup, &timed_frames(dir)?),
+        Metric::PoiseuilleVelocity => {
+            reference::poiseuille_error(setup, &timed_frames(dir, &["velocity"])?)
+        }
     }
 }
 
 /// Every frame a run wrote with its time and velocities.
-fn timed_frames(dir: &Path) -> Result<Vec<(f64, FrameData)>, String> {
+/// The run's solution and the reference as curves, for the cases whose solution is a curve
+/// (the dam-break front against the experiment's, the hydrostatic core profile, the Stefan
+/// melt front over time); None for the others.
+pub fn solution(
+    case: &Case,
+    setup: &Setup,
+    dir: &Path,
+    cases_dir: &Path,
+) -> Result<Option<Solution>, String> {
+    Ok(match case.metric {
+        Metric::MartinMoyceFront => {
+            let reference = reference_path(cases_dir, case);
+            Some(Solution {
+                x_label: "T = t sqrt(2 g / a)",
+                y_label: "front Z = x / a",
+                curve: dam_break_front(setup, dir)?,
+                reference_label: "Martin & Moyce 1952",
+                reference: fit::read_table(&reference)
+                    .map_err(|e| format!("{}: {e}", reference.display()))?,
+            })
+        }
+        Metric::HydrostaticPressure => {
+            let p = reference::hydrostatic_profile(setup, &last_frames(dir, 10)?)?;
+            let g = setup.gravity.length();
+            let exact = |y: f64| setup.rest_density * g * (p.height - y);
+            let ends = [p.core[0].0, p.core[p.core.len() - 1].0];
+            Some(Solution {
+                x_label: "height y (m)",
+                y_label: "pressure (Pa), core mean over the last 1 s",
+                curve: p.core.clone(),
+                reference_label: "rho0 g (H - y)",
+                reference: ends.iter().map(|&y| (y, exact(y))).collect(),
+            })
+        }
+        Metric::StefanFront => {
+            let frames = timed_frames(dir, &["liquid_fraction"])?;
+            let curve = frames
+                .iter()
+                .filter(|(t, _)| *t > 0.0)
+                .map(|(t, f)| Ok((*t, 1e3 * reference::stefan_front(setup, f)?)))
+                .collect::<Result<Vec<_>, String>>()?;
+            let end = curve.last().map_or(0.0, |c| c.0);
+            let reference = (1..=50)
+                .map(|k| {
+                    let t = end * k as f64 / 50.0;
+                    Ok((t, 1e3 * reference::stefan_exact(setup, t)?))
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            Some(Solution {
+                x_label: "time (s)",
+                y_label: "melt front (mm)",
+                curve,
+                reference_label: "2 lambda sqrt(alpha t)",
+                reference,
+            })
+        }
+        _ => None,
+    })
+}
+
+/// Every frame of the run with its time, holding the arrays `fields`.
+fn timed_frames(dir: &Path, fields: &[&str]) -> Result<Vec<(f64, FrameData)>, String> {
     let pvd = dir.join("frames").join(vtk::FRAMES_COLLECTION);
     vtk::read_collection(&pvd)?
         .into_iter()
         .map(|(t, file)| {
             Ok((
                 t,
-                vtk::read_frame_data(&dir.join("frames").join(file), &["velocity"])?,
+                vtk::read_frame_data(&dir.join("frames").join(file), fields)?,
             ))
         })
         .collect()
 }
 
-/// The walls' frame beside the last frame a run wrote (walls_NNNNN.vtp).
 pub fn last_walls(dir: &Path) -> Result<reference::WallFrame, String> {
     let pvd = dir
         .join("frames")
@@ -428,7 +511,8 @@ pub fn martin_moyce_error(
 const CSV_HEADER: &str =
     "case,method,resolution_m,tolerance,tolerance_key,particles,steps,wall_s,gpu_s,error,error_metric";
 
-/// Writes accuracy.csv, accuracy_<case>.png per case and accuracy.md into `out`.
+/// Writes accuracy.csv, accuracy_<case>.png per case, solution_<case>.png where the case has
+/// one, and accuracy.md into `out` (each chart also as .svg).
 pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<PathBuf>, Error> {
     let mut csv = format!("{CSV_HEADER}\n");
     for r in rows {
@@ -494,6 +578,38 @@ pub fn write(out: &Path, rows: &[AccuracyRow], adapter: &str) -> Result<Vec<Path
             &front,
         );
         written.extend(chart.write(&png)?);
+        let solved: Vec<&&AccuracyRow> = mine.iter().filter(|r| r.solution.is_some()).collect();
+        if let Some(first) = solved.first().and_then(|r| r.solution.as_ref()) {
+            let mut series: Vec<Series> = solved
+                .iter()
+                .map(|r| Series {
+                    label: format!("R = {} m", r.resolution),
+                    points: r.solution.as_ref().expect("filtered").curve.clone(),
+                })
+                .collect();
+            series.push(Series {
+                label: first.reference_label.into(),
+                points: first.reference.clone(),
+            });
+            let chart = chart::lines(
+                &format!(
+                    "{}: the solution against the reference ({} {})",
+                    case.name, case.tolerances[1], case.tolerance_unit
+                ),
+                adapter,
+                Axis {
+                    label: first.x_label,
+                    log: false,
+                },
+                Axis {
+                    label: first.y_label,
+                    log: false,
+                },
+                &series,
+                &[],
+            );
+            written.extend(chart.write(&out.join(format!("solution_{}.png", case.name)))?);
+        }
         writeln!(md, "## {}\n\n{}\n", case.name, case.error_name).expect("write to a String");
         writeln!(
             md,

@@ -9,7 +9,7 @@ use crate::sim::FrameData;
 /// rho0 g (H - y), from 2h above the floor to 2h below the surface, every h/2. The column is the
 /// first fluid body, a box from y = 0; its height H at rest density is the particle volume
 /// m / rho0 times the count over the cross-section.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct HydrostaticProfile {
     /// Relative L2 error of the core's profile: at each height the pressure averaged over
     /// vertical lines h/2 apart that stay at least 2h from every side wall (their kernel
@@ -29,6 +29,10 @@ pub struct HydrostaticProfile {
     /// Relative L2 error of the pressure averaged over each height's middle 80 % (9 points
     /// across the width, and 9 across the depth in 3D).
     pub layer_l2: f64,
+    /// The core's profile: (height y in m, pressure in Pa), bottom up.
+    pub core: Vec<(f64, f64)>,
+    /// The column's height H at rest density (m): the reference is rho0 g (H - y).
+    pub height: f64,
 }
 
 /// The hydrostatic column's profile errors (HydrostaticProfile) from `frames`: every point is
@@ -74,7 +78,8 @@ pub fn hydrostatic_profile(
             4.0 * h
         ));
     }
-    let (mut centre, mut layer, mut cores) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut centre, mut layer, mut cores, mut heights) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut y = 2.0 * h;
     while y <= height - 2.0 * h {
         let reference = setup.rest_density * g * (height - y);
@@ -97,6 +102,7 @@ pub fn hydrostatic_profile(
         };
         layer.push((over(&xs, &zs), reference));
         cores.push((over(&core_x, &core_z), reference));
+        heights.push(y);
         y += h / 2.0;
     }
     if centre.is_empty() {
@@ -114,6 +120,12 @@ pub fn hydrostatic_profile(
         centre_offset: offset,
         centre_shape_l2: relative_l2(&shape),
         layer_l2: relative_l2(&layer),
+        core: heights
+            .iter()
+            .zip(&cores)
+            .map(|(&y, &(p, _))| (y, p))
+            .collect(),
+        height,
     })
 }
 

@@ -12,5 +12,5 @@ pub use conduction::erfc;
 pub use hydrostatic::{hydrostatic_profile, HydrostaticProfile};
 pub use poiseuille::{poiseuille_error, poiseuille_velocity};
 pub use semi_infinite::semi_infinite_error;
-pub use stefan::{stefan_error, stefan_lambda};
+pub use stefan::{stefan_error, stefan_exact, stefan_front, stefan_lambda};
 pub use wall_contact::{wall_contact_error, WallFrame};

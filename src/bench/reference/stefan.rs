@@ -9,15 +9,16 @@ use crate::sim::FrameData;
 /// particles, from the held surface at x = -R) against s = 2 lambda_s sqrt(alpha t),
 /// lambda_s e^(lambda_s^2) erf(lambda_s) = St / sqrt(pi), St = cp (T_w - T_m) / L. Relative error.
 pub fn stefan_error(setup: &Setup, frame: &FrameData, time: f64) -> Result<f64, String> {
-    let (rho_cp, lambda, latent, solidus) = constants(setup)?;
-    let t_m = solidus.ok_or("the case needs a solidus")?;
-    let t_w = setup.scene.fluids[0]
-        .temperature
-        .ok_or("the held body needs a temperature")?;
-    let cp = rho_cp / setup.scene.materials[&setup.scene.fluids[0].material].rest_density();
-    let st = cp * (t_w - t_m) / latent;
-    let ls = stefan_lambda(st);
+    Ok((stefan_front(setup, frame)? / stefan_exact(setup, time)? - 1.0).abs())
+}
+
+/// The melt front of a frame (m from the held surface at x = -R): liquid fraction 1/2 on the
+/// middle rows, linear between particles.
+pub fn stefan_front(setup: &Setup, frame: &FrameData) -> Result<f64, String> {
     let liquid_fraction = frame.values("liquid_fraction");
+    if liquid_fraction.len() != frame.pos.len() {
+        return Err("the frame has no liquid fraction".into());
+    }
     let mut line: Vec<(f64, f64)> = middle_rows(setup, frame, 1)?
         .into_iter()
         .map(|i| (frame.pos[i][0] as f64, liquid_fraction[i] as f64))
@@ -33,8 +34,19 @@ pub fn stefan_error(setup: &Setup, frame: &FrameData, time: f64) -> Result<f64, 
         let (a, b) = (line[k - 1], line[k]);
         a.0 + (b.0 - a.0) * (a.1 - 0.5) / (a.1 - b.1)
     };
-    let exact = 2.0 * ls * (lambda / rho_cp * time).sqrt();
-    Ok(((front + setup.radius) / exact - 1.0).abs())
+    Ok(front + setup.radius)
+}
+
+/// The similarity solution's front at `time` (s): 2 lambda_s sqrt(alpha t) (m).
+pub fn stefan_exact(setup: &Setup, time: f64) -> Result<f64, String> {
+    let (rho_cp, lambda, latent, solidus) = constants(setup)?;
+    let t_m = solidus.ok_or("the case needs a solidus")?;
+    let t_w = setup.scene.fluids[0]
+        .temperature
+        .ok_or("the held body needs a temperature")?;
+    let cp = rho_cp / setup.scene.materials[&setup.scene.fluids[0].material].rest_density();
+    let st = cp * (t_w - t_m) / latent;
+    Ok(2.0 * stefan_lambda(st) * (lambda / rho_cp * time).sqrt())
 }
 
 /// lambda with lambda e^(lambda^2) erf(lambda) = St / sqrt(pi), by bisection.
