@@ -231,8 +231,13 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
             step_control: StepCounts::default(),
         };
         // only once the simulation stands and its files are open: a run that cannot start
-        // leaves the earlier run's frames
+        // leaves the earlier run's frames; its run.json goes too, so that a run stopped before
+        // its end leaves none that describes the earlier run
         remove_previous_frames(&frames.dir, opts.quiet)?;
+        let earlier = out.join("run.json");
+        if earlier.is_file() {
+            std::fs::remove_file(&earlier).map_err(OutputError::io(&earlier))?;
+        }
         sim.prepare()?;
         output_time(&mut sim, setup, &mut o, &mut frames)?;
         o
@@ -340,9 +345,9 @@ pub fn resume_checkpoint(out: &Path) -> Result<PathBuf, Error> {
     }
 }
 
-/// A fresh run replaces the one before it in the same folder: stats.csv, probes.csv, run.json
-/// and the checkpoint are rewritten anyway, so the frames smelt wrote for the earlier run go
-/// too, or a shorter run would leave a folder that mixes two runs. Only smelt's own names are
+/// A fresh run replaces the one before it in the same folder: stats.csv, probes.csv and the
+/// checkpoint are rewritten anyway (run.json is removed at the start), so the frames smelt
+/// wrote for the earlier run go too, or a shorter run would leave a folder that mixes two runs. Only smelt's own names are
 /// touched (frame_NNNNN.vtp/.png, walls_NNNNN.vtp, the .pvd collections, last_good.vtp).
 fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
     let ours = |name: &str| {

@@ -111,6 +111,24 @@ fn bad_sweep_files_are_refused_before_any_run() {
         e.contains("axis[1].values") && e.contains("equal length"),
         "{e}"
     );
+    let e = load_error(
+        "bad_name",
+        &format!("name = \"../up\"\n{axis}values = [0.04]\n"),
+    );
+    assert!(
+        e.contains("key `name`") && e.contains("names a folder"),
+        "{e}"
+    );
+    let e = load_error(
+        "bad_montage",
+        &format!("{axis}values = [0.04]\n[montage]\nset = [\"render.rnage=[0,5]\"]\n"),
+    );
+    assert!(e.contains("montage.set") && e.contains("rnage"), "{e}");
+    let e = load_error(
+        "repeated",
+        "[[axis]]\nkey = \"pressure.max_iterations\"\nlin = { from = 2, to = 3, count = 3 }\n",
+    );
+    assert!(e.contains("axis[0].values") && e.contains("twice"), "{e}");
     // through the command: nothing is created
     let file = sweep_file("cli_bad_point", &format!("{axis}values = [0.04, -1.0]\n"));
     let out_dir = file.with_file_name("out");
@@ -146,6 +164,19 @@ fn table_without_wall_time(dir: &Path) -> (Vec<String>, Vec<Vec<String>>) {
         .map(|l| drop(l.split(',').map(String::from).collect()))
         .collect();
     (drop(header), rows)
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_dir(&path, &target);
+        } else {
+            std::fs::copy(&path, &target).unwrap();
+        }
+    }
 }
 
 const STUDY: &str = "until = 0.1
@@ -234,6 +265,35 @@ fn a_study_runs_locally_resumes_and_runs_the_same_on_slurm() {
     let log = ok(&["sweep", f, "--out", local.to_str().unwrap()]);
     assert_eq!(log.matches("done before").count(), 4, "{log}");
     assert_eq!(modified(&local), before);
+
+    // the same folders under other settings are not this sweep's runs: gathered, they are
+    // stale, and nothing of them goes into the table
+    let other = sweep_file(
+        "other",
+        &STUDY.replace("output.interval=0.05", "output.interval=0.025"),
+    );
+    let elsewhere = base.join("other");
+    ok(&[
+        "sweep",
+        other.to_str().unwrap(),
+        "--slurm",
+        "--out",
+        elsewhere.to_str().unwrap(),
+    ]);
+    for p in [
+        "000_R=0.04_tol=0.05",
+        "001_R=0.04_tol=0.5",
+        "002_R=0.02_tol=0.05",
+        "003_R=0.02_tol=0.5",
+    ] {
+        copy_dir(&local.join(p), &elsewhere.join(p));
+    }
+    ok(&["sweep", "--gather", elsewhere.to_str().unwrap()]);
+    let (_, stale) = table_without_wall_time(&elsewhere);
+    for r in &stale {
+        assert_eq!(r[4], "stale", "{r:?}");
+        assert!(r[5].is_empty() && r[7].is_empty(), "{r:?}");
+    }
 
     // an interrupted point: its run stopped at half the time, then the sweep resumes it
     let resumed = base.join("resumed");

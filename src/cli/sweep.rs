@@ -22,8 +22,8 @@ pub struct SweepArgs {
     out: Option<PathBuf>,
     /// Points run at once. Default: 1 on the software adapter (one run already uses every
     /// core); on a GPU as many as the host's free memory holds, at most 4.
-    #[arg(long, conflicts_with_all = ["slurm", "point"])]
-    jobs: Option<usize>,
+    #[arg(long, conflicts_with_all = ["slurm", "point", "gather"], value_parser = clap::value_parser!(u32).range(1..=256))]
+    jobs: Option<u32>,
     /// Write a Slurm job array (one task per point) and a gather job into the folder, and
     /// the script that submits both, instead of running.
     #[arg(long, conflicts_with_all = ["point", "gather"])]
@@ -77,12 +77,25 @@ pub fn sweep_command(a: SweepArgs) -> Result<()> {
     }
     let ctx = a.adapter.context()?;
     let jobs = match a.jobs {
-        Some(0) => bail!("--jobs 0: give at least 1"),
-        Some(n) => n,
+        Some(n) => n as usize,
         None => default_jobs(&ctx, &sweep),
     };
-    run_local(&a, &sweep, &dir, jobs)?;
-    gather(&ctx, &sweep, &dir)
+    // the table and montage of an earlier call would not match the runs until the end
+    for stale in [smelt::sweep::TABLE, smelt::sweep::MONTAGE] {
+        let path = dir.join(stale);
+        if path.is_file() {
+            std::fs::remove_file(&path)
+                .with_context(|| format!("cannot remove {}", path.display()))?;
+        }
+    }
+    let failed = run_local(&a, &sweep, &dir, jobs)?;
+    gather(&ctx, &sweep, &dir)?;
+    if failed > 0 {
+        bail!(
+            "{failed} point(s) failed (status failed in the table, their sweep.log says why); running the sweep again retries them"
+        );
+    }
+    Ok(())
 }
 
 /// The sweep a folder's manifest holds.
@@ -112,8 +125,8 @@ fn default_jobs(ctx: &GpuContext, sweep: &Sweep) -> usize {
 }
 
 /// Every point not done yet, `jobs` at a time, each a child process whose output goes to
-/// its folder's sweep.log.
-fn run_local(a: &SweepArgs, sweep: &Sweep, dir: &Path, jobs: usize) -> Result<()> {
+/// its folder's sweep.log; how many failed.
+fn run_local(a: &SweepArgs, sweep: &Sweep, dir: &Path, jobs: usize) -> Result<usize> {
     let exe = std::env::current_exe().context("the smelt binary's path")?;
     let adapter = a.adapter.choice()?.name();
     let mut todo: Vec<usize> = Vec::new();
@@ -172,7 +185,9 @@ fn run_local(a: &SweepArgs, sweep: &Sweep, dir: &Path, jobs: usize) -> Result<()
                         "smelt: point {} ({}): {} in {:.1} s",
                         p.index,
                         p.label,
-                        run_status(&point::folder(dir, p)),
+                        point::run_json(dir, p)
+                            .and_then(|j| j["summary"]["status"].as_str().map(String::from))
+                            .unwrap_or_else(|| "no run.json".into()),
                         started.elapsed().as_secs_f64()
                     );
                 } else {
@@ -191,22 +206,9 @@ fn run_local(a: &SweepArgs, sweep: &Sweep, dir: &Path, jobs: usize) -> Result<()
         }
     }
     if !failed.is_empty() {
-        eprintln!(
-            "smelt: {} point(s) failed ({:?}); the table marks them, and running the sweep again retries them",
-            failed.len(),
-            failed
-        );
+        eprintln!("smelt: the points that failed: {failed:?}");
     }
-    Ok(())
-}
-
-/// "completed" or "unstable" from a run folder's run.json.
-fn run_status(run: &Path) -> String {
-    std::fs::read_to_string(run.join("run.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|j| j["summary"]["status"].as_str().map(String::from))
-        .unwrap_or_else(|| "no run.json".into())
+    Ok(failed.len())
 }
 
 /// One point in this process. An unstable run is a result (its run.json and table row say
@@ -214,9 +216,10 @@ fn run_status(run: &Path) -> String {
 fn run_point(a: &SweepArgs, sweep: &Sweep, dir: &Path, k: usize) -> Result<()> {
     let Some(p) = sweep.points.get(k) else {
         bail!(
-            "--point {k}: the sweep in {} has points 0 to {}",
+            "--point {k}: the sweep in {} has {} points (0 to {})",
             dir.display(),
-            sweep.points.len() - 1
+            sweep.points.len(),
+            sweep.points.len().saturating_sub(1)
         );
     };
     let ctx = a.adapter.context()?;

@@ -107,13 +107,15 @@ pub fn fluid_count(shape: &FluidShape, dim: u32, radius: f64) -> f64 {
 /// About how many particles one layer of `sample_boundary` at `spacing` holds, from the
 /// shape's surface, without sampling it.
 pub fn boundary_count(shape: &BoundaryShape, dim: u32, spacing: f64) -> f64 {
-    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0).abs();
+    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
     let pi = std::f64::consts::PI;
     // a surface of these sides (m) in units of the spacing: lengths in 2D, areas in 3D
     let cells = |sides: f64| sides / spacing.powi(dim as i32 - 1);
     let n = match shape {
         BoundaryShape::Box { min, max, .. } => {
-            let e: Vec<f64> = (0..dim as usize).map(|a| at(max, a) - at(min, a)).collect();
+            let e: Vec<f64> = (0..dim as usize)
+                .map(|a| (at(max, a) - at(min, a)).abs())
+                .collect();
             if dim == 3 {
                 cells(2.0 * (e[0] * e[1] + e[1] * e[2] + e[0] * e[2]))
             } else {

@@ -34,6 +34,7 @@ pub struct Sweep {
     pub set: Vec<String>,
     pub until: Option<f64>,
     pub axes: Vec<Axis>,
+    pub combine: Combine,
     pub points: Vec<Point>,
     pub table: TableFile,
     pub montage: MontageFile,
@@ -50,6 +51,8 @@ pub struct Axis {
     pub label: String,
     /// Each value as TOML text (`0.02`, `"implicit"`, `[1.0, 0.0]`).
     pub values: Vec<String>,
+    /// Each value as labels and the table show it (`implicit`).
+    pub shown: Vec<String>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -61,6 +64,9 @@ pub struct Point {
     pub label: String,
     /// Its run's folder inside the sweep's.
     pub folder: String,
+    /// Its scene as resolved (what run.json records under `scene`): a run of another scene in
+    /// the folder (the base scene edited since) is not this point's.
+    pub scene: serde_json::Value,
 }
 
 impl Sweep {
@@ -113,6 +119,12 @@ impl Sweep {
         } else {
             f.name.clone()
         };
+        if name.is_empty() || sanitised(&name) != name {
+            return c.fail(
+                "name",
+                format!("`{name}` names a folder: letters, digits and ._=+- only"),
+            );
+        }
         let mut sweep = Sweep {
             file: std::path::absolute(file).unwrap_or(file.to_path_buf()),
             name,
@@ -120,6 +132,7 @@ impl Sweep {
             set: f.set.clone(),
             until: f.until,
             axes,
+            combine: f.combine,
             points,
             table: f.table.clone(),
             montage: f.montage.clone(),
@@ -151,21 +164,19 @@ impl Sweep {
             return c;
         }
         match self.axes.last() {
-            Some(last) if self.axes.len() > 1 && self.is_product() => last.values.len() as u32,
+            Some(last) if self.axes.len() > 1 && self.combine == Combine::Product => {
+                last.values.len() as u32
+            }
             _ => (self.points.len() as f64).sqrt().ceil() as u32,
         }
-    }
-
-    fn is_product(&self) -> bool {
-        let product: usize = self.axes.iter().map(|a| a.values.len()).product();
-        product == self.points.len() && self.axes.iter().any(|a| a.values.len() > 1)
     }
 
     /// Each point as a scene, and the table's columns against what its runs will write.
     fn check_points(&mut self) -> Result<(), SceneError> {
         let file = self.file.clone();
         let c = Check { file: &file };
-        for p in &self.points {
+        for k in 0..self.points.len() {
+            let p = &self.points[k];
             let at = |e: SceneError| SceneError::Point {
                 file: file.clone(),
                 point: format!("{} ({})", p.index, p.label),
@@ -213,10 +224,16 @@ impl Sweep {
                     );
                 }
             }
+            if k == 0 {
+                // the tiles' render settings, checked on the first point's scene
+                scene::override_render(&file, &setup.scene, &self.montage.set)
+                    .map_err(|e| c.error("montage.set", e.to_string()))?;
+            }
             self.memory_bytes = self
                 .memory_bytes
                 .max(crate::sim::MemoryEstimate::of(&setup).total_bytes);
             self.max_particles = self.max_particles.max(setup.fluid_positions.len());
+            self.points[k].scene = serde_json::to_value(&setup.scene).expect("a scene serialises");
         }
         Ok(())
     }
@@ -258,10 +275,18 @@ fn axes(c: &Check, files: &[AxisFile]) -> Result<Vec<Axis>, SceneError> {
                 ),
             );
         }
+        let text: Vec<String> = values.iter().map(value_text).collect();
+        if let Some(k) = (1..text.len()).find(|&k| text[..k].contains(&text[k])) {
+            return c.fail(
+                key("values"),
+                format!("the value {} is there twice (entry {k})", text[k]),
+            );
+        }
         axes.push(Axis {
             key: a.key.clone(),
             label,
-            values: values.iter().map(value_text).collect(),
+            shown: values.iter().map(shown).collect(),
+            values: text,
         });
     }
     Ok(axes)
@@ -285,6 +310,12 @@ fn spaced(c: &Check, key: &str, s: &Spacing, log: bool) -> Result<Vec<toml::Valu
         ),
     };
     let (from, to) = (number("from", &s.from)?, number("to", &s.to)?);
+    if s.count == 1 && from != to {
+        return c.fail(
+            format!("{key}.count"),
+            "one value leaves `to` out: give count >= 2, or from = to",
+        );
+    }
     if log && !(from > 0.0 && to > 0.0) {
         return c.fail(
             key.to_string(),
@@ -374,10 +405,10 @@ fn points(c: &Check, axes: &[Axis], combine: Combine) -> Result<Vec<Point>, Scen
                 .zip(axes)
                 .map(|(&i, a)| a.values[i].clone())
                 .collect();
-            let parts: Vec<String> = axes
+            let parts: Vec<String> = pick
                 .iter()
-                .zip(&values)
-                .map(|(a, v)| format!("{}={}", a.label, shown(v)))
+                .zip(axes)
+                .map(|(&i, a)| format!("{}={}", a.label, a.shown[i]))
                 .collect();
             let folder = format!("{index:0width$}_{}", sanitised(&parts.join("_")));
             Point {
@@ -385,14 +416,21 @@ fn points(c: &Check, axes: &[Axis], combine: Combine) -> Result<Vec<Point>, Scen
                 values,
                 label: parts.join(" "),
                 folder,
+                scene: serde_json::Value::Null,
             }
         })
         .collect())
 }
 
-/// A value as a person reads it: strings without their quotes.
-fn shown(v: &str) -> String {
-    v.trim_matches('"').to_string()
+/// A value as a person reads it: a string as its text, other values as TOML, on one line.
+fn shown(v: &toml::Value) -> String {
+    let text = match v {
+        toml::Value::String(s) => s.clone(),
+        other => value_text(other),
+    };
+    text.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
 }
 
 /// A folder name: letters, digits and `._=+-`; anything else becomes `_`, at most 120 characters.
@@ -418,6 +456,10 @@ mod tests {
             key: key.into(),
             label: key.rsplit('.').next().unwrap().into(),
             values: values.iter().map(|v| v.to_string()).collect(),
+            shown: values
+                .iter()
+                .map(|v| v.trim_matches('"').to_string())
+                .collect(),
         }
     }
 
@@ -472,6 +514,8 @@ mod tests {
         assert!(e.to_string().contains("above 0"), "{e}");
         let e = spaced(&c, "axis[0].lin", &s(0.into(), 1.into(), 0), false).unwrap_err();
         assert!(e.to_string().contains("axis[0].lin.count"), "{e}");
+        let e = spaced(&c, "axis[0].lin", &s(0.into(), 1.into(), 1), false).unwrap_err();
+        assert!(e.to_string().contains("leaves `to` out"), "{e}");
     }
 
     #[test]

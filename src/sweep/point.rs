@@ -12,11 +12,14 @@ use std::path::{Path, PathBuf};
 /// How a point's run begins.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Start {
-    /// Its folder holds a finished run (completed, or stopped unstable) of the same
+    /// Its folder holds a finished run (completed, or stopped unstable) of the same scene,
     /// assignments and end time.
     Done,
-    /// Its folder holds a checkpoint and no finished run.
+    /// Its folder holds a checkpoint and no run.json (a run of it was interrupted), or a
+    /// completed run of it that ended before the sweep's end time.
     Resume,
+    /// Nothing, or another run (other settings, the base scene edited since, another end
+    /// time): it runs from its start, replacing that.
     Fresh,
 }
 
@@ -25,24 +28,46 @@ pub fn folder(dir: &Path, p: &Point) -> PathBuf {
     dir.join(&p.folder)
 }
 
-/// What the point's folder holds.
-pub fn start(sweep: &Sweep, dir: &Path, p: &Point) -> Start {
-    let run = folder(dir, p);
-    if let Some(json) = std::fs::read_to_string(run.join("run.json"))
+/// The run.json in a point's folder, if it has one that parses.
+pub fn run_json(dir: &Path, p: &Point) -> Option<serde_json::Value> {
+    std::fs::read_to_string(folder(dir, p).join("run.json"))
         .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-    {
-        let finished = matches!(
-            json["summary"]["status"].as_str(),
-            Some("completed" | "unstable")
-        );
-        let same = json["overrides"] == serde_json::json!(sweep.overrides(p))
-            && json["until_s"] == serde_json::json!(sweep.until);
-        if finished && same {
-            return Start::Done;
-        }
+        .and_then(|t| serde_json::from_str(&t).ok())
+}
+
+/// Whether a run.json is this point's: its scene as resolved, assignments and end time.
+pub fn is_this_points(sweep: &Sweep, p: &Point, json: &serde_json::Value) -> bool {
+    same_run(sweep, p, json) && json["until_s"] == serde_json::json!(sweep.until)
+}
+
+/// The same scene as resolved and assignments, whatever the end time.
+fn same_run(sweep: &Sweep, p: &Point, json: &serde_json::Value) -> bool {
+    json["overrides"] == serde_json::json!(sweep.overrides(p)) && json["scene"] == p.scene
+}
+
+/// What the point's folder holds. A completed run of this point that ended before the
+/// sweep's end time (run with a smaller --until) is resumed; one that went past it starts
+/// again.
+pub fn start(sweep: &Sweep, dir: &Path, p: &Point) -> Start {
+    if let Some(json) = run_json(dir, p) {
+        let status = json["summary"]["status"].as_str();
+        let finished = matches!(status, Some("completed" | "unstable"));
+        let end = sweep
+            .until
+            .or(p.scene["end_time"].as_f64())
+            .unwrap_or(f64::MAX);
+        let short = status == Some("completed")
+            && json["summary"]["time"].as_f64().is_some_and(|t| t < end)
+            && folder(dir, p).join("checkpoint.bin").is_file();
+        return if finished && is_this_points(sweep, p, &json) {
+            Start::Done
+        } else if short && same_run(sweep, p, &json) {
+            Start::Resume
+        } else {
+            Start::Fresh
+        };
     }
-    if run.join("checkpoint.bin").is_file() {
+    if folder(dir, p).join("checkpoint.bin").is_file() {
         Start::Resume
     } else {
         Start::Fresh

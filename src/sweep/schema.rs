@@ -40,7 +40,7 @@ pub struct SweepFile {
     pub slurm: SlurmFile,
 }
 
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Combine {
     #[default]

@@ -62,10 +62,10 @@ pub fn write(
         lines.join("\n")
     };
     let array = format!(
-        "{}\n# one task per point of {}; written by smelt sweep --slurm\nset -euo pipefail\nexec {} sweep --point \"$SLURM_ARRAY_TASK_ID\" --out {} --adapter {adapter}\n",
+        "{}\n# one task per point of {}; written by smelt sweep --slurm. Submit from this folder\n# (submit.sh does): the log paths above are relative to it.\nset -euo pipefail\nexec {} sweep --point \"$SLURM_ARRAY_TASK_ID\" --out {} --adapter {adapter}\n",
         header(&[
             format!("--array=0-{}", sweep.points.len() - 1),
-            format!("--output={}/point-%a.out", logs.display()),
+            format!("--output={LOGS}/point-%a.out"),
         ]),
         sweep.file.display(),
         quoted(smelt),
@@ -73,7 +73,7 @@ pub fn write(
     );
     let gather = format!(
         "{}\n# the table and montage of every point, once the array has ended\nset -euo pipefail\nexec {} sweep --gather {} --adapter {adapter}\n",
-        header(&[format!("--output={}/gather.out", logs.display())]),
+        header(&[format!("--output={LOGS}/gather.out")]),
         quoted(smelt),
         quoted(dir),
     );

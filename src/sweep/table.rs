@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 
 /// The table as CSV text: `point, folder`, the axis keys, `status, steps, time_s, wall_s`, the
 /// stats and probe columns, `diagnosis`. Status is the run's (completed, unstable), or
-/// `interrupted` (stats.csv without run.json), or `not run`.
+/// `interrupted` (stats.csv without run.json), `failed` (the run did not start: its log's last
+/// line as the diagnosis), `stale` (a run.json of other settings) or `not run`.
 pub fn table(sweep: &Sweep, dir: &Path) -> String {
     let probes = probe_columns(sweep);
     let mut header: Vec<String> = vec!["point".into(), "folder".into()];
@@ -48,9 +49,7 @@ fn probe_columns(sweep: &Sweep) -> Vec<String> {
 
 fn row(sweep: &Sweep, dir: &Path, p: &Point, probes: &[String]) -> Vec<String> {
     let run = point::folder(dir, p);
-    let json: Option<serde_json::Value> = std::fs::read_to_string(run.join("run.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
+    let json = point::run_json(dir, p);
     let stats = last_row(&run.join("stats.csv"));
     let probe_row = last_row(&run.join("probes.csv"));
     let number = |v: &serde_json::Value| {
@@ -61,7 +60,7 @@ fn row(sweep: &Sweep, dir: &Path, p: &Point, probes: &[String]) -> Vec<String> {
         }
     };
     let (status, steps, time, wall, diagnosis) = match &json {
-        Some(j) => {
+        Some(j) if point::is_this_points(sweep, p, j) => {
             let s = &j["summary"];
             (
                 s["status"].as_str().unwrap_or("unknown").to_string(),
@@ -71,6 +70,15 @@ fn row(sweep: &Sweep, dir: &Path, p: &Point, probes: &[String]) -> Vec<String> {
                 s["diagnosis"].as_str().unwrap_or("").to_string(),
             )
         }
+        Some(_) => (
+            "stale".into(),
+            String::new(),
+            String::new(),
+            String::new(),
+            "the folder holds a run of other settings, or of the base scene before an edit; \
+             run the sweep again"
+                .into(),
+        ),
         None if stats.is_some() => {
             let (h, r) = stats.as_ref().expect("checked");
             let at = |c: &str| column(h, r, c);
@@ -82,35 +90,54 @@ fn row(sweep: &Sweep, dir: &Path, p: &Point, probes: &[String]) -> Vec<String> {
                 String::new(),
             )
         }
-        None => (
-            "not run".into(),
-            String::new(),
-            String::new(),
-            String::new(),
-            String::new(),
-        ),
+        None => match last_line(&run.join("sweep.log")) {
+            Some(line) => (
+                "failed".into(),
+                String::new(),
+                String::new(),
+                String::new(),
+                line,
+            ),
+            None => (
+                "not run".into(),
+                String::new(),
+                String::new(),
+                String::new(),
+                String::new(),
+            ),
+        },
     };
+    let current = matches!(status.as_str(), "completed" | "unstable" | "interrupted");
     let mut cells = vec![p.index.to_string(), field(&p.folder)];
-    cells.extend(p.values.iter().map(|v| field(v.trim_matches('"'))));
+    cells.extend(
+        sweep
+            .axes
+            .iter()
+            .zip(&p.values)
+            .map(|(a, v)| field(&a.shown[a.values.iter().position(|x| x == v).unwrap_or(0)])),
+    );
     cells.extend([field(&status), steps, time, wall]);
+    let pick = |rows: &Option<(Vec<String>, Vec<String>)>, c: &str| match rows {
+        Some((h, r)) if current => column(h, r, c),
+        _ => String::new(),
+    };
     for c in &sweep.table.stats {
-        cells.push(
-            stats
-                .as_ref()
-                .map(|(h, r)| column(h, r, c))
-                .unwrap_or_default(),
-        );
+        cells.push(pick(&stats, c));
     }
     for c in probes {
-        cells.push(
-            probe_row
-                .as_ref()
-                .map(|(h, r)| column(h, r, c))
-                .unwrap_or_default(),
-        );
+        cells.push(pick(&probe_row, c));
     }
     cells.push(field(&diagnosis));
     cells
+}
+
+/// The last line of a point's log, where a run that could not start says why.
+fn last_line(path: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(path).ok()?;
+    text.lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .map(|l| l.trim().to_string())
 }
 
 /// The header and the last row of a CSV file, if it has a row.
@@ -148,8 +175,15 @@ pub fn montage_image(ctx: &GpuContext, sweep: &Sweep, dir: &Path) -> Result<Rgba
     let mut tiles = Vec::new();
     let mut background = [1.0; 3];
     for p in &sweep.points {
-        let tile = match SavedRun::open(&point::folder(dir, p), &overrides) {
-            Ok(run) => {
+        let run_dir = point::folder(dir, p);
+        let has_frames = run_dir
+            .join("frames")
+            .join(crate::output::vtk::FRAMES_COLLECTION)
+            .is_file()
+            && run_dir.join("run.json").is_file();
+        let tile = match has_frames.then(|| SavedRun::open(&run_dir, &overrides)) {
+            Some(run) => {
+                let run = run?;
                 background = run.scene.render.background;
                 let mut renderer = run.renderer(ctx)?;
                 let boundary = run.boundary(ctx, &renderer)?;
@@ -159,7 +193,7 @@ pub fn montage_image(ctx: &GpuContext, sweep: &Sweep, dir: &Path) -> Result<Rgba
                     p.label.clone(),
                 )
             }
-            Err(_) => (
+            None => (
                 RgbaImage::from_pixel(w, h, image::Rgba([255, 255, 255, 255])),
                 format!("{}: no frames", p.label),
             ),
