@@ -84,7 +84,9 @@ fn bad_sweep_files_are_refused_before_any_run() {
         "[[axis]]\nkey = \"pressure.max_iteration\"\nvalues = [10]\n",
     );
     assert!(
-        e.contains("point 0") && e.contains("unknown field `max_iteration`"),
+        e.contains("point 0")
+            && e.contains("axis[0].key `pressure.max_iteration`")
+            && e.contains("unknown field `max_iteration`"),
         "{e}"
     );
     let e = load_error(

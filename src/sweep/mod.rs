@@ -177,10 +177,24 @@ impl Sweep {
         let c = Check { file: &file };
         for k in 0..self.points.len() {
             let p = &self.points[k];
-            let at = |e: SceneError| SceneError::Point {
-                file: file.clone(),
-                point: format!("{} ({})", p.index, p.label),
-                reason: e.to_string(),
+            let axes = &self.axes;
+            let at = |e: SceneError| {
+                // an assignment the scene refuses: name the sweep's key that made it
+                let origin = match &e {
+                    SceneError::Override { assignment, .. } => {
+                        let key = assignment.split('=').next().unwrap_or("").trim();
+                        match axes.iter().position(|a| a.key == key) {
+                            Some(k) => format!("axis[{k}].key `{key}`: "),
+                            None => "set: ".to_string(),
+                        }
+                    }
+                    _ => String::new(),
+                };
+                SceneError::Point {
+                    file: file.clone(),
+                    point: format!("{} ({})", p.index, p.label),
+                    reason: format!("{origin}{e}"),
+                }
             };
             let setup =
                 scene::load_from(&self.scene, &self.overrides(p), "in the sweep").map_err(at)?;
