@@ -99,6 +99,21 @@ fn wall_weight(i: u32, volume: f32, r2: f32, eta: f32) -> f32 {
     return weiler.walls * mu(i) * fluid_rest_density(i) * volume / (rho[i] * (r2 + eta));
 }
 
+// Particle i (kernel ki at xi, eta = 0.01 h^2) and wall particle b: the separation, the
+// kernel gradient and the pair's weight, as `apply`, `rhs` and `block` use them.
+struct WallPair {
+    d: vec3<f32>,
+    grad: vec3<f32>,
+    w: f32,
+}
+
+fn wall_pair(i: u32, ki: Kernel, xi: vec3<f32>, eta: f32, b: u32) -> WallPair {
+    let bp = bpos[b];
+    let d = separation(xi, bp.xyz);
+    let r2 = dot(d, d);
+    return WallPair(d, wall_grad(ki, b, d, sqrt(r2)), wall_weight(i, bp.w, r2, eta));
+}
+
 // 2(d+2) for Weiler 2018's operator, 2 for Morris 1997's.
 fn laplacian_factor() -> f32 {
     return select(2.0 * f32(params.dim + 2u), 2.0, weiler.morris != 0u);
@@ -125,11 +140,8 @@ fn a_times_p(i: u32) -> vec3<f32> {
     if (weiler.walls != 0.0) {
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
-            let bp = bpos[m.b];
-            let d = separation(xi, bp.xyz);
-            let r2 = dot(d, d);
-            let grad = wall_grad(ki, m.b, d, sqrt(r2));
-            sum += wall_weight(i, bp.w, r2, eta) * pair_term(pi, d, grad);
+            let q = wall_pair(i, ki, xi, eta, m.b);
+            sum += q.w * pair_term(pi, q.d, q.grad);
         }
     }
     let c = laplacian_factor() * params.dt / rho_i;
@@ -172,11 +184,8 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
         var sum = vec3<f32>(0.0);
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
-            let bp = bpos[m.b];
-            let d = separation(xi, bp.xyz);
-            let r2 = dot(d, d);
-            let grad = wall_grad(ki, m.b, d, sqrt(r2));
-            sum += wall_weight(i, bp.w, r2, eta) * pair_term(wall_mean[m.b].xyz, d, grad);
+            let q = wall_pair(i, ki, xi, eta, m.b);
+            sum += q.w * pair_term(wall_mean[m.b].xyz, q.d, q.grad);
         }
         change += laplacian_factor() * params.dt / rho[i] * sum;
     }
@@ -232,11 +241,8 @@ fn block(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (weiler.walls != 0.0) {
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
-            let bp = bpos[m.b];
-            let d = separation(xi, bp.xyz);
-            let r2 = dot(d, d);
-            let grad = wall_grad(ki, m.b, d, sqrt(r2));
-            sum += wall_weight(i, bp.w, r2, eta) * pair_block(d, grad);
+            let q = wall_pair(i, ki, xi, eta, m.b);
+            sum += q.w * pair_block(q.d, q.grad);
         }
     }
     let c = laplacian_factor() * params.dt / rho_i;

@@ -9,7 +9,7 @@ use super::{fit, reference};
 use crate::error::{Error, OutputError};
 use crate::gpu::GpuContext;
 use crate::output::vtk;
-use crate::run::{run, RunOptions, RunSummary};
+use crate::run::RunSummary;
 use crate::scene::{self, FluidShape, Setup};
 use crate::sim::FrameData;
 use std::fmt::Write as _;
@@ -242,22 +242,12 @@ pub fn run_case(
                     format!("particle_radius={r}"),
                     format!("{}={tol}", case.tolerance_key),
                 ]);
-                let setup = scene::load(&file, &overrides)?;
                 let dir = out
                     .join("runs")
                     .join(case.name)
                     .join(format!("m{m}_r{r}_tol{tol}"));
-                let s = run(
-                    ctx,
-                    &setup,
-                    &RunOptions {
-                        out: dir.clone(),
-                        until,
-                        quiet: true,
-                        overrides,
-                        ..Default::default()
-                    },
-                )?;
+                let (setup, s) = super::run_scene(ctx, &file, overrides, &dir, until)?;
+                let s = s?;
                 let (error, note) = match measure(case, &setup, &dir, cases_dir, s.time) {
                     Ok(e) => (e, String::new()),
                     Err(reason) => (f64::NAN, reason),

@@ -25,6 +25,28 @@ use crate::sim::MemoryEstimate;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// One benchmark run: `file` with `overrides`, quietly into `dir`, to `until` (else its
+/// end_time). The scene as resolved (for measuring the run), and how the run ended: a run
+/// that stopped unstable is a result of the sweeps that look for it.
+pub fn run_scene(
+    ctx: &GpuContext,
+    file: &Path,
+    overrides: Vec<String>,
+    dir: &Path,
+    until: Option<f64>,
+) -> Result<(scene::Setup, Result<crate::run::RunSummary, Error>), Error> {
+    let setup = scene::load(file, &overrides)?;
+    let opts = RunOptions {
+        out: dir.to_path_buf(),
+        until,
+        quiet: true,
+        overrides,
+        ..Default::default()
+    };
+    let result = run(ctx, &setup, &opts);
+    Ok((setup, result))
+}
+
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BenchRow {
     pub radius: f64,
@@ -50,16 +72,15 @@ pub fn dam_break(
 ) -> Result<Vec<BenchRow>, Error> {
     let mut rows = Vec::new();
     for &r in radii {
-        let setup = scene::load(scene_file, &[format!("particle_radius={r}")])?;
-        let dir = out.join(format!("r{r}"));
-        let opts = RunOptions {
-            out: dir,
+        let overrides = vec![format!("particle_radius={r}")];
+        let (setup, s) = run_scene(
+            ctx,
+            scene_file,
+            overrides,
+            &out.join(format!("r{r}")),
             until,
-            quiet: true,
-            overrides: vec![format!("particle_radius={r}")],
-            ..Default::default()
-        };
-        let s = run(ctx, &setup, &opts)?;
+        )?;
+        let s = s?;
         let steps = s.steps.max(1) as f64;
         let ms_per_step = s.wall_s * 1e3 / steps;
         let solver_ms: f64 = ["dfsph.density", "dfsph.divergence"]

@@ -6,7 +6,6 @@
 use super::chart;
 use crate::error::{Error, SimError};
 use crate::gpu::GpuContext;
-use crate::run::{run, RunOptions};
 use crate::scene;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -172,22 +171,11 @@ pub fn run_sweep(
                     format!("output.interval={until}"),
                 ];
                 overrides.extend(settings.iter().map(|s| s.to_string()));
-                let setup = scene::load(&file, &overrides)?;
                 let dir = out
                     .join("runs")
                     .join(sweep.name)
                     .join(format!("m{m}_{value}_{dt}"));
-                let result = run(
-                    ctx,
-                    &setup,
-                    &RunOptions {
-                        out: dir.clone(),
-                        until: Some(until),
-                        quiet: true,
-                        overrides,
-                        ..Default::default()
-                    },
-                );
+                let (setup, result) = super::run_scene(ctx, &file, overrides, &dir, Some(until))?;
                 let (stable, steps, reason) = match result {
                     Ok(s) => {
                         let v_max = extreme(&dir, "v_max_m_s", f64::max)?.unwrap_or(0.0);

@@ -7,8 +7,6 @@
 
 use crate::error::Error;
 use crate::gpu::GpuContext;
-use crate::run::{run, RunOptions};
-use crate::scene;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -77,19 +75,9 @@ pub fn run_sizes(
 ) -> Result<Vec<ViscosityRow>, Error> {
     let mut rows = Vec::new();
     for &r in radii {
-        let setup = scene::load(scene_file, &overrides(r))?;
         let dir = out.join("runs").join(format!("r{r}"));
-        let s = run(
-            ctx,
-            &setup,
-            &RunOptions {
-                out: dir.clone(),
-                until: Some(until),
-                quiet: true,
-                overrides: overrides(r),
-                ..Default::default()
-            },
-        )?;
+        let (_, s) = super::run_scene(ctx, scene_file, overrides(r), &dir, Some(until))?;
+        let s = s?;
         let steps = s.steps.max(1) as f64;
         let stage = |prefix: &[&str]| -> f64 {
             s.stage_ms
