@@ -22,11 +22,9 @@ fn main(
     var s = stats_empty();
     if (i < params.n_fluid) {
         let v = vel[i].xyz;
-        var x = pos[i].xyz + params.dt * v;
-        let period = params.period.xyz;
-        let lo = params.domain_min.xyz;
-        x = select(x, x - period * floor((x - lo) / period), period > vec3<f32>(0.0));
+        let x = wrap_periodic(pos[i].xyz + params.dt * v);
         pos[i] = vec4<f32>(x, pos[i].w);
+        let period = params.period.xyz;
         let id = ids[i];
         let v2 = dot(v, v);
         let m = fluid_mass(i);

@@ -1,8 +1,9 @@
 //! include particles grid
 // Boundary particle volume (Akinci et al. 2012, "Versatile rigid-fluid coupling for
-// incompressible SPH", ACM TOG 31(4), eq. 4): V_b = 1 / sum_k W(x_b - x_k) over all boundary
-// particles k (b included). psi_b = rho0 V_b. Runs once at setup, on the sorted boundary;
-// writes xyz unchanged and w = V_b.
+// incompressible SPH", ACM TOG 31(4), eq. 4): V_b = 1 / sum_k W(x_b - x_k) over the boundary
+// particles k of b's motion group (bpos_in.w: every static body together, each moving body
+// alone; b included). psi_b = rho0 V_b. Runs once at setup, on the sorted boundary; writes xyz
+// unchanged and w = V_b.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> bpos_in: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> bcell_start: array<u32>;
@@ -16,13 +17,17 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let kb = boundary_kernel(b);
     let xb = bpos_in[b].xyz;
+    let group = bpos_in[b].w;
     var sum = 0.0;
     var rows = cell_rows(xb);
     while (next_row(&rows)) {
         // loop bounds loaded once (a load in the condition runs every iteration)
         let end = bcell_start[rows.end];
         for (var k = bcell_start[rows.first]; k < end; k++) {
-            sum += boundary_pair_w(kb, k, length(separation(xb, bpos_in[k].xyz)));
+            let xk = bpos_in[k];
+            if (xk.w == group) {
+                sum += boundary_pair_w(kb, k, length(separation(xb, xk.xyz)));
+            }
         }
     }
     bpos[b] = vec4<f32>(xb, 1.0 / sum);

@@ -5,8 +5,10 @@
 // rho_i   = m_i W(0) + sum_j m_j W_ij + rho0_i gamma sum_b V_b W_ib     (Akinci 2012 boundary term)
 // S_i     = sum_j |V_j grad W_ij|^2 + |sum_j V_j grad W_ij + gb_i|^2
 // alpha_i = 1 / S_i if S_i > 1e-5, else 0
-// gb_i    = gamma sum_b V_b grad W_ib, stored for the solver passes (boundaries are static in
-//           a step); gamma = pressure.boundary_volume_scale (1: Akinci's volumes as they are)
+// gb_i    = gamma sum_b V_b grad W_ib, stored for the solver passes (boundaries do not move
+//           within a step); gamma = pressure.boundary_volume_scale (1: Akinci's volumes as
+//           they are); its w: gamma sum_b V_b v_b . grad W_ib, the moving walls' flux (0 at rest)
+// D_i     = V_i sum_j (v_i - v_j) . grad W_ij + gamma sum_b V_b (v_i - v_b) . grad W_ib
 // source  = -D_i (divergence solver); warm start kappa_v = w_v min(kappa_prev dt_prev, cap) / dt
 // (w_v = 1/2, the reference's; src/sim/pressure/dfsph/mod.rs, divergence_params)
 @group(0) @binding(0) var<uniform> params: SimParams;
@@ -25,6 +27,8 @@
 @group(0) @binding(12) var<storage, read_write> boundary_grad: array<vec4<f32>>;
 // (x_i, kappa_v,i) for the divergence solver's pressure accelerations (shared/dfsph_pressure_accel)
 @group(0) @binding(13) var<storage, read_write> pos_kappa: array<vec4<f32>>;
+// the boundary particles' velocities (m/s), read only where params.moving_boundary is 1
+@group(0) @binding(14) var<storage, read> bvel: array<vec4<f32>>;
 
 @compute @workgroup_size(WG_SIZE)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -59,25 +63,31 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     var w_boundary = 0.0;
     var grad_boundary = vec3<f32>(0.0);
+    var flux = 0.0;
     var w = wall_neighbours(i);
     while (next_wall(&w)) {
         let b = bpos[w.b];
         let x = separation(xi, b.xyz);
         let r = length(x);
         w_boundary += b.w * wall_w(ki, w.b, r);
-        grad_boundary += b.w * wall_grad(ki, w.b, x, r);
+        let g = b.w * wall_grad(ki, w.b, x, r);
+        grad_boundary += g;
+        if (params.moving_boundary != 0u) {
+            flux += dot(bvel[w.b].xyz, g);
+        }
     }
     // gamma V_b (pressure.boundary_volume_scale): the walls' weight in density and pressure
     w_boundary *= params.boundary_volume_scale;
     grad_boundary *= params.boundary_volume_scale;
-    boundary_grad[i] = vec4<f32>(grad_boundary, 0.0);
+    flux *= params.boundary_volume_scale;
+    boundary_grad[i] = vec4<f32>(grad_boundary, flux);
     grad_sum += grad_boundary;
     // the one particle mass and rest volume factored out of the sums (with per-particle
     // values they move inside)
     rho[i] = fluid_mass(i) * w_fluid + fluid_rest_density(i) * w_boundary;
     let s = grad_sq + dot(grad_sum, grad_sum);
 
-    let d = fluid_volume(i) * div_fluid + dot(vi, grad_boundary);
+    let d = fluid_volume(i) * div_fluid + dot(vi, grad_boundary) - flux;
     alpha_source[i] = vec2<f32>(select(0.0, 1.0 / s, s > 1.0e-5), -d);
     let packed = nbr_count[i];
     let enough = nbr_fluid_count(packed) + nbr_boundary_count(packed) >= solver.neighbour_threshold;

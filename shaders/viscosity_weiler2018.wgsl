@@ -19,11 +19,11 @@
 // `mirror`:       per boundary particle v~_b = sum_j v_j W_bj / sum_j W_bj over the fluid around
 //                 it, for no-slip walls (Adami, Hu & Adams 2012, J. Comput. Phys. 231,
 //                 "A generalized wall boundary condition for SPH"): in the walls' term a wall
-//                 particle moves at 2 v_wall - v~_b = -v~_b, so the velocity vanishes at the
-//                 wall's surface; taken at this step's start (lagged), it adds
-//                 dt/rho_i c sum_b w_ib term(v~_b) to b, c the Laplacian's factor (the walls at
-//                 rest leave it out)
-// `rhs`:          b = p - ap with p = v (plus the mirrored walls' part)
+//                 particle moves at u_b = 2 v_b - v~_b (v_b its own velocity, 0 at rest), so the
+//                 velocity at the wall's surface is the wall's; taken at this step's start
+//                 (lagged). Walls `at_rest` take u_b = v_b.
+// `rhs`:          b = p - ap with p = v, minus the walls' known part dt/rho_i c sum_b w_ib
+//                 term(u_b), c the Laplacian's factor (none for walls at rest that do not move)
 // `block`:        the inverse of each particle's 3x3 diagonal block of A (the block-Jacobi
 //                 preconditioner; in 2D its z row and column meet no residual)
 // `precondition`: z = P_i^-1 r
@@ -66,6 +66,8 @@ struct WeilerParams {
 @group(0) @binding(19) var<storage, read> cell_start: array<u32>;
 // per boundary particle: v~_b, the Shepard mean of the fluid velocities around it (m/s)
 @group(0) @binding(20) var<storage, read_write> wall_mean: array<vec4<f32>>;
+// the boundary particles' velocities v_b (m/s), read only where params.moving_boundary is 1
+@group(0) @binding(21) var<storage, read> bvel: array<vec4<f32>>;
 
 fn mu(j: u32) -> f32 {
     return nu[j] * fluid_rest_density(j);
@@ -112,6 +114,19 @@ fn wall_pair(i: u32, ki: Kernel, xi: vec3<f32>, eta: f32, b: u32) -> WallPair {
     let d = separation(xi, bp.xyz);
     let r2 = dot(d, d);
     return WallPair(d, wall_grad(ki, b, d, sqrt(r2)), wall_weight(i, bp.w, r2, eta));
+}
+
+// The velocity u_b that wall particle b takes in the walls' term: 2 v_b - v~_b for mirrored
+// no-slip walls, v_b for walls at rest (v_b = 0 where no boundary body moves).
+fn wall_velocity(b: u32) -> vec3<f32> {
+    var v = vec3<f32>(0.0);
+    if (params.moving_boundary != 0u) {
+        v = bvel[b].xyz;
+    }
+    if (weiler.mirror != 0u) {
+        return 2.0 * v - wall_mean[b].xyz;
+    }
+    return v;
 }
 
 // 2(d+2) for Weiler 2018's operator, 2 for Morris 1997's.
@@ -177,7 +192,7 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     var change = p[i].xyz - ap[i].xyz;
-    if (weiler.mirror != 0u) {
+    if (weiler.walls != 0.0 && (weiler.mirror != 0u || params.moving_boundary != 0u)) {
         let ki = fluid_kernel(i);
         let xi = pos[i].xyz;
         let eta = 0.01 * ki.h * ki.h;
@@ -185,9 +200,9 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
             let q = wall_pair(i, ki, xi, eta, m.b);
-            sum += q.w * pair_term(wall_mean[m.b].xyz, q.d, q.grad);
+            sum += q.w * pair_term(wall_velocity(m.b), q.d, q.grad);
         }
-        change += laplacian_factor() * params.dt / rho[i] * sum;
+        change -= laplacian_factor() * params.dt / rho[i] * sum;
     }
     b[i] = vec4<f32>(change, 0.0);
 }

@@ -6,8 +6,10 @@
 //!   `sim::grid`, shaders `grid_*.wgsl`, `prefix_sum.wgsl`
 //! - kernel: cubic spline, h = 4R (`shaders/shared/kernel.wgsl`, `cpu::kernel`)
 //! - pressure: DFSPH (Bender & Koschier 2017), `sim::pressure::dfsph`, shaders `dfsph_*.wgsl`
-//! - boundaries: Akinci et al. 2012 boundary particles, `sim::boundary::akinci2012`
-//! - viscosity: explicit SPH Laplacian (Monaghan 2005), `sim::viscosity::monaghan2005`
+//! - boundaries: Akinci et al. 2012 boundary particles, `sim::boundary::akinci2012`; moving
+//!   bodies, `sim::boundary::rigid_motion`
+//! - viscosity: explicit SPH Laplacian (Monaghan 2005), `sim::viscosity::monaghan2005`;
+//!   implicit (Weiler et al. 2018), `sim::viscosity::weiler2018`
 //! - heat: enthalpy with Cleary & Monaghan 1999 conduction, explicit or implicit, conducting
 //!   walls, heat sources and surface losses (Jeske et al. 2022), `sim::thermal`
 //! - the freezing surrogate, `sim::solid::freeze`

@@ -173,7 +173,7 @@ pub fn run(ctx: &GpuContext, setup: &Setup, opts: &RunOptions) -> Result<RunSumm
         cause,
     })?;
     let mut sim = Simulation::new(ctx, setup)?;
-    write_boundary(&mut sim, &frames_dir)?;
+    write_boundary(&mut sim, &frames_dir, vtk::BOUNDARY_FILE)?;
     let mut frames = Frames {
         every: setup.scene.output.frame_every as u64,
         live: if opts.render {
@@ -348,7 +348,8 @@ pub fn resume_checkpoint(out: &Path) -> Result<PathBuf, Error> {
 /// A fresh run replaces the one before it in the same folder: stats.csv, probes.csv and the
 /// checkpoint are rewritten anyway (run.json is removed at the start), so the frames smelt
 /// wrote for the earlier run go too, or a shorter run would leave a folder that mixes two runs. Only smelt's own names are
-/// touched (frame_NNNNN.vtp/.png, walls_NNNNN.vtp, the .pvd collections, last_good.vtp).
+/// touched (frame_NNNNN.vtp/.png, walls_NNNNN.vtp, boundary_NNNNN.vtp, the .pvd collections,
+/// last_good.vtp).
 fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
     let ours = |name: &str| {
         let numbered = |prefix: &str, ext: &str| {
@@ -359,9 +360,11 @@ fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
         numbered("frame_", ".vtp")
             || numbered("frame_", ".png")
             || numbered("walls_", ".vtp")
+            || numbered("boundary_", ".vtp")
             || [
                 vtk::FRAMES_COLLECTION,
                 vtk::WALLS_COLLECTION,
+                vtk::BOUNDARY_COLLECTION,
                 vtk::LAST_GOOD_FILE,
             ]
             .contains(&name)
@@ -385,13 +388,14 @@ fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
 }
 
 /// The boundary particles as the GPU holds them (grid order), with their Akinci volume (m^3),
-/// written once beside the frames for ParaView and `smelt render`.
-fn write_boundary(sim: &mut Simulation, frames_dir: &Path) -> Result<(), Error> {
+/// for ParaView and `smelt render`: written once beside the frames as `name`
+/// (vtk::BOUNDARY_FILE), and with a moving body beside every frame.
+fn write_boundary(sim: &mut Simulation, frames_dir: &Path, name: &str) -> Result<(), Error> {
     let data: Vec<[f32; 4]> = sim.read_field(boundary::akinci2012::POS)?;
     let pos: Vec<[f32; 3]> = data.iter().map(|p| [p[0], p[1], p[2]]).collect();
     let volume: Vec<f32> = data.iter().map(|p| p[3]).collect();
     vtk::write_points(
-        &frames_dir.join(vtk::BOUNDARY_FILE),
+        &frames_dir.join(name),
         &pos,
         &[("volume", "Float32", 1, bytemuck::cast_slice(&volume))],
     )?;
@@ -469,6 +473,16 @@ fn output_time(
                 .map(|(t, f)| (*t, vtk::walls_name(f)))
                 .collect();
             vtk::write_collection(&frames.dir.join(vtk::WALLS_COLLECTION), &walls)?;
+        }
+        if setup.moving_boundary() {
+            write_boundary(sim, &frames.dir, &vtk::boundary_name(&name))?;
+            let boundary: Vec<(f64, String)> = o
+                .frames
+                .iter()
+                .chain(std::iter::once(&(frame.time, name.clone())))
+                .map(|(t, f)| (*t, vtk::boundary_name(f)))
+                .collect();
+            vtk::write_collection(&frames.dir.join(vtk::BOUNDARY_COLLECTION), &boundary)?;
         }
         o.frames.push((frame.time, name));
         vtk::write_collection(&frames.dir.join(vtk::FRAMES_COLLECTION), &o.frames)?;

@@ -77,8 +77,8 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         "case,method,resolution_m,tolerance,tolerance_key,particles,steps,wall_s,gpu_s,error,error_metric",
     );
     // 3 fluid cases x 3 resolutions x 2 tolerances; 3 heat cases x 2 solvers x 3 x 2;
-    // Poiseuille: 2 Laplacians x 1 resolution x 2 tolerances
-    assert_eq!(rows.len(), 18 + 36 + 4);
+    // Poiseuille and Couette: 2 Laplacians x 1 resolution x 2 tolerances
+    assert_eq!(rows.len(), 18 + 36 + 4 + 4);
     for r in &rows {
         let e: f64 = r["error"].parse().unwrap();
         assert!(e.is_finite() && e > 0.0, "{r:?}");
@@ -93,6 +93,7 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         ("stefan_2d", 12),
         ("wall_contact_2d", 12),
         ("poiseuille_2d", 4),
+        ("couette_2d", 4),
     ] {
         chart(&acc.join(format!("accuracy_{case}.png")));
         assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), runs);

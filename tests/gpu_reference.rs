@@ -6,6 +6,7 @@ mod common;
 use common::case::{two_blocks, Case, CONDUCTING_WALL, HELD_WALL};
 use common::{d3, random_velocities, Rng};
 use glam::DVec3;
+use smelt::cpu::akinci2012::boundary_volumes_by_group;
 use smelt::cpu::enthalpy::{
     conduction, implicit_temperatures, wall_conduction, walls_at, HeatParticles, Thermal, Wall,
 };
@@ -139,12 +140,32 @@ fn grid_neighbours_match_brute_force() {
 /// Boundary volumes, density, DFSPH factor, divergence and the boundary gradient sum against
 /// src/cpu on a fluid block in a box, with a random velocity field: relative error < 1e-5.
 /// Also with pressure.boundary_volume_scale = 6, where the CPU side takes 6 V_b as the
-/// boundary volumes and the GPU must still store V_b itself.
+/// boundary volumes and the GPU must still store V_b itself; and with a moving plate against
+/// the block (translating and turning), whose volumes are its own and whose velocities enter
+/// the divergence.
 #[test]
 fn density_and_factor_match_cpu_reference() {
     let Some(ctx) = common::gpu() else { return };
-    for (dim, gamma) in [(2u32, 1.0), (3, 1.0), (2, 6.0), (3, 6.0)] {
-        let file = lattice_scene(dim).file(&format!("factor{dim}"));
+    for (dim, gamma, moving) in [
+        (2u32, 1.0, false),
+        (3, 1.0, false),
+        (2, 6.0, false),
+        (3, 6.0, false),
+        (2, 1.0, true),
+        (3, 1.0, true),
+    ] {
+        let mut case = lattice_scene(dim);
+        if moving {
+            let w = if dim == 3 { "[0.5, 1.0, 2.0]" } else { "[2.0]" };
+            let top = if dim == 3 { 0.3 } else { 0.5 };
+            let v = case.point(&[0.3, -0.2, 0.1]);
+            case = case
+                .boundary_plane(&[top + 0.0125, 0.25, 0.15], &[-1.0, 0.0, 0.0], &[0.5, 0.3])
+                .line(&format!(
+                    "motion = {{ velocity = {v}, angular_velocity = {w} }}"
+                ));
+        }
+        let file = case.file(&format!("factor{dim}{}", if moving { "m" } else { "" }));
         let mut setup =
             scene::load(&file, &[format!("pressure.boundary_volume_scale={gamma}")]).unwrap();
         let mut rng = Rng(42 + dim as u64);
@@ -177,7 +198,24 @@ fn density_and_factor_match_cpu_reference() {
             .iter()
             .map(|b| DVec3::new(b[0] as f64, b[1] as f64, b[2] as f64))
             .collect();
-        let bvol = boundary_volumes(&bx, &kernel);
+        let groups: Vec<u32> = sim
+            .read_field::<[f32; 4]>(akinci2012::POS_IN)
+            .unwrap()
+            .iter()
+            .map(|p| p[3] as u32)
+            .collect();
+        assert_eq!(groups.iter().any(|&g| g > 0), moving);
+        let bvol = boundary_volumes_by_group(&bx, &groups, &kernel);
+        let bv: Vec<DVec3> = match moving {
+            true => sim
+                .read_field::<[f32; 4]>(akinci2012::VEL)
+                .unwrap()
+                .iter()
+                .map(|v| d3(v))
+                .collect(),
+            false => Vec::new(),
+        };
+        assert!(!moving || bv.iter().any(|v| v.length() > 0.1));
         for (b, want) in bpos.iter().zip(&bvol) {
             let rel = (b[3] as f64 - want).abs() / want;
             assert!(
@@ -193,6 +231,7 @@ fn density_and_factor_match_cpu_reference() {
                 v: &v,
                 bx: &bx,
                 bvol: &scaled,
+                bv: &bv,
                 mass: setup.mass,
                 rho0: setup.rest_density,
             },

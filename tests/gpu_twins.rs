@@ -123,6 +123,7 @@ fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
                 v: &v,
                 bx: &bx,
                 bvol: &bvol,
+                bv: &[],
                 mass: setup.mass,
                 rho0: setup.rest_density,
             };

@@ -808,3 +808,38 @@ fn bad_thermal_input_names_file_and_key() {
         );
     }
 }
+
+/// A boundary body's motion: a path that leaves the domain before end_time names
+/// `boundary[1].motion` and the time; a 2D angular velocity takes one value; an unknown key
+/// inside `motion` is named; a path along a periodic axis wraps and is accepted.
+#[test]
+fn boundary_motion_is_checked() {
+    let plate = |motion: &str| {
+        format!(
+            "{BASE}[[boundary]]\nshape = {{ type = \"plane\", point = [0.5, 0.5], normal = [0.0, 1.0], size = [0.2] }}\nmotion = {motion}\n"
+        )
+    };
+    let msg = error_of("motion_out", &plate("{ velocity = [10.0, 0.0] }"), &[]);
+    assert!(
+        msg.contains("boundary[1].motion") && msg.contains("by t = 0.1 s"),
+        "{msg}"
+    );
+    let msg = error_of(
+        "motion_turn",
+        &plate("{ angular_velocity = [0.0, 0.0, 1.0] }"),
+        &[],
+    );
+    assert!(
+        msg.contains("boundary[1].motion.angular_velocity") && msg.contains("one value"),
+        "{msg}"
+    );
+    let msg = error_of("motion_key", &plate("{ speed = [1.0, 0.0] }"), &[]);
+    assert!(msg.contains("speed"), "{msg}");
+    // the same fast plate in a domain periodic along x runs round it
+    let periodic = plate("{ velocity = [10.0, 0.0] }")
+        .replace("max = [1.1, 1.1]", "max = [1.1, 1.1]\nperiodic = [\"x\"]");
+    let file = common::scene_file("motion_periodic", &periodic);
+    let setup = scene::load(&file, &[]).unwrap();
+    assert_eq!(setup.boundary_motions.len(), 1);
+    assert_eq!(setup.boundary_motions[0].velocity.x, 10.0);
+}

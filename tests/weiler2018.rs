@@ -37,7 +37,8 @@ fn vectors(v: &[[f32; 4]]) -> Vec<DVec3> {
 /// and after one solve to 1e-5 of the velocity change the acceleration dv / dt within 1e-3 of
 /// the largest, in 2D and 3D, with no-slip walls, walls at rest, slip walls, Morris 1997's
 /// Laplacian, with mu(T) (two blocks at 320 K and 380 K on a table from 800 to 200 Pa s), and
-/// in a domain periodic along x (the twin takes the nearest images).
+/// in a domain periodic along x (the twin takes the nearest images), and with a lid on the
+/// blocks that slides and turns (no-slip and at rest: the walls' term takes its velocities).
 #[test]
 fn weiler2018_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
@@ -49,12 +50,15 @@ fn weiler2018_matches_the_cpu_twin() {
             "mu(T)",
             "Morris 1997",
             "periodic",
+            "moving lid",
+            "moving lid at rest",
         ] {
             let walls = match case {
                 "slip" => "slip",
-                "at rest" => "at_rest",
+                "at rest" | "moving lid at rest" => "at_rest",
                 _ => "no_slip",
             };
+            let moving = case.starts_with("moving");
             let depth = if dim == 3 { 0.04 } else { 0.1 };
             let heated = case == "mu(T)";
             let morris = case == "Morris 1997";
@@ -75,12 +79,14 @@ fn weiler2018_matches_the_cpu_twin() {
             let periodic = case == "periodic";
             // periodic along x: the two blocks fill the period, pairs across x = 0 and 0.1,
             // on a floor that spans it
+            // the lid's path stays inside the domain for the time the scene asks
+            let end = if moving { 0.01 } else { 1.0 };
             let mut c = if periodic {
-                Case::new(dim, 0.005, 1.0)
+                Case::new(dim, 0.005, end)
                     .domain(&[0.0, -0.05, -0.05], &[0.1, 0.25, 0.25])
                     .line("periodic = [\"x\"]")
             } else {
-                Case::new(dim, 0.005, 1.0).domain(&[-0.05; 3], &[0.25; 3])
+                Case::new(dim, 0.005, end).domain(&[-0.05; 3], &[0.25; 3])
             }
             .table("pressure", "initial_relaxation = 0")
             .table(
@@ -100,6 +106,23 @@ fn weiler2018_matches_the_cpu_twin() {
             } else {
                 c.boundary_box(&[0.0; 3], &[0.2; 3])
             };
+            if moving {
+                let v = c.point(&[0.4, 0.1, -0.2]);
+                let w = if dim == 3 {
+                    "[0.5, -1.0, 1.5]"
+                } else {
+                    "[1.5]"
+                };
+                c = c
+                    .boundary_plane(
+                        &[0.05, 0.106, depth / 2.0],
+                        &[0.0, -1.0, 0.0],
+                        &[0.1, depth],
+                    )
+                    .line(&format!(
+                        "motion = {{ velocity = {v}, angular_velocity = {w} }}"
+                    ));
+            }
             if heated {
                 c = c.table("heat", "");
             }
@@ -137,7 +160,7 @@ fn weiler2018_matches_the_cpu_twin() {
             };
             let dt = sim.params.dt as f64;
             let kernel = Kernel::new(setup.h, dim);
-            let resting = walls.is_empty() || case == "at rest";
+            let resting = walls.is_empty() || case.ends_with("at rest");
             let means = if resting {
                 Vec::new()
             } else {
@@ -152,12 +175,20 @@ fn weiler2018_matches_the_cpu_twin() {
                     "{dim}D {case}: wall means {e:e} of {largest}"
                 );
             }
+            let wall_velocities = if moving {
+                let bv = vectors(&sim.read_field(akinci2012::VEL).unwrap());
+                assert!(bv.iter().any(|v| v.length() > 0.3), "{dim}D {case}");
+                bv
+            } else {
+                Vec::new()
+            };
             let op = Weiler2018 {
                 x: &x,
                 rho: &rho,
                 mu: &mu,
                 walls: &walls,
                 wall_means: &means,
+                wall_velocities: &wall_velocities,
                 mass: setup.mass,
                 rest_density: setup.rest_density,
                 kernel,
@@ -173,8 +204,18 @@ fn weiler2018_matches_the_cpu_twin() {
             let slip = Weiler2018 {
                 walls: &[],
                 wall_means: &[],
+                wall_velocities: &[],
                 ..op
             };
+            if moving {
+                // the lid's velocities are seen too: the same walls at rest give another b
+                let resting = Weiler2018 {
+                    wall_velocities: &[],
+                    ..op
+                };
+                let e = worst(&b_gpu, &resting.rhs(&v)).0;
+                assert!(e > 1e-3, "{dim}D {case}: the lid's motion is {e:e} of b");
+            }
             let b_slip = slip.rhs(&v);
             let wall_term = worst(&b_gpu, &b_slip).0;
             let p_gpu: Vec<[f32; 12]> = sim.read_field(PRECONDITIONER).unwrap();

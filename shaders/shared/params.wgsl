@@ -16,7 +16,7 @@ struct SimParams {
     dt: f32,                // this step (s)
     dt_prev: f32,           // previous step (s), scales the divergence-free warm start
     boundary_volume_scale: f32, // gamma: weight of the Akinci volumes in density and pressure force
-    _pad0: f32,
+    moving_boundary: u32,   // 1: a boundary body moves, its velocities are in the boundary's `bvel`
     _pad1: f32,
     _pad2: f32,
     gravity: vec4<f32>,     // m/s^2

@@ -17,6 +17,14 @@ fn separation(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
     return select(d, d - p * round(d / p), p > vec3<f32>(0.0));
 }
 
+// x back into the domain along its periodic axes (a particle that left through a periodic
+// face comes in through the opposite one).
+fn wrap_periodic(x: vec3<f32>) -> vec3<f32> {
+    let period = params.period.xyz;
+    let lo = params.domain_min.xyz;
+    return select(x, x - period * floor((x - lo) / period), period > vec3<f32>(0.0));
+}
+
 // The kernel of fluid particle i.
 fn fluid_kernel(i: u32) -> Kernel {
     return kernel_for(params.h, params.dim);

@@ -36,6 +36,9 @@ pub enum Metric {
     /// Relative L2 error of the velocity over every frame of the transient against Morris'
     /// series (reference::poiseuille_error).
     PoiseuilleVelocity,
+    /// Relative L2 error of the velocity over every frame of the transient against the
+    /// Couette series (reference::couette_error).
+    CouetteVelocity,
 }
 
 /// A method of a case: its label and the scene settings that select it.
@@ -141,6 +144,20 @@ pub const CASES: &[Case] = &[
     Case {
         name: "poiseuille_2d",
         metric: Metric::PoiseuilleVelocity,
+        error_name: "velocity L2 over the transient (relative)",
+        // 20, 40 and 80 particles across the gap
+        ladder: &[2.0, 1.0, 0.5],
+        quick_ladder: &[2.0],
+        until: None,
+        quick_until: 0.1,
+        methods: VISCOSITY_OPERATORS,
+        tolerance_key: "viscosity.tolerance",
+        tolerance_unit: "",
+        tolerances: [0.001, 0.01],
+    },
+    Case {
+        name: "couette_2d",
+        metric: Metric::CouetteVelocity,
         error_name: "velocity L2 over the transient (relative)",
         // 20, 40 and 80 particles across the gap
         ladder: &[2.0, 1.0, 0.5],
@@ -319,6 +336,9 @@ pub fn measure(
         Metric::PoiseuilleVelocity => {
             reference::poiseuille_error(setup, &timed_frames(dir, &["velocity"])?)
         }
+        Metric::CouetteVelocity => {
+            reference::couette_error(setup, &timed_frames(dir, &["velocity"])?)
+        }
     }
 }
 
@@ -384,7 +404,7 @@ pub fn solution(
 }
 
 /// Every frame of the run with its time, holding the arrays `fields`.
-fn timed_frames(dir: &Path, fields: &[&str]) -> Result<Vec<(f64, FrameData)>, String> {
+pub fn timed_frames(dir: &Path, fields: &[&str]) -> Result<Vec<(f64, FrameData)>, String> {
     let pvd = dir.join("frames").join(vtk::FRAMES_COLLECTION);
     vtk::read_collection(&pvd)?
         .into_iter()

@@ -36,7 +36,7 @@ pub enum BenchSuite {
     /// accuracy.md.
     Accuracy {
         /// Cases by name (default: all): hydrostatic_2d, hydrostatic_3d, dam_break_2d,
-        /// semi_infinite_conduction_2d, stefan_2d, wall_contact_2d, poiseuille_2d.
+        /// semi_infinite_conduction_2d, stefan_2d, wall_contact_2d, poiseuille_2d, couette_2d.
         cases: Vec<String>,
         #[command(flatten)]
         common: SuiteArgs,

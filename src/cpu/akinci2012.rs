@@ -8,12 +8,21 @@ use super::kernel::Kernel;
 use glam::DVec3;
 
 pub fn boundary_volumes(boundary: &[DVec3], kernel: &Kernel) -> Vec<f64> {
+    boundary_volumes_by_group(boundary, &vec![0; boundary.len()], kernel)
+}
+
+/// The same over the particles of each one's motion group only (`groups`, one per particle:
+/// 0 every static body, k a moving body alone), as akinci2012_volume.wgsl.
+pub fn boundary_volumes_by_group(boundary: &[DVec3], groups: &[u32], kernel: &Kernel) -> Vec<f64> {
     boundary
         .iter()
-        .map(|b| {
+        .zip(groups)
+        .map(|(b, g)| {
             1.0 / boundary
                 .iter()
-                .map(|k| kernel.w((*b - *k).length()))
+                .zip(groups)
+                .filter(|(_, k)| *k == g)
+                .map(|(k, _)| kernel.w((*b - *k).length()))
                 .sum::<f64>()
         })
         .collect()

@@ -22,12 +22,14 @@ use glam::DVec3;
 
 /// Fluid particles (positions, velocities) with mass `mass` and rest density `rho0`, and
 /// boundary particles with volumes `bvol`: gamma V_b, the Akinci volume times
-/// pressure.boundary_volume_scale, as the GPU's density and pressure passes weigh them.
+/// pressure.boundary_volume_scale, as the GPU's density and pressure passes weigh them; `bv`
+/// their velocities (m/s, a moving body's), empty where the boundary is at rest.
 pub struct Particles<'a> {
     pub x: &'a [DVec3],
     pub v: &'a [DVec3],
     pub bx: &'a [DVec3],
     pub bvol: &'a [f64],
+    pub bv: &'a [DVec3],
     pub mass: f64,
     pub rho0: f64,
 }
@@ -49,6 +51,16 @@ impl Particles<'_> {
         }
         self.volume() * sum + f[i].dot(gb)
     }
+
+    /// gamma sum_b V_b v_b . grad W_ib of fluid particle i: the moving walls' part of D_i
+    /// (1/s; 0 at rest), the w of the GPU's boundary gradient sum.
+    fn boundary_flux(&self, kernel: &Kernel, i: usize) -> f64 {
+        self.bv
+            .iter()
+            .zip(self.bx.iter().zip(self.bvol))
+            .map(|(v, (b, vol))| vol * v.dot(kernel.grad(self.x[i] - *b)))
+            .sum()
+    }
 }
 
 /// What dfsph_factor computes for one fluid particle.
@@ -60,6 +72,8 @@ pub struct Factor {
     pub divergence: f64,
     /// sum_b V_b grad W_ib.
     pub boundary_grad: DVec3,
+    /// sum_b V_b v_b . grad W_ib (Particles::boundary_flux).
+    pub boundary_flux: f64,
 }
 
 /// The factor quantities of every fluid particle.
@@ -90,11 +104,13 @@ pub fn dfsph_factor(p: &Particles, kernel: &Kernel) -> Vec<Factor> {
             }
             grad_sum += boundary_grad;
             let s = grad_sq + grad_sum.length_squared();
+            let boundary_flux = p.boundary_flux(kernel, i);
             Factor {
                 rho: p.mass * w + p.rho0 * wb,
                 alpha: if s > 1e-5 { 1.0 / s } else { 0.0 },
-                divergence: p.divergence(kernel, p.v, i, boundary_grad),
+                divergence: p.divergence(kernel, p.v, i, boundary_grad) - boundary_flux,
                 boundary_grad,
+                boundary_flux,
             }
         })
         .collect()
@@ -149,7 +165,8 @@ pub struct SolverStart {
 
 /// CPU twin of shaders/dfsph_source.wgsl (with shared/dfsph_divergence.wgsl; Bender & Koschier
 /// 2017, Alg. 3 lines 1-3):
-/// rho*_i / rho0 = rho_i / rho0 + dt D_i,  D_i = V sum_j (v_i - v_j) . grad W_ij + v_i . gb_i,
+/// rho*_i / rho0 = rho_i / rho0 + dt D_i,
+/// D_i = V sum_j (v_i - v_j) . grad W_ij + gamma sum_b V_b (v_i - v_b) . grad W_ib,
 /// source_i = 1 - rho*_i / rho0,
 /// kappa_i = w min(kappa_prev,i c, cap) / c where rho*_i > rho0, else 0 (c = dt^2 for the
 /// constant-density solver that runs it, `step.scale()`: the last kappa is not rescaled by
@@ -167,8 +184,8 @@ pub fn dfsph_source(
 ) -> SolverStart {
     let (source, kappa) = (0..p.x.len())
         .map(|i| {
-            let predicted =
-                rho[i] / p.rho0 + step.dt * p.divergence(kernel, p.v, i, boundary_grad[i]);
+            let d = p.divergence(kernel, p.v, i, boundary_grad[i]) - p.boundary_flux(kernel, i);
+            let predicted = rho[i] / p.rho0 + step.dt * d;
             let k = if predicted > 1.0 {
                 step.warm_start * (kappa_prev[i] * step.scale()).min(step.warm_start_cap)
                     / step.scale()
@@ -311,6 +328,7 @@ mod tests {
             v,
             bx,
             bvol,
+            bv: &[],
             mass: mass(),
             rho0: RHO0,
         }

@@ -4,9 +4,11 @@
 //! (L u)_i = 2(d+2) [sum_j mu_ij (m/rho_j) (u_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 //!          + sum_b mu_i (rho0 V_b / rho_i) (u_i . x_ib) / (|x_ib|^2 + 0.01 h^2) grad W_ib],
 //! mu_ij = (mu_i + mu_j) / 2, the walls' sum only with no-slip walls (with `morris`, Morris
-//! 1997's 2 sum (m/rho_j) (x_ij . grad W_ij) / (|x_ij|^2 + 0.01 h^2) u_ij instead); no-slip
-//! walls move at minus the fluid's mean velocity around each wall particle (`wall_means`,
-//! lagged: a part of b); the solve A dv = v - A v
+//! 1997's 2 sum (m/rho_j) (x_ij . grad W_ij) / (|x_ij|^2 + 0.01 h^2) u_ij instead); in the
+//! walls' term a wall particle moves at u_b = 2 v_b - v~_b with v~_b the fluid's mean velocity
+//! around it (`wall_means`, mirrored no-slip walls) or at u_b = v_b (walls at rest), v_b its
+//! own velocity (`wall_velocities`, a moving body's; 0 at rest), lagged: a part of b; the
+//! solve A dv = v - A v
 //! by the driver's conjugate gradients (super::linear::cg) with the 3x3 block-Jacobi
 //! preconditioner.
 
@@ -28,6 +30,9 @@ pub struct Weiler2018<'a> {
     /// Per wall particle: the fluid's mean velocity around it, for no-slip walls (Adami 2012:
     /// the particle moves at minus it); empty for walls at rest.
     pub wall_means: &'a [DVec3],
+    /// Per wall particle: its own velocity (m/s), a moving body's; empty where the walls do
+    /// not move.
+    pub wall_velocities: &'a [DVec3],
     pub mass: f64,
     pub rest_density: f64,
     pub kernel: Kernel,
@@ -121,26 +126,32 @@ impl Weiler2018<'_> {
             .collect()
     }
 
-    /// The right-hand side b = v - A v, plus the mirrored walls' part
-    /// dt/rho_i c sum_b w_ib term(v~_b).
+    /// The right-hand side b = v - A v, minus the walls' known part
+    /// dt/rho_i c sum_b w_ib term(u_b).
     pub fn rhs(&self, v: &[DVec3]) -> Vec<DVec3> {
         let av = self.apply(v);
+        let at = |list: &[DVec3], b: usize| list.get(b).copied().unwrap_or(DVec3::ZERO);
+        let ghost = |b: usize| match self.wall_means.is_empty() {
+            true => at(self.wall_velocities, b),
+            false => 2.0 * at(self.wall_velocities, b) - self.wall_means[b],
+        };
+        let known = !self.wall_means.is_empty() || !self.wall_velocities.is_empty();
         (0..self.x.len())
             .map(|i| {
                 let mut wall = DVec3::ZERO;
-                if !self.wall_means.is_empty() {
+                if known {
                     let h2 = self.kernel.h * self.kernel.h;
-                    for (&(xb, vb), &mean) in self.walls.iter().zip(self.wall_means) {
+                    for (b, &(xb, vb)) in self.walls.iter().enumerate() {
                         let d = nearest_image(self.x[i] - xb, self.period);
                         let r2 = d.length_squared();
                         if r2 < h2 {
                             let w = self.mu[i] * self.rest_density * vb
                                 / (self.rho[i] * (r2 + 0.01 * h2));
-                            wall += w * self.term(mean, d);
+                            wall += w * self.term(ghost(b), d);
                         }
                     }
                 }
-                v[i] - av[i] + self.factor(i) * wall
+                v[i] - av[i] - self.factor(i) * wall
             })
             .collect()
     }
@@ -252,6 +263,7 @@ mod tests {
                 mu: &mu,
                 walls: &walls,
                 wall_means: &[],
+                wall_velocities: &[],
                 mass: 1000.0 * s.powi(dim as i32),
                 rest_density: 1000.0,
                 kernel: Kernel::new(2.0 * s, dim),
@@ -305,6 +317,7 @@ mod lattice {
                     mu: &ones,
                     walls: &[],
                     wall_means: &[],
+                    wall_velocities: &[],
                     mass,
                     rest_density: 1.0,
                     kernel,

@@ -6,8 +6,10 @@ use crate::error::OutputError;
 use crate::sim::FrameData;
 use std::path::Path;
 
-/// The boundary particles of a run, written once beside the frames.
+/// The boundary particles of a run, written once beside the frames (where they start).
 pub const BOUNDARY_FILE: &str = "boundary.vtp";
+/// With a moving boundary body: the collection of the boundary's frames (boundary_NNNNN.vtp).
+pub const BOUNDARY_COLLECTION: &str = "boundary.pvd";
 /// With conducting walls: the collection of the walls' thermal frames (walls_NNNNN.vtp).
 pub const WALLS_COLLECTION: &str = "walls.pvd";
 /// The collection of the fluid's frames (frame_NNNNN.vtp), the time series ParaView opens.
@@ -18,6 +20,12 @@ pub const LAST_GOOD_FILE: &str = "last_good.vtp";
 /// The walls' thermal frame written beside fluid frame `frame` (frame_NNNNN.vtp -> walls_NNNNN.vtp).
 pub fn walls_name(frame: &str) -> String {
     frame.replace("frame_", "walls_")
+}
+
+/// The boundary's frame written beside fluid frame `frame` where a boundary body moves
+/// (frame_NNNNN.vtp -> boundary_NNNNN.vtp).
+pub fn boundary_name(frame: &str) -> String {
+    frame.replace("frame_", "boundary_")
 }
 
 /// Writes one frame: the point field `id`, then every column of the frame (the scene's views:

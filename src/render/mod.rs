@@ -291,23 +291,40 @@ impl SavedRun {
         if !path.exists() {
             return Ok(None);
         }
-        let (pos, _) = vtk::read_frame(&path, "points").map_err(|reason| OutputError::Saved {
-            path: path.clone(),
+        Ok(Some(self.grey_boundary(
+            ctx,
+            renderer,
+            &path,
+            self.walls_file(0),
+        )?))
+    }
+
+    /// The boundary particles of `path` drawn grey, without the conducting walls of `walls`.
+    fn grey_boundary(
+        &self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        path: &Path,
+        walls: Option<PathBuf>,
+    ) -> Result<ParticleSet, OutputError> {
+        let (pos, _) = vtk::read_frame(path, "points").map_err(|reason| OutputError::Saved {
+            path: path.to_path_buf(),
             reason,
         })?;
         let r = self.scene.particle_radius as f32;
         let mut values = vec![[0.0, r]; pos.len()];
-        if let Some(walls) = self.walls_file(0) {
+        if let Some(walls) = walls {
             for (v, c) in values.iter_mut().zip(Self::conducting(&walls, pos.len())?) {
                 if c > 0.0 {
                     v[1] = 0.0;
                 }
             }
         }
-        Ok(Some(renderer.upload(ctx, SetKind::Boundary, &pos, &values)))
+        Ok(renderer.upload(ctx, SetKind::Boundary, &pos, &values))
     }
 
-    /// Renders frame `index` (an index into `frames`).
+    /// Renders frame `index` (an index into `frames`), with the boundary where that frame has
+    /// it (boundary_NNNNN.vtp: a body moves), else with `boundary`.
     pub fn render(
         &self,
         ctx: &GpuContext,
@@ -336,12 +353,17 @@ impl SavedRun {
             }
             None => None,
         };
+        let moved = self.dir.join("frames").join(vtk::boundary_name(file));
+        let moved = match moved.exists() {
+            true => Some(self.grey_boundary(ctx, renderer, &moved, self.walls_file(index))?),
+            false => None,
+        };
         Ok(picture(
             ctx,
             renderer,
             &fluid,
             walls.as_ref(),
-            boundary,
+            moved.as_ref().or(boundary),
             *time,
         )?)
     }

@@ -5,6 +5,7 @@
 use super::bounds::{boundary_bounds, fluid_bounds, inward_room};
 use super::check::Check;
 use super::materials;
+use super::motion::{resolve_motion, RigidMotion};
 use super::render::check_render;
 use super::sampling;
 use super::schema::{Axis, Material, Probe, Property, Scene};
@@ -36,8 +37,12 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
         bodies,
         material,
     } = resolve_fluids(&c, &mut scene, dmin, dmax)?;
-    let (boundary_positions, boundary_body) =
-        resolve_boundaries(&c, &mut scene, h, (dmin, dmax), periodic)?;
+    let Boundaries {
+        positions: boundary_positions,
+        body: boundary_body,
+        group: boundary_group,
+        motions: boundary_motions,
+    } = resolve_boundaries(&c, &mut scene, h, (dmin, dmax), periodic)?;
     check_time(&c, &scene)?;
     check_neighbours(&c, &scene)?;
     check_render(file, &scene.render, scene.heat.is_some())?;
@@ -91,6 +96,8 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
             .map(|&b| scene.boundaries[b].name.clone())
             .collect(),
         boundary_positions,
+        boundary_group,
+        boundary_motions,
         grid_dims,
         cell,
         periodic,
@@ -374,7 +381,7 @@ fn resolve_boundaries(
     h: f64,
     (dmin, dmax): (DVec3, DVec3),
     periodic: [bool; 3],
-) -> Result<(Vec<DVec3>, Vec<usize>), SceneError> {
+) -> Result<Boundaries, SceneError> {
     let dim = scene.dimension;
     let radius = scene.particle_radius;
     let gamma = scene.pressure.boundary_volume_scale;
@@ -393,9 +400,12 @@ fn resolve_boundaries(
             ),
         );
     }
+    let end_time = scene.end_time;
     let mut boundary_positions = Vec::new();
-    // per boundary particle: the index of its body
+    // per boundary particle: the index of its body, and its motion group
     let mut boundary_body = Vec::new();
+    let mut boundary_group = Vec::new();
+    let mut motions = Vec::new();
     let mut boundary_names = std::collections::HashSet::new();
     for (i, body) in scene.boundaries.iter_mut().enumerate() {
         let key = format!("boundary[{i}]");
@@ -478,10 +488,43 @@ fn resolve_boundaries(
         if periodic.contains(&true) {
             pts = sampling::onto_lower_faces(pts, (dmin, dmax), periodic, spacing);
         }
+        let group = match &body.motion {
+            Some(motion) => {
+                motions.push(resolve_motion(
+                    c,
+                    &key,
+                    &body.name,
+                    motion,
+                    &body.shape,
+                    &pts,
+                    dim,
+                    end_time,
+                    (dmin, dmax),
+                    periodic,
+                )?);
+                motions.len() as u32
+            }
+            None => 0,
+        };
+        boundary_group.extend(std::iter::repeat_n(group, pts.len()));
         boundary_body.extend(std::iter::repeat_n(i, pts.len()));
         boundary_positions.extend(pts);
     }
-    Ok((boundary_positions, boundary_body))
+    Ok(Boundaries {
+        positions: boundary_positions,
+        body: boundary_body,
+        group: boundary_group,
+        motions,
+    })
+}
+
+/// The sampled walls: per boundary particle its position, body and motion group (0: static,
+/// k: moving as motions[k - 1]).
+struct Boundaries {
+    positions: Vec<DVec3>,
+    body: Vec<usize>,
+    group: Vec<u32>,
+    motions: Vec<RigidMotion>,
 }
 
 /// The time step's settings.

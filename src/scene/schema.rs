@@ -353,6 +353,31 @@ pub struct BoundaryBody {
     /// whatever its temperature. Default: none (held at `temperature`, or insulated).
     #[serde(default)]
     pub material: Option<String>,
+    /// A prescribed rigid motion (a moving lid, a substrate under a torch, a fed wire, a
+    /// stirrer). Default: none, the body stays where it is sampled.
+    #[serde(default)]
+    pub motion: Option<Motion>,
+}
+
+/// A boundary body's rigid motion from t = 0: each particle at x(t) = c + v t + R(w t)
+/// (x(0) - c), R the rotation by the angle |w| t about w, moving at v + w x (x - c - v t). Its
+/// velocity enters the pressure solves' divergence and the implicit viscosity's walls, so the
+/// fluid is dragged along. Along a periodic axis the body wraps around; along the others its
+/// path must stay inside the domain until end_time.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Motion {
+    /// Translation velocity v (m/s). Default: at rest.
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+    /// Angular velocity w (rad/s): one value in 2D (about z, counter-clockwise positive),
+    /// [wx, wy, wz] in 3D. Default: none.
+    #[serde(default)]
+    pub angular_velocity: Option<Vec<f64>>,
+    /// The centre c of the rotation at t = 0 (m). Default: the centre of the body's shape
+    /// (a box's middle, a sphere's centre, a cylinder's mid-axis, a plane's point).
+    #[serde(default)]
+    pub center: Option<Vec<f64>>,
 }
 
 fn one() -> u32 {

@@ -34,6 +34,11 @@ pub struct Setup {
     pub fluid_velocities: Vec<DVec3>,
     pub bodies: Vec<BodyRange>,
     pub boundary_positions: Vec<DVec3>,
+    /// Per boundary particle: 0 on a static body, k on the body moving as
+    /// `boundary_motions[k - 1]`.
+    pub boundary_group: Vec<u32>,
+    /// The moving boundary bodies' motions (`[[boundary]] motion`), in body order.
+    pub boundary_motions: Vec<super::motion::RigidMotion>,
     /// Per boundary particle: the slot of its body in `force_bodies`, u32::MAX if no force
     /// probe reads that body.
     pub boundary_force_slot: Vec<u32>,
@@ -58,6 +63,12 @@ pub fn cfl_bound(cfl_factor: f64, radius: f64, speed: f64) -> f64 {
 }
 
 impl Setup {
+    /// Whether a boundary body moves (`[[boundary]] motion`): the boundary is sorted every
+    /// step then.
+    pub fn moving_boundary(&self) -> bool {
+        !self.boundary_motions.is_empty()
+    }
+
     /// x_a - x_b, across the faces of a periodic axis the nearest image's (as
     /// shaders/shared/particles.wgsl `separation`).
     pub fn separation(&self, a: DVec3, b: DVec3) -> DVec3 {

@@ -18,11 +18,19 @@ pub fn fields(setup: &Setup, schedule: &Schedule) -> Vec<Field> {
     let mut all = state::fields(n);
     all.extend(FLUID_GRID.fields(n, cells));
     all.extend(grid::list_fields(n, setup.scene.neighbours.capacity));
-    all.extend(boundary::akinci2012::fields(nb));
+    all.extend(boundary::akinci2012::fields(nb, setup.moving_boundary()));
     all.extend(BOUNDARY_GRID.fields(nb, cells));
     all.extend(integrate::fields(n));
     for m in &schedule.methods {
         all.extend(m.fields(setup));
+    }
+    if setup.moving_boundary() {
+        // the boundary's order changes every step: a resumed run needs it as it was
+        for f in all.iter_mut() {
+            if f.per == Per::Boundary && f.sorted {
+                f.checkpoint = true;
+            }
+        }
     }
     all
 }

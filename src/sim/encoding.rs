@@ -13,6 +13,9 @@ pub struct Encoding<'a> {
     readback: &'a mut Readback,
     /// Simulated time at the start of the step (s).
     pub time: f64,
+    /// The step's dt (s) once its solves are done (the slots after `DensitySolve`); 0 outside
+    /// a step and before.
+    pub dt: f64,
 }
 
 impl<'a> Encoding<'a> {
@@ -28,6 +31,7 @@ impl<'a> Encoding<'a> {
             timer,
             readback,
             time,
+            dt: 0.0,
         }
     }
 

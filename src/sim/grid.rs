@@ -3,7 +3,8 @@
 //! prefix sum over the cells (multi-level), place each particle in its cell's slice (sorted by
 //! particle index inside the cell, so the order is the same on every run), gather every sorted
 //! field into cell order, then one neighbour list per fluid particle, reused by every pair loop.
-//! The fluid is sorted at the start of every step, the boundary once at setup.
+//! The fluid is sorted at the start of every step, the boundary once at setup (and with the
+//! fluid where a boundary body moves).
 //! Shaders: grid_count.wgsl, prefix_sum.wgsl, grid_permute.wgsl, grid_neighbours.wgsl.
 //! CPU reference: src/cpu/neighbours.rs.
 
@@ -38,7 +39,7 @@ pub const FLUID_GRID: GridFields = GridFields {
     scan: ["grid.scan0", "grid.scan1", "grid.scan2", "grid.scan3"],
 };
 
-/// The boundary's grid, sorted once at setup.
+/// The boundary's grid, sorted at setup (and every step where a boundary body moves).
 pub const BOUNDARY_GRID: GridFields = GridFields {
     stage: "boundary",
     per: Per::Boundary,
@@ -342,6 +343,8 @@ impl CellGrid {
 pub struct NeighbourGrid {
     pipelines: GridPipelines,
     fluid: CellGrid,
+    /// Sorted again every step where a boundary body moves (params.moving_boundary).
+    moving_boundary: Option<CellGrid>,
     lists: wgpu::BindGroup,
     status: wgpu::Buffer,
     n: u32,
@@ -350,7 +353,12 @@ pub struct NeighbourGrid {
 
 impl NeighbourGrid {
     /// Sorts the boundary into its grid (one submission); builds the fluid's grid and lists.
-    pub fn new(ctx: &GpuContext, params: &wgpu::Buffer, fields: &Fields) -> NeighbourGrid {
+    pub fn new(
+        ctx: &GpuContext,
+        params: &wgpu::Buffer,
+        fields: &Fields,
+        moving_boundary: bool,
+    ) -> NeighbourGrid {
         let pipelines = GridPipelines::new(ctx);
         let boundary = CellGrid::new(
             ctx,
@@ -392,6 +400,7 @@ impl NeighbourGrid {
         NeighbourGrid {
             pipelines,
             fluid,
+            moving_boundary: moving_boundary.then_some(boundary),
             lists,
             status: f(STATUS).clone(),
             n: fields.field(super::state::POS).entries as u32,
@@ -405,8 +414,12 @@ impl NeighbourGrid {
         self.fluid.encode_copy_back(encoder);
     }
 
-    /// The fluid's sort (every sorted fluid field into cell order), then the lists.
+    /// The fluid's sort (every sorted fluid field into cell order; the boundary's first where
+    /// it moves), then the lists.
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, timer: &mut StageTimer) {
+        if let Some(boundary) = &self.moving_boundary {
+            boundary.encode_sort(encoder, &self.pipelines, timer);
+        }
         self.fluid.encode_sort(encoder, &self.pipelines, timer);
         encoder.clear_buffer(&self.status, 0, None);
         let mut pass = timer.pass(encoder, "grid.neighbours");

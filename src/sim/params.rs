@@ -24,7 +24,10 @@ pub struct SimParams {
     /// gamma of pressure.boundary_volume_scale: the Akinci volumes' weight in density and
     /// pressure force.
     pub boundary_volume_scale: f32,
-    pub _pad: [f32; 3],
+    /// 1 where a boundary body moves (`[[boundary]] motion`): the passes read the boundary's
+    /// velocities (akinci2012::VEL); 0: the boundary is at rest.
+    pub moving_boundary: u32,
+    pub _pad: [f32; 2],
     pub gravity: [f32; 4],
     pub domain_min: [f32; 4],
     pub domain_max: [f32; 4],

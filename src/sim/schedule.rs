@@ -179,6 +179,7 @@ pub const REGISTRY: &[Registration] = &[
     super::viscosity::monaghan2005::REGISTRATION,
     super::viscosity::weiler2018::REGISTRATION,
     super::boundary::akinci2012_force::REGISTRATION,
+    super::boundary::rigid_motion::REGISTRATION,
     super::thermal::enthalpy::REGISTRATION,
     super::solid::freeze::REGISTRATION,
 ];

@@ -115,7 +115,8 @@ impl<'a> Simulation<'a> {
             dt: scene.time.dt_initial as f32,
             dt_prev: scene.time.dt_initial as f32,
             boundary_volume_scale: scene.pressure.boundary_volume_scale as f32,
-            _pad: [0.0; 3],
+            moving_boundary: setup.moving_boundary() as u32,
+            _pad: [0.0; 2],
             gravity: vec4(setup.gravity, 0.0),
             domain_min: vec4(setup.domain_min, 0.0),
             domain_max: vec4(setup.domain_max, 0.0),
@@ -130,7 +131,7 @@ impl<'a> Simulation<'a> {
             m.init(ctx, setup, &fields);
         }
         // sorts the boundary with its fields, then the volumes of its sorted positions
-        let grid = NeighbourGrid::new(ctx, &params_buf, &fields);
+        let grid = NeighbourGrid::new(ctx, &params_buf, &fields, setup.moving_boundary());
         super::boundary::akinci2012::compute_volumes(ctx, &params_buf, &fields);
         let integrator = Integrator::new(ctx, &params_buf, &fields);
         let mut plan = ReadPlan::default();
@@ -369,6 +370,7 @@ impl<'a> Simulation<'a> {
                 set_dt(dt);
                 retries += 1;
             }
+            e.dt = dt;
             for &slot in rest {
                 if flow || !slot.is_flow() {
                     Self::run_slot(slot, &mut e, &self.grid, &self.integrator, &mut self.stages)?;

@@ -113,7 +113,8 @@ impl Case {
         self.entry(kind, &shape)
     }
 
-    fn point(&self, p: &[f64]) -> String {
+    /// A TOML point of the scene's dimension.
+    pub fn point(&self, p: &[f64]) -> String {
         format!("{:?}", &p[..self.dim])
     }
 }

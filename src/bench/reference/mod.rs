@@ -2,6 +2,7 @@
 //! case; conduction.rs holds what the heat-conduction cases share.
 
 mod conduction;
+mod couette;
 mod hydrostatic;
 mod poiseuille;
 mod semi_infinite;
@@ -9,6 +10,7 @@ mod stefan;
 mod wall_contact;
 
 pub use conduction::erfc;
+pub use couette::{couette_error, couette_velocity};
 pub use hydrostatic::{hydrostatic_profile, HydrostaticProfile};
 pub use poiseuille::{poiseuille_error, poiseuille_velocity};
 pub use semi_infinite::semi_infinite_error;

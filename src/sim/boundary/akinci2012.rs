@@ -1,35 +1,56 @@
 //! Boundary particles after Akinci, Ihmsen, Akinci, Solenthaler, Teschner, "Versatile
 //! rigid-fluid coupling for incompressible SPH", ACM TOG 31(4), 2012, doi 10.1145/2185520.2185558.
-//! Static walls sampled with layers of particles; each carries the volume
-//! V_b = 1 / sum_k W_bk (eq. 4), so that psi_b = rho0 V_b stands in for the missing fluid.
-//! Sorted once into their own cell grid at setup (with every sorted boundary field), then the
-//! volumes. Shader: akinci2012_volume.wgsl; CPU reference: src/cpu/akinci2012.rs. The force on
-//! a body (probes of type `force`): akinci2012_force.rs.
+//! Walls sampled with layers of particles; each carries the volume V_b = 1 / sum_k W_bk
+//! (eq. 4) over the particles of its motion group (every static body together, each moving
+//! body alone, so that a rigid body keeps its volumes as it moves), so that psi_b = rho0 V_b
+//! stands in for the missing fluid. Sorted into their own cell grid at setup (with every sorted
+//! boundary field), then the volumes; with a moving body (rigid_motion.rs) sorted again at the
+//! start of every step. Shader: akinci2012_volume.wgsl; CPU reference: src/cpu/akinci2012.rs.
+//! The force on a body (probes of type `force`): akinci2012_force.rs.
 
 use crate::gpu::{buffers, shaders, GpuContext};
 use crate::scene::Setup;
 use crate::sim::fields::{Field, Fields, Per};
 use crate::sim::params::vec4;
 
-/// The positions as sampled, sorted into grid order at setup (xyz, m).
+/// What the boundary grid sorts by: xyz position (m), w = the particle's motion group
+/// (Setup::boundary_group, as f32).
 pub const POS_IN: &str = "boundary.pos_in";
 /// In grid order: xyz position (m), w = V_b (m^3).
 pub const POS: &str = "boundary.pos";
+/// In grid order: xyz velocity (m/s), with a moving body; one unread entry without.
+pub const VEL: &str = "boundary.vel";
 
-/// The boundary's fields (its grid's are in sim::grid).
-pub fn fields(n: u64) -> Vec<Field> {
+/// The boundary's fields (its grid's are in sim::grid); with a moving body the positions and
+/// velocities are sorted every step.
+pub fn fields(n: u64, moving: bool) -> Vec<Field> {
+    let pos = Field::new("boundary", POS, Per::Boundary, n, 16);
+    let vel = Field::new(
+        "boundary",
+        VEL,
+        Per::Boundary,
+        if moving { n } else { 1 },
+        16,
+    );
+    let (pos, vel) = if moving {
+        (pos.sorted(), vel.sorted())
+    } else {
+        (pos, vel)
+    };
     vec![
         Field::new("boundary", POS_IN, Per::Boundary, n, 16).sorted(),
-        Field::new("boundary", POS, Per::Boundary, n, 16),
+        pos,
+        vel,
     ]
 }
 
-/// The sampled positions, before the boundary sort.
+/// The sampled positions with their motion groups, before the boundary sort.
 pub fn init(ctx: &GpuContext, setup: &Setup, fields: &Fields) {
     let pos: Vec<[f32; 4]> = setup
         .boundary_positions
         .iter()
-        .map(|p| vec4(*p, 0.0))
+        .zip(&setup.boundary_group)
+        .map(|(p, &g)| vec4(*p, g as f32))
         .collect();
     ctx.queue
         .write_buffer(fields.buffer(POS_IN), 0, bytemuck::cast_slice(&pos));

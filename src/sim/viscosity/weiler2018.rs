@@ -340,6 +340,7 @@ impl Method for Weiler2018 {
             (2, f(state::VEL)),
             (19, f(grid::FLUID_GRID.cell_start)),
             (20, f(WALL_MEAN)),
+            (21, f(boundary::akinci2012::VEL)),
             // the solution: dv (implicit), or b for the explicit form (a += b / dt)
             (16, f(if implicit { DV } else { B })),
         ];
@@ -363,7 +364,7 @@ impl Method for Weiler2018 {
             precondition: implicit.then(|| pass("precondition", &[0, 11, 12, 13, 18])),
             n: b.fields.field(state::POS).entries as u32,
         };
-        let rhs = pass("rhs", &[0, 1, 3, 5, 7, 8, 9, 10, 14, 15, 17, 20]);
+        let rhs = pass("rhs", &[0, 1, 3, 5, 7, 8, 9, 10, 14, 15, 17, 20, 21]);
         let mirror = (self.walls == Walls::NoSlip).then(|| pass("mirror", &[0, 1, 2, 7, 19, 20]));
         let block = implicit.then(|| pass("block", &with(&[13])));
         let accelerate = pass("accelerate", &[0, 6, 16]);

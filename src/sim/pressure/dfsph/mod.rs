@@ -262,6 +262,7 @@ impl Method for Dfsph {
                 (11, &divergence.control),
                 (12, f(BOUNDARY_GRAD)),
                 (13, f(POS_KAPPA)),
+                (14, f(boundary::akinci2012::VEL)),
             ],
         );
         let source = shaders::pipeline(ctx, "dfsph_source", "main");
