@@ -5,7 +5,7 @@
 mod common;
 
 use common::case::Case;
-use common::{d3, random_velocities, scalars, Rng};
+use common::{d3, random_velocities, scalars, vectors, worst, Rng};
 use glam::{DMat3, DVec3};
 use smelt::cpu::kernel::Kernel;
 use smelt::cpu::weiler2018::Weiler2018;
@@ -14,20 +14,6 @@ use smelt::sim::linear::{Convergence, GpuDecides};
 use smelt::sim::schedule::Slot;
 use smelt::sim::viscosity::weiler2018::{B, DV, PRECONDITIONER, WALL_MEAN};
 use smelt::sim::{boundary::akinci2012, state, Simulation};
-
-/// Of the largest entry of `want`: the largest difference of `got` from it.
-fn worst(got: &[DVec3], want: &[DVec3]) -> (f64, f64) {
-    let largest = want.iter().fold(0.0f64, |m, w| m.max(w.length()));
-    let diff = got
-        .iter()
-        .zip(want)
-        .fold(0.0f64, |m, (g, w)| m.max((*g - *w).length()));
-    (diff / largest, largest)
-}
-
-fn vectors(v: &[[f32; 4]]) -> Vec<DVec3> {
-    v.iter().map(|v| d3(v)).collect()
-}
 
 /// A block in a box, against its floor and left wall, in random motion (components in
 /// [-0.5, 0.5) m/s), with mu dt / (rho h^2) about 1: the GPU's explicit velocity change

@@ -147,6 +147,37 @@ pub fn cg(
     })
 }
 
+/// `cg` over one 3-vector per entry (the velocity solves' unknowns).
+pub fn cg_vectors(
+    stop: &mut dyn Stopping,
+    conv: &Convergence,
+    measure: Measure,
+    apply: impl Fn(&[glam::DVec3]) -> Vec<glam::DVec3>,
+    precondition: impl Fn(&[glam::DVec3]) -> Vec<glam::DVec3>,
+    b: &[glam::DVec3],
+    x: &mut [glam::DVec3],
+) -> Solved {
+    let four =
+        |u: &[glam::DVec3]| -> Vec<[f64; 4]> { u.iter().map(|u| [u.x, u.y, u.z, 0.0]).collect() };
+    let three = |u: &[[f64; 4]]| -> Vec<glam::DVec3> {
+        u.iter()
+            .map(|u| glam::DVec3::new(u[0], u[1], u[2]))
+            .collect()
+    };
+    let mut x4 = four(x);
+    let solved = cg(
+        stop,
+        conv,
+        measure,
+        |p| four(&apply(&three(p))),
+        |r| four(&precondition(&three(r))),
+        &four(b),
+        &mut x4,
+    );
+    x.copy_from_slice(&three(&x4));
+    solved
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

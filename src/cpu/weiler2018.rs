@@ -165,34 +165,17 @@ impl Weiler2018<'_> {
         stop: &mut dyn Stopping,
         conv: &Convergence,
     ) -> Solved {
-        let four =
-            |u: &[DVec3]| -> Vec<[f64; 4]> { u.iter().map(|u| [u.x, u.y, u.z, 0.0]).collect() };
-        let three = |u: &[[f64; 4]]| -> Vec<DVec3> {
-            u.iter().map(|u| DVec3::new(u[0], u[1], u[2])).collect()
-        };
         let b = self.rhs(v);
         let blocks = self.blocks();
-        let mut x = four(dv);
-        let solved = linear::cg(
+        linear::cg_vectors(
             stop,
             conv,
             Measure::Solution,
-            |p| four(&self.apply(&three(p))),
-            |r| {
-                let r = three(r);
-                four(
-                    &blocks
-                        .iter()
-                        .zip(&r)
-                        .map(|(m, r)| *m * *r)
-                        .collect::<Vec<_>>(),
-                )
-            },
-            &four(&b),
-            &mut x,
-        );
-        dv.copy_from_slice(&three(&x));
-        solved
+            |p| self.apply(p),
+            |r| blocks.iter().zip(r).map(|(m, r)| *m * *r).collect(),
+            &b,
+            dv,
+        )
     }
 }
 

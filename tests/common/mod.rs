@@ -134,3 +134,18 @@ pub fn scalars(sim: &mut smelt::sim::Simulation, name: &str) -> Vec<f64> {
 pub fn d3(p: &[f32]) -> glam::DVec3 {
     glam::DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
+
+/// Of the largest entry of `want`: the largest difference of `got` from it, and that entry.
+pub fn worst(got: &[glam::DVec3], want: &[glam::DVec3]) -> (f64, f64) {
+    let largest = want.iter().fold(0.0f64, |m, w| m.max(w.length()));
+    let diff = got
+        .iter()
+        .zip(want)
+        .fold(0.0f64, |m, (g, w)| m.max((*g - *w).length()));
+    (diff / largest, largest)
+}
+
+/// The xyz of GPU vectors, in f64.
+pub fn vectors(v: &[[f32; 4]]) -> Vec<glam::DVec3> {
+    v.iter().map(|v| d3(v)).collect()
+}

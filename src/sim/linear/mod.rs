@@ -11,6 +11,7 @@
 
 pub mod cg;
 pub mod stopping;
+pub mod velocity_solve;
 
 use super::encoding::Encoding;
 use crate::error::GpuError;

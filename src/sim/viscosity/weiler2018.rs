@@ -26,10 +26,11 @@ use crate::scene::{methods, Check, Setup};
 use crate::sim::control::SolveEnd;
 use crate::sim::encoding::Encoding;
 use crate::sim::fields::{Field, Fields, Per};
-use crate::sim::linear::cg::{CgFields, ConjugateGradient, Measure, Operator};
-use crate::sim::linear::{Convergence, GpuDecides, Solved};
+use crate::sim::linear::cg::{CgFields, Operator};
+use crate::sim::linear::velocity_solve::{self, VelocitySolve};
+use crate::sim::linear::Convergence;
 use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
-use crate::sim::stats::{Cell, StepReport};
+use crate::sim::stats::StepReport;
 use crate::sim::{boundary, grid, state};
 use bytemuck::{Pod, Zeroable};
 
@@ -58,8 +59,6 @@ const CG: CgFields = CgFields {
 };
 /// The stats.csv columns of the implicit form.
 pub const COLUMNS: [&str; 2] = ["viscosity_iterations", "viscosity_residual"];
-/// The most CG iterations a scene may ask for.
-const MAX_ITERATIONS: u32 = 10_000;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Form {
@@ -139,24 +138,8 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         return Ok(None);
     };
     let c = Check { file: &setup.file };
-    if !(settings.tolerance > 0.0 && settings.tolerance < 1.0) {
-        return c.fail(
-            "viscosity.tolerance",
-            format!(
-                "must lie between 0 and 1 (a fraction of the velocity change; got {})",
-                settings.tolerance
-            ),
-        );
-    }
-    if !(1..=MAX_ITERATIONS).contains(&settings.max_iterations) {
-        return c.fail(
-            "viscosity.max_iterations",
-            format!(
-                "must be 1 to {MAX_ITERATIONS} (got {})",
-                settings.max_iterations
-            ),
-        );
-    }
+    let conv =
+        velocity_solve::convergence(&c, "viscosity", settings.tolerance, settings.max_iterations)?;
     let form = c.one_of(
         "viscosity.form",
         &settings.form,
@@ -182,8 +165,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     Ok(Some(Box::new(Weiler2018 {
         nu: super::coefficient(setup)?,
         laplacian,
-        tolerance: settings.tolerance,
-        max_iterations: settings.max_iterations,
+        conv,
         form,
         walls,
     })))
@@ -194,8 +176,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
 pub struct Weiler2018 {
     nu: Option<f64>,
     laplacian: Laplacian,
-    tolerance: f64,
-    max_iterations: u32,
+    conv: Convergence,
     form: Form,
     walls: Walls,
 }
@@ -214,15 +195,6 @@ impl Weiler2018 {
     fn implicit(&self) -> bool {
         self.form == Form::Implicit
     }
-
-    fn convergence(&self) -> Convergence {
-        Convergence {
-            min_iterations: 1,
-            max_iterations: self.max_iterations,
-            tolerance: self.tolerance as f32,
-            dt_power: 0,
-        }
-    }
 }
 
 impl Method for Weiler2018 {
@@ -239,7 +211,7 @@ impl Method for Weiler2018 {
             Form::Implicit => format!(
                 "implicit, conjugate gradients with block Jacobi to {:e} of the velocity change, \
                  at most {} iterations",
-                self.tolerance, self.max_iterations
+                self.conv.tolerance, self.conv.max_iterations
             ),
             Form::Explicit => "explicit form of the same Laplacian".into(),
         };
@@ -368,27 +340,19 @@ impl Method for Weiler2018 {
         let mirror = (self.walls == Walls::NoSlip).then(|| pass("mirror", &[0, 1, 2, 7, 19, 20]));
         let block = implicit.then(|| pass("block", &with(&[13])));
         let accelerate = pass("accelerate", &[0, 6, 16]);
-        let conv = self.convergence();
         Box::new(Weiler2018Stage {
             nu_pass: self.nu.is_none().then(|| NuOfTemperature::new(b)),
-            cg: implicit
-                .then(|| ConjugateGradient::new(ctx, b.fields, &CG, &conv, Measure::Solution)),
+            solve: implicit
+                .then(|| VelocitySolve::new(ctx, b.fields, &CG, self.conv, "viscosity", COLUMNS)),
             passes,
             mirror,
             n_boundary: b.setup.boundary_positions.len() as u32,
             rhs,
             block,
             accelerate,
-            stop: GpuDecides { last: 1 },
-            stop_at_start: GpuDecides { last: 1 },
-            solved: Solved::default(),
-            conv,
             vel: f(state::VEL).clone(),
             p: f(CG.p).clone(),
             control: f(CG.control).clone(),
-            r: implicit.then(|| f(CG.r).clone()),
-            ids: f(state::IDS).clone(),
-            worst: None,
             _uniform: uniform,
         })
     }
@@ -427,7 +391,7 @@ impl Operator for Passes {
 pub struct Weiler2018Stage {
     nu_pass: Option<NuOfTemperature>,
     /// The implicit form's solve.
-    cg: Option<ConjugateGradient>,
+    solve: Option<VelocitySolve>,
     passes: Passes,
     /// No-slip walls: the fluid's mean velocity at each wall particle.
     mirror: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
@@ -436,50 +400,10 @@ pub struct Weiler2018Stage {
     /// The implicit form's preconditioner.
     block: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
     accelerate: (wgpu::ComputePipeline, wgpu::BindGroup),
-    stop: GpuDecides,
-    /// The rule's memory at the start of the attempt (a redone step starts from it).
-    stop_at_start: GpuDecides,
-    solved: Solved,
-    conv: Convergence,
     vel: wgpu::Buffer,
     p: wgpu::Buffer,
     control: wgpu::Buffer,
-    /// The implicit form's residual.
-    r: Option<wgpu::Buffer>,
-    ids: wgpu::Buffer,
-    /// A diverged solve's particle with the largest residual: (id, |r| in m/s).
-    worst: Option<(u32, f32)>,
     _uniform: wgpu::Buffer,
-}
-
-impl Weiler2018Stage {
-    /// The solve ran away: its residual is not finite.
-    fn diverged(&self) -> bool {
-        !self.solved.control.residual.is_finite()
-    }
-
-    /// The particle with the largest residual (for the diagnosis).
-    fn find_worst(&mut self, e: &mut Encoding) -> Result<(), GpuError> {
-        let n = self.passes.n as u64;
-        let Some(r) = &self.r else { return Ok(()) };
-        let bytes = e.read(&[(r, n * 16), (&self.ids, n * 4)])?;
-        let r: Vec<[f32; 4]> = buffers::cast_vec(&bytes[0]);
-        let ids: Vec<u32> = buffers::cast_vec(&bytes[1]);
-        let size = |v: &[f32; 4]| {
-            let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if s.is_nan() {
-                f32::INFINITY
-            } else {
-                s
-            }
-        };
-        self.worst = r
-            .iter()
-            .zip(&ids)
-            .map(|(v, &id)| (id, size(v)))
-            .max_by(|a, b| a.1.total_cmp(&b.1));
-        Ok(())
-    }
 }
 
 impl Stage for Weiler2018Stage {
@@ -507,13 +431,8 @@ impl Stage for Weiler2018Stage {
         if let Some((pipeline, bind_group)) = &self.block {
             e.dispatch("viscosity.weiler2018.block", pipeline, bind_group, n);
         }
-        if let Some(cg) = &self.cg {
-            self.stop_at_start = self.stop;
-            self.solved = cg.solve(e, &self.passes, &mut self.stop)?;
-            self.worst = None;
-            if self.diverged() {
-                self.find_worst(e)?;
-            }
+        if let Some(solve) = &mut self.solve {
+            solve.solve(e, &self.passes)?;
         }
         e.dispatch(
             "viscosity.weiler2018.accelerate",
@@ -529,51 +448,33 @@ impl Stage for Weiler2018Stage {
         _read: &crate::gpu::buffers::Readout,
         r: &mut StepReport,
     ) -> Result<(), String> {
-        if self.cg.is_none() {
-            return Ok(());
+        match &self.solve {
+            Some(solve) => solve.finish(r),
+            None => Ok(()),
         }
-        let c = self.solved.control;
-        let values = [
-            Cell::Int(c.iterations as u64),
-            Cell::Real(c.residual as f64),
-        ];
-        r.columns.extend(COLUMNS.iter().copied().zip(values));
-        if self.diverged() {
-            let (id, size) = self.worst.unwrap_or((0, f32::NAN));
-            return Err(format!(
-                "viscosity solve diverged: residual {:.3e} of the velocity change after {} \
-                 conjugate-gradient iterations (tolerance {:.1e}), largest at particle {id} \
-                 ({size:.3e} m/s): the system lost its definiteness, e.g. from particles that \
-                 overlap; lower time.dt_max",
-                c.residual, c.iterations, self.conv.tolerance
-            ));
-        }
-        Ok(())
     }
 
     fn solves(&self) -> Vec<SolveEnd> {
-        if self.cg.is_none() {
-            return Vec::new();
-        }
-        vec![SolveEnd {
-            iterations: self.solved.control.iterations,
-            max_iterations: self.conv.max_iterations,
-            converged: self.solved.control.residual <= self.conv.tolerance,
-        }]
+        self.solve.iter().map(|s| s.end()).collect()
     }
 
     fn redo(&mut self) {
-        self.stop = self.stop_at_start;
+        if let Some(solve) = &mut self.solve {
+            solve.redo();
+        }
     }
 
     fn save(&self) -> serde_json::Value {
-        serde_json::to_value(self.stop).expect("the rule serialises")
+        match &self.solve {
+            Some(solve) => solve.save(),
+            None => serde_json::Value::Null,
+        }
     }
 
     fn restore(&mut self, state: &serde_json::Value) -> Result<(), String> {
-        if self.cg.is_some() {
-            self.stop = serde_json::from_value(state.clone()).map_err(|e| e.to_string())?;
+        match &mut self.solve {
+            Some(solve) => solve.restore(state),
+            None => Ok(()),
         }
-        Ok(())
     }
 }
