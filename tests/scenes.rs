@@ -843,3 +843,58 @@ fn boundary_motion_is_checked() {
     assert_eq!(setup.boundary_motions.len(), 1);
     assert_eq!(setup.boundary_motions[0].velocity.x, 10.0);
 }
+
+/// `[surface_tension] method = "jeske2023"`: its settings name their key; the fluid's material
+/// needs a constant surface tension (a table is refused until sigma(T) is modelled).
+#[test]
+fn jeske2023_settings_and_material_name_their_key() {
+    let table = "[surface_tension]\nmethod = \"jeske2023\"\n";
+    for (extra, key, reason) in [
+        (
+            "tolerance = 2.0",
+            "surface_tension.tolerance",
+            "between 0 and 1",
+        ),
+        (
+            "max_iterations = 0",
+            "surface_tension.max_iterations",
+            "1 to 10000",
+        ),
+        ("sigma = 5.0", "surface_tension.sigma", "unknown field"),
+    ] {
+        let msg = error_of("jeske2023", &format!("{BASE}{table}{extra}\n"), &[]);
+        assert!(
+            msg.contains(&format!("`{key}`")) && msg.contains(reason),
+            "{extra}: {msg}"
+        );
+    }
+    let melt = |line: &str| {
+        format!(
+            "{}{table}[materials.melt]\ndensity = 1000.0\n{line}\n",
+            BASE.replace(
+                "max = [0.2, 0.2] }",
+                "max = [0.2, 0.2] }\nmaterial = \"melt\""
+            )
+        )
+    };
+    let msg = error_of("jeske2023_none", &melt(""), &[]);
+    assert!(
+        msg.contains("`materials.melt.surface_tension`") && msg.contains("needed by"),
+        "{msg}"
+    );
+    let msg = error_of(
+        "jeske2023_table",
+        &melt("surface_tension = [[300.0, 0.07], [400.0, 0.06]]"),
+        &[],
+    );
+    assert!(msg.contains("not modelled yet"), "{msg}");
+    let msg = error_of(
+        "surface_tension_none",
+        &format!("{BASE}[surface_tension]\ntolerance = 0.1\n"),
+        &[],
+    );
+    assert!(
+        msg.contains("`surface_tension.tolerance`") && msg.contains("without a method"),
+        "{msg}"
+    );
+}

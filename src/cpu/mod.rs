@@ -8,6 +8,7 @@ pub mod dfsph;
 pub mod enthalpy;
 pub mod enthalpy_sources;
 pub mod freeze;
+pub mod jeske2023;
 pub mod kernel;
 pub mod linear;
 pub mod neighbours;

@@ -8,8 +8,11 @@ use super::setup::Setup;
 use crate::error::SceneError;
 
 /// The categories whose method a scene chooses by name, with their tables.
-pub fn categories(scene: &Scene) -> [(&'static str, Option<&toml::Table>); 1] {
-    [("viscosity", scene.viscosity.as_ref())]
+pub fn categories(scene: &Scene) -> [(&'static str, Option<&toml::Table>); 2] {
+    [
+        ("viscosity", scene.viscosity.as_ref()),
+        ("surface_tension", scene.surface_tension.as_ref()),
+    ]
 }
 
 /// The method a category's table names (`method`; "none" without the table or the key).

@@ -59,6 +59,14 @@ pub struct Scene {
     /// sees 65 % of it, but damps rotation).
     #[serde(default)]
     pub viscosity: Option<toml::Table>,
+    /// Surface tension: `method` names the model, the rest of the table is its settings; the
+    /// coefficient is each fluid material's `surface_tension` (N/m). Default: none.
+    /// `jeske2023`: the implicit cohesion of Jeske et al. 2023, linearised over the step and
+    /// solved for the velocity change by conjugate gradients
+    /// (src/sim/surface_tension/jeske2023.rs): `tolerance` (converged at |r| <= tolerance |dv|,
+    /// between 0 and 1, default 1e-5), `max_iterations` (1 to 10 000, default 1000).
+    #[serde(default)]
+    pub surface_tension: Option<toml::Table>,
     /// Time step control.
     #[serde(default)]
     pub time: TimeStep,
@@ -270,9 +278,8 @@ pub struct Material {
     pub solidus: Option<f64>,
     #[serde(default)]
     pub liquidus: Option<f64>,
-    /// Surface tension coefficient sigma (N/m), > 0: a constant or a table over temperature.
-    /// Material data for the surface-tension stage, which this version does not have yet: not
-    /// used. Default: none.
+    /// Surface tension sigma (N/m), > 0: what `[surface_tension]` takes (a constant; a table
+    /// over temperature is refused until sigma(T) is modelled). Default: none (water: 0.0728).
     #[serde(default)]
     pub surface_tension: Option<Property>,
 }

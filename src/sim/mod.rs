@@ -18,6 +18,7 @@ pub mod solid;
 pub mod state;
 pub mod stats;
 pub mod step;
+pub mod surface_tension;
 pub mod thermal;
 pub mod viscosity;
 

@@ -178,6 +178,7 @@ pub const REGISTRY: &[Registration] = &[
     super::pressure::dfsph::REGISTRATION,
     super::viscosity::monaghan2005::REGISTRATION,
     super::viscosity::weiler2018::REGISTRATION,
+    super::surface_tension::jeske2023::REGISTRATION,
     super::boundary::akinci2012_force::REGISTRATION,
     super::boundary::rigid_motion::REGISTRATION,
     super::thermal::enthalpy::REGISTRATION,

@@ -1,0 +1,235 @@
+//! Implicit surface tension (Jeske, Westhofen, Loeschner, Fernandez-Fernandez, Bender,
+//! "Implicit Surface Tension for SPH Fluid Simulation", ACM TOG 43(1), 2023, doi
+//! 10.1145/3631936), the CPU twin of shaders/surface_tension_jeske2023.wgsl
+//! (src/sim/surface_tension/jeske2023.rs), by brute force in f64, as SPlisHSPlasH 2.16
+//! computes it (../shared/REFERENCE-SPLISHSPLASH.md, section 5):
+//! - the density rate rho'_i = sum_j m (v_i - v_j) . grad W_ij;
+//! - the capped kernel W~(r) = 10/7 min(W(r), W(2R)) and its gradient G~ = 10/7 grad W beyond
+//!   one particle diameter 2R, 0 inside it;
+//! - the pair weight, W~ linearised over the step (1/kg):
+//!   w_ij = 2/rho_ij [W~ + dt G~ . (v_i - v_j) - dt W~ (rho'_i + rho'_j) / rho_ij],
+//!   rho_ij = rho_i + rho_j, taken as 0 where it is negative (the reference does not clamp;
+//!   the clamp keeps the system positive definite);
+//! - the cohesion a_i = -sigma sum_j w_ij (x_ij + dt (v_i - v_j)^(n+1)) by backward Euler:
+//!   A v^(n+1) = v - dt sigma sum_j w_ij x_ij, (A u)_i = u_i + dt^2 sigma sum_j w_ij (u_i - u_j),
+//!   solved here for dv = v^(n+1) - v: A dv = b with b_i = -dt sigma sum_j w_ij (x_ij + dt v_ij);
+//!   the preconditioner is A's diagonal 1 + dt^2 sigma sum_j w_ij.
+//!
+//! `coefficient` maps a physical surface tension gamma (N/m) to sigma.
+
+use super::kernel::Kernel;
+use super::linear;
+use crate::scene::nearest_image;
+use crate::sim::linear::cg::Measure;
+use crate::sim::linear::{Convergence, Solved, Stopping};
+use glam::DVec3;
+
+/// The 10/7 of the capped kernel (in 2D and 3D alike).
+const CAP_SCALE: f64 = 10.0 / 7.0;
+
+/// The cohesion's state: particles (position, velocity, density), their one mass, the
+/// coefficient, the step.
+pub struct Jeske2023<'a> {
+    pub x: &'a [DVec3],
+    pub v: &'a [DVec3],
+    pub rho: &'a [f64],
+    pub mass: f64,
+    pub kernel: Kernel,
+    /// The particle radius R (m): the cap is at 2R.
+    pub radius: f64,
+    /// sigma (N/m in 3D, N/m^2 in 2D: per metre of depth).
+    pub sigma: f64,
+    pub dt: f64,
+    /// The domain's length along each periodic axis (m), 0 along the others.
+    pub period: DVec3,
+}
+
+/// W~(r) (1/m^d).
+pub fn capped_w(kernel: &Kernel, radius: f64, r: f64) -> f64 {
+    CAP_SCALE * kernel.w(r).min(kernel.w(2.0 * radius))
+}
+
+/// G~(x), x = x_i - x_j (1/m^(d+1)).
+pub fn capped_grad(kernel: &Kernel, radius: f64, x: DVec3) -> DVec3 {
+    if x.length() > 2.0 * radius {
+        CAP_SCALE * kernel.grad(x)
+    } else {
+        DVec3::ZERO
+    }
+}
+
+/// sigma for a physical surface tension gamma (N/m), from the cohesion's surface energy in
+/// the continuum: the pair force -sigma V W~(r) x_ij (V = m / rho0) has the potential
+/// phi(r) = -sigma V int_r^h W~(s) s ds, and two half-spaces of number density 1/V cut apart
+/// take gamma = -(1 / (4 V^2)) int |x_n| phi d^d x per unit area of each new surface:
+/// gamma = pi sigma / (8 V) int_0^h W~(s) s^5 ds in 3D, sigma / (3 V) int_0^h W~(s) s^4 ds in
+/// 2D. Checked against Young-Laplace (tests/jeske2023.rs).
+pub fn coefficient(gamma: f64, kernel: &Kernel, radius: f64, volume: f64, dim: u32) -> f64 {
+    // Simpson's rule on the two pieces of the kernel (its kink at 2R = h/2)
+    let simpson = |a: f64, b: f64, f: &dyn Fn(f64) -> f64| {
+        let n = 2000;
+        let dx = (b - a) / n as f64;
+        let mut sum = f(a) + f(b);
+        for k in 1..n {
+            sum += f(a + k as f64 * dx) * if k % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        sum * dx / 3.0
+    };
+    let power = if dim == 3 { 5 } else { 4 };
+    let f = |s: f64| capped_w(kernel, radius, s) * s.powi(power);
+    let moment = simpson(0.0, 2.0 * radius, &f) + simpson(2.0 * radius, kernel.h, &f);
+    let per_sigma = if dim == 3 {
+        std::f64::consts::PI / (8.0 * volume) * moment
+    } else {
+        moment / (3.0 * volume)
+    };
+    gamma / per_sigma
+}
+
+impl Jeske2023<'_> {
+    /// The neighbours j != i within h, with x_i - x_j (nearest image).
+    fn pairs(&self, i: usize) -> impl Iterator<Item = (usize, DVec3)> + '_ {
+        let h2 = self.kernel.h * self.kernel.h;
+        (0..self.x.len()).filter_map(move |j| {
+            let d = nearest_image(self.x[i] - self.x[j], self.period);
+            (j != i && d.length_squared() < h2).then_some((j, d))
+        })
+    }
+
+    /// rho'_i = sum_j m (v_i - v_j) . grad W_ij (kg/(m^d s)).
+    pub fn density_rate(&self) -> Vec<f64> {
+        (0..self.x.len())
+            .map(|i| {
+                self.pairs(i)
+                    .map(|(j, d)| self.mass * (self.v[i] - self.v[j]).dot(self.kernel.grad(d)))
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// w_ij of each neighbour of each particle, (j, x_ij, w_ij).
+    pub fn weights(&self) -> Vec<Vec<(usize, DVec3, f64)>> {
+        let rate = self.density_rate();
+        (0..self.x.len())
+            .map(|i| {
+                self.pairs(i)
+                    .map(|(j, d)| {
+                        let rho_ij = self.rho[i] + self.rho[j];
+                        let w = capped_w(&self.kernel, self.radius, d.length());
+                        let g = capped_grad(&self.kernel, self.radius, d);
+                        let omega = 2.0 / rho_ij
+                            * (w + self.dt * g.dot(self.v[i] - self.v[j])
+                                - self.dt * w * (rate[i] + rate[j]) / rho_ij);
+                        (j, d, omega.max(0.0))
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// (A u)_i = u_i + dt^2 sigma sum_j w_ij (u_i - u_j).
+    pub fn apply(&self, weights: &[Vec<(usize, DVec3, f64)>], u: &[DVec3]) -> Vec<DVec3> {
+        let c = self.dt * self.dt * self.sigma;
+        (0..u.len())
+            .map(|i| {
+                u[i] + c * weights[i]
+                    .iter()
+                    .map(|&(j, _, w)| w * (u[i] - u[j]))
+                    .sum::<DVec3>()
+            })
+            .collect()
+    }
+
+    /// b_i = -dt sigma sum_j w_ij (x_ij + dt (v_i - v_j)).
+    pub fn rhs(&self, weights: &[Vec<(usize, DVec3, f64)>]) -> Vec<DVec3> {
+        (0..self.x.len())
+            .map(|i| {
+                -self.dt
+                    * self.sigma
+                    * weights[i]
+                        .iter()
+                        .map(|&(j, d, w)| w * (d + self.dt * (self.v[i] - self.v[j])))
+                        .sum::<DVec3>()
+            })
+            .collect()
+    }
+
+    /// A's diagonal, 1 + dt^2 sigma sum_j w_ij.
+    pub fn diagonal(&self, weights: &[Vec<(usize, DVec3, f64)>]) -> Vec<f64> {
+        let c = self.dt * self.dt * self.sigma;
+        weights
+            .iter()
+            .map(|row| 1.0 + c * row.iter().map(|&(_, _, w)| w).sum::<f64>())
+            .collect()
+    }
+
+    /// The velocity change dv: A dv = b from the warm start `dv` (the solution after), to the
+    /// convergence of the GPU's solve (|r| <= tolerance |dv|), diagonal preconditioner.
+    pub fn solve(&self, dv: &mut [DVec3], stop: &mut dyn Stopping, conv: &Convergence) -> Solved {
+        let weights = self.weights();
+        let b = self.rhs(&weights);
+        let diagonal = self.diagonal(&weights);
+        linear::cg_vectors(
+            stop,
+            conv,
+            Measure::Solution,
+            |u| self.apply(&weights, u),
+            |r| r.iter().zip(&diagonal).map(|(r, d)| *r / *d).collect(),
+            &b,
+            dv,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The capped kernel is flat inside one diameter and 10/7 W beyond; the operator is
+    /// symmetric (w_ij = w_ji) and leaves a uniform velocity change alone.
+    #[test]
+    fn the_weights_are_symmetric_and_the_cap_flat() {
+        let kernel = Kernel::new(0.04, 3);
+        let r = 0.01;
+        assert_eq!(capped_w(&kernel, r, 0.0), capped_w(&kernel, r, 0.019));
+        assert!((capped_w(&kernel, r, 0.03) - CAP_SCALE * kernel.w(0.03)).abs() < 1e-12);
+        assert_eq!(
+            capped_grad(&kernel, r, DVec3::new(0.015, 0.0, 0.0)),
+            DVec3::ZERO
+        );
+        let x: Vec<DVec3> = crate::cpu::lattice([4, 4, 4], 0.02, DVec3::ZERO)
+            .iter()
+            .enumerate()
+            .map(|(k, p)| *p + DVec3::splat((k * 7 % 5) as f64 * 1e-3))
+            .collect();
+        let v: Vec<DVec3> = (0..x.len())
+            .map(|k| DVec3::new((k % 3) as f64, (k % 5) as f64, 1.0) * 0.01)
+            .collect();
+        let rho = vec![1000.0; x.len()];
+        let st = Jeske2023 {
+            x: &x,
+            v: &v,
+            rho: &rho,
+            mass: 8e-3,
+            kernel,
+            radius: r,
+            sigma: 0.07,
+            dt: 1e-3,
+            period: DVec3::ZERO,
+        };
+        let weights = st.weights();
+        for (i, row) in weights.iter().enumerate() {
+            for &(j, _, w) in row {
+                let back = weights[j].iter().find(|e| e.0 == i).unwrap().2;
+                assert!(
+                    (w - back).abs() <= 1e-12 * w.abs().max(1e-30),
+                    "{w} vs {back}"
+                );
+            }
+        }
+        let uniform = vec![DVec3::new(1.0, -2.0, 0.5); x.len()];
+        for (a, u) in st.apply(&weights, &uniform).iter().zip(&uniform) {
+            assert!((*a - *u).length() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,209 @@
+//! Implicit surface tension (Jeske et al. 2023, src/sim/surface_tension/jeske2023.rs): its
+//! passes and one solve against the CPU twin (src/cpu/jeske2023.rs), and the calibration of
+//! its coefficient against Young-Laplace.
+
+mod common;
+
+use common::case::Case;
+use common::{random_velocities, scalars, vectors, worst, Rng};
+use glam::DVec3;
+use smelt::cpu::jeske2023::Jeske2023;
+use smelt::cpu::kernel::Kernel;
+use smelt::scene;
+use smelt::sim::linear::{Convergence, GpuDecides};
+use smelt::sim::schedule::Slot;
+use smelt::sim::surface_tension::jeske2023::{Jeske2023Stage, B, DIAGONAL, DV, RATE};
+use smelt::sim::{state, Simulation};
+
+/// A jittered block of water in random motion (components in [-0.5, 0.5) m/s) at 10 N/m, no
+/// walls, in 2D and 3D, and in 2D in a domain periodic along x (pairs across the face): the
+/// GPU's density rate within 1e-5 of the CPU twin's largest, b and the diagonal within 1e-5,
+/// and after one solve to 1e-5 of the velocity change the acceleration within 1e-3.
+#[test]
+fn jeske2023_matches_the_cpu_twin() {
+    let Some(ctx) = common::gpu() else { return };
+    for (dim, periodic) in [(2u32, false), (3, false), (2, true)] {
+        let mut c = Case::new(dim, 0.001, 0.1);
+        let still = c.point(&[0.0; 3]);
+        c = c.line(&format!("gravity = {still}"));
+        c = if periodic {
+            c.domain(&[0.0, -0.01, -0.01], &[0.02, 0.03, 0.03])
+                .line("periodic = [\"x\"]")
+        } else {
+            c.domain(&[-0.01; 3], &[0.03; 3])
+        };
+        let top = if dim == 3 { 0.008 } else { 0.012 };
+        let width = if periodic { 0.02 } else { top };
+        let file = c
+            .table("pressure", "initial_relaxation = 0")
+            .table(
+                "surface_tension",
+                "method = \"jeske2023\"\ntolerance = 1e-5\nmax_iterations = 500",
+            )
+            .table(
+                "materials.water",
+                "density = 1000.0\nsurface_tension = 10.0",
+            )
+            .fluid_box(&[0.0; 3], &[width, top, top])
+            .line("material = \"water\"")
+            .file(&format!("jeske{dim}{periodic}"));
+        let mut setup = scene::load(&file, &[]).unwrap();
+        let mut rng = Rng(5 + dim as u64);
+        for p in &mut setup.fluid_positions {
+            *p += DVec3::new(
+                rng.next() - 0.5,
+                rng.next() - 0.5,
+                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
+            ) * 4e-4;
+        }
+        random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
+        let x = vectors(&sim.read_field(state::POS).unwrap());
+        let v = vectors(&sim.read_field(state::VEL).unwrap());
+        let rho = scalars(&mut sim, state::RHO);
+        assert!(
+            sim.stage::<Jeske2023Stage>().is_some(),
+            "{dim}D: no surface tension stage"
+        );
+        let kernel = Kernel::new(setup.h, dim);
+        let coefficient = smelt::cpu::jeske2023::coefficient(
+            10.0,
+            &kernel,
+            setup.radius,
+            setup.mass / setup.rest_density,
+            dim,
+        );
+        let st = Jeske2023 {
+            x: &x,
+            v: &v,
+            rho: &rho,
+            mass: setup.mass,
+            kernel,
+            radius: setup.radius,
+            sigma: coefficient,
+            dt: sim.params.dt as f64,
+            period: setup.period(),
+        };
+        let rate_cpu = st.density_rate();
+        let rate_gpu = scalars(&mut sim, RATE);
+        let scale = rate_cpu.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        let e_rate = rate_gpu
+            .iter()
+            .zip(&rate_cpu)
+            .fold(0.0f64, |m, (g, c)| m.max((g - c).abs()))
+            / scale;
+        let weights = st.weights();
+        let (e_b, b_max) = worst(&vectors(&sim.read_field(B).unwrap()), &st.rhs(&weights));
+        let diagonal_cpu = st.diagonal(&weights);
+        let e_d = scalars(&mut sim, DIAGONAL)
+            .iter()
+            .zip(&diagonal_cpu)
+            .fold(0.0f64, |m, (g, c)| m.max((g - c).abs() / c));
+        let conv = Convergence {
+            min_iterations: 1,
+            max_iterations: 500,
+            tolerance: 1e-5,
+            dt_power: 0,
+        };
+        let mut dv = vec![DVec3::ZERO; x.len()];
+        let cpu = st.solve(&mut dv, &mut GpuDecides { last: 1 }, &conv);
+        let dt = st.dt;
+        let a_cpu: Vec<DVec3> = dv.iter().map(|d| *d / dt).collect();
+        let (e_a, a_max) = worst(&vectors(&sim.read_field(state::ACCEL).unwrap()), &a_cpu);
+        let (e_dv, _) = worst(&vectors(&sim.read_field(DV).unwrap()), &dv);
+        let stiffness = diagonal_cpu.iter().fold(0.0f64, |m, d| m.max(*d)) - 1.0;
+        eprintln!(
+            "{dim}D periodic {periodic}: {} particles, largest dt^2 sigma sum w = \
+             {stiffness:.2}; rate {e_rate:.1e}, b {e_b:.1e} of {b_max:.3e} m/s, diagonal \
+             {e_d:.1e}, acceleration {e_a:.1e} of {a_max:.3e} m/s^2 (dv {e_dv:.1e}), CPU {} \
+             iterations",
+            x.len(),
+            cpu.control.iterations
+        );
+        assert!(stiffness > 0.1, "{dim}D: a weak system ({stiffness})");
+        assert!(cpu.control.iterations > 3, "{dim}D: a trivial solve");
+        assert!(e_rate < 1e-5, "{dim}D: density rate {e_rate:e}");
+        assert!(e_b < 1e-5, "{dim}D: b {e_b:e}");
+        assert!(e_d < 1e-5, "{dim}D: diagonal {e_d:e}");
+        assert!(e_a < 1e-3 && e_dv < 1e-3, "{dim}D: acceleration {e_a:e}");
+    }
+}
+
+/// The mean pressure (Pa) of the particles deeper than `depth` (m) inside the fluid, over the
+/// frames after `from` (s): for a disc of radius `radius` around its centroid, or for a slab
+/// (radius None) its middle across y.
+fn bulk_pressure(out: &std::path::Path, from: f64, radius: Option<f64>, depth: f64) -> f64 {
+    let frames = smelt::bench::accuracy::timed_frames(out, &["pressure"]).unwrap();
+    let (mut sum, mut count) = (0.0, 0usize);
+    for (_, frame) in frames.iter().filter(|(t, _)| *t >= from) {
+        let n = frame.pos.len() as f64;
+        let centre = frame.pos.iter().fold(DVec3::ZERO, |c, p| c + common::d3(p)) / n;
+        let half = frame
+            .pos
+            .iter()
+            .map(|p| (p[1] as f64 - centre.y).abs())
+            .fold(0.0, f64::max);
+        for (p, value) in frame.pos.iter().zip(frame.values("pressure")) {
+            let d = common::d3(p) - centre;
+            let inside = match radius {
+                Some(r) => d.truncate().length() < r - depth,
+                None => d.y.abs() < half - depth,
+            };
+            if inside {
+                sum += *value as f64;
+                count += 1;
+            }
+        }
+    }
+    assert!(count > 50, "{}: {count} samples", out.display());
+    sum / count as f64
+}
+
+/// Young-Laplace in 2D (scenes/validation/young_laplace_2d.toml): a water-like disc
+/// (gamma = 0.0728 N/m, mu = 0.2 Pa s, R = 0.1 mm) at rest without gravity has a bulk pressure
+/// above a flat periodic slab's by gamma / r_d. The slab gives the cohesion's own bulk
+/// compression (about 1970 Pa, the same in both); the difference at r_d = 1.5 mm and 2.5 mm
+/// gives the effective gamma. Measured 0.054 and 0.041 N/m (74 % and 57 % of the material's;
+/// other averaging windows gave 48-175 %: the Laplace pressure is 1-2 % of the bulk's): the
+/// continuum calibration holds within a factor of two to three, not the 5 % a validation
+/// needs (docs/design.md). Asserted within a factor of three, against a calibration gone
+/// wrong by a constant.
+#[test]
+fn young_laplace_gives_the_surface_tension_within_a_factor_of_three() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::repo_file("scenes/validation/young_laplace_2d.toml");
+    let (from, depth) = (0.1, 1.5 * 4.0 * 1e-4);
+    let slab = [
+        "domain.min=[0.0, -0.006]",
+        "domain.max=[0.004, 0.006]",
+        "domain.periodic=[\"x\"]",
+        "fluid.0.shape={type=\"box\", min=[0.0, -0.002], max=[0.004, 0.002]}",
+    ]
+    .map(String::from);
+    let setup = scene::load(&file, &slab).unwrap();
+    let (out, _) = common::run_to_end(&ctx, &setup, "young-laplace-slab");
+    // beyond the cohesion's reach (h = 0.4 mm) from the surface
+    let p0 = bulk_pressure(&out, from, None, depth);
+    let mut measured = Vec::new();
+    for r in [0.0015, 0.0025] {
+        let disc = [format!(
+            "fluid.0.shape={{type=\"sphere\", center=[0.0, 0.0], radius={r}}}"
+        )];
+        let setup = scene::load(&file, &disc).unwrap();
+        let (out, _) = common::run_to_end(&ctx, &setup, &format!("young-laplace-{r}"));
+        let p = bulk_pressure(&out, from, Some(r), depth);
+        let gamma = (p - p0) * r;
+        eprintln!(
+            "Young-Laplace: r = {r} m: bulk {p:.1} Pa, slab {p0:.1} Pa, gamma {gamma:.4} N/m"
+        );
+        measured.push(gamma);
+    }
+    for gamma in measured {
+        assert!(
+            (1.0 / 3.0..3.0).contains(&(gamma / 0.0728)),
+            "effective surface tension {gamma} N/m for 0.0728"
+        );
+    }
+}
