@@ -3,6 +3,7 @@
 //! u(y, t) = U y / L + sum_{n>=1} 2 U (-1)^n / (n pi) sin(n pi y / L) exp(-n^2 pi^2 nu t / L^2)
 //! (separation of variables; Morris, Fox & Zhu 1997, J. Comput. Phys. 136, test the same flow).
 
+use super::channel::Channel;
 use crate::scene::Setup;
 use crate::sim::FrameData;
 use std::f64::consts::PI;
@@ -24,39 +25,15 @@ pub fn couette_velocity(u: f64, nu: f64, l: f64, y: f64, t: f64) -> f64 {
     v
 }
 
-/// The relative L2 error of u_x over the transient: sqrt(sum (u - u_exact)^2 / sum u_exact^2)
-/// over every particle of every frame after t = 0 (frames as (time, frame) with velocities).
-/// The plates are the first fluid body's lower and upper faces; U is the x velocity of the one
-/// moving boundary body; nu the fluid material's viscosity over its rest density.
+/// The velocity's relative L2 error over the transient against the series (Channel::
+/// transient_l2), U the x velocity of the one moving boundary body (the lid).
 pub fn couette_error(setup: &Setup, frames: &[(f64, FrameData)]) -> Result<f64, String> {
-    let Some(crate::scene::FluidShape::Box { min, max }) =
-        setup.scene.fluids.first().map(|b| &b.shape)
-    else {
-        return Err("the case needs its gap as the first fluid body, a box".into());
-    };
-    let (y0, l) = (min[1], max[1] - min[1]);
+    let c = Channel::of(setup)?;
     let [lid] = setup.boundary_motions.as_slice() else {
         return Err("the case needs exactly one moving boundary body (the lid)".into());
     };
     let u = lid.velocity.x;
-    let material = &setup.scene.materials[&setup.scene.fluids[0].material];
-    let crate::scene::Property::Constant(mu) = material.viscosity else {
-        return Err("the case needs a constant viscosity".into());
-    };
-    let nu = mu / setup.rest_density;
-    let (mut num, mut den) = (0.0, 0.0);
-    for (t, frame) in frames.iter().filter(|(t, _)| *t > 0.0) {
-        let v = frame.values("velocity");
-        for (k, p) in frame.pos.iter().enumerate() {
-            let exact = couette_velocity(u, nu, l, p[1] as f64 - y0, *t);
-            num += (v[3 * k] as f64 - exact).powi(2);
-            den += exact * exact;
-        }
-    }
-    if den == 0.0 {
-        return Err("no frame after the start".into());
-    }
-    Ok((num / den).sqrt())
+    c.transient_l2(frames, |y, t| couette_velocity(u, c.nu, c.gap, y, t))
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! The validation cases' reference solutions and the error of a run against each, one file per
 //! case; conduction.rs holds what the heat-conduction cases share.
 
+mod channel;
 mod conduction;
 mod couette;
 mod hydrostatic;

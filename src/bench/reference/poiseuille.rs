@@ -2,6 +2,7 @@
 //! flows using SPH", J. Comput. Phys. 136, 1997): fluid at rest between no-slip plates at
 //! y = 0 and y = L, driven by a body force F along x from t = 0, periodic along x.
 
+use super::channel::Channel;
 use crate::scene::Setup;
 use crate::sim::FrameData;
 use std::f64::consts::PI;
@@ -24,35 +25,12 @@ pub fn poiseuille_velocity(f: f64, nu: f64, l: f64, y: f64, t: f64) -> f64 {
     u
 }
 
-/// The relative L2 error of u_x over the transient: sqrt(sum (u - u_exact)^2 / sum u_exact^2)
-/// over every particle of every frame after t = 0 (frames as (time, frame) with velocities).
-/// The plates are the first fluid body's lower and upper faces, F gravity's x component, nu its
-/// material's viscosity over the rest density.
+/// The velocity's relative L2 error over the transient against the series (Channel::
+/// transient_l2), F gravity's x component.
 pub fn poiseuille_error(setup: &Setup, frames: &[(f64, FrameData)]) -> Result<f64, String> {
-    let Some(crate::scene::FluidShape::Box { min, max }) =
-        setup.scene.fluids.first().map(|b| &b.shape)
-    else {
-        return Err("the case needs its gap as the first fluid body, a box".into());
-    };
-    let (y0, l) = (min[1], max[1] - min[1]);
-    let material = &setup.scene.materials[&setup.scene.fluids[0].material];
-    let crate::scene::Property::Constant(mu) = material.viscosity else {
-        return Err("the case needs a constant viscosity".into());
-    };
-    let (f, nu) = (setup.gravity.x, mu / setup.rest_density);
-    let (mut num, mut den) = (0.0, 0.0);
-    for (t, frame) in frames.iter().filter(|(t, _)| *t > 0.0) {
-        let v = frame.values("velocity");
-        for (k, p) in frame.pos.iter().enumerate() {
-            let exact = poiseuille_velocity(f, nu, l, p[1] as f64 - y0, *t);
-            num += (v[3 * k] as f64 - exact).powi(2);
-            den += exact * exact;
-        }
-    }
-    if den == 0.0 {
-        return Err("no frame after the start".into());
-    }
-    Ok((num / den).sqrt())
+    let c = Channel::of(setup)?;
+    let f = setup.gravity.x;
+    c.transient_l2(frames, |y, t| poiseuille_velocity(f, c.nu, c.gap, y, t))
 }
 
 #[cfg(test)]
