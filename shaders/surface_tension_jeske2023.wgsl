@@ -1,4 +1,4 @@
-//! include fluid_neighbours particles linear
+//! include fluid_neighbours wall_neighbours particles linear
 // Implicit surface tension: Jeske, Westhofen, Loeschner, Fernandez-Fernandez, Bender,
 // "Implicit Surface Tension for SPH Fluid Simulation", ACM TOG 43(1), 2023, doi
 // 10.1145/3631936, as SPlisHSPlasH 2.16 computes it (src/sim/surface_tension/jeske2023.rs):
@@ -11,10 +11,16 @@
 // (linear_cg.wgsl):
 //   (A u)_i = u_i + dt^2 sigma sum_j w_ij (u_i - u_j),
 //   b_i = -dt sigma sum_j w_ij (x_ij + dt (v_i - v_j)),   then a_i += dv_i / dt.
+// Adhesion (jeske.adhesion = 1) against the walls' Akinci particles, each with psi_b = rho0 V_b
+// as its mass and its body's coefficient sigma_b (the reference has it for volume maps only):
+//   w_ib = (m + psi_b)/m / rho_ib [W^ + dt G^ . (v_i - v_b) - dt W^ rho'_i / rho_ib],
+//   rho_ib = rho_i + rho0, W^ = min(W(r), W(2R)), G^ = grad W beyond 2R (no 10/7), clamped at 0;
+//   A gains dt^2 sum_b sigma_b w_ib u_i, b gains -dt sum_b sigma_b w_ib (x_ib + dt (v_i - v_b)).
 // Passes:
 // `density_rate`: rho'_i = sum_j m_j (v_i - v_j) . grad W_ij (the continuity equation's rate)
 // `apply`:        ap = A p
-// `rhs`:          b, and A's diagonal 1 + dt^2 sigma sum_j w_ij (the preconditioner)
+// `rhs`:          b, A's diagonal 1 + dt^2 (sigma sum_j w_ij + sum_b sigma_b w_ib) (the
+//                 preconditioner) and the walls' sum_b sigma_b w_ib
 // `precondition`: z = r / diagonal
 // `accelerate`:   a_i += dv_i / dt
 // `apply` and `precondition` do nothing once the solve is done. The padding j = i of the
@@ -36,11 +42,21 @@
 @group(0) @binding(13) var<storage, read_write> diagonal: array<f32>;
 @group(0) @binding(15) var<storage, read_write> b: array<vec4<f32>>;
 @group(0) @binding(16) var<storage, read> x: array<vec4<f32>>;
+@group(0) @binding(14) var<storage, read> nbr_slots: array<u32>;
+// xyz: boundary particle position, w: its volume V_b (m^3)
+@group(0) @binding(19) var<storage, read> bpos: array<vec4<f32>>;
+// the boundary particles' velocities (m/s), read only where params.moving_boundary is 1
+@group(0) @binding(20) var<storage, read> bvel: array<vec4<f32>>;
+// per boundary particle: sigma_b of its body
+@group(0) @binding(21) var<storage, read> adhesion: array<f32>;
+// per particle: sum_b sigma_b w_ib (`rhs`, for `apply`)
+@group(0) @binding(22) var<storage, read_write> wall_sum: array<f32>;
 // Keep in sync with src/sim/surface_tension/jeske2023.rs.
 struct JeskeParams {
     // the cohesion coefficient sigma (N/m in 3D, N/m^2 in 2D)
     sigma: f32,
-    _pad0: f32,
+    // 1: a wall adheres (the walls' terms), 0: none
+    adhesion: u32,
     _pad1: f32,
     _pad2: f32,
 }
@@ -59,6 +75,25 @@ fn weight(i: u32, ki: Kernel, vi: vec3<f32>, j: u32, d: vec3<f32>) -> f32 {
     let dt = params.dt;
     let omega = 2.0 / rho_ij * (w + dt * dot(g, vi - vel[j].xyz) - dt * w * (rate[i] + rate[j]) / rho_ij);
     return max(omega, 0.0);
+}
+
+// sigma_b w_ib of particle i and wall particle b, x = x_i - x_b.
+fn wall_weight(i: u32, ki: Kernel, vi: vec3<f32>, b: u32, d: vec3<f32>) -> f32 {
+    let r = length(d);
+    let diameter = 2.0 * params.radius;
+    let w = min(wall_w(ki, b, r), wall_w(ki, b, diameter));
+    let g = select(vec3<f32>(0.0), wall_grad(ki, b, d, r), r > diameter);
+    var vb = vec3<f32>(0.0);
+    if (params.moving_boundary != 0u) {
+        vb = bvel[b].xyz;
+    }
+    let rho0 = fluid_rest_density(i);
+    let m = fluid_mass(i);
+    let psi = rho0 * bpos[b].w;
+    let rho_ib = rho[i] + rho0;
+    let dt = params.dt;
+    let omega = (m + psi) / m / rho_ib * (w + dt * dot(g, vi - vb) - dt * w * rate[i] / rho_ib);
+    return adhesion[b] * max(omega, 0.0);
 }
 
 @compute @workgroup_size(WG_SIZE)
@@ -97,7 +132,9 @@ fn apply(@builtin(global_invocation_id) gid: vec3<u32>) {
             sum += weight(i, ki, vi, n.j, separation(xi, pos[n.j].xyz)) * (pi - p[n.j].xyz);
         }
     }
-    ap[i] = vec4<f32>(pi + params.dt * params.dt * jeske.sigma * sum, 0.0);
+    // the walls' term last: it adds exactly 0 without adhesion
+    let dt2 = params.dt * params.dt;
+    ap[i] = vec4<f32>(pi + dt2 * jeske.sigma * sum + dt2 * wall_sum[i] * pi, 0.0);
 }
 
 @compute @workgroup_size(WG_SIZE)
@@ -121,8 +158,25 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
             total += w;
         }
     }
-    b[i] = vec4<f32>(-dt * jeske.sigma * pull, 0.0);
-    diagonal[i] = 1.0 + dt * dt * jeske.sigma * total;
+    var wall_pull = vec3<f32>(0.0);
+    var wall_total = 0.0;
+    if (jeske.adhesion != 0u) {
+        var m = wall_neighbours(i);
+        while (next_wall(&m)) {
+            let d = separation(xi, bpos[m.b].xyz);
+            let w = wall_weight(i, ki, vi, m.b, d);
+            var vb = vec3<f32>(0.0);
+            if (params.moving_boundary != 0u) {
+                vb = bvel[m.b].xyz;
+            }
+            wall_pull += w * (d + dt * (vi - vb));
+            wall_total += w;
+        }
+    }
+    // the walls' terms last: they add exactly 0 without adhesion
+    b[i] = vec4<f32>(-dt * jeske.sigma * pull - dt * wall_pull, 0.0);
+    wall_sum[i] = wall_total;
+    diagonal[i] = 1.0 + dt * dt * jeske.sigma * total + dt * dt * wall_total;
 }
 
 @compute @workgroup_size(WG_SIZE)

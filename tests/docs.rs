@@ -620,13 +620,15 @@ impl Walk<'_> {
     }
 }
 
-/// The scene files under `dir`, recursively.
+/// The scene files under `dir`, recursively (not the sweep files).
 fn scene_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        // a sweep file (its axes) is no scene: docs/commands.md documents it
+        let sweep = || std::fs::read_to_string(&path).is_ok_and(|t| t.contains("[[axis]]"));
         if path.is_dir() {
             scene_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "toml") {
+        } else if path.extension().is_some_and(|e| e == "toml") && !sweep() {
             out.push(path);
         }
     }

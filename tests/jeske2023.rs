@@ -7,23 +7,36 @@ mod common;
 use common::case::Case;
 use common::{random_velocities, scalars, vectors, worst, Rng};
 use glam::DVec3;
-use smelt::cpu::jeske2023::Jeske2023;
+use smelt::cpu::jeske2023::{Jeske2023, Wall};
 use smelt::cpu::kernel::Kernel;
 use smelt::scene;
 use smelt::sim::linear::{Convergence, GpuDecides};
 use smelt::sim::schedule::Slot;
 use smelt::sim::surface_tension::jeske2023::{Jeske2023Stage, B, DIAGONAL, DV, RATE};
-use smelt::sim::{state, Simulation};
+use smelt::sim::{boundary::akinci2012, state, Simulation};
 
-/// A jittered block of water in random motion (components in [-0.5, 0.5) m/s) at 10 N/m, no
-/// walls, in 2D and 3D, and in 2D in a domain periodic along x (pairs across the face): the
+/// A jittered block of water in random motion (components in [-0.5, 0.5) m/s) at 10 N/m, in
+/// 2D and 3D without walls, in 2D in a domain periodic along x (pairs across the face), and
+/// on a floor with adhesion 20 N/m (2D, 3D; in 2D also a floor that slides and turns): the
 /// GPU's density rate within 1e-5 of the CPU twin's largest, b and the diagonal within 1e-5,
 /// and after one solve to 1e-5 of the velocity change the acceleration within 1e-3.
 #[test]
 fn jeske2023_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
-    for (dim, periodic) in [(2u32, false), (3, false), (2, true)] {
-        let mut c = Case::new(dim, 0.001, 0.1);
+    for (dim, periodic, floor) in [
+        (2u32, false, ""),
+        (3, false, ""),
+        (2, true, ""),
+        (2, false, "adhesion = 20.0"),
+        (3, false, "adhesion = 20.0"),
+        (
+            2,
+            false,
+            "adhesion = 20.0\nmotion = { velocity = [0.3, 0.1], angular_velocity = [2.0] }",
+        ),
+    ] {
+        // a short end: the sliding floor's path stays in the domain
+        let mut c = Case::new(dim, 0.001, 0.01);
         let still = c.point(&[0.0; 3]);
         c = c.line(&format!("gravity = {still}"));
         c = if periodic {
@@ -34,6 +47,12 @@ fn jeske2023_matches_the_cpu_twin() {
         };
         let top = if dim == 3 { 0.008 } else { 0.012 };
         let width = if periodic { 0.02 } else { top };
+        if !floor.is_empty() {
+            let (w, z) = (width / 2.0, top / 2.0);
+            c = c
+                .boundary_plane(&[w, 0.0, z], &[0.0, 1.0, 0.0], &[width, top])
+                .line(floor);
+        }
         let file = c
             .table("pressure", "initial_relaxation = 0")
             .table(
@@ -46,7 +65,7 @@ fn jeske2023_matches_the_cpu_twin() {
             )
             .fluid_box(&[0.0; 3], &[width, top, top])
             .line("material = \"water\"")
-            .file(&format!("jeske{dim}{periodic}"));
+            .file(&format!("jeske{dim}{periodic}{}", floor.len()));
         let mut setup = scene::load(&file, &[]).unwrap();
         let mut rng = Rng(5 + dim as u64);
         for p in &mut setup.fluid_positions {
@@ -75,6 +94,29 @@ fn jeske2023_matches_the_cpu_twin() {
             setup.mass / setup.rest_density,
             dim,
         );
+        let walls: Vec<Wall> = if floor.is_empty() {
+            Vec::new()
+        } else {
+            let bpos = vectors(&sim.read_field(akinci2012::POS).unwrap());
+            let volumes: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
+            let moving = floor.contains("motion");
+            let bvel = if moving {
+                vectors(&sim.read_field(akinci2012::VEL).unwrap())
+            } else {
+                vec![DVec3::ZERO; bpos.len()]
+            };
+            let sigma_b = 20.0 * coefficient / 10.0;
+            bpos.iter()
+                .zip(&volumes)
+                .zip(&bvel)
+                .map(|((x, p), v)| Wall {
+                    x: *x,
+                    volume: p[3] as f64,
+                    sigma: sigma_b,
+                    v: *v,
+                })
+                .collect()
+        };
         let st = Jeske2023 {
             x: &x,
             v: &v,
@@ -83,6 +125,8 @@ fn jeske2023_matches_the_cpu_twin() {
             kernel,
             radius: setup.radius,
             sigma: coefficient,
+            walls: &walls,
+            rest_density: setup.rest_density,
             dt: sim.params.dt as f64,
             period: setup.period(),
         };
@@ -94,8 +138,23 @@ fn jeske2023_matches_the_cpu_twin() {
             .zip(&rate_cpu)
             .fold(0.0f64, |m, (g, c)| m.max((g - c).abs()))
             / scale;
-        let weights = st.weights();
-        let (e_b, b_max) = worst(&vectors(&sim.read_field(B).unwrap()), &st.rhs(&weights));
+        let weights = st.all_weights();
+        let adhering = weights.walls.iter().filter(|w| !w.is_empty()).count();
+        assert_eq!(
+            adhering > 0,
+            !floor.is_empty(),
+            "{dim}D {floor}: {adhering} on the floor"
+        );
+        let b_gpu = vectors(&sim.read_field(B).unwrap());
+        let (e_b, b_max) = worst(&b_gpu, &st.rhs(&weights));
+        // the adhesion is seen at this tolerance: the twin without walls gives another b
+        let alone = Jeske2023 { walls: &[], ..st };
+        let e_alone = worst(&b_gpu, &alone.rhs(&alone.all_weights())).0;
+        assert_eq!(
+            e_alone > 1e-3,
+            !floor.is_empty(),
+            "{dim}D {floor}: walls' part {e_alone:e}"
+        );
         let diagonal_cpu = st.diagonal(&weights);
         let e_d = scalars(&mut sim, DIAGONAL)
             .iter()
@@ -115,7 +174,7 @@ fn jeske2023_matches_the_cpu_twin() {
         let (e_dv, _) = worst(&vectors(&sim.read_field(DV).unwrap()), &dv);
         let stiffness = diagonal_cpu.iter().fold(0.0f64, |m, d| m.max(*d)) - 1.0;
         eprintln!(
-            "{dim}D periodic {periodic}: {} particles, largest dt^2 sigma sum w = \
+            "{dim}D periodic {periodic} {floor}: {} particles, largest dt^2 sigma sum w = \
              {stiffness:.2}; rate {e_rate:.1e}, b {e_b:.1e} of {b_max:.3e} m/s, diagonal \
              {e_d:.1e}, acceleration {e_a:.1e} of {a_max:.3e} m/s^2 (dv {e_dv:.1e}), CPU {} \
              iterations",

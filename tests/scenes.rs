@@ -40,10 +40,20 @@ fn error_of(name: &str, text: &str, overrides: &[&str]) -> String {
 
 #[test]
 fn shipped_scenes_load() {
-    for dir in ["scenes", "scenes/validation", "scenes/bench"] {
+    for dir in [
+        "scenes",
+        "scenes/validation",
+        "scenes/bench",
+        "scenes/figures",
+    ] {
         for entry in std::fs::read_dir(common::repo_file(dir)).unwrap() {
             let path = entry.unwrap().path();
-            if path.extension().is_some_and(|e| e == "toml") {
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            if text.contains("[[axis]]") {
+                // a parameter study: its points resolve (every point's scene is checked)
+                let sweep = smelt::sweep::Sweep::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                assert!(!sweep.points.is_empty());
+            } else if path.extension().is_some_and(|e| e == "toml") {
                 let s = scene::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
                 assert!(!s.fluid_positions.is_empty());
             }
@@ -845,7 +855,8 @@ fn boundary_motion_is_checked() {
 }
 
 /// `[surface_tension] method = "jeske2023"`: its settings name their key; the fluid's material
-/// needs a constant surface tension (a table is refused until sigma(T) is modelled).
+/// needs a constant surface tension (a table is refused until sigma(T) is modelled); a wall's
+/// adhesion needs the surface tension and is >= 0.
 #[test]
 fn jeske2023_settings_and_material_name_their_key() {
     let table = "[surface_tension]\nmethod = \"jeske2023\"\n";
@@ -888,6 +899,22 @@ fn jeske2023_settings_and_material_name_their_key() {
         &[],
     );
     assert!(msg.contains("not modelled yet"), "{msg}");
+    // a wall's adhesion needs the surface tension, and is >= 0
+    let adhesive = BASE.replace("max = [1.0, 1.0] }", "max = [1.0, 1.0] }\nadhesion = 0.05");
+    let msg = error_of("adhesion_alone", &adhesive, &[]);
+    assert!(
+        msg.contains("`boundary[0].adhesion`") && msg.contains("needs [surface_tension]"),
+        "{msg}"
+    );
+    let msg = error_of(
+        "adhesion_negative",
+        &format!("{}{table}", adhesive.replace("0.05", "-1.0")),
+        &[],
+    );
+    assert!(
+        msg.contains("`boundary[0].adhesion`") && msg.contains(">= 0"),
+        "{msg}"
+    );
     let msg = error_of(
         "surface_tension_none",
         &format!("{BASE}[surface_tension]\ntolerance = 0.1\n"),

@@ -14,6 +14,12 @@
 //!   A v^(n+1) = v - dt sigma sum_j w_ij x_ij, (A u)_i = u_i + dt^2 sigma sum_j w_ij (u_i - u_j),
 //!   solved here for dv = v^(n+1) - v: A dv = b with b_i = -dt sigma sum_j w_ij (x_ij + dt v_ij);
 //!   the preconditioner is A's diagonal 1 + dt^2 sigma sum_j w_ij.
+//! - adhesion to the walls' Akinci particles (the reference has it for volume maps only; here
+//!   one term per wall particle b with psi_b = rho0 V_b as its mass, sigma_b its body's
+//!   coefficient): w_ib = (m + psi_b)/m / rho_ib [W^ + dt G^ . (v_i - v_b) - dt W^ rho'_i /
+//!   rho_ib], rho_ib = rho_i + rho0, W^ = min(W(r), W(2R)) and G^ = grad W beyond 2R (without
+//!   the 10/7), clamped at 0; A gains dt^2 sum_b sigma_b w_ib u_i and b gains
+//!   -dt sum_b sigma_b w_ib (x_ib + dt (v_i - v_b)).
 //!
 //! `coefficient` maps a physical surface tension gamma (N/m) to sigma.
 
@@ -39,9 +45,31 @@ pub struct Jeske2023<'a> {
     pub radius: f64,
     /// sigma (N/m in 3D, N/m^2 in 2D: per metre of depth).
     pub sigma: f64,
+    /// The walls' particles as the adhesion sees them; empty without adhesion.
+    pub walls: &'a [Wall],
+    /// rho0 (kg/m^3), the walls' density in psi_b = rho0 V_b.
+    pub rest_density: f64,
     pub dt: f64,
     /// The domain's length along each periodic axis (m), 0 along the others.
     pub period: DVec3,
+}
+
+/// A wall particle as the adhesion sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct Wall {
+    pub x: DVec3,
+    /// V_b (m^d).
+    pub volume: f64,
+    /// sigma_b, its body's adhesion coefficient (as sigma).
+    pub sigma: f64,
+    pub v: DVec3,
+}
+
+/// The pair weights of a state: per particle, (neighbour, x_i - x_neighbour, weight) with
+/// w_ij for fluid neighbours and sigma_b w_ib for wall particles.
+pub struct Weights {
+    pub fluid: Vec<Vec<(usize, DVec3, f64)>>,
+    pub walls: Vec<Vec<(usize, DVec3, f64)>>,
 }
 
 /// W~(r) (1/m^d).
@@ -127,46 +155,96 @@ impl Jeske2023<'_> {
             .collect()
     }
 
-    /// (A u)_i = u_i + dt^2 sigma sum_j w_ij (u_i - u_j).
-    pub fn apply(&self, weights: &[Vec<(usize, DVec3, f64)>], u: &[DVec3]) -> Vec<DVec3> {
-        let c = self.dt * self.dt * self.sigma;
-        (0..u.len())
-            .map(|i| {
-                u[i] + c * weights[i]
-                    .iter()
-                    .map(|&(j, _, w)| w * (u[i] - u[j]))
-                    .sum::<DVec3>()
-            })
-            .collect()
-    }
-
-    /// b_i = -dt sigma sum_j w_ij (x_ij + dt (v_i - v_j)).
-    pub fn rhs(&self, weights: &[Vec<(usize, DVec3, f64)>]) -> Vec<DVec3> {
+    /// sigma_b w_ib of each wall neighbour of each particle, (b, x_ib, sigma_b w_ib).
+    pub fn wall_weights(&self) -> Vec<Vec<(usize, DVec3, f64)>> {
+        let rate = self.density_rate();
+        let h2 = self.kernel.h * self.kernel.h;
+        let cap = self.kernel.w(2.0 * self.radius);
         (0..self.x.len())
             .map(|i| {
-                -self.dt
-                    * self.sigma
-                    * weights[i]
-                        .iter()
-                        .map(|&(j, d, w)| w * (d + self.dt * (self.v[i] - self.v[j])))
-                        .sum::<DVec3>()
+                self.walls
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(b, wall)| {
+                        let d = nearest_image(self.x[i] - wall.x, self.period);
+                        if d.length_squared() >= h2 || wall.sigma == 0.0 {
+                            return None;
+                        }
+                        let w = self.kernel.w(d.length()).min(cap);
+                        let g = if d.length() > 2.0 * self.radius {
+                            self.kernel.grad(d)
+                        } else {
+                            DVec3::ZERO
+                        };
+                        let psi = self.rest_density * wall.volume;
+                        let rho_ib = self.rho[i] + self.rest_density;
+                        let omega = (self.mass + psi) / self.mass / rho_ib
+                            * (w + self.dt * g.dot(self.v[i] - wall.v)
+                                - self.dt * w * rate[i] / rho_ib);
+                        Some((b, d, wall.sigma * omega.max(0.0)))
+                    })
+                    .collect()
             })
             .collect()
     }
 
-    /// A's diagonal, 1 + dt^2 sigma sum_j w_ij.
-    pub fn diagonal(&self, weights: &[Vec<(usize, DVec3, f64)>]) -> Vec<f64> {
-        let c = self.dt * self.dt * self.sigma;
-        weights
-            .iter()
-            .map(|row| 1.0 + c * row.iter().map(|&(_, _, w)| w).sum::<f64>())
+    /// Both kinds of pair weights.
+    pub fn all_weights(&self) -> Weights {
+        Weights {
+            fluid: self.weights(),
+            walls: self.wall_weights(),
+        }
+    }
+
+    /// (A u)_i = u_i + dt^2 sigma sum_j w_ij (u_i - u_j) + dt^2 sum_b sigma_b w_ib u_i.
+    pub fn apply(&self, weights: &Weights, u: &[DVec3]) -> Vec<DVec3> {
+        let dt2 = self.dt * self.dt;
+        (0..u.len())
+            .map(|i| {
+                let fluid: DVec3 = weights.fluid[i]
+                    .iter()
+                    .map(|&(j, _, w)| w * (u[i] - u[j]))
+                    .sum();
+                let walls: f64 = weights.walls[i].iter().map(|&(_, _, w)| w).sum();
+                u[i] + dt2 * (self.sigma * fluid + walls * u[i])
+            })
+            .collect()
+    }
+
+    /// b_i = -dt sigma sum_j w_ij (x_ij + dt (v_i - v_j))
+    ///       - dt sum_b sigma_b w_ib (x_ib + dt (v_i - v_b)).
+    pub fn rhs(&self, weights: &Weights) -> Vec<DVec3> {
+        (0..self.x.len())
+            .map(|i| {
+                let fluid: DVec3 = weights.fluid[i]
+                    .iter()
+                    .map(|&(j, d, w)| w * (d + self.dt * (self.v[i] - self.v[j])))
+                    .sum();
+                let walls: DVec3 = weights.walls[i]
+                    .iter()
+                    .map(|&(b, d, w)| w * (d + self.dt * (self.v[i] - self.walls[b].v)))
+                    .sum();
+                -self.dt * (self.sigma * fluid + walls)
+            })
+            .collect()
+    }
+
+    /// A's diagonal, 1 + dt^2 (sigma sum_j w_ij + sum_b sigma_b w_ib).
+    pub fn diagonal(&self, weights: &Weights) -> Vec<f64> {
+        let dt2 = self.dt * self.dt;
+        (0..self.x.len())
+            .map(|i| {
+                let fluid: f64 = weights.fluid[i].iter().map(|&(_, _, w)| w).sum();
+                let walls: f64 = weights.walls[i].iter().map(|&(_, _, w)| w).sum();
+                1.0 + dt2 * (self.sigma * fluid + walls)
+            })
             .collect()
     }
 
     /// The velocity change dv: A dv = b from the warm start `dv` (the solution after), to the
     /// convergence of the GPU's solve (|r| <= tolerance |dv|), diagonal preconditioner.
     pub fn solve(&self, dv: &mut [DVec3], stop: &mut dyn Stopping, conv: &Convergence) -> Solved {
-        let weights = self.weights();
+        let weights = self.all_weights();
         let b = self.rhs(&weights);
         let diagonal = self.diagonal(&weights);
         linear::cg_vectors(
@@ -214,6 +292,8 @@ mod tests {
             kernel,
             radius: r,
             sigma: 0.07,
+            walls: &[],
+            rest_density: 1000.0,
             dt: 1e-3,
             period: DVec3::ZERO,
         };
@@ -228,7 +308,7 @@ mod tests {
             }
         }
         let uniform = vec![DVec3::new(1.0, -2.0, 0.5); x.len()];
-        for (a, u) in st.apply(&weights, &uniform).iter().zip(&uniform) {
+        for (a, u) in st.apply(&st.all_weights(), &uniform).iter().zip(&uniform) {
             assert!((*a - *u).length() < 1e-12);
         }
     }

@@ -96,6 +96,7 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
             .map(|&b| scene.boundaries[b].name.clone())
             .collect(),
         boundary_positions,
+        boundary_body: boundary_body.iter().map(|&b| b as u32).collect(),
         boundary_group,
         boundary_motions,
         grid_dims,
@@ -401,6 +402,7 @@ fn resolve_boundaries(
         );
     }
     let end_time = scene.end_time;
+    let surface_tension = scene.surface_tension.is_some();
     let mut boundary_positions = Vec::new();
     // per boundary particle: the index of its body, and its motion group
     let mut boundary_body = Vec::new();
@@ -455,6 +457,18 @@ fn resolve_boundaries(
             return c.fail(
                 format!("{key}.offset"),
                 format!("must be >= 0 and below the support radius {h} m (got {offset})"),
+            );
+        }
+        if !(body.adhesion.is_finite() && body.adhesion >= 0.0) {
+            return c.fail(
+                format!("{key}.adhesion"),
+                format!("must be >= 0 (N/m; got {})", body.adhesion),
+            );
+        }
+        if body.adhesion > 0.0 && !surface_tension {
+            return c.fail(
+                format!("{key}.adhesion"),
+                "needs [surface_tension] (method = \"jeske2023\"): adhesion is part of it",
             );
         }
         // the resolved values, for `smelt check` and run.json

@@ -364,6 +364,12 @@ pub struct BoundaryBody {
     /// stirrer). Default: none, the body stays where it is sampled.
     #[serde(default)]
     pub motion: Option<Motion>,
+    /// With [surface_tension]: how strongly the wall attracts the fluid (N/m), >= 0, on the
+    /// same scale as the fluid's surface tension: the adhesion of Jeske et al. 2023 against this
+    /// body's particles, its coefficient taken from this value as the cohesion's from gamma.
+    /// Default 0: no adhesion.
+    #[serde(default)]
+    pub adhesion: f64,
 }
 
 /// A boundary body's rigid motion from t = 0: each particle at x(t) = c + v t + R(w t)

@@ -34,6 +34,8 @@ pub struct Setup {
     pub fluid_velocities: Vec<DVec3>,
     pub bodies: Vec<BodyRange>,
     pub boundary_positions: Vec<DVec3>,
+    /// Per boundary particle: the index of its body in `scene.boundaries`.
+    pub boundary_body: Vec<u32>,
     /// Per boundary particle: 0 on a static body, k on the body moving as
     /// `boundary_motions[k - 1]`.
     pub boundary_group: Vec<u32>,

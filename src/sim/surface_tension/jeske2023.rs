@@ -10,23 +10,26 @@
 //! and adds dv / dt to the acceleration.
 //! The coefficient sigma of the model comes from the material's surface tension gamma (N/m)
 //! by the cohesion's surface energy (cpu::jeske2023::coefficient), checked by Young-Laplace.
+//! Adhesion to the walls' Akinci particles (`[[boundary]] adhesion`, N/m, its coefficient
+//! taken as the cohesion's from gamma): the reference's volume-map term with one term per wall
+//! particle, psi_b = rho0 V_b as its mass (docs/design.md).
 //! Not yet: the joint solve with the implicit viscosity (the two solves run one after the
-//! other from the same velocities, each backward Euler), adhesion to walls, sigma(T).
+//! other from the same velocities, each backward Euler), sigma(T).
 //! CPU twin: src/cpu/jeske2023.rs.
 
 use crate::cpu::{jeske2023::coefficient, kernel::Kernel};
 use crate::error::{GpuError, SceneError};
-use crate::gpu::{buffers, shaders};
+use crate::gpu::{buffers, shaders, GpuContext};
 use crate::scene::{methods, Check, Property, Setup};
 use crate::sim::control::SolveEnd;
 use crate::sim::encoding::Encoding;
-use crate::sim::fields::{Field, Per};
+use crate::sim::fields::{Field, Fields, Per};
 use crate::sim::linear::cg::{CgFields, Operator};
 use crate::sim::linear::velocity_solve::{self, VelocitySolve};
 use crate::sim::linear::Convergence;
 use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
 use crate::sim::stats::StepReport;
-use crate::sim::{grid, state};
+use crate::sim::{boundary, grid, state};
 use bytemuck::{Pod, Zeroable};
 
 pub const REGISTRATION: Registration = Registration {
@@ -42,6 +45,10 @@ pub const B: &str = "surface_tension.jeske2023.b";
 pub const RATE: &str = "surface_tension.jeske2023.rate";
 /// A's diagonal.
 pub const DIAGONAL: &str = "surface_tension.jeske2023.diagonal";
+/// Per boundary particle: sigma_b of its body (one unread entry without adhesion).
+pub const ADHESION: &str = "surface_tension.jeske2023.adhesion";
+/// Per fluid particle: sum_b sigma_b w_ib.
+pub const WALL_SUM: &str = "surface_tension.jeske2023.wall_sum";
 const CG: CgFields = CgFields {
     x: DV,
     b: B,
@@ -94,9 +101,18 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     let gamma = surface_tension(setup)?;
     let kernel = Kernel::new(setup.h, setup.dim);
     let volume = setup.mass / setup.rest_density;
+    let sigma = coefficient(gamma, &kernel, setup.radius, volume, setup.dim);
+    // each wall's adhesion on the cohesion's scale: sigma_b = adhesion sigma / gamma
+    let adhesion: Vec<f64> = setup
+        .scene
+        .boundaries
+        .iter()
+        .map(|b| b.adhesion * sigma / gamma)
+        .collect();
     Ok(Some(Box::new(Jeske2023 {
         gamma,
-        sigma: coefficient(gamma, &kernel, setup.radius, volume, setup.dim),
+        sigma,
+        adhesion,
         conv,
     })))
 }
@@ -150,6 +166,8 @@ pub struct Jeske2023 {
     gamma: f64,
     /// The model's coefficient for gamma at this resolution.
     sigma: f64,
+    /// Per boundary body: sigma_b.
+    adhesion: Vec<f64>,
     conv: Convergence,
 }
 
@@ -158,13 +176,14 @@ pub struct Jeske2023 {
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 struct JeskeParams {
     sigma: f32,
-    _pad: [f32; 3],
+    adhesion: u32,
+    _pad: [f32; 2],
 }
 
 impl Jeske2023 {
-    /// The model's coefficient (N/m in 3D, N/m^2 in 2D).
-    pub fn sigma(&self) -> f64 {
-        self.sigma
+    /// Whether a wall adheres.
+    fn adheres(&self) -> bool {
+        self.adhesion.iter().any(|&a| a > 0.0)
     }
 }
 
@@ -178,20 +197,31 @@ impl Method for Jeske2023 {
     }
 
     fn describe(&self) -> String {
+        let walls = match self.adheres() {
+            true => "adhesion to the walls with `adhesion`",
+            false => "no adhesion",
+        };
         format!(
             "surface tension: Jeske 2023 (implicit cohesion), gamma = {} N/m (coefficient \
-             {:.4e}), conjugate gradients to {:e} of the velocity change, at most {} iterations",
+             {:.4e}), {walls}, conjugate gradients to {:e} of the velocity change, at most {} \
+             iterations",
             self.gamma, self.sigma, self.conv.tolerance, self.conv.max_iterations
         )
     }
 
     fn fields(&self, setup: &Setup) -> Vec<Field> {
         let n = setup.fluid_positions.len() as u64;
+        let nb = match self.adheres() {
+            true => setup.boundary_positions.len() as u64,
+            false => 1,
+        };
         let mut out = vec![
             Field::new(NAME, DV, Per::Fluid, n, 16).persistent(),
             Field::new(NAME, B, Per::Fluid, n, 16),
             Field::new(NAME, RATE, Per::Fluid, n, 4),
             Field::new(NAME, DIAGONAL, Per::Fluid, n, 4),
+            Field::new(NAME, WALL_SUM, Per::Fluid, n, 4),
+            Field::new(NAME, ADHESION, Per::Boundary, nb, 4).sorted(),
         ];
         out.extend(CG.fields(NAME, Per::Fluid, n));
         out
@@ -205,6 +235,19 @@ impl Method for Jeske2023 {
         &["surface_tension_jeske2023", "linear_cg", "linear_dot"]
     }
 
+    /// Each boundary particle's sigma_b, before the boundary sort.
+    fn init(&self, ctx: &GpuContext, setup: &Setup, fields: &Fields) {
+        if self.adheres() {
+            let values: Vec<f32> = setup
+                .boundary_body
+                .iter()
+                .map(|&b| self.adhesion[b as usize] as f32)
+                .collect();
+            ctx.queue
+                .write_buffer(fields.buffer(ADHESION), 0, bytemuck::cast_slice(&values));
+        }
+    }
+
     fn build(&self, b: &mut Build) -> Box<dyn Stage> {
         let ctx = b.ctx;
         let f = |name: &str| b.fields.buffer(name);
@@ -213,7 +256,8 @@ impl Method for Jeske2023 {
             "surface_tension.jeske2023.params",
             &JeskeParams {
                 sigma: self.sigma as f32,
-                _pad: [0.0; 3],
+                adhesion: self.adheres() as u32,
+                _pad: [0.0; 2],
             },
         );
         let all: Vec<(u32, &wgpu::Buffer)> = vec![
@@ -234,6 +278,11 @@ impl Method for Jeske2023 {
             (16, f(DV)),
             (17, &uniform),
             (18, f(CG.control)),
+            (14, f(grid::NBRS)),
+            (19, f(boundary::akinci2012::POS)),
+            (20, f(boundary::akinci2012::VEL)),
+            (21, f(ADHESION)),
+            (22, f(WALL_SUM)),
         ];
         let pass = |entry: &str, bindings: &[u32]| {
             let pipeline = shaders::pipeline(ctx, "surface_tension_jeske2023", entry);
@@ -250,9 +299,9 @@ impl Method for Jeske2023 {
         let n = b.fields.field(state::POS).entries as u32;
         Box::new(Jeske2023Stage {
             rate: pass("density_rate", &[0, 1, 2, 4, 5, 7]),
-            rhs: pass("rhs", &with(&[13, 15])),
+            rhs: pass("rhs", &with(&[13, 14, 15, 19, 20, 21, 22])),
             passes: Passes {
-                apply: pass("apply", &with(&[9, 10, 18])),
+                apply: pass("apply", &with(&[9, 10, 18, 22])),
                 precondition: pass("precondition", &[0, 11, 12, 13, 18]),
                 n,
             },
