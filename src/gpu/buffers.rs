@@ -62,6 +62,25 @@ pub fn bind(
     bind_layout(ctx, &pipeline.get_bind_group_layout(0), label, entries)
 }
 
+/// The pipeline of `shader`'s entry point `entry` with its bind group: of a stage's bindings
+/// `all`, those numbered in `bindings` (the ones that entry point uses).
+pub fn entry_pass(
+    ctx: &GpuContext,
+    shader: &str,
+    entry: &str,
+    all: &[(u32, &wgpu::Buffer)],
+    bindings: &[u32],
+) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
+    let pipeline = super::shaders::pipeline(ctx, shader, entry);
+    let entries: Vec<(u32, &wgpu::Buffer)> = all
+        .iter()
+        .filter(|(k, _)| bindings.contains(k))
+        .copied()
+        .collect();
+    let bind_group = bind(ctx, &pipeline, shader, &entries);
+    (pipeline, bind_group)
+}
+
 /// A bind group of `layout` with whole buffers at the given binding numbers.
 pub fn bind_layout(
     ctx: &GpuContext,

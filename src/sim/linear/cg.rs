@@ -157,14 +157,7 @@ impl ConjugateGradient {
             (9, f(names.control)),
         ];
         let pass = |entry: &str, bindings: &[u32]| {
-            let pipeline = shaders::pipeline(ctx, "linear_cg", entry);
-            let entries: Vec<(u32, &wgpu::Buffer)> = all
-                .iter()
-                .filter(|(k, _)| bindings.contains(k))
-                .copied()
-                .collect();
-            let bg = buffers::bind(ctx, &pipeline, "linear_cg", &entries);
-            (pipeline, bg)
+            buffers::entry_pass(ctx, "linear_cg", entry, &all, bindings)
         };
         let start = pass("start", &[0, 3, 4, 7]);
         let begin = pass("begin", &[0, 1, 2, 5, 6, 8, 9]);

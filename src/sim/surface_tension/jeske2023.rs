@@ -19,7 +19,7 @@
 
 use crate::cpu::{jeske2023::coefficient, kernel::Kernel};
 use crate::error::{GpuError, SceneError};
-use crate::gpu::{buffers, shaders, GpuContext};
+use crate::gpu::{buffers, GpuContext};
 use crate::scene::{methods, Check, Property, Setup};
 use crate::sim::control::SolveEnd;
 use crate::sim::encoding::Encoding;
@@ -285,14 +285,7 @@ impl Method for Jeske2023 {
             (22, f(WALL_SUM)),
         ];
         let pass = |entry: &str, bindings: &[u32]| {
-            let pipeline = shaders::pipeline(ctx, "surface_tension_jeske2023", entry);
-            let entries: Vec<(u32, &wgpu::Buffer)> = all
-                .iter()
-                .filter(|(k, _)| bindings.contains(k))
-                .copied()
-                .collect();
-            let bg = buffers::bind(ctx, &pipeline, "surface_tension_jeske2023", &entries);
-            (pipeline, bg)
+            buffers::entry_pass(ctx, "surface_tension_jeske2023", entry, &all, bindings)
         };
         let pairs = [0, 1, 2, 3, 4, 5, 7, 17];
         let with = |extra: &[u32]| [&pairs[..], extra].concat();

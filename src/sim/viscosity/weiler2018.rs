@@ -21,7 +21,7 @@
 
 use super::{NuOfTemperature, NU};
 use crate::error::{GpuError, SceneError};
-use crate::gpu::{buffers, shaders, GpuContext};
+use crate::gpu::{buffers, GpuContext};
 use crate::scene::{methods, Check, Setup};
 use crate::sim::control::SolveEnd;
 use crate::sim::encoding::Encoding;
@@ -320,14 +320,7 @@ impl Method for Weiler2018 {
             all.extend([(11, f(CG.r)), (12, f(CG.z)), (13, f(PRECONDITIONER))]);
         }
         let pass = |entry: &str, bindings: &[u32]| {
-            let pipeline = shaders::pipeline(ctx, "viscosity_weiler2018", entry);
-            let entries: Vec<(u32, &wgpu::Buffer)> = all
-                .iter()
-                .filter(|(k, _)| bindings.contains(k))
-                .copied()
-                .collect();
-            let bg = buffers::bind(ctx, &pipeline, "viscosity_weiler2018", &entries);
-            (pipeline, bg)
+            buffers::entry_pass(ctx, "viscosity_weiler2018", entry, &all, bindings)
         };
         let pairs = [0, 1, 3, 4, 5, 7, 8, 14, 17];
         let with = |extra: &[u32]| [&pairs[..], extra].concat();
