@@ -1,4 +1,4 @@
-//! include fluid_neighbours wall_neighbours particles linear
+//! include fluid_neighbours wall_neighbours particles linear boundary_velocity
 // Implicit surface tension: Jeske, Westhofen, Loeschner, Fernandez-Fernandez, Bender,
 // "Implicit Surface Tension for SPH Fluid Simulation", ACM TOG 43(1), 2023, doi
 // 10.1145/3631936, as SPlisHSPlasH 2.16 computes it (src/sim/surface_tension/jeske2023.rs):
@@ -83,10 +83,7 @@ fn wall_weight(i: u32, ki: Kernel, vi: vec3<f32>, b: u32, d: vec3<f32>) -> f32 {
     let diameter = 2.0 * params.radius;
     let w = min(wall_w(ki, b, r), wall_w(ki, b, diameter));
     let g = select(vec3<f32>(0.0), wall_grad(ki, b, d, r), r > diameter);
-    var vb = vec3<f32>(0.0);
-    if (params.moving_boundary != 0u) {
-        vb = bvel[b].xyz;
-    }
+    let vb = boundary_velocity(b);
     let rho0 = fluid_rest_density(i);
     let m = fluid_mass(i);
     let psi = rho0 * bpos[b].w;
@@ -165,11 +162,7 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
         while (next_wall(&m)) {
             let d = separation(xi, bpos[m.b].xyz);
             let w = wall_weight(i, ki, vi, m.b, d);
-            var vb = vec3<f32>(0.0);
-            if (params.moving_boundary != 0u) {
-                vb = bvel[m.b].xyz;
-            }
-            wall_pull += w * (d + dt * (vi - vb));
+            wall_pull += w * (d + dt * (vi - boundary_velocity(m.b)));
             wall_total += w;
         }
     }

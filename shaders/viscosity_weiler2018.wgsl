@@ -1,4 +1,4 @@
-//! include fluid_neighbours wall_neighbours particles grid linear
+//! include fluid_neighbours wall_neighbours particles grid linear boundary_velocity
 // Implicit viscosity: Weiler, Koschier, Brand, Bender, "A Physically Consistent Implicit
 // Viscosity Solver for SPH Fluids", Computer Graphics Forum 37(2), 2018, doi 10.1111/cgf.13349,
 // the Laplacian of its Eq. 8 (Monaghan's form with the 2(d+2) factor), integrated by backward
@@ -119,10 +119,7 @@ fn wall_pair(i: u32, ki: Kernel, xi: vec3<f32>, eta: f32, b: u32) -> WallPair {
 // The velocity u_b that wall particle b takes in the walls' term: 2 v_b - v~_b for mirrored
 // no-slip walls, v_b for walls at rest (v_b = 0 where no boundary body moves).
 fn wall_velocity(b: u32) -> vec3<f32> {
-    var v = vec3<f32>(0.0);
-    if (params.moving_boundary != 0u) {
-        v = bvel[b].xyz;
-    }
+    let v = boundary_velocity(b);
     if (weiler.mirror != 0u) {
         return 2.0 * v - wall_mean[b].xyz;
     }

@@ -97,8 +97,8 @@ fn jeske2023_matches_the_cpu_twin() {
         let walls: Vec<Wall> = if floor.is_empty() {
             Vec::new()
         } else {
-            let bpos = vectors(&sim.read_field(akinci2012::POS).unwrap());
             let volumes: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
+            let bpos = vectors(&volumes);
             let moving = floor.contains("motion");
             let bvel = if moving {
                 vectors(&sim.read_field(akinci2012::VEL).unwrap())

@@ -136,8 +136,7 @@ impl Jeske2023<'_> {
     }
 
     /// w_ij of each neighbour of each particle, (j, x_ij, w_ij).
-    pub fn weights(&self) -> Vec<Vec<(usize, DVec3, f64)>> {
-        let rate = self.density_rate();
+    fn weights(&self, rate: &[f64]) -> Vec<Vec<(usize, DVec3, f64)>> {
         (0..self.x.len())
             .map(|i| {
                 self.pairs(i)
@@ -156,8 +155,7 @@ impl Jeske2023<'_> {
     }
 
     /// sigma_b w_ib of each wall neighbour of each particle, (b, x_ib, sigma_b w_ib).
-    pub fn wall_weights(&self) -> Vec<Vec<(usize, DVec3, f64)>> {
-        let rate = self.density_rate();
+    fn wall_weights(&self, rate: &[f64]) -> Vec<Vec<(usize, DVec3, f64)>> {
         let h2 = self.kernel.h * self.kernel.h;
         let cap = self.kernel.w(2.0 * self.radius);
         (0..self.x.len())
@@ -188,11 +186,12 @@ impl Jeske2023<'_> {
             .collect()
     }
 
-    /// Both kinds of pair weights.
+    /// Both kinds of pair weights, from one density rate.
     pub fn all_weights(&self) -> Weights {
+        let rate = self.density_rate();
         Weights {
-            fluid: self.weights(),
-            walls: self.wall_weights(),
+            fluid: self.weights(&rate),
+            walls: self.wall_weights(&rate),
         }
     }
 
@@ -297,7 +296,7 @@ mod tests {
             dt: 1e-3,
             period: DVec3::ZERO,
         };
-        let weights = st.weights();
+        let weights = st.all_weights().fluid;
         for (i, row) in weights.iter().enumerate() {
             for &(j, _, w) in row {
                 let back = weights[j].iter().find(|e| e.0 == i).unwrap().2;
