@@ -1,4 +1,4 @@
-//! include fluid_neighbours wall_neighbours particles linear boundary_velocity
+//! include fluid_neighbours wall_neighbours particles linear boundary_velocity enthalpy
 // Implicit surface tension: Jeske, Westhofen, Loeschner, Fernandez-Fernandez, Bender,
 // "Implicit Surface Tension for SPH Fluid Simulation", ACM TOG 43(1), 2023, doi
 // 10.1145/3631936, as SPlisHSPlasH 2.16 computes it (src/sim/surface_tension/jeske2023.rs):
@@ -16,9 +16,14 @@
 //   w_ib = (m + psi_b)/m / rho_ib [W^ + dt G^ . (v_i - v_b) - dt W^ rho'_i / rho_ib],
 //   rho_ib = rho_i + rho0, W^ = min(W(r), W(2R)), G^ = grad W beyond 2R (no 10/7), clamped at 0;
 //   A gains dt^2 sum_b sigma_b w_ib u_i, b gains -dt sum_b sigma_b w_ib (x_ib + dt (v_i - v_b)).
+// gamma(T) (jeske.varies = 1): each particle's s_i = gamma(T_i) / gamma_ref, the pair weight
+// w_ij times (s_i + s_j) / 2 (symmetric); without it the factor is exactly 1.
 // Passes:
+// `scale_of_temperature`: s_i from the particle's enthalpy, gamma per row of the enthalpy
+//                 table interpolated as T is
 // `density_rate`: rho'_i = sum_j m_j (v_i - v_j) . grad W_ij (the continuity equation's rate)
-// `apply`:        ap = A p
+// `apply`:        ap = A p; joined to the implicit viscosity's solve (jeske.joint = 1, p and
+//                 ap its vectors), ap += (A - I) p after the viscosity's A p
 // `rhs`:          b, A's diagonal 1 + dt^2 (sigma sum_j w_ij + sum_b sigma_b w_ib) (the
 //                 preconditioner) and the walls' sum_b sigma_b w_ib
 // `precondition`: z = r / diagonal
@@ -51,14 +56,29 @@
 @group(0) @binding(21) var<storage, read> adhesion: array<f32>;
 // per particle: sum_b sigma_b w_ib (`rhs`, for `apply`)
 @group(0) @binding(22) var<storage, read_write> wall_sum: array<f32>;
+// per particle: s_i = gamma(T_i) / gamma_ref (read where jeske.varies is 1)
+@group(0) @binding(23) var<storage, read_write> scale: array<f32>;
+@group(0) @binding(24) var<storage, read> enthalpy_table: array<vec4<f32>>;
+// gamma (N/m) per row of enthalpy_table
+@group(0) @binding(25) var<storage, read> surface_tension_rows: array<f32>;
+@group(0) @binding(26) var<storage, read> enthalpy: array<f32>;
+// per particle: its thermal tag (shared/thermal.wgsl: the material above bit 0)
+@group(0) @binding(27) var<storage, read> tags: array<u32>;
 // Keep in sync with src/sim/surface_tension/jeske2023.rs.
 struct JeskeParams {
     // the cohesion coefficient sigma (N/m in 3D, N/m^2 in 2D)
     sigma: f32,
     // 1: a wall adheres (the walls' terms), 0: none
     adhesion: u32,
+    // 1: the terms join the implicit viscosity's solve (viscosity_weiler2018.wgsl)
+    joint: u32,
+    // 1: gamma(T), each particle's scale
+    varies: u32,
+    // gamma_ref (N/m): sigma's gamma
+    gamma_ref: f32,
     _pad1: f32,
     _pad2: f32,
+    _pad3: f32,
 }
 @group(0) @binding(17) var<uniform> jeske: JeskeParams;
 @group(0) @binding(18) var<storage, read> control: SolverControl;
@@ -74,7 +94,11 @@ fn weight(i: u32, ki: Kernel, vi: vec3<f32>, j: u32, d: vec3<f32>) -> f32 {
     let rho_ij = rho[i] + rho[j];
     let dt = params.dt;
     let omega = 2.0 / rho_ij * (w + dt * dot(g, vi - vel[j].xyz) - dt * w * (rate[i] + rate[j]) / rho_ij);
-    return max(omega, 0.0);
+    var s = 1.0;
+    if (jeske.varies != 0u) {
+        s = 0.5 * (scale[i] + scale[j]);
+    }
+    return s * max(omega, 0.0);
 }
 
 // sigma_b w_ib of particle i and wall particle b, x = x_i - x_b.
@@ -91,6 +115,19 @@ fn wall_weight(i: u32, ki: Kernel, vi: vec3<f32>, b: u32, d: vec3<f32>) -> f32 {
     let dt = params.dt;
     let omega = (m + psi) / m / rho_ib * (w + dt * dot(g, vi - vb) - dt * w * rate[i] / rho_ib);
     return adhesion[b] * max(omega, 0.0);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn scale_of_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let h = enthalpy[i];
+    let r = enthalpy_interval(h, tags[i] >> 1u);
+    let f = clamp(interval_fraction(r, h), 0.0, 1.0);
+    let gamma = surface_tension_rows[r.lo] + (surface_tension_rows[r.lo + 1u] - surface_tension_rows[r.lo]) * f;
+    scale[i] = gamma / jeske.gamma_ref;
 }
 
 @compute @workgroup_size(WG_SIZE)
@@ -131,7 +168,11 @@ fn apply(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     // the walls' term last: it adds exactly 0 without adhesion
     let dt2 = params.dt * params.dt;
-    ap[i] = vec4<f32>(pi + dt2 * jeske.sigma * sum + dt2 * wall_sum[i] * pi, 0.0);
+    var own = pi;
+    if (jeske.joint != 0u) {
+        own = ap[i].xyz;
+    }
+    ap[i] = vec4<f32>(own + dt2 * jeske.sigma * sum + dt2 * wall_sum[i] * pi, 0.0);
 }
 
 @compute @workgroup_size(WG_SIZE)

@@ -29,8 +29,10 @@
 // `precondition`: z = P_i^-1 r
 // `accelerate`:   a_i += x_i / dt (x: the solution dv, or b for the explicit form of the same
 //                 Laplacian, a_i += (L v)_i / rho_i)
-// `apply` and `precondition` do nothing once the solve is done. Keep in step with
-// src/cpu/weiler2018.rs.
+// `apply` and `precondition` do nothing once the solve is done. With weiler.joint = 1 the
+// surface tension (surface_tension_jeske2023.wgsl) joins the solve: its `apply` adds its
+// part of A p after this one's, `rhs` adds its b and `block` its diagonal less one. Keep in
+// step with src/cpu/weiler2018.rs.
 @group(0) @binding(0) var<uniform> params: SimParams;
 @group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> rho: array<f32>;
@@ -57,7 +59,8 @@ struct WeilerParams {
     morris: u32,
     // 1: no-slip walls whose particles move at -v~_b (`mirror`), 0: at rest
     mirror: u32,
-    _pad2: f32,
+    // 1: the surface tension's b and diagonal join the system (joint_b, joint_diagonal)
+    joint: u32,
 }
 @group(0) @binding(17) var<uniform> weiler: WeilerParams;
 @group(0) @binding(18) var<storage, read> control: SolverControl;
@@ -68,6 +71,9 @@ struct WeilerParams {
 @group(0) @binding(20) var<storage, read_write> wall_mean: array<vec4<f32>>;
 // the boundary particles' velocities v_b (m/s), read only where params.moving_boundary is 1
 @group(0) @binding(21) var<storage, read> bvel: array<vec4<f32>>;
+// the joining surface tension's b and A's diagonal (read where weiler.joint is 1)
+@group(0) @binding(22) var<storage, read> joint_b: array<vec4<f32>>;
+@group(0) @binding(23) var<storage, read> joint_diagonal: array<f32>;
 
 fn mu(j: u32) -> f32 {
     return nu[j] * fluid_rest_density(j);
@@ -201,6 +207,9 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         change -= laplacian_factor() * params.dt / rho[i] * sum;
     }
+    if (weiler.joint != 0u) {
+        change += joint_b[i].xyz;
+    }
     b[i] = vec4<f32>(change, 0.0);
 }
 
@@ -258,8 +267,12 @@ fn block(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
     }
     let c = laplacian_factor() * params.dt / rho_i;
+    var diagonal = 1.0;
+    if (weiler.joint != 0u) {
+        diagonal = joint_diagonal[i];
+    }
     let one = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
-    preconditioner[i] = inverse(one - c * sum);
+    preconditioner[i] = inverse(diagonal * one - c * sum);
 }
 
 @compute @workgroup_size(WG_SIZE)

@@ -12,7 +12,8 @@ use smelt::cpu::kernel::Kernel;
 use smelt::scene;
 use smelt::sim::linear::{Convergence, GpuDecides};
 use smelt::sim::schedule::Slot;
-use smelt::sim::surface_tension::jeske2023::{Jeske2023Stage, B, DIAGONAL, DV, RATE};
+use smelt::sim::surface_tension::jeske2023::{Jeske2023Stage, B, DIAGONAL, DV, RATE, SCALE};
+use smelt::sim::viscosity::weiler2018 as weiler;
 use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// A jittered block of water in random motion (components in [-0.5, 0.5) m/s) at 10 N/m, in
@@ -125,6 +126,7 @@ fn jeske2023_matches_the_cpu_twin() {
             kernel,
             radius: setup.radius,
             sigma: coefficient,
+            scale: &[],
             walls: &walls,
             rest_density: setup.rest_density,
             dt: sim.params.dt as f64,
@@ -187,6 +189,262 @@ fn jeske2023_matches_the_cpu_twin() {
         assert!(e_b < 1e-5, "{dim}D: b {e_b:e}");
         assert!(e_d < 1e-5, "{dim}D: diagonal {e_d:e}");
         assert!(e_a < 1e-3 && e_dv < 1e-3, "{dim}D: acceleration {e_a:e}");
+    }
+}
+
+/// gamma(T): two blocks side by side at 320 K and 380 K, gamma = 12 N/m at 300 K falling to
+/// 6 at 400 K, in random motion, 2D and 3D: the GPU's s_i = gamma(T_i) / gamma_ref within 1e-5
+/// of the table's 0.9 and 0.6, b and the diagonal within 1e-5 of the CPU twin's with
+/// (s_i + s_j) / 2 per pair (the twin with one gamma gives another b), and after one solve the
+/// acceleration within 1e-3.
+#[test]
+fn gamma_of_temperature_matches_the_cpu_twin() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        let mut c = Case::new(dim, 0.001, 0.01);
+        let still = c.point(&[0.0; 3]);
+        c = c.line(&format!("gravity = {still}"));
+        let top = if dim == 3 { 0.008 } else { 0.012 };
+        let file = c
+            .domain(&[-0.01; 3], &[0.03; 3])
+            .table("pressure", "initial_relaxation = 0")
+            .table("heat", "")
+            .table("surface_tension", "method = \"jeske2023\"")
+            .table(
+                "materials.melt",
+                "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+                 surface_tension = [[300.0, 12.0], [400.0, 6.0]]",
+            )
+            .fluid_box(&[0.0; 3], &[top / 2.0, top, top])
+            .line("material = \"melt\"\ntemperature = 320.0")
+            .fluid_box(&[top / 2.0, 0.0, 0.0], &[top, top, top])
+            .line("material = \"melt\"\ntemperature = 380.0")
+            .file(&format!("jeske-gamma{dim}"));
+        let mut setup = scene::load(&file, &[]).unwrap();
+        let mut rng = Rng(23 + dim as u64);
+        for p in &mut setup.fluid_positions {
+            *p += DVec3::new(
+                rng.next() - 0.5,
+                rng.next() - 0.5,
+                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
+            ) * 4e-4;
+        }
+        random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
+        let x = vectors(&sim.read_field(state::POS).unwrap());
+        let v = vectors(&sim.read_field(state::VEL).unwrap());
+        let rho = scalars(&mut sim, state::RHO);
+        // the cooler block's particles lie left of the middle
+        let scale: Vec<f64> = x
+            .iter()
+            .map(|p| if p.x < top / 2.0 { 0.9 } else { 0.6 })
+            .collect();
+        let e_s = scalars(&mut sim, SCALE)
+            .iter()
+            .zip(&scale)
+            .fold(0.0f64, |m, (g, c)| m.max((g - c).abs()));
+        let kernel = Kernel::new(setup.h, dim);
+        let st = Jeske2023 {
+            x: &x,
+            v: &v,
+            rho: &rho,
+            mass: setup.mass,
+            kernel,
+            radius: setup.radius,
+            sigma: smelt::cpu::jeske2023::coefficient(
+                12.0,
+                &kernel,
+                setup.radius,
+                setup.mass / setup.rest_density,
+                dim,
+            ),
+            scale: &scale,
+            walls: &[],
+            rest_density: setup.rest_density,
+            dt: sim.params.dt as f64,
+            period: setup.period(),
+        };
+        let weights = st.all_weights();
+        let b_gpu = vectors(&sim.read_field(B).unwrap());
+        let (e_b, b_max) = worst(&b_gpu, &st.rhs(&weights));
+        let one = Jeske2023 { scale: &[], ..st };
+        let e_one = worst(&b_gpu, &one.rhs(&one.all_weights())).0;
+        let e_d = scalars(&mut sim, DIAGONAL)
+            .iter()
+            .zip(st.diagonal(&weights))
+            .fold(0.0f64, |m, (g, c)| m.max((g - c).abs() / c));
+        let conv = Convergence {
+            min_iterations: 1,
+            max_iterations: 1000,
+            tolerance: 1e-5,
+            dt_power: 0,
+        };
+        let mut dv = vec![DVec3::ZERO; x.len()];
+        st.solve(&mut dv, &mut GpuDecides { last: 1 }, &conv);
+        let a_cpu: Vec<DVec3> = dv.iter().map(|d| *d / st.dt).collect();
+        let (e_a, a_max) = worst(&vectors(&sim.read_field(state::ACCEL).unwrap()), &a_cpu);
+        eprintln!(
+            "{dim}D gamma(T): {} particles; scale {e_s:.1e}, b {e_b:.1e} of {b_max:.3e} m/s \
+             (one gamma: {e_one:.2}), diagonal {e_d:.1e}, acceleration {e_a:.1e} of {a_max:.3e} \
+             m/s^2",
+            x.len()
+        );
+        assert!(e_s < 1e-5, "{dim}D: scale {e_s:e}");
+        assert!(
+            e_b < 1e-5 && e_d < 1e-5,
+            "{dim}D: b {e_b:e}, diagonal {e_d:e}"
+        );
+        assert!(e_one > 0.05, "{dim}D: gamma(T) unseen ({e_one})");
+        assert!(e_a < 1e-3, "{dim}D: acceleration {e_a:e}");
+    }
+}
+
+/// With the implicit viscosity the two are one system: a jittered block of a viscous liquid
+/// (mu = 2 Pa s, gamma = 10 N/m) in random motion on a no-slip floor with adhesion 20 N/m,
+/// 2D and 3D. The GPU's joint b (the viscosity's stage's) within 1e-5 of the CPU twin's
+/// b_visc + b_coh, and after one joint solve to 1e-5 of the velocity change the acceleration
+/// within 1e-3; each part alone gives another dv, so both are in the solve.
+#[test]
+fn the_joint_solve_with_the_viscosity_matches_the_cpu_twin() {
+    let Some(ctx) = common::gpu() else { return };
+    for dim in [2u32, 3] {
+        let mut c = Case::new(dim, 0.001, 0.01);
+        let still = c.point(&[0.0; 3]);
+        c = c.line(&format!("gravity = {still}"));
+        c = c.domain(&[-0.01; 3], &[0.03; 3]);
+        let top = if dim == 3 { 0.008 } else { 0.012 };
+        let file = c
+            .boundary_plane(&[top / 2.0, 0.0, top / 2.0], &[0.0, 1.0, 0.0], &[top, top])
+            .line("adhesion = 20.0")
+            .table("pressure", "initial_relaxation = 0")
+            .table("surface_tension", "method = \"jeske2023\"")
+            .table(
+                "viscosity",
+                "method = \"weiler2018\"\ntolerance = 1e-5\nmax_iterations = 500",
+            )
+            .table(
+                "materials.water",
+                "density = 1000.0\nviscosity = 2.0\nsurface_tension = 10.0",
+            )
+            .fluid_box(&[0.0; 3], &[top, top, top])
+            .line("material = \"water\"")
+            .file(&format!("jeske-joint{dim}"));
+        let mut setup = scene::load(&file, &[]).unwrap();
+        let mut rng = Rng(17 + dim as u64);
+        for p in &mut setup.fluid_positions {
+            *p += DVec3::new(
+                rng.next() - 0.5,
+                rng.next() - 0.5,
+                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
+            ) * 4e-4;
+        }
+        random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
+        let x = vectors(&sim.read_field(state::POS).unwrap());
+        let v = vectors(&sim.read_field(state::VEL).unwrap());
+        let rho = scalars(&mut sim, state::RHO);
+        let kernel = Kernel::new(setup.h, dim);
+        let coefficient = smelt::cpu::jeske2023::coefficient(
+            10.0,
+            &kernel,
+            setup.radius,
+            setup.mass / setup.rest_density,
+            dim,
+        );
+        let volumes: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
+        let bpos = vectors(&volumes);
+        let walls: Vec<Wall> = bpos
+            .iter()
+            .zip(&volumes)
+            .map(|(x, p)| Wall {
+                x: *x,
+                volume: p[3] as f64,
+                sigma: 20.0 * coefficient / 10.0,
+                v: DVec3::ZERO,
+            })
+            .collect();
+        let st = Jeske2023 {
+            x: &x,
+            v: &v,
+            rho: &rho,
+            mass: setup.mass,
+            kernel,
+            radius: setup.radius,
+            sigma: coefficient,
+            scale: &[],
+            walls: &walls,
+            rest_density: setup.rest_density,
+            dt: sim.params.dt as f64,
+            period: setup.period(),
+        };
+        let mu = vec![2.0; x.len()];
+        let viscous_walls: Vec<(DVec3, f64)> = bpos
+            .iter()
+            .zip(&volumes)
+            .map(|(x, p)| (*x, p[3] as f64))
+            .collect();
+        let means = smelt::cpu::weiler2018::wall_means(&bpos, &x, &v, &kernel, setup.period());
+        let viscosity = smelt::cpu::weiler2018::Weiler2018 {
+            x: &x,
+            rho: &rho,
+            mu: &mu,
+            walls: &viscous_walls,
+            wall_means: &means,
+            wall_velocities: &[],
+            mass: setup.mass,
+            rest_density: setup.rest_density,
+            kernel,
+            dim,
+            dt: st.dt,
+            morris: false,
+            period: setup.period(),
+        };
+        let b_cpu: Vec<DVec3> = viscosity
+            .rhs(&v)
+            .iter()
+            .zip(st.rhs(&st.all_weights()))
+            .map(|(a, b)| *a + b)
+            .collect();
+        let (e_b, b_max) = worst(&vectors(&sim.read_field(weiler::B).unwrap()), &b_cpu);
+        let conv = Convergence {
+            min_iterations: 1,
+            max_iterations: 500,
+            tolerance: 1e-5,
+            dt_power: 0,
+        };
+        let mut dv = vec![DVec3::ZERO; x.len()];
+        let cpu = st.solve_with(&viscosity, &mut dv, &mut GpuDecides { last: 1 }, &conv);
+        let a_cpu: Vec<DVec3> = dv.iter().map(|d| *d / st.dt).collect();
+        let (e_a, a_max) = worst(&vectors(&sim.read_field(state::ACCEL).unwrap()), &a_cpu);
+        // each part alone
+        let mut alone = vec![DVec3::ZERO; x.len()];
+        st.solve(&mut alone, &mut GpuDecides { last: 1 }, &conv);
+        let e_cohesion = worst(&dv, &alone).0;
+        let mut alone = vec![DVec3::ZERO; x.len()];
+        viscosity.solve(&v, &mut alone, &mut GpuDecides { last: 1 }, &conv);
+        let e_viscosity = worst(&dv, &alone).0;
+        eprintln!(
+            "{dim}D joint: {} particles; b {e_b:.1e} of {b_max:.3e} m/s, acceleration {e_a:.1e} \
+             of {a_max:.3e} m/s^2, CPU {} iterations; alone the cohesion's dv is {e_cohesion:.2} \
+             off, the viscosity's {e_viscosity:.2}",
+            x.len(),
+            cpu.control.iterations
+        );
+        assert!(cpu.control.iterations > 3, "{dim}D: a trivial solve");
+        assert!(e_b < 1e-5, "{dim}D: b {e_b:e}");
+        assert!(e_a < 1e-3, "{dim}D: acceleration {e_a:e}");
+        assert!(
+            e_cohesion > 0.05 && e_viscosity > 0.05,
+            "{dim}D: one part is lost ({e_cohesion}, {e_viscosity})"
+        );
+        assert!(
+            sim.stage::<Jeske2023Stage>().is_some(),
+            "{dim}D: no surface tension stage"
+        );
     }
 }
 

@@ -855,8 +855,8 @@ fn boundary_motion_is_checked() {
 }
 
 /// `[surface_tension] method = "jeske2023"`: its settings name their key; the fluid's material
-/// needs a constant surface tension (a table is refused until sigma(T) is modelled); a wall's
-/// adhesion needs the surface tension and is >= 0.
+/// needs a surface tension (a table over temperature only with [heat]); the capillary bound
+/// must not fall below dt_min; a wall's adhesion needs the surface tension and is >= 0.
 #[test]
 fn jeske2023_settings_and_material_name_their_key() {
     let table = "[surface_tension]\nmethod = \"jeske2023\"\n";
@@ -872,6 +872,11 @@ fn jeske2023_settings_and_material_name_their_key() {
             "1 to 10000",
         ),
         ("sigma = 5.0", "surface_tension.sigma", "unknown field"),
+        (
+            "capillary_factor = -1.0",
+            "surface_tension.capillary_factor",
+            ">= 0",
+        ),
     ] {
         let msg = error_of("jeske2023", &format!("{BASE}{table}{extra}\n"), &[]);
         assert!(
@@ -898,7 +903,16 @@ fn jeske2023_settings_and_material_name_their_key() {
         &melt("surface_tension = [[300.0, 0.07], [400.0, 0.06]]"),
         &[],
     );
-    assert!(msg.contains("not modelled yet"), "{msg}");
+    assert!(
+        msg.contains("`materials.melt.surface_tension`") && msg.contains("needs [heat]"),
+        "{msg}"
+    );
+    // the bound at 0.7 sqrt(rho0 (2R)^3 / (2 pi gamma)) against dt_min = 1e-5 s
+    let msg = error_of("jeske2023_bound", &melt("surface_tension = 1.0e8"), &[]);
+    assert!(
+        msg.contains("`time.dt_min`") && msg.contains("capillary_factor"),
+        "{msg}"
+    );
     // a wall's adhesion needs the surface tension, and is >= 0
     let adhesive = BASE.replace("max = [1.0, 1.0] }", "max = [1.0, 1.0] }\nadhesion = 0.05");
     let msg = error_of("adhesion_alone", &adhesive, &[]);

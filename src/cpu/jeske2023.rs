@@ -21,14 +21,19 @@
 //!   the 10/7), clamped at 0; A gains dt^2 sum_b sigma_b w_ib u_i and b gains
 //!   -dt sum_b sigma_b w_ib (x_ib + dt (v_i - v_b)).
 //!
+//! - gamma(T): each particle's s_i = gamma(T_i) / gamma_ref scales its pairs by the mean
+//!   (s_i + s_j) / 2 (symmetric, so A stays symmetric); the walls' adhesion does not follow T;
+//! - with the implicit viscosity (super::weiler2018) one system, `solve_with`.
+//!
 //! `coefficient` maps a physical surface tension gamma (N/m) to sigma.
 
 use super::kernel::Kernel;
 use super::linear;
+use super::weiler2018::Weiler2018;
 use crate::scene::nearest_image;
 use crate::sim::linear::cg::Measure;
 use crate::sim::linear::{Convergence, Solved, Stopping};
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// The 10/7 of the capped kernel (in 2D and 3D alike).
 const CAP_SCALE: f64 = 10.0 / 7.0;
@@ -43,8 +48,11 @@ pub struct Jeske2023<'a> {
     pub kernel: Kernel,
     /// The particle radius R (m): the cap is at 2R.
     pub radius: f64,
-    /// sigma (N/m in 3D, N/m^2 in 2D: per metre of depth).
+    /// sigma (N/m in 3D, N/m^2 in 2D: per metre of depth) at the reference gamma.
     pub sigma: f64,
+    /// Per particle: gamma(T_i) / gamma_ref, the pair's sigma_ij = sigma (s_i + s_j) / 2;
+    /// empty for one gamma.
+    pub scale: &'a [f64],
     /// The walls' particles as the adhesion sees them; empty without adhesion.
     pub walls: &'a [Wall],
     /// rho0 (kg/m^3), the walls' density in psi_b = rho0 V_b.
@@ -135,7 +143,15 @@ impl Jeske2023<'_> {
             .collect()
     }
 
-    /// w_ij of each neighbour of each particle, (j, x_ij, w_ij).
+    /// gamma(T)'s pair factor (s_i + s_j) / 2, 1 without one.
+    fn pair_scale(&self, i: usize, j: usize) -> f64 {
+        match self.scale.is_empty() {
+            true => 1.0,
+            false => 0.5 * (self.scale[i] + self.scale[j]),
+        }
+    }
+
+    /// w_ij of each neighbour of each particle (with gamma(T)'s pair factor), (j, x_ij, w_ij).
     fn weights(&self, rate: &[f64]) -> Vec<Vec<(usize, DVec3, f64)>> {
         (0..self.x.len())
             .map(|i| {
@@ -147,7 +163,7 @@ impl Jeske2023<'_> {
                         let omega = 2.0 / rho_ij
                             * (w + self.dt * g.dot(self.v[i] - self.v[j])
                                 - self.dt * w * (rate[i] + rate[j]) / rho_ij);
-                        (j, d, omega.max(0.0))
+                        (j, d, self.pair_scale(i, j) * omega.max(0.0))
                     })
                     .collect()
             })
@@ -256,6 +272,49 @@ impl Jeske2023<'_> {
             dv,
         )
     }
+
+    /// The velocity change dv of the cohesion and the implicit viscosity `viscosity` as one
+    /// system (the paper's strong coupling), (A_visc + A - I) dv = b_visc + b, from the warm
+    /// start `dv` (the solution after), preconditioned by the inverse diagonal blocks of the
+    /// sum, to the convergence of the GPU's joint solve.
+    pub fn solve_with(
+        &self,
+        viscosity: &Weiler2018,
+        dv: &mut [DVec3],
+        stop: &mut dyn Stopping,
+        conv: &Convergence,
+    ) -> Solved {
+        let weights = self.all_weights();
+        let b: Vec<DVec3> = viscosity
+            .rhs(self.v)
+            .iter()
+            .zip(self.rhs(&weights))
+            .map(|(a, b)| *a + b)
+            .collect();
+        let blocks: Vec<DMat3> = viscosity
+            .diagonal_blocks()
+            .iter()
+            .zip(self.diagonal(&weights))
+            .map(|(m, d)| (*m + (d - 1.0) * DMat3::IDENTITY).inverse())
+            .collect();
+        linear::cg_vectors(
+            stop,
+            conv,
+            Measure::Solution,
+            |u| {
+                let own = viscosity.apply(u);
+                let cohesion = self.apply(&weights, u);
+                own.iter()
+                    .zip(cohesion)
+                    .zip(u)
+                    .map(|((a, c), u)| *a + c - *u)
+                    .collect()
+            },
+            |r| blocks.iter().zip(r).map(|(m, r)| *m * *r).collect(),
+            &b,
+            dv,
+        )
+    }
 }
 
 #[cfg(test)]
@@ -291,6 +350,7 @@ mod tests {
             kernel,
             radius: r,
             sigma: 0.07,
+            scale: &[],
             walls: &[],
             rest_density: 1000.0,
             dt: 1e-3,

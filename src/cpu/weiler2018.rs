@@ -115,13 +115,18 @@ impl Weiler2018<'_> {
 
     /// The inverse diagonal blocks of A (the preconditioner).
     pub fn blocks(&self) -> Vec<DMat3> {
+        self.diagonal_blocks().iter().map(|m| m.inverse()).collect()
+    }
+
+    /// The diagonal blocks of A.
+    pub fn diagonal_blocks(&self) -> Vec<DMat3> {
         (0..self.x.len())
             .map(|i| {
                 let mut sum = DMat3::ZERO;
                 for (_, d, w) in self.pairs(i) {
                     sum += w * self.block(d);
                 }
-                (DMat3::IDENTITY - self.factor(i) * sum).inverse()
+                DMat3::IDENTITY - self.factor(i) * sum
             })
             .collect()
     }

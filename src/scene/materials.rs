@@ -155,6 +155,10 @@ pub struct EnthalpyTable {
     /// mu(T) by the same interpolation in h (exact at the rows; the material's viscosity table
     /// temperatures are rows).
     pub viscosity: Vec<f64>,
+    /// The surface tension gamma (N/m) at each row's temperature, 0 without one: the surface
+    /// tension stage takes gamma(T) by the same interpolation (exact at the rows; its table's
+    /// temperatures are not made rows, so that heat runs as without it).
+    pub surface_tension: Vec<f64>,
 }
 
 impl EnthalpyTable {
@@ -199,7 +203,15 @@ impl EnthalpyTable {
             .map(|(&t, &hc)| [t, hc + latent(t) - h_ref, lambda.at(t), fraction(t)])
             .collect();
         let viscosity = temps.iter().map(|&t| m.viscosity.at(t)).collect();
-        EnthalpyTable { rows, viscosity }
+        let surface_tension = temps
+            .iter()
+            .map(|&t| m.surface_tension.as_ref().map_or(0.0, |g| g.at(t)))
+            .collect();
+        EnthalpyTable {
+            rows,
+            viscosity,
+            surface_tension,
+        }
     }
 
     /// h(T) (J/kg): linear in T between rows, extended beyond the ends with the end slopes.
@@ -235,10 +247,21 @@ impl EnthalpyTable {
     /// The dynamic viscosity (Pa s) at specific enthalpy h: linear in h between rows (by the
     /// interval's fraction, held beyond the ends), as the viscosity stage takes it.
     pub fn viscosity_at(&self, h: f64) -> f64 {
+        self.row_value(&self.viscosity, h)
+    }
+
+    /// The surface tension (N/m) at specific enthalpy h, as the viscosity.
+    pub fn surface_tension_at(&self, h: f64) -> f64 {
+        self.row_value(&self.surface_tension, h)
+    }
+
+    /// A property given per row at specific enthalpy h: linear in h between rows, held beyond
+    /// the ends.
+    fn row_value(&self, values: &[f64], h: f64) -> f64 {
         let r = &self.rows;
         let k = self.interval(h);
         let f = ((h - r[k - 1][1]) / (r[k][1] - r[k - 1][1])).clamp(0.0, 1.0);
-        self.viscosity[k - 1] + (self.viscosity[k] - self.viscosity[k - 1]) * f
+        values[k - 1] + (values[k] - values[k - 1]) * f
     }
 
     /// dh/dT (J/(kg K)) of the interval that holds h, as the implicit solver linearises.

@@ -114,6 +114,9 @@ pub struct Build<'a> {
     pub fields: &'a super::fields::Fields,
     /// What every step reads back: a stage adds the buffers its `finish` reads.
     pub readback: &'a mut ReadPlan,
+    /// The terms that join a later stage's solve (sim::linear::velocity_solve): the surface
+    /// tension's, built before the implicit viscosity that takes them.
+    pub joint_terms: Vec<super::linear::velocity_solve::JointTerm>,
 }
 
 /// A stage as `Any`, for the tests and diagnostics that look at one stage's state
@@ -177,8 +180,9 @@ pub type Plan = fn(&Setup) -> Result<Option<Box<dyn Method>>, SceneError>;
 pub const REGISTRY: &[Registration] = &[
     super::pressure::dfsph::REGISTRATION,
     super::viscosity::monaghan2005::REGISTRATION,
-    super::viscosity::weiler2018::REGISTRATION,
+    // before the implicit viscosity, whose solve it joins
     super::surface_tension::jeske2023::REGISTRATION,
+    super::viscosity::weiler2018::REGISTRATION,
     super::boundary::akinci2012_force::REGISTRATION,
     super::boundary::rigid_motion::REGISTRATION,
     super::thermal::enthalpy::REGISTRATION,

@@ -143,6 +143,7 @@ impl<'a> Simulation<'a> {
             params: &params_buf,
             fields: &fields,
             readback: &mut plan,
+            joint_terms: Vec::new(),
         };
         let stages = schedule
             .methods

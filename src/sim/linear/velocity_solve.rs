@@ -2,7 +2,9 @@
 //! run it (Weiler 2018 viscosity, Jeske 2023 surface tension): the solve on the driver with its
 //! stopping rule's memory (restored for a redone step, kept in checkpoints), its two stats.csv
 //! columns, how it ended for the step control, and the diagnosis of a solve that diverged (the
-//! particle with the largest residual).
+//! particle with the largest residual). A force that joins another's solve (the surface
+//! tension the implicit viscosity's: one system, as Jeske et al. 2023 solve them) adds its
+//! operator's part as a `JointTerm`.
 
 use super::cg::{CgFields, ConjugateGradient, Measure, Operator};
 use super::{Convergence, GpuDecides, Solved};
@@ -47,6 +49,44 @@ pub fn convergence(
         tolerance: tolerance as f32,
         dt_power: 0,
     })
+}
+
+/// Another implicit force's part of a solve it joins: a pass that adds (A_term - I) p to
+/// the owner's A p (bound to the owner's CG vectors). Its b and A's diagonal it leaves in
+/// fields of its own, which the owner's right-hand side and preconditioner read.
+pub struct JointTerm {
+    pub label: &'static str,
+    pub apply: (wgpu::ComputePipeline, wgpu::BindGroup),
+    pub n: u32,
+}
+
+/// The owner's operator with the terms that join it; the owner's preconditioner.
+pub struct Joint<'a> {
+    pub own: &'a dyn Operator,
+    pub terms: &'a [JointTerm],
+}
+
+impl Operator for Joint<'_> {
+    fn encode_apply(&self, e: &mut Encoding) {
+        self.own.encode_apply(e);
+        for t in self.terms {
+            e.dispatch(t.label, &t.apply.0, &t.apply.1, t.n);
+        }
+    }
+
+    fn encode_precondition(&self, e: &mut Encoding) {
+        self.own.encode_precondition(e);
+    }
+}
+
+/// The tighter of two solves' settings, for one that solves both.
+pub fn tighter(a: Convergence, b: Convergence) -> Convergence {
+    Convergence {
+        min_iterations: a.min_iterations.max(b.min_iterations),
+        max_iterations: a.max_iterations.max(b.max_iterations),
+        tolerance: a.tolerance.min(b.tolerance),
+        dt_power: a.dt_power,
+    }
 }
 
 pub struct VelocitySolve {

@@ -13,8 +13,14 @@
 //! Adhesion to the walls' Akinci particles (`[[boundary]] adhesion`, N/m, its coefficient
 //! taken as the cohesion's from gamma): the reference's volume-map term with one term per wall
 //! particle, psi_b = rho0 V_b as its mass (docs/design.md).
-//! Not yet: the joint solve with the implicit viscosity (the two solves run one after the
-//! other from the same velocities, each backward Euler), sigma(T).
+//! With the implicit viscosity (`[viscosity] method = "weiler2018"`) the two are one system,
+//! as the paper solves them: this stage leaves its b and A's diagonal for the viscosity's
+//! solve and adds its part of A p to that solve's operator (a `JointTerm`); the viscosity's
+//! stage solves, to the tighter tolerance, and reports it (`viscosity_iterations`).
+//! gamma(T) with [heat] (a material's `surface_tension` table, or fluids that differ): each
+//! particle's s_i = gamma(T_i) / gamma_ref from its enthalpy (the end of the last step), the
+//! pair's coefficient sigma (s_i + s_j) / 2 (the arithmetic mean, as the viscosity's: symmetric,
+//! so momentum is kept and A stays symmetric); the adhesion does not follow T.
 //! CPU twin: src/cpu/jeske2023.rs.
 
 use crate::cpu::{jeske2023::coefficient, kernel::Kernel};
@@ -25,10 +31,12 @@ use crate::sim::control::SolveEnd;
 use crate::sim::encoding::Encoding;
 use crate::sim::fields::{Field, Fields, Per};
 use crate::sim::linear::cg::{CgFields, Operator};
-use crate::sim::linear::velocity_solve::{self, VelocitySolve};
+use crate::sim::linear::velocity_solve::{self, JointTerm, VelocitySolve};
 use crate::sim::linear::Convergence;
 use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
 use crate::sim::stats::StepReport;
+use crate::sim::thermal::enthalpy;
+use crate::sim::viscosity::weiler2018;
 use crate::sim::{boundary, grid, state};
 use bytemuck::{Pod, Zeroable};
 
@@ -47,6 +55,8 @@ pub const RATE: &str = "surface_tension.jeske2023.rate";
 pub const DIAGONAL: &str = "surface_tension.jeske2023.diagonal";
 /// Per boundary particle: sigma_b of its body (one unread entry without adhesion).
 pub const ADHESION: &str = "surface_tension.jeske2023.adhesion";
+/// Per fluid particle: gamma(T_i) / gamma_ref (one unread entry for one gamma).
+pub const SCALE: &str = "surface_tension.jeske2023.scale";
 /// Per fluid particle: sum_b sigma_b w_ib.
 pub const WALL_SUM: &str = "surface_tension.jeske2023.wall_sum";
 const CG: CgFields = CgFields {
@@ -76,6 +86,16 @@ struct Settings {
     /// Default 1000.
     #[serde(default = "default_max_iterations")]
     max_iterations: u32,
+    /// The step at most this times the capillary bound sqrt(rho0 (2R)^3 / (2 pi gamma))
+    /// (Brackbill, Kothe & Zemach 1992); 0: no bound. Default 0.7: a drop at rest stays at
+    /// rest up to 0.75-0.95 of it and jitters above (docs/design.md): the cohesion, implicit
+    /// itself, is split from the pressure solve.
+    #[serde(default = "default_capillary_factor")]
+    capillary_factor: f64,
+}
+
+fn default_capillary_factor() -> f64 {
+    0.7
 }
 
 fn default_tolerance() -> f64 {
@@ -86,19 +106,58 @@ fn default_max_iterations() -> u32 {
     1000
 }
 
+/// The solve's settings where a scene asks for this surface tension (the implicit viscosity
+/// solves to the tighter of its own and these when the surface tension joins it).
+pub fn joint_convergence(setup: &Setup) -> Result<Option<Convergence>, SceneError> {
+    let Some(settings) = methods::settings::<Settings>(setup, "surface_tension", "jeske2023")?
+    else {
+        return Ok(None);
+    };
+    convergence(setup, &settings).map(Some)
+}
+
+fn convergence(setup: &Setup, settings: &Settings) -> Result<Convergence, SceneError> {
+    let c = Check { file: &setup.file };
+    velocity_solve::convergence(
+        &c,
+        "surface_tension",
+        settings.tolerance,
+        settings.max_iterations,
+    )
+}
+
 fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     let Some(settings) = methods::settings::<Settings>(setup, "surface_tension", "jeske2023")?
     else {
         return Ok(None);
     };
+    let conv = convergence(setup, &settings)?;
+    let (gamma, varies) = surface_tension(setup)?;
     let c = Check { file: &setup.file };
-    let conv = velocity_solve::convergence(
-        &c,
-        "surface_tension",
-        settings.tolerance,
-        settings.max_iterations,
-    )?;
-    let gamma = surface_tension(setup)?;
+    let factor = settings.capillary_factor;
+    if !(factor.is_finite() && factor >= 0.0) {
+        return c.fail(
+            "surface_tension.capillary_factor",
+            format!("must be >= 0 (0: no bound; got {factor})"),
+        );
+    }
+    let bound = (setup.rest_density * (2.0 * setup.radius).powi(3)
+        / (2.0 * std::f64::consts::PI * gamma))
+        .sqrt();
+    let dt_limit = match factor > 0.0 {
+        true => factor * bound,
+        false => f64::INFINITY,
+    };
+    if dt_limit < setup.scene.time.dt_min {
+        return c.fail(
+            "time.dt_min",
+            format!(
+                "{} s is above the surface tension's stable step {dt_limit:.3e} s \
+                 (surface_tension.capillary_factor sqrt(rho0 (2R)^3 / (2 pi gamma)))",
+                setup.scene.time.dt_min
+            ),
+        );
+    }
     let kernel = Kernel::new(setup.h, setup.dim);
     let volume = setup.mass / setup.rest_density;
     let sigma = coefficient(gamma, &kernel, setup.radius, volume, setup.dim);
@@ -114,61 +173,74 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         sigma,
         adhesion,
         conv,
+        joint: weiler2018::solves_implicitly(setup)?,
+        dt_limit,
+        varies,
     })))
 }
 
-/// The fluid's one surface tension gamma (N/m): every fluid material's `surface_tension`, a
-/// constant, the same for all.
-fn surface_tension(setup: &Setup) -> Result<f64, SceneError> {
+/// The fluid's surface tension: gamma_ref (N/m), the largest any fluid material has, and
+/// whether it varies (a table over temperature, or materials that differ: each particle's
+/// gamma(T) then, which needs [heat]).
+fn surface_tension(setup: &Setup) -> Result<(f64, bool), SceneError> {
     let c = Check { file: &setup.file };
-    let mut gamma: Option<f64> = None;
+    let mut values: Vec<(String, &Property)> = Vec::new();
     for body in &setup.scene.fluids {
         let key = format!("materials.{}.surface_tension", body.material);
-        let value = match &setup.scene.materials[&body.material].surface_tension {
-            None => {
-                return c.fail(
-                    key,
-                    "needed by [surface_tension]: the material's surface tension in N/m \
-                     (water: 0.0728)",
-                )
-            }
-            Some(Property::Table(_)) => {
-                return c.fail(
-                    key,
-                    "a table over temperature (sigma(T)) is not modelled yet: give a constant",
-                )
-            }
-            Some(Property::Constant(g)) => *g,
+        let Some(gamma) = &setup.scene.materials[&body.material].surface_tension else {
+            return c.fail(
+                key,
+                "needed by [surface_tension]: the material's surface tension in N/m \
+                 (water: 0.0728), or a table [[T, gamma], ...] with [heat]",
+            );
         };
-        if !(value.is_finite() && value > 0.0) {
-            return c.fail(key, format!("must be > 0 (got {value})"));
-        }
-        match gamma {
-            Some(g) if g != value => {
-                return c.fail(
-                    key,
-                    format!(
-                        "{value} N/m where another fluid has {g}: one surface tension for the \
-                         fluid (between two liquids it is not modelled)"
-                    ),
-                )
+        if let Property::Constant(g) = gamma {
+            if !(g.is_finite() && *g > 0.0) {
+                return c.fail(key, format!("must be > 0 (got {g})"));
             }
-            _ => gamma = Some(value),
         }
+        values.push((key, gamma));
     }
-    Ok(gamma.expect("a scene has fluid"))
+    let varies = values
+        .iter()
+        .any(|(_, g)| matches!(g, Property::Table(_)) || *g != values[0].1);
+    if let (true, None) = (varies, &setup.scene.heat) {
+        let (key, _) = values
+            .iter()
+            .find(|(_, g)| matches!(g, Property::Table(_)) || *g != values[0].1)
+            .expect("one varies");
+        return c.fail(
+            key.clone(),
+            "a surface tension over temperature, or one that differs between the fluid's \
+             materials, needs [heat] (each particle's gamma(T)); without heat give one constant",
+        );
+    }
+    let largest = values
+        .iter()
+        .map(|(_, g)| match g {
+            Property::Constant(v) => *v,
+            Property::Table(rows) => rows.iter().map(|r| r[1]).fold(0.0, f64::max),
+        })
+        .fold(0.0, f64::max);
+    Ok((largest, varies))
 }
 
 /// The surface tension as a scene sets it.
 #[derive(Debug)]
 pub struct Jeske2023 {
-    /// gamma (N/m).
+    /// gamma_ref (N/m): the fluid's, or the largest where it varies.
     gamma: f64,
-    /// The model's coefficient for gamma at this resolution.
+    /// The model's coefficient for gamma_ref at this resolution.
     sigma: f64,
+    /// Each particle's gamma(T) from the enthalpy tables (SCALE, `scale_of_temperature`).
+    varies: bool,
     /// Per boundary body: sigma_b.
     adhesion: Vec<f64>,
     conv: Convergence,
+    /// The implicit viscosity solves the system (this stage's terms join it).
+    joint: bool,
+    /// The capillary bound on the step (s), infinite without one.
+    dt_limit: f64,
 }
 
 /// Keep in sync with `JeskeParams` in shaders/surface_tension_jeske2023.wgsl.
@@ -177,7 +249,10 @@ pub struct Jeske2023 {
 struct JeskeParams {
     sigma: f32,
     adhesion: u32,
-    _pad: [f32; 2],
+    joint: u32,
+    varies: u32,
+    gamma_ref: f32,
+    _pad: [f32; 3],
 }
 
 impl Jeske2023 {
@@ -201,12 +276,26 @@ impl Method for Jeske2023 {
             true => "adhesion to the walls with `adhesion`",
             false => "no adhesion",
         };
+        let solve = match self.joint {
+            true => "solved with the implicit viscosity as one system".to_string(),
+            false => format!(
+                "conjugate gradients to {:e} of the velocity change, at most {} iterations",
+                self.conv.tolerance, self.conv.max_iterations
+            ),
+        };
+        let step = match self.dt_limit.is_finite() {
+            true => format!(", dt <= {:.3e} s (capillary bound)", self.dt_limit),
+            false => String::new(),
+        };
         format!(
             "surface tension: Jeske 2023 (implicit cohesion), gamma = {} N/m (coefficient \
-             {:.4e}), {walls}, conjugate gradients to {:e} of the velocity change, at most {} \
-             iterations",
-            self.gamma, self.sigma, self.conv.tolerance, self.conv.max_iterations
+             {:.4e}), {walls}, {solve}{step}",
+            self.gamma, self.sigma
         )
+    }
+
+    fn dt_limit(&self) -> f64 {
+        self.dt_limit
     }
 
     fn fields(&self, setup: &Setup) -> Vec<Field> {
@@ -216,23 +305,33 @@ impl Method for Jeske2023 {
             false => 1,
         };
         let mut out = vec![
-            Field::new(NAME, DV, Per::Fluid, n, 16).persistent(),
             Field::new(NAME, B, Per::Fluid, n, 16),
             Field::new(NAME, RATE, Per::Fluid, n, 4),
             Field::new(NAME, DIAGONAL, Per::Fluid, n, 4),
             Field::new(NAME, WALL_SUM, Per::Fluid, n, 4),
             Field::new(NAME, ADHESION, Per::Boundary, nb, 4).sorted(),
+            Field::new(NAME, SCALE, Per::Fluid, if self.varies { n } else { 1 }, 4),
         ];
-        out.extend(CG.fields(NAME, Per::Fluid, n));
+        // the solve's own vectors, where it does not join the viscosity's
+        if !self.joint {
+            out.push(Field::new(NAME, DV, Per::Fluid, n, 16).persistent());
+            out.extend(CG.fields(NAME, Per::Fluid, n));
+        }
         out
     }
 
     fn columns(&self, _setup: &Setup) -> Vec<&'static str> {
-        COLUMNS.to_vec()
+        match self.joint {
+            true => Vec::new(),
+            false => COLUMNS.to_vec(),
+        }
     }
 
     fn shaders(&self) -> &'static [&'static str] {
-        &["surface_tension_jeske2023", "linear_cg", "linear_dot"]
+        match self.joint {
+            true => &["surface_tension_jeske2023"],
+            false => &["surface_tension_jeske2023", "linear_cg", "linear_dot"],
+        }
     }
 
     /// Each boundary particle's sigma_b, before the boundary sort.
@@ -257,10 +356,18 @@ impl Method for Jeske2023 {
             &JeskeParams {
                 sigma: self.sigma as f32,
                 adhesion: self.adheres() as u32,
-                _pad: [0.0; 2],
+                joint: self.joint as u32,
+                varies: self.varies as u32,
+                gamma_ref: self.gamma as f32,
+                _pad: [0.0; 3],
             },
         );
-        let all: Vec<(u32, &wgpu::Buffer)> = vec![
+        // the solve's vectors: its own, or the viscosity's that it joins
+        let cg = match self.joint {
+            true => weiler2018::CG,
+            false => CG,
+        };
+        let mut all: Vec<(u32, &wgpu::Buffer)> = vec![
             (0, b.params),
             (1, f(state::POS)),
             (2, f(state::VEL)),
@@ -269,44 +376,78 @@ impl Method for Jeske2023 {
             (5, f(grid::NBR_COUNT)),
             (6, f(state::ACCEL)),
             (7, f(RATE)),
-            (9, f(CG.p)),
-            (10, f(CG.ap)),
-            (11, f(CG.r)),
-            (12, f(CG.z)),
+            (9, f(cg.p)),
+            (10, f(cg.ap)),
             (13, f(DIAGONAL)),
             (15, f(B)),
-            (16, f(DV)),
             (17, &uniform),
-            (18, f(CG.control)),
+            (18, f(cg.control)),
             (14, f(grid::NBRS)),
             (19, f(boundary::akinci2012::POS)),
             (20, f(boundary::akinci2012::VEL)),
             (21, f(ADHESION)),
             (22, f(WALL_SUM)),
+            (23, f(SCALE)),
         ];
+        if self.varies {
+            all.extend([
+                (24, f(enthalpy::TABLE)),
+                (25, f(enthalpy::SURFACE_TENSION_ROWS)),
+                (26, f(enthalpy::ENTHALPY)),
+                (27, f(enthalpy::TAG)),
+            ]);
+        }
+        if !self.joint {
+            all.extend([(11, f(CG.r)), (12, f(CG.z)), (16, f(DV))]);
+        }
         let pass = |entry: &str, bindings: &[u32]| {
             buffers::entry_pass(ctx, "surface_tension_jeske2023", entry, &all, bindings)
         };
-        let pairs = [0, 1, 2, 3, 4, 5, 7, 17];
+        let pairs = [0, 1, 2, 3, 4, 5, 7, 17, 23];
         let with = |extra: &[u32]| [&pairs[..], extra].concat();
         let n = b.fields.field(state::POS).entries as u32;
+        let apply = pass("apply", &with(&[9, 10, 18, 22]));
+        let own = match self.joint {
+            true => {
+                b.joint_terms.push(JointTerm {
+                    label: "surface_tension.jeske2023.apply",
+                    apply,
+                    n,
+                });
+                None
+            }
+            false => Some(OwnSolve {
+                passes: Passes {
+                    apply,
+                    precondition: pass("precondition", &[0, 11, 12, 13, 18]),
+                    n,
+                },
+                accelerate: pass("accelerate", &[0, 6, 16]),
+                solve: VelocitySolve::new(
+                    ctx,
+                    b.fields,
+                    &CG,
+                    self.conv,
+                    "surface tension",
+                    COLUMNS,
+                ),
+                control: f(CG.control).clone(),
+            }),
+        };
         Box::new(Jeske2023Stage {
+            scale: self
+                .varies
+                .then(|| pass("scale_of_temperature", &[0, 17, 23, 24, 25, 26, 27])),
             rate: pass("density_rate", &[0, 1, 2, 4, 5, 7]),
             rhs: pass("rhs", &with(&[13, 14, 15, 19, 20, 21, 22])),
-            passes: Passes {
-                apply: pass("apply", &with(&[9, 10, 18, 22])),
-                precondition: pass("precondition", &[0, 11, 12, 13, 18]),
-                n,
-            },
-            accelerate: pass("accelerate", &[0, 6, 16]),
-            solve: VelocitySolve::new(ctx, b.fields, &CG, self.conv, "surface tension", COLUMNS),
-            control: f(CG.control).clone(),
+            own,
+            n,
             _uniform: uniform,
         })
     }
 }
 
-/// The method's part of the solve: the operator and the preconditioner.
+/// The method's part of its own solve: the operator and the preconditioner.
 struct Passes {
     apply: (wgpu::ComputePipeline, wgpu::BindGroup),
     precondition: (wgpu::ComputePipeline, wgpu::BindGroup),
@@ -335,29 +476,45 @@ impl Operator for Passes {
     }
 }
 
-pub struct Jeske2023Stage {
-    rate: (wgpu::ComputePipeline, wgpu::BindGroup),
-    rhs: (wgpu::ComputePipeline, wgpu::BindGroup),
+/// The solve of the surface tension alone (without the implicit viscosity to join).
+struct OwnSolve {
     passes: Passes,
     accelerate: (wgpu::ComputePipeline, wgpu::BindGroup),
     solve: VelocitySolve,
     control: wgpu::Buffer,
+}
+
+pub struct Jeske2023Stage {
+    /// gamma(T)'s pass, where gamma varies.
+    scale: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
+    rate: (wgpu::ComputePipeline, wgpu::BindGroup),
+    rhs: (wgpu::ComputePipeline, wgpu::BindGroup),
+    /// None where the implicit viscosity's solve takes this stage's terms.
+    own: Option<OwnSolve>,
+    n: u32,
     _uniform: wgpu::Buffer,
 }
 
 impl Stage for Jeske2023Stage {
-    /// rho', b and the diagonal, the solve for dv, then a += dv / dt.
+    /// gamma(T), rho', b and the diagonal; alone, the solve for dv, then a += dv / dt.
     fn encode(&mut self, _slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
-        let n = self.passes.n;
+        let n = self.n;
         let run = |e: &mut Encoding, label, pass: &(wgpu::ComputePipeline, wgpu::BindGroup)| {
             e.dispatch(label, &pass.0, &pass.1, n)
         };
-        // the operator's passes check the control block: the last solve left it done
-        e.encoder().clear_buffer(&self.control, 0, None);
+        if let Some(own) = &self.own {
+            // the operator's passes check the control block: the last solve left it done
+            e.encoder().clear_buffer(&own.control, 0, None);
+        }
+        if let Some(pass) = &self.scale {
+            run(e, "surface_tension.jeske2023.scale_of_temperature", pass);
+        }
         run(e, "surface_tension.jeske2023.rate", &self.rate);
         run(e, "surface_tension.jeske2023.rhs", &self.rhs);
-        self.solve.solve(e, &self.passes)?;
-        run(e, "surface_tension.jeske2023.accelerate", &self.accelerate);
+        if let Some(own) = &mut self.own {
+            own.solve.solve(e, &own.passes)?;
+            run(e, "surface_tension.jeske2023.accelerate", &own.accelerate);
+        }
         Ok(())
     }
 
@@ -366,22 +523,33 @@ impl Stage for Jeske2023Stage {
         _read: &crate::gpu::buffers::Readout,
         r: &mut StepReport,
     ) -> Result<(), String> {
-        self.solve.finish(r)
+        match &self.own {
+            Some(own) => own.solve.finish(r),
+            None => Ok(()),
+        }
     }
 
     fn solves(&self) -> Vec<SolveEnd> {
-        vec![self.solve.end()]
+        self.own.iter().map(|o| o.solve.end()).collect()
     }
 
     fn redo(&mut self) {
-        self.solve.redo();
+        if let Some(own) = &mut self.own {
+            own.solve.redo();
+        }
     }
 
     fn save(&self) -> serde_json::Value {
-        self.solve.save()
+        match &self.own {
+            Some(own) => own.solve.save(),
+            None => serde_json::Value::Null,
+        }
     }
 
     fn restore(&mut self, state: &serde_json::Value) -> Result<(), String> {
-        self.solve.restore(state)
+        match &mut self.own {
+            Some(own) => own.solve.restore(state),
+            None => Ok(()),
+        }
     }
 }

@@ -49,6 +49,9 @@ pub const TAG: &str = "heat.tag";
 pub const TABLE: &str = "heat.table";
 /// The dynamic viscosity (Pa s) per row of TABLE, 0 on the header rows (mu(T) for viscosity).
 pub const VISCOSITY_ROWS: &str = "heat.viscosity_rows";
+/// The surface tension gamma (N/m) per row of `TABLE` (0 on the header rows and for materials
+/// without one), for the surface tension's gamma(T).
+pub const SURFACE_TENSION_ROWS: &str = "heat.surface_tension_rows";
 /// Per wall particle (boundary order): (T in K, lambda, liquid fraction, tag); tag 0 and
 /// T = -1: insulated (shaders/shared/thermal.wgsl).
 pub const WALL_THERMAL: &str = "heat.wall_thermal";
@@ -194,6 +197,7 @@ impl Method for Enthalpy {
             Field::new(NAME, TAG, Per::Fluid, n, 4).persistent(),
             Field::new(NAME, TABLE, Per::Other, rows, 16),
             Field::new(NAME, VISCOSITY_ROWS, Per::Other, rows, 4),
+            Field::new(NAME, SURFACE_TENSION_ROWS, Per::Other, rows, 4),
             Field::new(NAME, WALL_THERMAL, Per::Boundary, nb, 16).sorted(),
             Field::new(NAME, WALL_ENTHALPY, Per::Boundary, nb, 4)
                 .sorted()
@@ -282,6 +286,11 @@ impl Method for Enthalpy {
             mu.extend(table.viscosity.iter().map(|&v| v as f32));
         }
         write(VISCOSITY_ROWS, bytemuck::cast_slice(&mu));
+        let mut gamma = vec![0f32; t.tables.len()];
+        for table in &t.tables {
+            gamma.extend(table.surface_tension.iter().map(|&v| v as f32));
+        }
+        write(SURFACE_TENSION_ROWS, bytemuck::cast_slice(&gamma));
         write(WALL_THERMAL, bytemuck::cast_slice(&wall_state(t)));
         let wall_h: Vec<f32> = t.boundary_enthalpy.iter().map(|&h| h as f32).collect();
         write(WALL_ENTHALPY, bytemuck::cast_slice(&wall_h));

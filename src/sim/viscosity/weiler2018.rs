@@ -16,7 +16,10 @@
 //! explicitly (a = L v / rho), the baseline of the stability map; `operator = "morris1997"`
 //! takes Morris, Fox & Zhu 1997's Laplacian instead (docs/design.md: Weiler's sees a shear on a
 //! square lattice at 65 %). mu per particle as super::coefficient says, the pair value the
-//! arithmetic mean (as the explicit stage).
+//! arithmetic mean (as the explicit stage). With `[surface_tension] method = "jeske2023"` the
+//! implicit form solves the cohesion in the same system (Jeske 2023's strong coupling):
+//! A = A_visc + A_coh - I, b = b_visc + b_coh, the preconditioner the blocks of the sum, to the
+//! tighter of the two tolerances.
 //! CPU twin: src/cpu/weiler2018.rs.
 
 use super::{NuOfTemperature, NU};
@@ -27,10 +30,11 @@ use crate::sim::control::SolveEnd;
 use crate::sim::encoding::Encoding;
 use crate::sim::fields::{Field, Fields, Per};
 use crate::sim::linear::cg::{CgFields, Operator};
-use crate::sim::linear::velocity_solve::{self, VelocitySolve};
+use crate::sim::linear::velocity_solve::{self, Joint, JointTerm, VelocitySolve};
 use crate::sim::linear::Convergence;
 use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
 use crate::sim::stats::StepReport;
+use crate::sim::surface_tension::jeske2023;
 use crate::sim::{boundary, grid, state};
 use bytemuck::{Pod, Zeroable};
 
@@ -46,7 +50,8 @@ pub const B: &str = "viscosity.weiler2018.b";
 pub const PRECONDITIONER: &str = "viscosity.weiler2018.preconditioner";
 /// Per boundary particle: the fluid's mean velocity around it (m/s), for no-slip walls.
 pub const WALL_MEAN: &str = "viscosity.weiler2018.wall_mean";
-const CG: CgFields = CgFields {
+/// The solve's vectors (the surface tension's joint term works on them).
+pub const CG: CgFields = CgFields {
     x: DV,
     b: B,
     r: "viscosity.weiler2018.r",
@@ -138,7 +143,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         return Ok(None);
     };
     let c = Check { file: &setup.file };
-    let conv =
+    let mut conv =
         velocity_solve::convergence(&c, "viscosity", settings.tolerance, settings.max_iterations)?;
     let form = c.one_of(
         "viscosity.form",
@@ -162,13 +167,29 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
             ("morris1997", Laplacian::Morris1997),
         ],
     )?;
+    // the surface tension joins the implicit solve, which then meets the tighter settings
+    let joint = match form {
+        Form::Implicit => jeske2023::joint_convergence(setup)?,
+        Form::Explicit => None,
+    };
+    if let Some(other) = joint {
+        conv = velocity_solve::tighter(conv, other);
+    }
     Ok(Some(Box::new(Weiler2018 {
         nu: super::coefficient(setup)?,
         laplacian,
         conv,
         form,
         walls,
+        joint: joint.is_some(),
     })))
+}
+
+/// Whether a scene's viscosity is this method's implicit form (the solve the surface tension
+/// joins).
+pub fn solves_implicitly(setup: &Setup) -> Result<bool, SceneError> {
+    let settings = methods::settings::<Settings>(setup, "viscosity", "weiler2018")?;
+    Ok(settings.is_some_and(|s| s.form == "implicit"))
 }
 
 /// The implicit viscosity as a scene sets it: one nu (m^2/s) or None for each particle's mu(T).
@@ -179,6 +200,8 @@ pub struct Weiler2018 {
     conv: Convergence,
     form: Form,
     walls: Walls,
+    /// The surface tension (Jeske 2023) is solved in the same system.
+    joint: bool,
 }
 
 /// Keep in sync with `WeilerParams` in shaders/viscosity_weiler2018.wgsl.
@@ -188,7 +211,7 @@ struct WeilerParams {
     walls: f32,
     morris: u32,
     mirror: u32,
-    _pad: f32,
+    joint: u32,
 }
 
 impl Weiler2018 {
@@ -228,7 +251,11 @@ impl Method for Weiler2018 {
             Laplacian::Weiler2018 => "",
             Laplacian::Morris1997 => " with the Laplacian of Morris 1997",
         };
-        format!("viscosity: Weiler 2018{operator} ({form}), {walls}, {nu}")
+        let joint = match self.joint {
+            true => ", one system with the surface tension",
+            false => "",
+        };
+        format!("viscosity: Weiler 2018{operator} ({form}{joint}), {walls}, {nu}")
     }
 
     fn fields(&self, setup: &Setup) -> Vec<Field> {
@@ -290,7 +317,7 @@ impl Method for Weiler2018 {
                 walls: (self.walls != Walls::Slip) as u32 as f32,
                 morris: (self.laplacian == Laplacian::Morris1997) as u32,
                 mirror: (self.walls == Walls::NoSlip) as u32,
-                _pad: 0.0,
+                joint: self.joint as u32,
             },
         );
         let implicit = self.implicit();
@@ -319,6 +346,11 @@ impl Method for Weiler2018 {
         if implicit {
             all.extend([(11, f(CG.r)), (12, f(CG.z)), (13, f(PRECONDITIONER))]);
         }
+        // the joint term's b and diagonal; without one, unread buffers of their types
+        all.extend(match self.joint {
+            true => [(22, f(jeske2023::B)), (23, f(jeske2023::DIAGONAL))],
+            false => [(22, f(CG.p)), (23, f(state::RHO))],
+        });
         let pass = |entry: &str, bindings: &[u32]| {
             buffers::entry_pass(ctx, "viscosity_weiler2018", entry, &all, bindings)
         };
@@ -329,14 +361,20 @@ impl Method for Weiler2018 {
             precondition: implicit.then(|| pass("precondition", &[0, 11, 12, 13, 18])),
             n: b.fields.field(state::POS).entries as u32,
         };
-        let rhs = pass("rhs", &[0, 1, 3, 5, 7, 8, 9, 10, 14, 15, 17, 20, 21]);
+        let rhs = pass("rhs", &[0, 1, 3, 5, 7, 8, 9, 10, 14, 15, 17, 20, 21, 22]);
         let mirror = (self.walls == Walls::NoSlip).then(|| pass("mirror", &[0, 1, 2, 7, 19, 20]));
-        let block = implicit.then(|| pass("block", &with(&[13])));
+        let block = implicit.then(|| pass("block", &with(&[13, 23])));
         let accelerate = pass("accelerate", &[0, 6, 16]);
         Box::new(Weiler2018Stage {
             nu_pass: self.nu.is_none().then(|| NuOfTemperature::new(b)),
-            solve: implicit
-                .then(|| VelocitySolve::new(ctx, b.fields, &CG, self.conv, "viscosity", COLUMNS)),
+            solve: implicit.then(|| {
+                let what = match self.joint {
+                    true => "viscosity and surface tension",
+                    false => "viscosity",
+                };
+                VelocitySolve::new(ctx, b.fields, &CG, self.conv, what, COLUMNS)
+            }),
+            joint_terms: std::mem::take(&mut b.joint_terms),
             passes,
             mirror,
             n_boundary: b.setup.boundary_positions.len() as u32,
@@ -386,6 +424,8 @@ pub struct Weiler2018Stage {
     /// The implicit form's solve.
     solve: Option<VelocitySolve>,
     passes: Passes,
+    /// The surface tension's part of the operator, where it joins the solve.
+    joint_terms: Vec<JointTerm>,
     /// No-slip walls: the fluid's mean velocity at each wall particle.
     mirror: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
     n_boundary: u32,
@@ -425,7 +465,11 @@ impl Stage for Weiler2018Stage {
             e.dispatch("viscosity.weiler2018.block", pipeline, bind_group, n);
         }
         if let Some(solve) = &mut self.solve {
-            solve.solve(e, &self.passes)?;
+            let op = Joint {
+                own: &self.passes,
+                terms: &self.joint_terms,
+            };
+            solve.solve(e, &op)?;
         }
         e.dispatch(
             "viscosity.weiler2018.accelerate",
