@@ -5,7 +5,9 @@
 // a cohesion between neighbours weighted by the kernel capped at one particle diameter,
 //   W~(r) = 10/7 min(W(r), W(2R)),  G~ = 10/7 grad W beyond 2R, 0 inside it,
 // linearised over the step into the pair weight (1/kg)
-//   w_ij = 2/rho_ij [W~ + dt G~ . (v_i - v_j) - dt W~ (rho'_i + rho'_j) / rho_ij],
+//   w_ij = 2/rho_ij [W~ + dt G~ . (v_i - v_j) - dt W~ (rho'_i + rho'_j) / rho_ij]
+// (jeske.linearised = 1), or frozen at the step's start, w_ij = 2/rho_ij W~ (0: the default;
+// the linearised terms make a drop at rest jitter, docs/design.md),
 //   rho_ij = rho_i + rho_j, clamped at 0 (the reference does not; the clamp keeps A definite),
 // and integrated by backward Euler, solved for the velocity change dv by conjugate gradients
 // (linear_cg.wgsl):
@@ -76,7 +78,9 @@ struct JeskeParams {
     varies: u32,
     // gamma_ref (N/m): sigma's gamma
     gamma_ref: f32,
-    _pad1: f32,
+    // 1: the pair weights linearised over the step (the paper's and the reference's), 0:
+    // frozen at the step's start (W~ alone)
+    linearised: u32,
     _pad2: f32,
     _pad3: f32,
 }
@@ -93,7 +97,10 @@ fn weight(i: u32, ki: Kernel, vi: vec3<f32>, j: u32, d: vec3<f32>) -> f32 {
     let g = select(vec3<f32>(0.0), CAP_SCALE * pair_grad(ki, j, d, r), r > diameter);
     let rho_ij = rho[i] + rho[j];
     let dt = params.dt;
-    let omega = 2.0 / rho_ij * (w + dt * dot(g, vi - vel[j].xyz) - dt * w * (rate[i] + rate[j]) / rho_ij);
+    var omega = 2.0 / rho_ij * w;
+    if (jeske.linearised != 0u) {
+        omega = 2.0 / rho_ij * (w + dt * dot(g, vi - vel[j].xyz) - dt * w * (rate[i] + rate[j]) / rho_ij);
+    }
     var s = 1.0;
     if (jeske.varies != 0u) {
         s = 0.5 * (scale[i] + scale[j]);
@@ -113,7 +120,10 @@ fn wall_weight(i: u32, ki: Kernel, vi: vec3<f32>, b: u32, d: vec3<f32>) -> f32 {
     let psi = rho0 * bpos[b].w;
     let rho_ib = rho[i] + rho0;
     let dt = params.dt;
-    let omega = (m + psi) / m / rho_ib * (w + dt * dot(g, vi - vb) - dt * w * rate[i] / rho_ib);
+    var omega = (m + psi) / m / rho_ib * w;
+    if (jeske.linearised != 0u) {
+        omega = (m + psi) / m / rho_ib * (w + dt * dot(g, vi - vb) - dt * w * rate[i] / rho_ib);
+    }
     return adhesion[b] * max(omega, 0.0);
 }
 

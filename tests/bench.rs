@@ -153,8 +153,8 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         "sweep,method,parameter,value,dt_s,stable,steps,reason",
     );
     // viscosity: 3 methods x 2 values x 2 steps; heat: 2 methods x 1 value x 2 steps; pressure:
-    // 3 methods x 1 value x 2 steps
-    assert_eq!(rows.len(), 22);
+    // 3 methods x 1 value x 2 steps; surface tension: 3 methods x 1 value x 2 steps
+    assert_eq!(rows.len(), 28);
     let verdict_of = |sweep: &str, method: Option<&str>, value: &str, dt: &str| {
         rows.iter()
             .find(|r| {
@@ -189,6 +189,11 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
     assert!(verdict_of("heat", explicit, "1", "0.25"));
     assert!(!verdict_of("heat", explicit, "1", "4"));
     assert!(verdict_of("heat", Some("implicit"), "1", "4"));
+    // a water drop at rest at mu = 0.1 Pa s: the implicit cohesion without its step bound
+    // stays at rest at 0.15 of the capillary bound, not at 2.4 times it
+    let jeske = Some("jeske2023 frozen weights (no capillary bound)");
+    assert!(verdict_of("surface_tension", jeske, "0.1", "0.00002"));
+    assert!(!verdict_of("surface_tension", jeske, "0.1", "0.00032"));
     for f in [
         "stability_heat_1.png",
         "stability_heat_2.png",
@@ -198,6 +203,9 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         "stability_pressure_1.png",
         "stability_pressure_2.png",
         "stability_pressure_3.png",
+        "stability_surface_tension_1.png",
+        "stability_surface_tension_2.png",
+        "stability_surface_tension_3.png",
     ] {
         chart(&st.join(f));
     }

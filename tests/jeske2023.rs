@@ -18,24 +18,28 @@ use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// A jittered block of water in random motion (components in [-0.5, 0.5) m/s) at 10 N/m, in
 /// 2D and 3D without walls, in 2D in a domain periodic along x (pairs across the face), and
-/// on a floor with adhesion 20 N/m (2D, 3D; in 2D also a floor that slides and turns): the
-/// GPU's density rate within 1e-5 of the CPU twin's largest, b and the diagonal within 1e-5,
-/// and after one solve to 1e-5 of the velocity change the acceleration within 1e-3.
+/// on a floor with adhesion 20 N/m (2D, 3D; in 2D also a floor that slides and turns), with
+/// frozen and with linearised weights: the GPU's density rate (linearised) within 1e-5 of the
+/// CPU twin's largest, b and the diagonal within 1e-5 (the other form's b differs), and after
+/// one solve to 1e-5 of the velocity change the acceleration within 1e-3. Without the
+/// capillary step bound, so that the system is stiff.
 #[test]
 fn jeske2023_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
-    for (dim, periodic, floor) in [
-        (2u32, false, ""),
-        (3, false, ""),
-        (2, true, ""),
-        (2, false, "adhesion = 20.0"),
-        (3, false, "adhesion = 20.0"),
+    for (dim, periodic, floor, linearised) in [
+        (2u32, false, "", false),
+        (3, false, "", true),
+        (2, true, "", false),
+        (2, false, "adhesion = 20.0", true),
+        (3, false, "adhesion = 20.0", false),
         (
             2,
             false,
             "adhesion = 20.0\nmotion = { velocity = [0.3, 0.1], angular_velocity = [2.0] }",
+            true,
         ),
     ] {
+        let form = if linearised { "linearised" } else { "frozen" };
         // a short end: the sliding floor's path stays in the domain
         let mut c = Case::new(dim, 0.001, 0.01);
         let still = c.point(&[0.0; 3]);
@@ -58,7 +62,10 @@ fn jeske2023_matches_the_cpu_twin() {
             .table("pressure", "initial_relaxation = 0")
             .table(
                 "surface_tension",
-                "method = \"jeske2023\"\ntolerance = 1e-5\nmax_iterations = 500",
+                &format!(
+                    "method = \"jeske2023\"\ntolerance = 1e-5\nmax_iterations = 500\n\
+                     weights = \"{form}\"\ncapillary_factor = 0"
+                ),
             )
             .table(
                 "materials.water",
@@ -69,13 +76,7 @@ fn jeske2023_matches_the_cpu_twin() {
             .file(&format!("jeske{dim}{periodic}{}", floor.len()));
         let mut setup = scene::load(&file, &[]).unwrap();
         let mut rng = Rng(5 + dim as u64);
-        for p in &mut setup.fluid_positions {
-            *p += DVec3::new(
-                rng.next() - 0.5,
-                rng.next() - 0.5,
-                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
-            ) * 4e-4;
-        }
+        common::jitter(&mut setup.fluid_positions, &mut rng, dim, 4e-4);
         random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
@@ -88,13 +89,7 @@ fn jeske2023_matches_the_cpu_twin() {
             "{dim}D: no surface tension stage"
         );
         let kernel = Kernel::new(setup.h, dim);
-        let coefficient = smelt::cpu::jeske2023::coefficient(
-            10.0,
-            &kernel,
-            setup.radius,
-            setup.mass / setup.rest_density,
-            dim,
-        );
+        let coefficient = common::jeske_sigma(&setup, 10.0);
         let walls: Vec<Wall> = if floor.is_empty() {
             Vec::new()
         } else {
@@ -127,6 +122,7 @@ fn jeske2023_matches_the_cpu_twin() {
             radius: setup.radius,
             sigma: coefficient,
             scale: &[],
+            linearised,
             walls: &walls,
             rest_density: setup.rest_density,
             dt: sim.params.dt as f64,
@@ -149,6 +145,16 @@ fn jeske2023_matches_the_cpu_twin() {
         );
         let b_gpu = vectors(&sim.read_field(B).unwrap());
         let (e_b, b_max) = worst(&b_gpu, &st.rhs(&weights));
+        // the form of the weights is seen: the other gives another b
+        let other = Jeske2023 {
+            linearised: !linearised,
+            ..st
+        };
+        let e_other = worst(&b_gpu, &other.rhs(&other.all_weights())).0;
+        assert!(
+            e_other > 1e-3,
+            "{dim}D {form}: the other form is {e_other:e} off"
+        );
         // the adhesion is seen at this tolerance: the twin without walls gives another b
         let alone = Jeske2023 { walls: &[], ..st };
         let e_alone = worst(&b_gpu, &alone.rhs(&alone.all_weights())).0;
@@ -177,7 +183,7 @@ fn jeske2023_matches_the_cpu_twin() {
         let stiffness = diagonal_cpu.iter().fold(0.0f64, |m, d| m.max(*d)) - 1.0;
         eprintln!(
             "{dim}D periodic {periodic} {floor}: {} particles, largest dt^2 sigma sum w = \
-             {stiffness:.2}; rate {e_rate:.1e}, b {e_b:.1e} of {b_max:.3e} m/s, diagonal \
+             {stiffness:.2}, {form}; rate {e_rate:.1e}, b {e_b:.1e} of {b_max:.3e} m/s, diagonal \
              {e_d:.1e}, acceleration {e_a:.1e} of {a_max:.3e} m/s^2 (dv {e_dv:.1e}), CPU {} \
              iterations",
             x.len(),
@@ -185,7 +191,11 @@ fn jeske2023_matches_the_cpu_twin() {
         );
         assert!(stiffness > 0.1, "{dim}D: a weak system ({stiffness})");
         assert!(cpu.control.iterations > 3, "{dim}D: a trivial solve");
-        assert!(e_rate < 1e-5, "{dim}D: density rate {e_rate:e}");
+        // the density rate only enters linearised weights (its pass runs only for them)
+        assert!(
+            !linearised || e_rate < 1e-5,
+            "{dim}D: density rate {e_rate:e}"
+        );
         assert!(e_b < 1e-5, "{dim}D: b {e_b:e}");
         assert!(e_d < 1e-5, "{dim}D: diagonal {e_d:e}");
         assert!(e_a < 1e-3 && e_dv < 1e-3, "{dim}D: acceleration {e_a:e}");
@@ -208,27 +218,12 @@ fn gamma_of_temperature_matches_the_cpu_twin() {
         let file = c
             .domain(&[-0.01; 3], &[0.03; 3])
             .table("pressure", "initial_relaxation = 0")
-            .table("heat", "")
             .table("surface_tension", "method = \"jeske2023\"")
-            .table(
-                "materials.melt",
-                "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
-                 surface_tension = [[300.0, 12.0], [400.0, 6.0]]",
-            )
-            .fluid_box(&[0.0; 3], &[top / 2.0, top, top])
-            .line("material = \"melt\"\ntemperature = 320.0")
-            .fluid_box(&[top / 2.0, 0.0, 0.0], &[top, top, top])
-            .line("material = \"melt\"\ntemperature = 380.0")
+            .gamma_blocks(top)
             .file(&format!("jeske-gamma{dim}"));
         let mut setup = scene::load(&file, &[]).unwrap();
         let mut rng = Rng(23 + dim as u64);
-        for p in &mut setup.fluid_positions {
-            *p += DVec3::new(
-                rng.next() - 0.5,
-                rng.next() - 0.5,
-                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
-            ) * 4e-4;
-        }
+        common::jitter(&mut setup.fluid_positions, &mut rng, dim, 4e-4);
         random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
@@ -253,14 +248,9 @@ fn gamma_of_temperature_matches_the_cpu_twin() {
             mass: setup.mass,
             kernel,
             radius: setup.radius,
-            sigma: smelt::cpu::jeske2023::coefficient(
-                12.0,
-                &kernel,
-                setup.radius,
-                setup.mass / setup.rest_density,
-                dim,
-            ),
+            sigma: common::jeske_sigma(&setup, 12.0),
             scale: &scale,
+            linearised: false,
             walls: &[],
             rest_density: setup.rest_density,
             dt: sim.params.dt as f64,
@@ -333,13 +323,7 @@ fn the_joint_solve_with_the_viscosity_matches_the_cpu_twin() {
             .file(&format!("jeske-joint{dim}"));
         let mut setup = scene::load(&file, &[]).unwrap();
         let mut rng = Rng(17 + dim as u64);
-        for p in &mut setup.fluid_positions {
-            *p += DVec3::new(
-                rng.next() - 0.5,
-                rng.next() - 0.5,
-                if dim == 3 { rng.next() - 0.5 } else { 0.0 },
-            ) * 4e-4;
-        }
+        common::jitter(&mut setup.fluid_positions, &mut rng, dim, 4e-4);
         random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         sim.prepare().unwrap();
@@ -348,13 +332,7 @@ fn the_joint_solve_with_the_viscosity_matches_the_cpu_twin() {
         let v = vectors(&sim.read_field(state::VEL).unwrap());
         let rho = scalars(&mut sim, state::RHO);
         let kernel = Kernel::new(setup.h, dim);
-        let coefficient = smelt::cpu::jeske2023::coefficient(
-            10.0,
-            &kernel,
-            setup.radius,
-            setup.mass / setup.rest_density,
-            dim,
-        );
+        let coefficient = common::jeske_sigma(&setup, 10.0);
         let volumes: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();
         let bpos = vectors(&volumes);
         let walls: Vec<Wall> = bpos
@@ -376,6 +354,7 @@ fn the_joint_solve_with_the_viscosity_matches_the_cpu_twin() {
             radius: setup.radius,
             sigma: coefficient,
             scale: &[],
+            linearised: false,
             walls: &walls,
             rest_density: setup.rest_density,
             dt: sim.params.dt as f64,
@@ -481,12 +460,12 @@ fn bulk_pressure(out: &std::path::Path, from: f64, radius: Option<f64>, depth: f
 /// Young-Laplace in 2D (scenes/validation/young_laplace_2d.toml): a water-like disc
 /// (gamma = 0.0728 N/m, mu = 0.2 Pa s, R = 0.1 mm) at rest without gravity has a bulk pressure
 /// above a flat periodic slab's by gamma / r_d. The slab gives the cohesion's own bulk
-/// compression (about 1970 Pa, the same in both); the difference at r_d = 1.5 mm and 2.5 mm
-/// gives the effective gamma. Measured 0.054 and 0.041 N/m (74 % and 57 % of the material's;
-/// other averaging windows gave 48-175 %: the Laplace pressure is 1-2 % of the bulk's): the
-/// continuum calibration holds within a factor of two to three, not the 5 % a validation
-/// needs (docs/design.md). Asserted within a factor of three, against a calibration gone
-/// wrong by a constant.
+/// compression (about 1950 Pa); the difference at r_d = 1.5 mm and 2.5 mm gives the
+/// effective gamma. Measured (frozen weights, at rest) 0.081 and 0.122 N/m, 112 % and 167 %
+/// of the material's: both discs lie about 50 Pa above the slab, not gamma / r_d apart, so
+/// the continuum calibration holds within a factor of two, not the 5 % a validation needs
+/// (docs/design.md). Asserted within a factor of three, against a calibration gone wrong by
+/// a constant.
 #[test]
 fn young_laplace_gives_the_surface_tension_within_a_factor_of_three() {
     let Some(ctx) = common::gpu() else { return };

@@ -16,7 +16,9 @@ pub const CRITERION: &str = "stable: the run reaches its end time without the so
      speed over all steps stays under 3 sqrt(2 g H), H the domain's height (three times the \
      free-fall speed from the top), and with heat its temperatures over all steps stay within \
      the initial range of the scene (bodies and held walls) widened by 1 % of it (conduction \
-     alone obeys a maximum principle)";
+     alone obeys a maximum principle); for a drop at rest without gravity, its largest speed \
+     over the second half of the run stays under the sweep's quiet speed instead of the \
+     free-fall bound (a drop that jitters is not at rest)";
 
 /// A sweep: every method over every parameter value and fixed time step.
 pub struct Sweep {
@@ -38,6 +40,9 @@ pub struct Sweep {
     /// Simulated time (s), full and --quick.
     pub until: f64,
     pub quick_until: f64,
+    /// For a drop at rest without gravity: the largest speed (m/s) allowed over the second
+    /// half of the run, in place of the free-fall bound.
+    pub quiet: Option<f64>,
 }
 
 /// A sweep's settings for a method under step control (sim::control): the swept dt is the
@@ -77,6 +82,7 @@ pub const SWEEPS: &[Sweep] = &[
         quick_dts: &[2.5e-4, 4e-3],
         until: 0.3,
         quick_until: 0.02,
+        quiet: None,
     },
     // explicit conduction is bounded by dt < C rho cp h^2 / lambda; backward Euler is not
     Sweep {
@@ -98,6 +104,7 @@ pub const SWEEPS: &[Sweep] = &[
         quick_dts: &[0.25, 4.0],
         until: 64.0,
         quick_until: 8.0,
+        quiet: None,
     },
     // the divergence-free solver is what lets DFSPH take large steps
     Sweep {
@@ -122,6 +129,43 @@ pub const SWEEPS: &[Sweep] = &[
         quick_dts: &[1e-3, 8e-3],
         until: 0.5,
         quick_until: 0.03,
+        quiet: None,
+    },
+    // a water drop at rest (r_d = 1.5 mm, R = 0.1 mm, capillary bound
+    // sqrt(rho0 (2R)^3 / (2 pi gamma)) = 1.3e-4 s) under the implicit cohesion with its weights
+    // frozen over the step and linearised (the paper's), and the explicit Akinci 2013. Quiet:
+    // a quarter of the capillary speed at the particle scale, sqrt(gamma / (rho0 R)) =
+    // 0.85 m/s; the pressure solve's own noise at its tolerance stays near 0.1 m/s
+    Sweep {
+        name: "surface_tension",
+        scene: "young_laplace_2d",
+        radius_factor: 1.0,
+        methods: &[
+            (
+                "jeske2023 frozen weights (no capillary bound)",
+                &["surface_tension.capillary_factor=0"],
+            ),
+            (
+                "jeske2023 linearised weights (no capillary bound)",
+                &[
+                    "surface_tension.capillary_factor=0",
+                    "surface_tension.weights=\"linearised\"",
+                ],
+            ),
+            (
+                "akinci2013 (explicit)",
+                &["surface_tension.method=\"akinci2013\""],
+            ),
+        ],
+        parameter: "materials.melt.viscosity",
+        parameter_label: "dynamic viscosity mu (Pa s), gamma = 0.0728 N/m",
+        values: &[0.001, 0.01, 0.1, 1.0],
+        quick_values: &[0.1],
+        dts: &[1e-5, 2e-5, 4e-5, 8e-5, 1.6e-4, 3.2e-4],
+        quick_dts: &[2e-5, 3.2e-4],
+        until: 0.05,
+        quick_until: 0.01,
+        quiet: Some(0.2),
     },
 ];
 
@@ -154,7 +198,10 @@ pub fn run_sweep(
         (sweep.values, sweep.dts, sweep.until)
     };
     let height = base.domain_max.y - base.domain_min.y;
-    let speed_limit = 3.0 * (2.0 * base.gravity.length() * height).sqrt();
+    let (speed_limit, from) = match sweep.quiet {
+        Some(v) => (v, 0.5 * until),
+        None => (3.0 * (2.0 * base.gravity.length() * height).sqrt(), 0.0),
+    };
     let mut rows = Vec::new();
     for (m, (method, settings)) in sweep.methods.iter().enumerate() {
         for &value in values {
@@ -178,12 +225,12 @@ pub fn run_sweep(
                 let (setup, result) = super::run_scene(ctx, &file, overrides, &dir, Some(until))?;
                 let (stable, steps, reason) = match result {
                     Ok(s) => {
-                        let v_max = extreme(&dir, "v_max_m_s", f64::max)?.unwrap_or(0.0);
+                        let v_max = extreme(&dir, "v_max_m_s", f64::max, from)?.unwrap_or(0.0);
                         let v_ok = v_max < speed_limit;
                         let bounds = match (
                             initial_range(&setup),
-                            extreme(&dir, "temperature_min_K", f64::min)?,
-                            extreme(&dir, "temperature_max_K", f64::max)?,
+                            extreme(&dir, "temperature_min_K", f64::min, 0.0)?,
+                            extreme(&dir, "temperature_max_K", f64::max, 0.0)?,
                         ) {
                             (Some((lo0, hi0)), Some(lo), Some(hi)) => {
                                 let slack = 0.01 * (hi0 - lo0);
@@ -228,8 +275,13 @@ pub fn run_sweep(
 }
 
 /// The largest (`pick` = max) or smallest value of column `name` over every row of the run's
-/// stats.csv; None where the run has no such column.
-fn extreme(dir: &Path, name: &str, pick: fn(f64, f64) -> f64) -> Result<Option<f64>, Error> {
+/// stats.csv from time `from` (s) on; None where the run has no such column.
+fn extreme(
+    dir: &Path,
+    name: &str,
+    pick: fn(f64, f64) -> f64,
+    from: f64,
+) -> Result<Option<f64>, Error> {
     let path = dir.join("stats.csv");
     let text = std::fs::read_to_string(&path)
         .map_err(|e| super::accuracy::saved(&path, format!("cannot read: {e}")))?;
@@ -239,7 +291,15 @@ fn extreme(dir: &Path, name: &str, pick: fn(f64, f64) -> f64) -> Result<Option<f
         return Ok(None);
     };
     let mut best: Option<f64> = None;
+    let time = header.iter().position(|h| *h == "time_s");
     for line in lines {
+        let t: f64 = time
+            .and_then(|k| line.split(',').nth(k))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::INFINITY);
+        if t < from {
+            continue;
+        }
         let v: f64 = line
             .split(',')
             .nth(col)
@@ -270,9 +330,24 @@ fn initial_range(setup: &scene::Setup) -> Option<(f64, f64)> {
     Some((lo, hi))
 }
 
-/// Writes stability.csv and stability_<sweep>_<method number>.png into `out`.
+/// Writes stability.csv and stability_<sweep>_<method number>.png into `out`: the CSV keeps
+/// the rows of the sweeps not run this time from the one already there, the charts are this
+/// run's.
 pub fn write(out: &Path, rows: &[StabilityRow], adapter: &str) -> Result<Vec<PathBuf>, Error> {
-    let mut csv = format!("# {CRITERION}\nsweep,method,parameter,value,dt_s,stable,steps,reason\n");
+    const HEADER: &str = "sweep,method,parameter,value,dt_s,stable,steps,reason";
+    let mut csv = format!("# {CRITERION}\n{HEADER}\n");
+    let path = out.join("stability.csv");
+    let earlier = std::fs::read_to_string(&path).unwrap_or_default();
+    let kept = earlier.lines().filter(|line| {
+        let sweep = line.split(',').next().unwrap_or("");
+        !line.starts_with('#')
+            && *line != HEADER
+            && !sweep.is_empty()
+            && !rows.iter().any(|r| r.sweep == sweep)
+    });
+    for line in kept {
+        writeln!(csv, "{line}").expect("write to a String");
+    }
     for r in rows {
         writeln!(
             csv,
@@ -288,7 +363,7 @@ pub fn write(out: &Path, rows: &[StabilityRow], adapter: &str) -> Result<Vec<Pat
         )
         .expect("write to a String");
     }
-    let mut written = vec![out.join("stability.csv")];
+    let mut written = vec![path];
     crate::output::write_atomic(&written[0], csv.as_bytes())?;
     for sweep in SWEEPS {
         for (m, (method, _)) in sweep.methods.iter().enumerate() {

@@ -6,8 +6,9 @@
 //! - the density rate rho'_i = sum_j m (v_i - v_j) . grad W_ij;
 //! - the capped kernel W~(r) = 10/7 min(W(r), W(2R)) and its gradient G~ = 10/7 grad W beyond
 //!   one particle diameter 2R, 0 inside it;
-//! - the pair weight, W~ linearised over the step (1/kg):
+//! - the pair weight, W~ linearised over the step (1/kg), as the paper (`linearised`):
 //!   w_ij = 2/rho_ij [W~ + dt G~ . (v_i - v_j) - dt W~ (rho'_i + rho'_j) / rho_ij],
+//!   or frozen at the step's start, w_ij = 2/rho_ij W~ (and the walls' likewise),
 //!   rho_ij = rho_i + rho_j, taken as 0 where it is negative (the reference does not clamp;
 //!   the clamp keeps the system positive definite);
 //! - the cohesion a_i = -sigma sum_j w_ij (x_ij + dt (v_i - v_j)^(n+1)) by backward Euler:
@@ -29,6 +30,7 @@
 
 use super::kernel::Kernel;
 use super::linear;
+use super::quadrature::simpson;
 use super::weiler2018::Weiler2018;
 use crate::scene::nearest_image;
 use crate::sim::linear::cg::Measure;
@@ -53,6 +55,8 @@ pub struct Jeske2023<'a> {
     /// Per particle: gamma(T_i) / gamma_ref, the pair's sigma_ij = sigma (s_i + s_j) / 2;
     /// empty for one gamma.
     pub scale: &'a [f64],
+    /// The pair weights linearised over the step (the paper's), else frozen at its start.
+    pub linearised: bool,
     /// The walls' particles as the adhesion sees them; empty without adhesion.
     pub walls: &'a [Wall],
     /// rho0 (kg/m^3), the walls' density in psi_b = rho0 V_b.
@@ -101,16 +105,7 @@ pub fn capped_grad(kernel: &Kernel, radius: f64, x: DVec3) -> DVec3 {
 /// gamma = pi sigma / (8 V) int_0^h W~(s) s^5 ds in 3D, sigma / (3 V) int_0^h W~(s) s^4 ds in
 /// 2D. Checked against Young-Laplace (tests/jeske2023.rs).
 pub fn coefficient(gamma: f64, kernel: &Kernel, radius: f64, volume: f64, dim: u32) -> f64 {
-    // Simpson's rule on the two pieces of the kernel (its kink at 2R = h/2)
-    let simpson = |a: f64, b: f64, f: &dyn Fn(f64) -> f64| {
-        let n = 2000;
-        let dx = (b - a) / n as f64;
-        let mut sum = f(a) + f(b);
-        for k in 1..n {
-            sum += f(a + k as f64 * dx) * if k % 2 == 1 { 4.0 } else { 2.0 };
-        }
-        sum * dx / 3.0
-    };
+    // the two pieces of the kernel (its kink at 2R = h/2)
     let power = if dim == 3 { 5 } else { 4 };
     let f = |s: f64| capped_w(kernel, radius, s) * s.powi(power);
     let moment = simpson(0.0, 2.0 * radius, &f) + simpson(2.0 * radius, kernel.h, &f);
@@ -143,6 +138,14 @@ impl Jeske2023<'_> {
             .collect()
     }
 
+    /// A weight's change over the step where the weights are linearised, else 0.
+    fn linear(&self, change: f64) -> f64 {
+        match self.linearised {
+            true => change,
+            false => 0.0,
+        }
+    }
+
     /// gamma(T)'s pair factor (s_i + s_j) / 2, 1 without one.
     fn pair_scale(&self, i: usize, j: usize) -> f64 {
         match self.scale.is_empty() {
@@ -160,9 +163,9 @@ impl Jeske2023<'_> {
                         let rho_ij = self.rho[i] + self.rho[j];
                         let w = capped_w(&self.kernel, self.radius, d.length());
                         let g = capped_grad(&self.kernel, self.radius, d);
-                        let omega = 2.0 / rho_ij
-                            * (w + self.dt * g.dot(self.v[i] - self.v[j])
-                                - self.dt * w * (rate[i] + rate[j]) / rho_ij);
+                        let change = self.dt * g.dot(self.v[i] - self.v[j])
+                            - self.dt * w * (rate[i] + rate[j]) / rho_ij;
+                        let omega = 2.0 / rho_ij * (w + self.linear(change));
                         (j, d, self.pair_scale(i, j) * omega.max(0.0))
                     })
                     .collect()
@@ -192,9 +195,10 @@ impl Jeske2023<'_> {
                         };
                         let psi = self.rest_density * wall.volume;
                         let rho_ib = self.rho[i] + self.rest_density;
-                        let omega = (self.mass + psi) / self.mass / rho_ib
-                            * (w + self.dt * g.dot(self.v[i] - wall.v)
-                                - self.dt * w * rate[i] / rho_ib);
+                        let change =
+                            self.dt * g.dot(self.v[i] - wall.v) - self.dt * w * rate[i] / rho_ib;
+                        let omega =
+                            (self.mass + psi) / self.mass / rho_ib * (w + self.linear(change));
                         Some((b, d, wall.sigma * omega.max(0.0)))
                     })
                     .collect()
@@ -351,6 +355,7 @@ mod tests {
             radius: r,
             sigma: 0.07,
             scale: &[],
+            linearised: true,
             walls: &[],
             rest_density: 1000.0,
             dt: 1e-3,

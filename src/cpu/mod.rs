@@ -4,6 +4,7 @@
 
 pub mod advect;
 pub mod akinci2012;
+pub mod akinci2013;
 pub mod dfsph;
 pub mod enthalpy;
 pub mod enthalpy_sources;
@@ -11,7 +12,9 @@ pub mod freeze;
 pub mod jeske2023;
 pub mod kernel;
 pub mod linear;
+pub mod marangoni;
 pub mod neighbours;
+pub mod quadrature;
 pub mod viscosity;
 pub mod weiler2018;
 

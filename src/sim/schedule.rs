@@ -182,6 +182,9 @@ pub const REGISTRY: &[Registration] = &[
     super::viscosity::monaghan2005::REGISTRATION,
     // before the implicit viscosity, whose solve it joins
     super::surface_tension::jeske2023::REGISTRATION,
+    super::surface_tension::akinci2013::REGISTRATION,
+    // after the implicit surface tension, whose gamma(T) it reads
+    super::surface_tension::marangoni::REGISTRATION,
     super::viscosity::weiler2018::REGISTRATION,
     super::boundary::akinci2012_force::REGISTRATION,
     super::boundary::rigid_motion::REGISTRATION,

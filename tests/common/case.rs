@@ -50,6 +50,22 @@ impl Case {
     }
 
     /// `[name]` and its lines (`table("heat", "")`: the table alone).
+    /// `[heat]`, a material `melt` whose surface tension falls from 12 N/m at 300 K to 6 at
+    /// 400 K, and two blocks of it side by side filling [0, top]^d, the left at 320 K and the
+    /// right at 380 K (gamma 10.8 and 7.2 N/m).
+    pub fn gamma_blocks(self, top: f64) -> Case {
+        self.table("heat", "")
+            .table(
+                "materials.melt",
+                "density = 1000.0\nheat_capacity = 1000.0\nconductivity = 1.0\n\
+                 surface_tension = [[300.0, 12.0], [400.0, 6.0]]",
+            )
+            .fluid_box(&[0.0; 3], &[top / 2.0, top, top])
+            .line("material = \"melt\"\ntemperature = 320.0")
+            .fluid_box(&[top / 2.0, 0.0, 0.0], &[top, top, top])
+            .line("material = \"melt\"\ntemperature = 380.0")
+    }
+
     pub fn table(self, name: &str, lines: &str) -> Case {
         self.line(&format!("[{name}]")).line(lines)
     }

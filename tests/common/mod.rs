@@ -124,6 +124,21 @@ pub fn random_velocities(v: &mut [glam::DVec3], rng: &mut Rng, dim: u32) {
     }
 }
 
+/// Moves every particle by up to `size` / 2 (m) along each axis of the scene's plane or space.
+pub fn jitter(x: &mut [glam::DVec3], rng: &mut Rng, dim: u32, size: f64) {
+    for p in x {
+        let z = if dim == 3 { rng.next() - 0.5 } else { 0.0 };
+        *p += glam::DVec3::new(rng.next() - 0.5, rng.next() - 0.5, z) * size;
+    }
+}
+
+/// The Jeske 2023 cohesion's coefficient for surface tension `gamma` (N/m) in a scene.
+pub fn jeske_sigma(setup: &Setup, gamma: f64) -> f64 {
+    let kernel = smelt::cpu::kernel::Kernel::new(setup.h, setup.dim);
+    let volume = setup.mass / setup.rest_density;
+    smelt::cpu::jeske2023::coefficient(gamma, &kernel, setup.radius, volume, setup.dim)
+}
+
 /// A fluid field of f32 scalars, in slot order, as f64.
 pub fn scalars(sim: &mut smelt::sim::Simulation, name: &str) -> Vec<f64> {
     let values: Vec<f32> = sim.read_field(name).unwrap();

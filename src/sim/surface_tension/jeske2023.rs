@@ -87,15 +87,62 @@ struct Settings {
     #[serde(default = "default_max_iterations")]
     max_iterations: u32,
     /// The step at most this times the capillary bound sqrt(rho0 (2R)^3 / (2 pi gamma))
-    /// (Brackbill, Kothe & Zemach 1992); 0: no bound. Default 0.7: a drop at rest stays at
-    /// rest up to 0.75-0.95 of it and jitters above (docs/design.md): the cohesion, implicit
-    /// itself, is split from the pressure solve.
-    #[serde(default = "default_capillary_factor")]
-    capillary_factor: f64,
+    /// (Brackbill, Kothe & Zemach 1992); 0: no bound. Default: `capillary_factor`, as measured
+    /// (docs/design.md): the cohesion, implicit itself, is split from the pressure solve, and
+    /// a drop at rest jitters above it.
+    capillary_factor: Option<f64>,
+    /// The Marangoni stress from gamma(T) along the free surface (super::marangoni), explicit.
+    /// Default false.
+    #[serde(default)]
+    marangoni: bool,
+    /// "frozen" (default): the pair weights at the step's start; "linearised": Taylor-expanded
+    /// over the step with the velocities and density rates, as the paper and the reference
+    /// do (a drop at rest jitters with it at steps where the frozen weights hold it,
+    /// docs/design.md).
+    #[serde(default = "default_weights")]
+    weights: String,
 }
 
-fn default_capillary_factor() -> f64 {
-    0.7
+fn default_weights() -> String {
+    "frozen".into()
+}
+
+/// Whether the scene asks for this surface tension's Marangoni stress.
+pub fn marangoni(setup: &Setup) -> Result<bool, SceneError> {
+    let settings = methods::settings::<Settings>(setup, "surface_tension", "jeske2023")?;
+    Ok(settings.is_some_and(|s| s.marangoni))
+}
+
+/// The default step bound's factor, as measured on a 2D drop at rest (`smelt bench stability
+/// surface_tension`): 0.5 for frozen weights (the drop jitters above 0.6-1.2 of the bound at
+/// any viscosity); for linearised weights, at the particle-scale Ohnesorge number
+/// Oh = mu / sqrt(rho0 gamma 2R), 0.15 up to Oh = 0.1, 0.6 from Oh = 1, log-linear between
+/// (it jitters above 0.15-0.3 of the bound at Oh <= 0.08, above 0.6-1.2 at Oh >= 0.8).
+pub fn capillary_factor(linearised: bool, ohnesorge: f64) -> f64 {
+    match linearised {
+        true => 0.15 + 0.45 * (ohnesorge / 0.1).log10().clamp(0.0, 1.0),
+        false => 0.5,
+    }
+}
+
+/// The viscosity that damps the surface's waves: the smallest any fluid material has where a
+/// viscosity stage runs (Pa s), 0 without one.
+fn damping_viscosity(setup: &Setup) -> Result<f64, SceneError> {
+    let c = Check { file: &setup.file };
+    let method =
+        methods::chosen(&setup.scene, "viscosity").map_err(|r| c.error("viscosity.method", r))?;
+    if method == "none" {
+        return Ok(0.0);
+    }
+    Ok(setup
+        .scene
+        .fluids
+        .iter()
+        .map(|b| match &setup.scene.materials[&b.material].viscosity {
+            Property::Constant(mu) => *mu,
+            Property::Table(rows) => rows.iter().map(|r| r[1]).fold(f64::INFINITY, f64::min),
+        })
+        .fold(f64::INFINITY, f64::min))
 }
 
 fn default_tolerance() -> f64 {
@@ -132,18 +179,27 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         return Ok(None);
     };
     let conv = convergence(setup, &settings)?;
-    let (gamma, varies) = surface_tension(setup)?;
+    let (gamma, varies) = super::gamma(setup)?;
     let c = Check { file: &setup.file };
-    let factor = settings.capillary_factor;
+    let linearised = c.one_of(
+        "surface_tension.weights",
+        &settings.weights,
+        &[("frozen", false), ("linearised", true)],
+    )?;
+    let bound = (setup.rest_density * (2.0 * setup.radius).powi(3)
+        / (2.0 * std::f64::consts::PI * gamma))
+        .sqrt();
+    let ohnesorge =
+        damping_viscosity(setup)? / (setup.rest_density * gamma * 2.0 * setup.radius).sqrt();
+    let factor = settings
+        .capillary_factor
+        .unwrap_or_else(|| capillary_factor(linearised, ohnesorge));
     if !(factor.is_finite() && factor >= 0.0) {
         return c.fail(
             "surface_tension.capillary_factor",
             format!("must be >= 0 (0: no bound; got {factor})"),
         );
     }
-    let bound = (setup.rest_density * (2.0 * setup.radius).powi(3)
-        / (2.0 * std::f64::consts::PI * gamma))
-        .sqrt();
     let dt_limit = match factor > 0.0 {
         true => factor * bound,
         false => f64::INFINITY,
@@ -153,7 +209,9 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
             "time.dt_min",
             format!(
                 "{} s is above the surface tension's stable step {dt_limit:.3e} s \
-                 (surface_tension.capillary_factor sqrt(rho0 (2R)^3 / (2 pi gamma)))",
+                 (surface_tension.capillary_factor {factor:.3} times the capillary bound \
+                 sqrt(rho0 (2R)^3 / (2 pi gamma)) = {bound:.3e} s, particle-scale Ohnesorge \
+                 number {ohnesorge:.3}): lower time.dt_min, or coarsen the particles",
                 setup.scene.time.dt_min
             ),
         );
@@ -176,53 +234,8 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         joint: weiler2018::solves_implicitly(setup)?,
         dt_limit,
         varies,
+        linearised,
     })))
-}
-
-/// The fluid's surface tension: gamma_ref (N/m), the largest any fluid material has, and
-/// whether it varies (a table over temperature, or materials that differ: each particle's
-/// gamma(T) then, which needs [heat]).
-fn surface_tension(setup: &Setup) -> Result<(f64, bool), SceneError> {
-    let c = Check { file: &setup.file };
-    let mut values: Vec<(String, &Property)> = Vec::new();
-    for body in &setup.scene.fluids {
-        let key = format!("materials.{}.surface_tension", body.material);
-        let Some(gamma) = &setup.scene.materials[&body.material].surface_tension else {
-            return c.fail(
-                key,
-                "needed by [surface_tension]: the material's surface tension in N/m \
-                 (water: 0.0728), or a table [[T, gamma], ...] with [heat]",
-            );
-        };
-        if let Property::Constant(g) = gamma {
-            if !(g.is_finite() && *g > 0.0) {
-                return c.fail(key, format!("must be > 0 (got {g})"));
-            }
-        }
-        values.push((key, gamma));
-    }
-    let varies = values
-        .iter()
-        .any(|(_, g)| matches!(g, Property::Table(_)) || *g != values[0].1);
-    if let (true, None) = (varies, &setup.scene.heat) {
-        let (key, _) = values
-            .iter()
-            .find(|(_, g)| matches!(g, Property::Table(_)) || *g != values[0].1)
-            .expect("one varies");
-        return c.fail(
-            key.clone(),
-            "a surface tension over temperature, or one that differs between the fluid's \
-             materials, needs [heat] (each particle's gamma(T)); without heat give one constant",
-        );
-    }
-    let largest = values
-        .iter()
-        .map(|(_, g)| match g {
-            Property::Constant(v) => *v,
-            Property::Table(rows) => rows.iter().map(|r| r[1]).fold(0.0, f64::max),
-        })
-        .fold(0.0, f64::max);
-    Ok((largest, varies))
 }
 
 /// The surface tension as a scene sets it.
@@ -234,6 +247,8 @@ pub struct Jeske2023 {
     sigma: f64,
     /// Each particle's gamma(T) from the enthalpy tables (SCALE, `scale_of_temperature`).
     varies: bool,
+    /// The pair weights linearised over the step (else frozen at its start).
+    linearised: bool,
     /// Per boundary body: sigma_b.
     adhesion: Vec<f64>,
     conv: Convergence,
@@ -252,7 +267,8 @@ struct JeskeParams {
     joint: u32,
     varies: u32,
     gamma_ref: f32,
-    _pad: [f32; 3],
+    linearised: u32,
+    _pad: [f32; 2],
 }
 
 impl Jeske2023 {
@@ -337,13 +353,7 @@ impl Method for Jeske2023 {
     /// Each boundary particle's sigma_b, before the boundary sort.
     fn init(&self, ctx: &GpuContext, setup: &Setup, fields: &Fields) {
         if self.adheres() {
-            let values: Vec<f32> = setup
-                .boundary_body
-                .iter()
-                .map(|&b| self.adhesion[b as usize] as f32)
-                .collect();
-            ctx.queue
-                .write_buffer(fields.buffer(ADHESION), 0, bytemuck::cast_slice(&values));
+            super::write_adhesion(ctx, setup, fields, ADHESION, &self.adhesion);
         }
     }
 
@@ -359,7 +369,8 @@ impl Method for Jeske2023 {
                 joint: self.joint as u32,
                 varies: self.varies as u32,
                 gamma_ref: self.gamma as f32,
-                _pad: [0.0; 3],
+                linearised: self.linearised as u32,
+                _pad: [0.0; 2],
             },
         );
         // the solve's vectors: its own, or the viscosity's that it joins
@@ -438,7 +449,10 @@ impl Method for Jeske2023 {
             scale: self
                 .varies
                 .then(|| pass("scale_of_temperature", &[0, 17, 23, 24, 25, 26, 27])),
-            rate: pass("density_rate", &[0, 1, 2, 4, 5, 7]),
+            // the density rate only enters linearised weights
+            rate: self
+                .linearised
+                .then(|| pass("density_rate", &[0, 1, 2, 4, 5, 7])),
             rhs: pass("rhs", &with(&[13, 14, 15, 19, 20, 21, 22])),
             own,
             n,
@@ -487,7 +501,7 @@ struct OwnSolve {
 pub struct Jeske2023Stage {
     /// gamma(T)'s pass, where gamma varies.
     scale: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
-    rate: (wgpu::ComputePipeline, wgpu::BindGroup),
+    rate: Option<(wgpu::ComputePipeline, wgpu::BindGroup)>,
     rhs: (wgpu::ComputePipeline, wgpu::BindGroup),
     /// None where the implicit viscosity's solve takes this stage's terms.
     own: Option<OwnSolve>,
@@ -509,7 +523,9 @@ impl Stage for Jeske2023Stage {
         if let Some(pass) = &self.scale {
             run(e, "surface_tension.jeske2023.scale_of_temperature", pass);
         }
-        run(e, "surface_tension.jeske2023.rate", &self.rate);
+        if let Some(pass) = &self.rate {
+            run(e, "surface_tension.jeske2023.rate", pass);
+        }
         run(e, "surface_tension.jeske2023.rhs", &self.rhs);
         if let Some(own) = &mut self.own {
             own.solve.solve(e, &own.passes)?;

@@ -1,0 +1,116 @@
+//! include fluid_neighbours wall_neighbours particles
+// Explicit surface tension and adhesion: Akinci, Akinci, Teschner, "Versatile Surface Tension
+// and Adhesion for SPH Fluids", ACM TOG 32(6), 2013, doi 10.1145/2508363.2508395, as
+// SPlisHSPlasH 2.16 computes it with the paper's cohesion kernel
+// (src/sim/surface_tension/akinci2013.rs), the explicit baseline of the implicit Jeske 2023:
+// `normals`: n_i = h sum_j (m_j / rho_j) grad W_ij (fluid only)
+// `forces`:  a_i += sum_j K_ij [-gamma m_j C(r) x_ij / r - gamma (n_i - n_j)]
+//                   - beta sum_b rho0 V_b A(r) x_ib / r   (akinci.adhesion = 1),
+//            K_ij = 2 rho0 / (rho_i + rho_j); the direction terms left out at r^2 <= 1e-9
+//            (the padding j = i adds nothing),
+//   C(r) = 32 / (pi h^9) (h - r)^3 r^3 for h/2 < r <= h,
+//          32 / (pi h^9) [2 (h - r)^3 r^3 - h^6 / 64] for 0 < r <= h/2,
+//   A(r) = 0.007 / h^3.25 (-4 r^2 / h + 6 r - 2 h)^(1/4) for h/2 < r <= h.
+// Keep in step with src/cpu/akinci2013.rs.
+@group(0) @binding(0) var<uniform> params: SimParams;
+@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> rho: array<f32>;
+@group(0) @binding(4) var<storage, read> nbr_groups: array<vec4<u32>>;
+@group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
+@group(0) @binding(6) var<storage, read_write> accel: array<vec4<f32>>;
+// per particle: n_i (dimensionless)
+@group(0) @binding(7) var<storage, read_write> normal: array<vec4<f32>>;
+@group(0) @binding(14) var<storage, read> nbr_slots: array<u32>;
+// xyz: boundary particle position, w: its volume V_b (m^3)
+@group(0) @binding(19) var<storage, read> bpos: array<vec4<f32>>;
+// per boundary particle: beta of its body
+@group(0) @binding(21) var<storage, read> adhesion: array<f32>;
+// Keep in sync with src/sim/surface_tension/akinci2013.rs.
+struct AkinciParams {
+    // the model's gamma
+    gamma: f32,
+    // 1: a wall adheres (the walls' term), 0: none
+    adhesion: u32,
+    _pad1: f32,
+    _pad2: f32,
+}
+@group(0) @binding(17) var<uniform> akinci: AkinciParams;
+
+// C(r) in q = r / h: 32 / (pi h^3) (1 - q)^3 q^3, and 32 / (pi h^3) [2 (1 - q)^3 q^3 - 1/64]
+// inside h/2, so that no power of h leaves f32's range.
+fn cohesion_kernel(h: f32, r: f32) -> f32 {
+    if (r > h || r <= 0.0) {
+        return 0.0;
+    }
+    let q = r / h;
+    let c = 32.0 / (PI * h * h * h);
+    let s = (1.0 - q) * (1.0 - q) * (1.0 - q) * q * q * q;
+    if (2.0 * q > 1.0) {
+        return c * s;
+    }
+    return c * (2.0 * s - 1.0 / 64.0);
+}
+
+// A(r) in q: 0.007 / h^3 (-4 q^2 + 6 q - 2)^(1/4).
+fn adhesion_kernel(h: f32, r: f32) -> f32 {
+    if (r > h || 2.0 * r <= h) {
+        return 0.0;
+    }
+    let q = r / h;
+    return 0.007 / (h * h * h) * pow(max(-4.0 * q * q + 6.0 * q - 2.0, 0.0), 0.25);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn normals(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let ki = fluid_kernel(i);
+    let xi = pos[i].xyz;
+    var sum = vec3<f32>(0.0);
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        let d = separation(xi, pos[n.j].xyz);
+        // 0 for the padding j = i (d = 0)
+        sum += fluid_mass(n.j) / rho[n.j] * pair_grad(ki, n.j, d, length(d));
+    }
+    normal[i] = vec4<f32>(ki.h * sum, 0.0);
+}
+
+@compute @workgroup_size(WG_SIZE)
+fn forces(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_fluid) {
+        return;
+    }
+    let ki = fluid_kernel(i);
+    let xi = pos[i].xyz;
+    let ni = normal[i].xyz;
+    let rho0 = fluid_rest_density(i);
+    var a = vec3<f32>(0.0);
+    var n = fluid_neighbours(i);
+    while (next_fluid(&n)) {
+        let j = n.j;
+        let d = separation(xi, pos[j].xyz);
+        let r2 = dot(d, d);
+        var f = -akinci.gamma * (ni - normal[j].xyz);
+        if (r2 > 1.0e-9) {
+            let r = sqrt(r2);
+            f -= akinci.gamma * fluid_mass(j) * cohesion_kernel(ki.h, r) * d / r;
+        }
+        a += 2.0 * rho0 / (rho[i] + rho[j]) * f;
+    }
+    if (akinci.adhesion != 0u) {
+        var m = wall_neighbours(i);
+        while (next_wall(&m)) {
+            let d = separation(xi, bpos[m.b].xyz);
+            let r2 = dot(d, d);
+            if (r2 > 1.0e-9) {
+                let r = sqrt(r2);
+                a -= adhesion[m.b] * rho0 * bpos[m.b].w * adhesion_kernel(ki.h, r) * d / r;
+            }
+        }
+    }
+    accel[i] = vec4<f32>(accel[i].xyz + a, 0.0);
+}
