@@ -39,7 +39,7 @@
 @group(0) @binding(4) var<storage, read> nbr_groups: array<vec4<u32>>;
 @group(0) @binding(5) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(6) var<storage, read_write> accel: array<vec4<f32>>;
-// rho'_i (kg/(m^d s))
+// rho'_i (kg/(m^d s)); one unread entry with frozen weights
 @group(0) @binding(7) var<storage, read_write> rate: array<f32>;
 @group(0) @binding(9) var<storage, read> p: array<vec4<f32>>;
 @group(0) @binding(10) var<storage, read_write> ap: array<vec4<f32>>;
@@ -94,11 +94,11 @@ fn weight(i: u32, ki: Kernel, vi: vec3<f32>, j: u32, d: vec3<f32>) -> f32 {
     let r = length(d);
     let diameter = 2.0 * params.radius;
     let w = CAP_SCALE * min(pair_w(ki, j, r), pair_w(ki, j, diameter));
-    let g = select(vec3<f32>(0.0), CAP_SCALE * pair_grad(ki, j, d, r), r > diameter);
     let rho_ij = rho[i] + rho[j];
-    let dt = params.dt;
     var omega = 2.0 / rho_ij * w;
     if (jeske.linearised != 0u) {
+        let g = select(vec3<f32>(0.0), CAP_SCALE * pair_grad(ki, j, d, r), r > diameter);
+        let dt = params.dt;
         omega = 2.0 / rho_ij * (w + dt * dot(g, vi - vel[j].xyz) - dt * w * (rate[i] + rate[j]) / rho_ij);
     }
     var s = 1.0;
@@ -113,15 +113,15 @@ fn wall_weight(i: u32, ki: Kernel, vi: vec3<f32>, b: u32, d: vec3<f32>) -> f32 {
     let r = length(d);
     let diameter = 2.0 * params.radius;
     let w = min(wall_w(ki, b, r), wall_w(ki, b, diameter));
-    let g = select(vec3<f32>(0.0), wall_grad(ki, b, d, r), r > diameter);
-    let vb = boundary_velocity(b);
     let rho0 = fluid_rest_density(i);
     let m = fluid_mass(i);
     let psi = rho0 * bpos[b].w;
     let rho_ib = rho[i] + rho0;
-    let dt = params.dt;
     var omega = (m + psi) / m / rho_ib * w;
     if (jeske.linearised != 0u) {
+        let g = select(vec3<f32>(0.0), wall_grad(ki, b, d, r), r > diameter);
+        let vb = boundary_velocity(b);
+        let dt = params.dt;
         omega = (m + psi) / m / rho_ib * (w + dt * dot(g, vi - vb) - dt * w * rate[i] / rho_ib);
     }
     return adhesion[b] * max(omega, 0.0);

@@ -53,12 +53,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         );
     }
     let model = coefficient(gamma, setup.h, setup.rest_density, setup.dim);
-    let adhesion = setup
-        .scene
-        .boundaries
-        .iter()
-        .map(|b| b.adhesion * model / gamma)
-        .collect();
+    let adhesion = super::wall_coefficients(setup, model, gamma);
     Ok(Some(Box::new(Akinci2013 {
         gamma,
         model,

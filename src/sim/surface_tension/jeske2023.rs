@@ -49,7 +49,7 @@ const NAME: &str = "surface_tension.jeske2023";
 /// The solve's solution: the velocity change of the last step (m/s).
 pub const DV: &str = "surface_tension.jeske2023.dv";
 pub const B: &str = "surface_tension.jeske2023.b";
-/// rho'_i (kg/(m^d s)).
+/// rho'_i (kg/(m^d s)); one unread entry with frozen weights.
 pub const RATE: &str = "surface_tension.jeske2023.rate";
 /// A's diagonal.
 pub const DIAGONAL: &str = "surface_tension.jeske2023.diagonal";
@@ -220,12 +220,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     let volume = setup.mass / setup.rest_density;
     let sigma = coefficient(gamma, &kernel, setup.radius, volume, setup.dim);
     // each wall's adhesion on the cohesion's scale: sigma_b = adhesion sigma / gamma
-    let adhesion: Vec<f64> = setup
-        .scene
-        .boundaries
-        .iter()
-        .map(|b| b.adhesion * sigma / gamma)
-        .collect();
+    let adhesion = super::wall_coefficients(setup, sigma, gamma);
     Ok(Some(Box::new(Jeske2023 {
         gamma,
         sigma,
@@ -322,7 +317,13 @@ impl Method for Jeske2023 {
         };
         let mut out = vec![
             Field::new(NAME, B, Per::Fluid, n, 16),
-            Field::new(NAME, RATE, Per::Fluid, n, 4),
+            Field::new(
+                NAME,
+                RATE,
+                Per::Fluid,
+                if self.linearised { n } else { 1 },
+                4,
+            ),
             Field::new(NAME, DIAGONAL, Per::Fluid, n, 4),
             Field::new(NAME, WALL_SUM, Per::Fluid, n, 4),
             Field::new(NAME, ADHESION, Per::Boundary, nb, 4).sorted(),

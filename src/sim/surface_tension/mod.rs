@@ -57,6 +57,17 @@ pub fn gamma(setup: &Setup) -> Result<(f64, bool), SceneError> {
     Ok((largest, varies))
 }
 
+/// Each boundary body's adhesion coefficient on the cohesion's scale: its `adhesion` (N/m)
+/// times the model's coefficient `model` for the fluid's surface tension `gamma`, over gamma.
+pub fn wall_coefficients(setup: &Setup, model: f64, gamma: f64) -> Vec<f64> {
+    setup
+        .scene
+        .boundaries
+        .iter()
+        .map(|b| b.adhesion * model / gamma)
+        .collect()
+}
+
 /// Each wall's adhesion coefficient (per boundary body, `per_body`), written per boundary
 /// particle into the field `name` (before the boundary sort).
 pub fn write_adhesion(
