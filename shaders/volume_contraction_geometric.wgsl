@@ -21,6 +21,8 @@ struct Program {
 // per particle: the rest density's rate (1/s) for the next step's divergence-free solve
 // (dfsph_factor)
 @group(0) @binding(7) var<storage, read_write> rest_rate: array<f32>;
+// [0]: the largest radius written (f32 bits: a positive float orders as its bits)
+@group(0) @binding(8) var<storage, read_write> status: array<atomic<u32>>;
 
 @compute @workgroup_size(WG_SIZE)
 fn from_program(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -30,6 +32,7 @@ fn from_program(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     pos[i].w = program.support;
     rest_rate[i] = program.rate;
+    atomicMax(&status[0], bitcast<u32>(program.support));
 }
 
 @group(0) @binding(3) var<storage, read> enthalpy_table: array<vec4<f32>>;
@@ -51,5 +54,7 @@ fn from_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
     // the rate over this step, from the rest density the step ran with
     let before = fluid_rest_density(pos[i].w);
     rest_rate[i] = (rho0 - before) / (params.dt * rho0);
-    pos[i].w = params.h * select(sqrt(ratio), pow(ratio, 1.0 / 3.0), params.dim == 3u);
+    let h = params.h * select(sqrt(ratio), pow(ratio, 1.0 / 3.0), params.dim == 3u);
+    pos[i].w = h;
+    atomicMax(&status[0], bitcast<u32>(h));
 }

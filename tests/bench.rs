@@ -153,8 +153,9 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         "sweep,method,parameter,value,dt_s,stable,steps,reason",
     );
     // viscosity: 3 methods x 2 values x 2 steps; heat: 2 methods x 1 value x 2 steps; pressure:
-    // 3 methods x 1 value x 2 steps; surface tension: 3 methods x 1 value x 2 steps
-    assert_eq!(rows.len(), 28);
+    // 3 methods x 1 value x 2 steps; surface tension: 3 methods x 1 value x 2 steps; volume
+    // contraction: 5 methods x 1 value x 1 step
+    assert_eq!(rows.len(), 33);
     let verdict_of = |sweep: &str, method: Option<&str>, value: &str, dt: &str| {
         rows.iter()
             .find(|r| {
@@ -194,6 +195,13 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
     let jeske = Some("jeske2023 frozen weights (no capillary bound)");
     assert!(verdict_of("surface_tension", jeske, "0.1", "0.00002"));
     assert!(!verdict_of("surface_tension", jeske, "0.1", "0.00032"));
+    // the Figure 4 column over its first second: the radius from a target neighbour count
+    // grows at the free surface until it passes the grid's reach (measured: step 138); capped,
+    // and the geometric radius, hold
+    let vc = |method: &str| verdict_of("volume_contraction", Some(method), "0.5", "0.002");
+    assert!(!vc("winchenbach2017 uncapped"));
+    assert!(vc("winchenbach2017 capped"));
+    assert!(vc("geometric (the seed)"));
     for f in [
         "stability_heat_1.png",
         "stability_heat_2.png",
@@ -206,6 +214,10 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
         "stability_surface_tension_1.png",
         "stability_surface_tension_2.png",
         "stability_surface_tension_3.png",
+        "stability_volume_contraction_1.png",
+        "stability_volume_contraction_5.png",
+        "stability_volume_contraction_height.png",
+        "stability_volume_contraction_support_radius_max_m.png",
     ] {
         chart(&st.join(f));
     }

@@ -15,7 +15,7 @@ use smelt::scene;
 use smelt::sim::pressure::dfsph as gpu_dfsph;
 use smelt::sim::schedule::Slot;
 use smelt::sim::thermal::enthalpy;
-use smelt::sim::volume_contraction::geometric::REST_RATE;
+use smelt::sim::volume_contraction::REST_RATE;
 use smelt::sim::{boundary::akinci2012, grid, state, Simulation};
 
 /// The first three components of a GPU vector (f32), in f64.

@@ -218,3 +218,117 @@ fn a_lone_particle_and_droplet_keep_a_finite_radius() {
         }
     }
 }
+
+/// The baselines whose radius follows the particle distribution, on the same lone particle and
+/// droplet: without a cap the radii grow every step until one passes the neighbour grid's
+/// reach (2 sqrt(2) h; measured: within 23 steps), and the run stops with a diagnosis that
+/// names the cap. With a cap (3 h) the run goes on and no radius passes it; the lone
+/// particle's ends at the cap (the density rule gives the 3 x 3 droplet 2.9 h, where its
+/// kernel holds all nine).
+#[test]
+fn distribution_radii_of_a_lone_droplet_grow_until_capped() {
+    let Some(ctx) = common::gpu() else { return };
+    for method in ["li_density", "winchenbach2017"] {
+        for (name, side) in [("particle", 0.02), ("droplet", 0.06)] {
+            for cap in [None, Some(0.12)] {
+                let cap_line = cap.map_or(String::new(), |c| format!("\nsupport_cap = {c}"));
+                let case = Case::new(2, 0.01, 0.1)
+                    .domain(&[-0.05, -0.05], &[0.25, 1.05])
+                    .fluid_box(&[0.08, 0.8], &[0.08 + side, 0.8 + side])
+                    .boundary_box(&[0.0, 0.0], &[0.2, 1.0])
+                    .table(
+                        "volume_contraction",
+                        &format!(
+                            "method = \"{method}\"\nrest_density_scale = [[0.0, 1.0], [0.1, \
+                             0.5]]{cap_line}"
+                        ),
+                    );
+                let file = case.file(&format!("vc_{method}_{name}_{}", cap.is_some()));
+                let setup = scene::load(&file, &[]).unwrap();
+                let mut sim = Simulation::new(&ctx, &setup).unwrap();
+                sim.prepare().unwrap();
+                let mut stopped = None;
+                while sim.time < setup.scene.end_time && stopped.is_none() {
+                    if let Err(e) = sim.step() {
+                        stopped = Some(e.to_string());
+                    }
+                }
+                let label = format!("{method}, {name}, cap {cap:?}");
+                match cap {
+                    None => {
+                        let e = stopped.unwrap_or_else(|| panic!("{label}: ran to the end"));
+                        assert!(e.contains("support_cap"), "{label}: {e}");
+                        assert!(sim.step < 50, "{label}: stopped at step {}", sim.step);
+                    }
+                    Some(c) => {
+                        assert!(stopped.is_none(), "{label}: {stopped:?}");
+                        let pos: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+                        for p in &pos {
+                            assert!(p[3] <= c as f32, "{label}: support radius {}", p[3]);
+                        }
+                        if pos.len() == 1 {
+                            assert_eq!(pos[0][3], c as f32, "{label}: support radius");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The baselines' radius update against its CPU twin: a 2D column at rest and one with its
+/// rest density halved (the column's particles then have more density than rest density),
+/// after one evaluation of the density and the update, each particle's new radius is the
+/// twin's from the GPU's density (li_density) or list counts (winchenbach2017) within 1e-6.
+#[test]
+fn distribution_radii_match_the_cpu_twin() {
+    use smelt::cpu::volume_contraction::{li_density_support, winchenbach_support};
+    use smelt::sim::grid::NBR_COUNT;
+    use smelt::sim::schedule::Slot;
+    let Some(ctx) = common::gpu() else { return };
+    for method in ["li_density", "winchenbach2017"] {
+        let case = column(6, 0.1).table(
+            "volume_contraction",
+            &format!(
+                "method = \"{method}\"\nrest_density_scale = [[0.0, 1.0], [1.0, 0.5]]\nsupport_cap = 0.07"
+            ),
+        );
+        let setup = scene::load(&case.file(&format!("vc_twin_{method}")), &[]).unwrap();
+        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        sim.prepare().unwrap();
+        for _ in 0..3 {
+            sim.step().unwrap();
+        }
+        let before: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+        sim.evaluate(&[Slot::Factor, Slot::Advanced]).unwrap();
+        let after: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+        let rho: Vec<f32> = sim.read_field(state::RHO).unwrap();
+        let counts: Vec<u32> = sim.read_field(NBR_COUNT).unwrap();
+        let (mut grown, mut capped) = (0, 0);
+        for i in 0..after.len() {
+            let want = match method {
+                "li_density" => {
+                    li_density_support(setup.h, setup.rest_density, rho[i] as f64, 2, Some(0.07))
+                }
+                _ => {
+                    let c = counts[i];
+                    let n = (c & 0xffff) + (c >> 16) + 1;
+                    winchenbach_support(before[i][3] as f64, n, 11.0, 2, Some(0.07))
+                }
+            };
+            let got = after[i][3] as f64;
+            assert!(
+                (got - want).abs() < 1e-6 * want,
+                "{method}: particle {i}: {got} against {want}"
+            );
+            grown += (got > 1.05 * setup.h) as u32;
+            capped += (got == 0.07f32 as f64) as u32;
+        }
+        // the free surface's particles have fewer neighbours, so larger radii
+        assert!(grown > 0, "{method}: no radius grew");
+        assert!(
+            capped < after.len() as u32,
+            "{method}: every radius at the cap"
+        );
+    }
+}

@@ -28,7 +28,8 @@ fn wrap_periodic(x: vec3<f32>) -> vec3<f32> {
 // such a scene's pipelines: a constant, so the constant-h path compiles without the
 // branches), fluid particle i's support
 // radius h_i is its pos.w (written by the volume contraction stage from its rest density,
-// src/sim/volume_contraction/geometric.rs), and a pair of fluid particles takes the kernel of the mean
+// src/sim/volume_contraction/geometric.rs, or from the particle distribution,
+// distribution.rs), and a pair of fluid particles takes the kernel of the mean
 // radius h_ij = (h_i + h_j) / 2: W_ij = W_ji and grad_i W_ij = -grad_j W_ji, so pair forces
 // and heat fluxes stay pairwise conservative. A fluid particle and a boundary particle take the
 // mean of h_i and the boundary's h (wall_kernel); boundary pairs keep params.h.
@@ -121,10 +122,15 @@ fn fluid_mass(j: u32) -> f32 {
 
 // rho0_i / rho0_ref of fluid particle i (hi = pos[i].w), rho0_ref = params.rest_density, the
 // rest density the particle mass was sampled at: 1 without volume contraction; with it
-// (h_i = h (rho0_ref / rho0_i)^(1/d), the seed's geometric rule) (h / h_i)^d.
+// (h_i = h (rho0_ref / rho0_i)^(1/d), the seed's geometric rule) (h / h_i)^d; where the radius
+// follows the particle distribution instead (the baselines of
+// src/sim/volume_contraction/distribution.rs), every particle's params.rest_scale.
 fn rest_ratio(hi: f32) -> f32 {
     if (!VARIABLE_SUPPORT) {
         return 1.0;
+    }
+    if (params.rest_scale > 0.0) {
+        return params.rest_scale;
     }
     let s = params.h / hi;
     return select(s * s, s * s * s, params.dim == 3u);

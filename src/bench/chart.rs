@@ -378,7 +378,10 @@ fn frame<DB: DrawingBackend, CT: CoordTranslate>(
     ))
 }
 
-/// Lines with square markers; points in `marked` get a ring (e.g. the Pareto front), joined by
+/// A series with more points than this is drawn without markers.
+const DENSE: usize = 60;
+
+/// Lines with square markers (none on a dense series); points in `marked` get a ring (e.g. the Pareto front), joined by
 /// a dashed line.
 pub fn lines(
     title: &str,
@@ -572,9 +575,12 @@ impl Chart {
                         pts.clone(),
                         c.stroke_width(2),
                     )))?;
-                    chart.draw_series(pts.iter().map(|p| {
-                        EmptyElement::at(*p) + Rectangle::new([(-3, -3), (3, 3)], c.filled())
-                    }))?;
+                    // a dense series (a value per step) is a line only
+                    if pts.len() <= DENSE {
+                        chart.draw_series(pts.iter().map(|p| {
+                            EmptyElement::at(*p) + Rectangle::new([(-3, -3), (3, 3)], c.filled())
+                        }))?;
+                    }
                     rows.push((s.label.clone(), Swatch::Line(c)));
                 }
                 let front = plotted(marked);

@@ -48,6 +48,33 @@ pub fn run_scene(
     Ok((setup, result))
 }
 
+/// Column `name` of a run's stats.csv or probes.csv against its `time_s` column, row by row
+/// (a value that does not parse, a NaN, is kept as NaN); None where the file has no such
+/// column.
+pub fn csv_series(path: &Path, name: &str) -> Result<Option<Vec<(f64, f64)>>, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| accuracy::saved(path, format!("cannot read: {e}")))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let (Some(time), Some(col)) = (
+        header.iter().position(|h| *h == "time_s"),
+        header.iter().position(|h| *h == name),
+    ) else {
+        return Ok(None);
+    };
+    let value = |line: &str, k: usize| {
+        line.split(',')
+            .nth(k)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    Ok(Some(
+        lines
+            .map(|line| (value(line, time), value(line, col)))
+            .collect(),
+    ))
+}
+
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BenchRow {
     pub radius: f64,

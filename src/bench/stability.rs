@@ -3,7 +3,7 @@
 //! each run judged stable or not by one stated criterion. Writes stability.csv and a
 //! stable/unstable map per sweep and method.
 
-use super::chart;
+use super::chart::{self, Axis, Series};
 use crate::error::{Error, SimError};
 use crate::gpu::GpuContext;
 use crate::scene;
@@ -23,7 +23,8 @@ pub const CRITERION: &str = "stable: the run reaches its end time without the so
 /// A sweep: every method over every parameter value and fixed time step.
 pub struct Sweep {
     pub name: &'static str,
-    /// A scene of scenes/validation/.
+    /// A scene of the cases' directory (scenes/validation/), or a path from the repository's
+    /// root ending in `.toml`.
     pub scene: &'static str,
     /// Particle radius as a multiple of the scene's (sweeps run coarse).
     pub radius_factor: f64,
@@ -32,6 +33,8 @@ pub struct Sweep {
     /// The swept scene value, by its dotted path, and its label with unit.
     pub parameter: &'static str,
     pub parameter_label: &'static str,
+    /// The `--set` value of a swept value, where it is not the number itself.
+    pub setting: Option<fn(f64) -> String>,
     pub values: &'static [f64],
     pub quick_values: &'static [f64],
     /// Fixed time steps (s).
@@ -43,6 +46,19 @@ pub struct Sweep {
     /// For a drop at rest without gravity: the largest speed (m/s) allowed over the second
     /// half of the run, in place of the free-fall bound.
     pub quiet: Option<f64>,
+    /// Every method's run at one value and dt, drawn over time.
+    pub timeline: Option<Timeline>,
+}
+
+/// The runs of a sweep at one value and time step, over time: a probe (probes.csv) and a
+/// stats.csv column per method, one chart each.
+pub struct Timeline {
+    pub value: f64,
+    pub dt: f64,
+    /// Simulated time between the probes' rows (s).
+    pub interval: f64,
+    /// (column, file, label with unit).
+    pub charts: &'static [(&'static str, &'static str, &'static str)],
 }
 
 /// A sweep's settings for a method under step control (sim::control): the swept dt is the
@@ -76,6 +92,7 @@ pub const SWEEPS: &[Sweep] = &[
         ],
         parameter: "materials.damped_water.viscosity",
         parameter_label: "dynamic viscosity mu (Pa s)",
+        setting: None,
         values: &[10.0, 100.0, 1000.0, 10000.0],
         quick_values: &[10.0, 10000.0],
         dts: &[2.5e-4, 5e-4, 1e-3, 2e-3, 4e-3],
@@ -83,6 +100,7 @@ pub const SWEEPS: &[Sweep] = &[
         until: 0.3,
         quick_until: 0.02,
         quiet: None,
+        timeline: None,
     },
     // explicit conduction is bounded by dt < C rho cp h^2 / lambda; backward Euler is not
     Sweep {
@@ -98,6 +116,7 @@ pub const SWEEPS: &[Sweep] = &[
         ],
         parameter: "materials.slab.conductivity",
         parameter_label: "conductivity lambda (W/(m K)), rho cp = 1e6 J/(m^3 K)",
+        setting: None,
         values: &[0.1, 1.0, 10.0],
         quick_values: &[1.0],
         dts: &[0.25, 1.0, 4.0, 16.0],
@@ -105,6 +124,7 @@ pub const SWEEPS: &[Sweep] = &[
         until: 64.0,
         quick_until: 8.0,
         quiet: None,
+        timeline: None,
     },
     // the divergence-free solver is what lets DFSPH take large steps
     Sweep {
@@ -123,6 +143,7 @@ pub const SWEEPS: &[Sweep] = &[
         ],
         parameter: "pressure.density_error_percent",
         parameter_label: "density error tolerance (%)",
+        setting: None,
         values: &[0.5, 0.05],
         quick_values: &[0.5],
         dts: &[2e-3, 4e-3, 8e-3, 1.2e-2, 1.6e-2],
@@ -130,6 +151,7 @@ pub const SWEEPS: &[Sweep] = &[
         until: 0.5,
         quick_until: 0.03,
         quiet: None,
+        timeline: None,
     },
     // a water drop at rest (r_d = 1.5 mm, R = 0.1 mm, capillary bound
     // sqrt(rho0 (2R)^3 / (2 pi gamma)) = 1.3e-4 s) under the implicit cohesion with its weights
@@ -159,6 +181,7 @@ pub const SWEEPS: &[Sweep] = &[
         ],
         parameter: "materials.melt.viscosity",
         parameter_label: "dynamic viscosity mu (Pa s), gamma = 0.0728 N/m",
+        setting: None,
         values: &[0.001, 0.01, 0.1, 1.0],
         quick_values: &[0.1],
         dts: &[1e-5, 2e-5, 4e-5, 8e-5, 1.6e-4, 3.2e-4],
@@ -166,8 +189,71 @@ pub const SWEEPS: &[Sweep] = &[
         until: 0.05,
         quick_until: 0.01,
         quiet: Some(0.2),
+        timeline: None,
+    },
+    // the seed's Figure 4 (section 3.3): support radii that follow the particle distribution
+    // against the geometric one, over how far the program lowers the rest density; capped at
+    // the largest geometric radius of the strongest program, sqrt(2) h = 0.0566 m
+    Sweep {
+        name: "volume_contraction",
+        scene: "scenes/figures/fig4_column_2d.toml",
+        radius_factor: 1.0,
+        methods: &[
+            ("geometric (the seed)", &[]),
+            (
+                "li_density uncapped",
+                &["volume_contraction.method=\"li_density\""],
+            ),
+            (
+                "li_density capped",
+                &[
+                    "volume_contraction.method=\"li_density\"",
+                    "volume_contraction.support_cap=0.0566",
+                ],
+            ),
+            (
+                "winchenbach2017 uncapped",
+                &["volume_contraction.method=\"winchenbach2017\""],
+            ),
+            (
+                "winchenbach2017 capped",
+                &[
+                    "volume_contraction.method=\"winchenbach2017\"",
+                    "volume_contraction.support_cap=0.0566",
+                ],
+            ),
+        ],
+        parameter: "volume_contraction.rest_density_scale",
+        parameter_label: "the program's smallest rest density, rho0 / rho0_ref",
+        setting: Some(column_program),
+        values: &[0.9, 0.7, 0.5],
+        quick_values: &[0.5],
+        dts: &[1e-3, 2e-3, 4e-3],
+        quick_dts: &[2e-3],
+        until: 5.0,
+        quick_until: 1.0,
+        quiet: None,
+        timeline: Some(Timeline {
+            value: 0.5,
+            dt: 2e-3,
+            interval: 0.05,
+            charts: &[
+                ("height", "probes.csv", "the column's highest particle (m)"),
+                (
+                    "support_radius_max_m",
+                    "stats.csv",
+                    "the largest support radius (m)",
+                ),
+            ],
+        }),
     },
 ];
+
+/// The Figure 4 column's program with `factor` at its low: at rest for 0.5 s, lowered over
+/// 1.5 s, held 0.5 s, raised back over 1.5 s, held.
+fn column_program(factor: f64) -> String {
+    format!("[[0.0, 1.0], [0.5, 1.0], [2.0, {factor}], [2.5, {factor}], [4.0, 1.0]]")
+}
 
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct StabilityRow {
@@ -190,7 +276,7 @@ pub fn run_sweep(
     quick: bool,
     out: &Path,
 ) -> Result<Vec<StabilityRow>, Error> {
-    let file = cases_dir.join(format!("{}.toml", sweep.scene));
+    let file = scene_file(cases_dir, sweep);
     let base = scene::load(&file, &[])?;
     let (values, dts, until) = if quick {
         (sweep.quick_values, sweep.quick_dts, sweep.quick_until)
@@ -206,22 +292,24 @@ pub fn run_sweep(
     for (m, (method, settings)) in sweep.methods.iter().enumerate() {
         for &value in values {
             for &dt in dts {
+                let set = sweep.setting.map_or(format!("{value}"), |f| f(value));
+                let interval = match &sweep.timeline {
+                    Some(t) if t.value == value && t.dt == dt => t.interval,
+                    _ => until,
+                };
                 let mut overrides: Vec<String> = vec![
                     format!("particle_radius={}", base.radius * sweep.radius_factor),
-                    format!("{}={value}", sweep.parameter),
+                    format!("{}={set}", sweep.parameter),
                     // a fixed step: the CFL bound never binds, and step control cannot
                     // shorten a step below dt_min (a method's settings may allow it)
                     format!("time.dt_min={dt}"),
                     format!("time.dt_max={dt}"),
                     format!("time.dt_initial={dt}"),
                     "time.cfl_factor=1e9".into(),
-                    format!("output.interval={until}"),
+                    format!("output.interval={interval}"),
                 ];
                 overrides.extend(settings.iter().map(|s| s.to_string()));
-                let dir = out
-                    .join("runs")
-                    .join(sweep.name)
-                    .join(format!("m{m}_{value}_{dt}"));
+                let dir = run_dir(out, sweep, m, value, dt);
                 let (setup, result) = super::run_scene(ctx, &file, overrides, &dir, Some(until))?;
                 let (stable, steps, reason) = match result {
                     Ok(s) => {
@@ -274,6 +362,20 @@ pub fn run_sweep(
     Ok(rows)
 }
 
+fn scene_file(cases_dir: &Path, sweep: &Sweep) -> PathBuf {
+    match sweep.scene.ends_with(".toml") {
+        true => PathBuf::from(sweep.scene),
+        false => cases_dir.join(format!("{}.toml", sweep.scene)),
+    }
+}
+
+/// Where the run of method number `m` at `value` and `dt` writes.
+fn run_dir(out: &Path, sweep: &Sweep, m: usize, value: f64, dt: f64) -> PathBuf {
+    out.join("runs")
+        .join(sweep.name)
+        .join(format!("m{m}_{value}_{dt}"))
+}
+
 /// The largest (`pick` = max) or smallest value of column `name` over every row of the run's
 /// stats.csv from time `from` (s) on; None where the run has no such column.
 fn extreme(
@@ -282,29 +384,12 @@ fn extreme(
     pick: fn(f64, f64) -> f64,
     from: f64,
 ) -> Result<Option<f64>, Error> {
-    let path = dir.join("stats.csv");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| super::accuracy::saved(&path, format!("cannot read: {e}")))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let Some(col) = header.iter().position(|h| *h == name) else {
+    let Some(series) = super::csv_series(&dir.join("stats.csv"), name)? else {
         return Ok(None);
     };
     let mut best: Option<f64> = None;
-    let time = header.iter().position(|h| *h == "time_s");
-    for line in lines {
-        let t: f64 = time
-            .and_then(|k| line.split(',').nth(k))
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(f64::INFINITY);
-        if t < from {
-            continue;
-        }
-        let v: f64 = line
-            .split(',')
-            .nth(col)
-            .and_then(|v| v.parse().ok())
-            .ok_or_else(|| super::accuracy::saved(&path, format!("no readable `{name}` value")))?;
+    // a row without a time counts
+    for (_, v) in series.into_iter().filter(|(t, _)| t.is_nan() || *t >= from) {
         // a NaN makes the run unstable: keep it
         best = Some(match best {
             Some(b) if v.is_nan() || b.is_nan() => f64::NAN,
@@ -402,6 +487,64 @@ pub fn write(out: &Path, rows: &[StabilityRow], adapter: &str) -> Result<Vec<Pat
             let png = out.join(format!("stability_{}_{}.png", sweep.name, m + 1));
             written.extend(chart.write(&png)?);
         }
+        if let Some(t) = &sweep.timeline {
+            written.extend(timeline(out, sweep, t, rows, adapter)?);
+        }
+    }
+    Ok(written)
+}
+
+/// The timeline's charts, stability_<sweep>_<column>.png: each method's run at the timeline's
+/// value and dt, where this run has it; a run that stopped ends where it stopped.
+fn timeline(
+    out: &Path,
+    sweep: &Sweep,
+    t: &Timeline,
+    rows: &[StabilityRow],
+    adapter: &str,
+) -> Result<Vec<PathBuf>, Error> {
+    let mut written = Vec::new();
+    for (column, file, label) in t.charts {
+        let mut series = Vec::new();
+        for (m, (method, _)) in sweep.methods.iter().enumerate() {
+            let Some(row) = rows.iter().find(|r| {
+                r.sweep == sweep.name && r.method == *method && r.value == t.value && r.dt == t.dt
+            }) else {
+                continue;
+            };
+            let path = run_dir(out, sweep, m, t.value, t.dt).join(file);
+            let points = super::csv_series(&path, column)?.unwrap_or_default();
+            let end = match row.stable {
+                true => String::new(),
+                false => format!(", unstable at step {}", row.steps),
+            };
+            series.push(Series {
+                label: format!("{method}{end}"),
+                points,
+            });
+        }
+        if series.is_empty() {
+            continue;
+        }
+        let chart = chart::lines(
+            &format!(
+                "{}: {} = {}, dt = {} ms",
+                sweep.name,
+                sweep.parameter_label,
+                t.value,
+                t.dt * 1e3
+            ),
+            adapter,
+            Axis {
+                label: "time (s)",
+                log: false,
+            },
+            Axis { label, log: false },
+            &series,
+            &[],
+        );
+        let png = out.join(format!("stability_{}_{column}.png", sweep.name));
+        written.extend(chart.write(&png)?);
     }
     Ok(written)
 }

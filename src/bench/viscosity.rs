@@ -51,18 +51,9 @@ pub struct ViscosityRow {
 
 /// The mean of a stats.csv column.
 fn column_mean(stats: &Path, name: &str) -> Result<f64, Error> {
-    let bad = |reason: String| super::accuracy::saved(stats, reason);
-    let text = std::fs::read_to_string(stats).map_err(|e| bad(e.to_string()))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    let k = header
-        .iter()
-        .position(|h| *h == name)
-        .ok_or_else(|| bad(format!("no column {name}")))?;
-    let values: Vec<f64> = lines
-        .filter_map(|l| l.split(',').nth(k)?.parse().ok())
-        .collect();
-    Ok(values.iter().sum::<f64>() / values.len().max(1) as f64)
+    let values = super::csv_series(stats, name)?
+        .ok_or_else(|| super::accuracy::saved(stats, format!("no column {name}")))?;
+    Ok(values.iter().map(|v| v.1).sum::<f64>() / values.len().max(1) as f64)
 }
 
 /// Runs the viscous dam break once per radius; the runs go to out/runs/.

@@ -14,7 +14,7 @@ use crate::gpu::GpuContext;
 use crate::output::vtk;
 use crate::render::{montage, write_png, SavedRun};
 use crate::scene::table_at;
-use crate::sim::volume_contraction::geometric::SUPPORT_RADIUS;
+use crate::sim::volume_contraction::SUPPORT_RADIUS;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

@@ -18,6 +18,27 @@ pub fn geometric_rest_density(h: f64, rho_ref: f64, hi: f64, dim: u32) -> f64 {
     rho_ref * (h / hi).powi(dim as i32)
 }
 
+/// The baselines whose radius follows the particle distribution
+/// (src/sim/volume_contraction/distribution.rs), CPU twin of
+/// shaders/volume_contraction_distribution.wgsl: the next radius of a particle, no more than
+/// `cap` where one is set.
+/// After Li et al.: from the SPH-estimated density rho (kg/m^3), h (rho_ref / rho)^(1/d), the
+/// geometric rule with rho in place of rho0.
+pub fn li_density_support(h: f64, rho_ref: f64, rho: f64, dim: u32, cap: Option<f64>) -> f64 {
+    capped(geometric_support(h, rho_ref, rho, dim), cap)
+}
+
+/// After Winchenbach et al. 2017: the radius `hi` scaled towards a target neighbour count,
+/// hi (target / count)^(1/d), `count` the particles within reach (the particle itself, its
+/// fluid and boundary neighbours).
+pub fn winchenbach_support(hi: f64, count: u32, target: f64, dim: u32, cap: Option<f64>) -> f64 {
+    capped(hi * (target / count as f64).powf(1.0 / dim as f64), cap)
+}
+
+fn capped(h: f64, cap: Option<f64>) -> f64 {
+    cap.map_or(h, |c| h.min(c))
+}
+
 /// The kernel of a pair of fluid particles with support radii `hi` and `hj`: that of the mean
 /// radius (shared/particles.wgsl `pair_kernel`), so W_ij = W_ji. A fluid particle and a
 /// boundary particle take it with the boundary's h (`wall_kernel`).
@@ -47,6 +68,39 @@ mod tests {
                 let back = geometric_rest_density(h, rho_ref, hi, dim);
                 assert!((back - rho0).abs() < 1e-9 * rho0);
             }
+        }
+    }
+
+    /// A lone particle's SPH density is m W(0, h_i): the density rule grows its radius by the
+    /// same factor every step (2D: 2 sqrt(7 pi / 40) = 1.48, 3D: 4 (pi / 64)^(1/3) = 1.46),
+    /// and the count rule by target^(1/d); a cap holds both.
+    #[test]
+    fn distribution_radii_of_a_lone_particle_grow_without_a_cap() {
+        for (dim, growth) in [
+            (2u32, 2.0 * (7.0 * std::f64::consts::PI / 40.0).sqrt()),
+            (3, 4.0 * (std::f64::consts::PI / 64.0).cbrt()),
+        ] {
+            let (radius, rho_ref) = (0.01f64, 1000.0);
+            let h = 4.0 * radius;
+            let mass = rho_ref * (2.0 * radius).powi(dim as i32);
+            let mut hi = h;
+            for _ in 0..3 {
+                let rho = mass * Kernel::new(hi, dim).w(0.0);
+                let next = li_density_support(h, rho_ref, rho, dim, None);
+                assert!(
+                    (next / hi - growth).abs() < 1e-9,
+                    "dim {dim}: {}",
+                    next / hi
+                );
+                hi = next;
+            }
+            assert_eq!(li_density_support(h, rho_ref, 1.0, dim, Some(0.05)), 0.05);
+            let target = 11.0;
+            let next = winchenbach_support(h, 1, target, dim, None);
+            assert!((next / h - target.powf(1.0 / dim as f64)).abs() < 1e-12);
+            assert_eq!(winchenbach_support(h, 1, target, dim, Some(0.05)), 0.05);
+            // at the target count the radius stays
+            assert_eq!(winchenbach_support(h, 11, target, dim, None), h);
         }
     }
 

@@ -19,7 +19,7 @@ use crate::error::{Error, GpuError, OutputError};
 use crate::gpu::GpuContext;
 use crate::output::{vtk, write_atomic};
 use crate::scene::{self, RenderField, Scene};
-use crate::sim::volume_contraction::geometric::SUPPORT_RADIUS;
+use crate::sim::volume_contraction::SUPPORT_RADIUS;
 use crate::sim::Reduce;
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};

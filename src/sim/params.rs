@@ -27,7 +27,10 @@ pub struct SimParams {
     /// 1 where a boundary body moves (`[[boundary]] motion`): the passes read the boundary's
     /// velocities (akinci2012::VEL); 0: the boundary is at rest.
     pub moving_boundary: u32,
-    pub _pad1: u32,
+    /// rho0(t) / rho0_ref of every fluid particle where the support radius follows the
+    /// particle distribution (sim::volume_contraction::distribution); 0: the rest density
+    /// follows from each particle's radius (the geometric rule) or is rho0_ref.
+    pub rest_scale: f32,
     /// The largest support radius a particle may have (m), the neighbour lists' reach: `h`
     /// without volume contraction.
     pub support_max: f32,

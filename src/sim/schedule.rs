@@ -108,6 +108,13 @@ pub trait Method: std::fmt::Debug + Send + Sync {
     fn support_radius_max(&self) -> Option<f64> {
         None
     }
+    /// rho0(t) / rho0_ref of the whole fluid as rows [time (s), factor], where the method sets
+    /// the rest density apart from the support radii (params.rest_scale): the baselines whose
+    /// radius follows the particle distribution. None: the rest density follows from each
+    /// particle's radius, or is the material's.
+    fn rest_density_program(&self) -> Option<Vec<[f64; 2]>> {
+        None
+    }
     /// Writes the initial values of its fields (after allocation, before the boundary sort).
     fn init(&self, _ctx: &GpuContext, _setup: &Setup, _fields: &super::fields::Fields) {}
     /// Its stage: buffers, pipelines and bind groups, built once.
@@ -201,6 +208,9 @@ pub const REGISTRY: &[Registration] = &[
     super::solid::freeze::REGISTRATION,
     // after the heat stage, whose temperatures it reads, in the slot after x += dt v
     super::volume_contraction::geometric::REGISTRATION,
+    // the baselines whose radius follows the particle distribution
+    super::volume_contraction::distribution::LI_DENSITY,
+    super::volume_contraction::distribution::WINCHENBACH2017,
 ];
 
 /// The methods a scene asks for, in registry order.

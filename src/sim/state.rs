@@ -7,7 +7,7 @@ use super::params::vec4;
 use crate::gpu::GpuContext;
 use crate::scene::Setup;
 
-/// xyz position (m), w unused.
+/// xyz position (m); w: the support radius h_i with volume contraction, else unused.
 pub const POS: &str = "fluid.pos";
 /// xyz velocity (m/s), w unused.
 pub const VEL: &str = "fluid.vel";

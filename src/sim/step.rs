@@ -61,6 +61,9 @@ pub struct Simulation<'a> {
     pub(super) gravity: f64,
     /// The step control by the solvers.
     control: StepControl,
+    /// rho0(t) / rho0_ref as rows [time (s), factor] where a stage sets the rest density apart
+    /// from the support radii (params.rest_scale, Method::rest_density_program).
+    rest_program: Option<Vec<[f64; 2]>>,
     /// Completed steps.
     pub step: u64,
     /// Simulated time (s).
@@ -119,7 +122,7 @@ impl<'a> Simulation<'a> {
             dt_prev: scene.time.dt_initial as f32,
             boundary_volume_scale: scene.pressure.boundary_volume_scale as f32,
             moving_boundary: setup.moving_boundary() as u32,
-            _pad1: 0,
+            rest_scale: 0.0,
             support_max: setup.support_max as f32,
             gravity: vec4(setup.gravity, 0.0),
             domain_min: vec4(setup.domain_min, 0.0),
@@ -190,6 +193,10 @@ impl<'a> Simulation<'a> {
             dt_max: t.dt_max,
             gravity: setup.gravity.length(),
             control: StepControl::new(&scene.time, scene.flow.enabled),
+            rest_program: schedule
+                .methods
+                .iter()
+                .find_map(|m| m.rest_density_program()),
             step: 0,
             time: 0.0,
             step_start: 0.0,
@@ -221,12 +228,13 @@ impl<'a> Simulation<'a> {
     }
 
     fn write_params(&mut self) {
+        let rest = rest_scale(&self.rest_program, self.time + self.dt);
         upload(
             self.ctx,
             &self.params_buf,
             &mut self.params,
-            self.dt,
-            self.dt_prev,
+            [self.dt, self.dt_prev],
+            rest,
         );
     }
 
@@ -325,9 +333,12 @@ impl<'a> Simulation<'a> {
     pub fn step(&mut self) -> Result<StepReport, crate::error::Error> {
         let start = Instant::now();
         let mut dt = self.dt;
-        let (ctx, dt_prev) = (self.ctx, self.dt_prev);
-        let (buffer, params) = (&self.params_buf, &mut self.params);
-        let mut set_dt = |dt: f64| upload(ctx, buffer, params, dt, dt_prev);
+        let (ctx, dt_prev, time) = (self.ctx, self.dt_prev, self.time);
+        let (buffer, params, program) = (&self.params_buf, &mut self.params, &self.rest_program);
+        let mut set_dt = |dt: f64| {
+            let rest = rest_scale(program, time + dt);
+            upload(ctx, buffer, params, [dt, dt_prev], rest)
+        };
         set_dt(dt);
         self.step_start = self.time;
         let flow = self.flow;
@@ -484,11 +495,26 @@ impl<'a> Simulation<'a> {
     }
 }
 
-/// Writes the parameters with this step's dt and the last step's (s) to the uniform; it takes
-/// effect from the next submission on.
-fn upload(ctx: &GpuContext, buffer: &wgpu::Buffer, params: &mut SimParams, dt: f64, dt_prev: f64) {
+/// The rest-density factor of a step that ends at `t` (s), for params.rest_scale: 0 where the
+/// rest density follows from the support radii.
+fn rest_scale(program: &Option<Vec<[f64; 2]>>, t: f64) -> f32 {
+    program
+        .as_ref()
+        .map_or(0.0, |rows| crate::scene::table_at(rows, t) as f32)
+}
+
+/// Writes the parameters with this step's dt and the last step's (s) and the step's
+/// rest-density factor to the uniform; it takes effect from the next submission on.
+fn upload(
+    ctx: &GpuContext,
+    buffer: &wgpu::Buffer,
+    params: &mut SimParams,
+    [dt, dt_prev]: [f64; 2],
+    rest_scale: f32,
+) {
     params.dt = dt as f32;
     params.dt_prev = dt_prev as f32;
+    params.rest_scale = rest_scale;
     ctx.queue
         .write_buffer(buffer, 0, bytemuck::bytes_of(params));
 }

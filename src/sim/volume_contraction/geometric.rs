@@ -12,15 +12,20 @@
 //! rest density (shaders/shared/particles.wgsl).
 //! CPU twin: src/cpu/volume_contraction.rs.
 
+use super::{
+    check_program, report_support_max, status_field, REST_RATE, STATUS, SUPPORT_MAX_COLUMN,
+};
 use crate::cpu::volume_contraction::geometric_support;
 use crate::error::{GpuError, SceneError};
-use crate::gpu::{buffers, GpuContext};
+use crate::gpu::buffers::{self, Part, Readout};
+use crate::gpu::GpuContext;
 use crate::scene::{methods, table_at, Check, HeatSolver, Property, Setup};
 use crate::sim::encoding::Encoding;
-use crate::sim::fields::{Field, Fields, Per, View, ViewValue};
+use crate::sim::fields::{Field, Fields, Per, View};
 use crate::sim::params::vec4;
 use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
 use crate::sim::state;
+use crate::sim::stats::StepReport;
 use crate::sim::thermal::enthalpy;
 use bytemuck::{Pod, Zeroable};
 
@@ -33,12 +38,6 @@ const NAME: &str = "volume_contraction.geometric";
 /// rho0 (kg/m^3) per row of the heat stage's enthalpy tables (0 on their header rows), for
 /// rho0(T).
 pub const DENSITY_ROWS: &str = "volume_contraction.density_rows";
-/// Per fluid particle: the rest density's rate over the next step, (d rho0_i / dt) / rho0_i
-/// (1/s), which the divergence-free solve lets the velocity field have (dfsph_factor).
-pub const REST_RATE: &str = "volume_contraction.rest_rate";
-/// The output of each particle's support radius h_i (m; frames, probes, pictures, which draw
-/// a particle at h_i / 4).
-pub const SUPPORT_RADIUS: &str = "support_radius";
 
 /// `[volume_contraction]` with `method = "geometric"`.
 #[derive(Clone, Debug, serde::Deserialize)]
@@ -144,44 +143,6 @@ enum Source {
     Temperature,
 }
 
-/// The program's rows: times finite, >= 0 and strictly increasing; factors finite and > 0;
-/// the factor at t = 0 is 1 (the particles are sampled at the material's density).
-fn check_program(c: &Check, key: &str, rows: &[[f64; 2]]) -> Result<(), SceneError> {
-    if rows.is_empty() {
-        return c.fail(key, "the program has no rows");
-    }
-    for (k, r) in rows.iter().enumerate() {
-        if !(r[0].is_finite() && r[0] >= 0.0) {
-            return c.fail(key, format!("row {k}: time {} s must be >= 0", r[0]));
-        }
-        if k > 0 && r[0] <= rows[k - 1][0] {
-            return c.fail(
-                key,
-                format!(
-                    "row {k}: time {} s does not increase on row {} ({} s)",
-                    r[0],
-                    k - 1,
-                    rows[k - 1][0]
-                ),
-            );
-        }
-        if !(r[1].is_finite() && r[1] > 0.0) {
-            return c.fail(key, format!("row {k}: factor {} must be > 0", r[1]));
-        }
-    }
-    let start = table_at(rows, 0.0);
-    if (start - 1.0).abs() > 1e-12 {
-        return c.fail(
-            key,
-            format!(
-                "the factor at t = 0 is {start}, not 1: the particles are sampled at the \
-                 material's density, so the program starts there"
-            ),
-        );
-    }
-    Ok(())
-}
-
 /// The geometric support radius as a scene sets it.
 #[derive(Clone, Debug)]
 pub struct Geometric {
@@ -249,24 +210,24 @@ impl Method for Geometric {
     }
 
     fn views(&self, _setup: &Setup) -> Vec<View> {
-        vec![View {
-            name: SUPPORT_RADIUS,
-            value: ViewValue::Scalar {
-                field: state::POS,
-                words: 4,
-                component: 3,
-            },
-        }]
+        vec![super::support_view()]
     }
 
     fn fields(&self, setup: &Setup) -> Vec<Field> {
         let n = setup.fluid_positions.len() as u64;
-        let mut out = vec![Field::new(NAME, REST_RATE, Per::Fluid, n, 4).sorted()];
+        let mut out = vec![
+            Field::new(NAME, REST_RATE, Per::Fluid, n, 4).sorted(),
+            status_field(NAME),
+        ];
         if let (Source::Temperature, Some(t)) = (&self.source, &setup.thermal) {
             let rows = t.tables.len() + t.tables.iter().map(|r| r.rows.len()).sum::<usize>();
             out.push(Field::new(NAME, DENSITY_ROWS, Per::Other, rows as u64, 4));
         }
         out
+    }
+
+    fn columns(&self, _setup: &Setup) -> Vec<&'static str> {
+        vec![SUPPORT_MAX_COLUMN]
     }
 
     fn support_radius_max(&self) -> Option<f64> {
@@ -315,8 +276,9 @@ impl Method for Geometric {
                     (1, &uniform),
                     (2, f(state::POS)),
                     (7, f(REST_RATE)),
+                    (8, f(STATUS)),
                 ],
-                &[0, 1, 2, 7],
+                &[0, 1, 2, 7, 8],
             ),
             Source::Temperature => buffers::entry_pass(
                 b.ctx,
@@ -330,11 +292,14 @@ impl Method for Geometric {
                     (5, f(enthalpy::ENTHALPY)),
                     (6, f(enthalpy::TAG)),
                     (7, f(REST_RATE)),
+                    (8, f(STATUS)),
                 ],
-                &[0, 2, 3, 4, 5, 6, 7],
+                &[0, 2, 3, 4, 5, 6, 7, 8],
             ),
         };
         Box::new(GeometricStage {
+            status: b.readback.add(f(STATUS), 2),
+            status_buffer: f(STATUS).clone(),
             method: self.clone(),
             uniform,
             pipeline,
@@ -346,6 +311,8 @@ impl Method for Geometric {
 
 pub struct GeometricStage {
     method: Geometric,
+    status_buffer: wgpu::Buffer,
+    status: Part<u32>,
     uniform: wgpu::Buffer,
     pipeline: wgpu::ComputePipeline,
     bind_group: wgpu::BindGroup,
@@ -370,12 +337,19 @@ impl Stage for GeometricStage {
                 }),
             );
         }
+        e.encoder().clear_buffer(&self.status_buffer, 0, None);
         e.dispatch(
             "volume_contraction.geometric",
             &self.pipeline,
             &self.bind_group,
             self.n,
         );
+        Ok(())
+    }
+
+    /// The next step's largest radius as a column.
+    fn finish(&mut self, read: &Readout, report: &mut StepReport) -> Result<(), String> {
+        report_support_max(&read.get(self.status), report);
         Ok(())
     }
 }

@@ -19,7 +19,7 @@ use super::super::encoding::Encoding;
 use super::super::fields::{Field, Per, View, ViewValue};
 use super::super::linear::{self, GpuDecides};
 use super::super::schedule::{Build, Method, Registration, Slot, Stage};
-use super::super::volume_contraction::geometric::REST_RATE;
+use super::super::volume_contraction::REST_RATE;
 use super::super::{boundary, grid, state, stats::StepReport};
 use crate::error::{GpuError, SceneError};
 use crate::gpu::{buffers, shaders};
