@@ -8,7 +8,8 @@
 struct FieldParams {
     n: u32,
     // 0: |xyz| of a 16-byte field (in0); 1: (in0 + in1) in2^2 / divisor (the DFSPH pressure);
-    // 2: component `component` of a field of `words` f32 per particle (in0)
+    // 2: component `component` of a field of `words` f32 per particle (in0); 3: divisor /
+    // pos.w^words (the geometric rest density from the support radius)
     op: u32,
     words: u32,
     component: u32,
@@ -44,6 +45,10 @@ fn field(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         case 1u: {
             value = (in0[i] + in1[i]) * in2[i] * in2[i] / fp.divisor;
+        }
+        case 3u: {
+            let w = pos[i].w;
+            value = fp.divisor / select(w * w, w * w * w, fp.words == 3u);
         }
         default: {
             value = in0[fp.words * i + fp.component];

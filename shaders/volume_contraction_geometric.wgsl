@@ -4,8 +4,9 @@
 // x += dt v (slot Advanced), so that the step's statistics are taken at the step's own rest
 // densities and the next neighbour lists reach h_i. The rest density comes from a program (one
 // radius for all, `from_program`) or from each particle's temperature at the end of this step
-// (`from_temperature`: rho0(T) per row of the enthalpy tables, interpolated as T is). CPU
-// twin: src/cpu/volume_contraction.rs.
+// (`from_temperature`: rho0(T) per row of the enthalpy tables, interpolated as T is; a frozen
+// particle's rest density follows its temperature, but asks the flow for no contraction).
+// CPU twin: src/cpu/volume_contraction.rs.
 struct Program {
     // the support radius of every particle for the next step (m): from the program's rest
     // density at the end of that step
@@ -41,6 +42,8 @@ fn from_program(@builtin(global_invocation_id) gid: vec3<u32>) {
 @group(0) @binding(5) var<storage, read> enthalpy: array<f32>;
 // per particle: its thermal tag (shared/thermal.wgsl: the material above bit 0)
 @group(0) @binding(6) var<storage, read> tags: array<u32>;
+// (T, lambda, liquid fraction, held) from this step's heat stage
+@group(0) @binding(9) var<storage, read> thermal: array<vec4<f32>>;
 
 @compute @workgroup_size(WG_SIZE)
 fn from_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -51,9 +54,12 @@ fn from_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
     let at = table_row(enthalpy[i], tags[i]);
     let rho0 = row_value(at, density_rows[at.lo], density_rows[at.lo + 1u]);
     let ratio = params.rest_density / rho0;
-    // the rate over this step, from the rest density the step ran with
+    // the rate over this step, from the rest density the step ran with; none for a frozen
+    // particle, which the freezing surrogate holds still: the divergence-free solve would
+    // otherwise draw the melt into the frozen shell as the shell cools
     let before = fluid_rest_density(pos[i].w);
-    rest_rate[i] = (rho0 - before) / (params.dt * rho0);
+    let frozen = thermal[i].z <= 0.0;
+    rest_rate[i] = select((rho0 - before) / (params.dt * rho0), 0.0, frozen);
     let h = params.h * select(sqrt(ratio), pow(ratio, 1.0 / 3.0), params.dim == 3u);
     pos[i].w = h;
     atomicMax(&status[0], bitcast<u32>(h));

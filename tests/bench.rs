@@ -199,8 +199,8 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
     // grows at the free surface until it passes the grid's reach (measured: step 138); capped,
     // and the geometric radius, hold
     let vc = |method: &str| verdict_of("volume_contraction", Some(method), "0.5", "0.002");
-    assert!(!vc("winchenbach2017 uncapped"));
-    assert!(vc("winchenbach2017 capped"));
+    assert!(!vc("winchenbach2017"));
+    assert!(vc("winchenbach2017 cap"));
     assert!(vc("geometric (the seed)"));
     for f in [
         "stability_heat_1.png",

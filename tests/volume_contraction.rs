@@ -332,3 +332,86 @@ fn distribution_radii_match_the_cpu_twin() {
         );
     }
 }
+
+/// Molten 316L cooling in a cold 316L cup (scenes/shrinking_melt_2d.toml at R = 0.1 mm, 500
+/// particles, 0.4 s): every particle's rest density on the GPU is the density table's at its
+/// temperature (the summed rest volumes within 0.1 %; measured: 5 digits); while some of it
+/// is liquid the volume the particles fill (sum m / rho_i) follows the rest volume within
+/// 1.5 % (measured: 0.6-1.0 % less, the frozen shell's compression; 0.5 % at the scene's R =
+/// 50 um); it shrinks by more than 3 % (measured 6.8 %); and the middle of the free surface
+/// sinks below its edges, which froze first (a shrinkage pipe).
+#[test]
+fn a_cooling_melt_shrinks_by_its_density_table() {
+    use smelt::sim::thermal::enthalpy::THERMAL;
+    let Some(ctx) = common::gpu() else { return };
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/shrinking_melt_2d.toml");
+    // the cup as thick as the scene's, 1.2 mm
+    let overrides = [
+        "particle_radius=1e-4",
+        "end_time=0.4",
+        "boundary.0.layers=6",
+    ];
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let setup = scene::load(&file, &overrides).unwrap();
+    let scene::Property::Table(table) = setup.scene.materials["steel"].density.clone() else {
+        panic!("the melt has a density table")
+    };
+    let mut sim = Simulation::new(&ctx, &setup).unwrap();
+    sim.prepare().unwrap();
+    let volumes = |sim: &mut Simulation| {
+        let pos: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+        let rho: Vec<f32> = sim.read_field(state::RHO).unwrap();
+        let thermal: Vec<[f32; 4]> = sim.read_field(THERMAL).unwrap();
+        let m = setup.mass;
+        let rest: f64 = pos
+            .iter()
+            .map(|p| m / (setup.rest_density * (setup.h / p[3] as f64).powi(2)))
+            .sum();
+        let from_table: f64 = thermal
+            .iter()
+            .map(|t| m / scene::table_at(&table, t[0] as f64))
+            .sum();
+        let filled: f64 = rho.iter().map(|r| m / *r as f64).sum();
+        let liquid = thermal.iter().any(|t| t[2] > 0.0);
+        (rest, from_table, filled, liquid, pos)
+    };
+    let (rest0, _, filled0, _, _) = volumes(&mut sim);
+    let mut next = 0.05;
+    let mut last = (1.0, 1.0);
+    while sim.time < setup.scene.end_time {
+        sim.step().unwrap();
+        if sim.time >= next {
+            next += 0.05;
+            let (rest, from_table, filled, liquid, _) = volumes(&mut sim);
+            assert!(
+                (rest / from_table - 1.0).abs() < 1e-3,
+                "t = {}: rest volume {rest} against the table's {from_table}",
+                sim.time
+            );
+            let (r, f) = (rest / rest0, filled / filled0);
+            if liquid {
+                assert!(
+                    (f - r).abs() < 0.015,
+                    "t = {}: filled {f} against rest {r}",
+                    sim.time
+                );
+            }
+            last = (r, f);
+        }
+    }
+    assert!(last.1 < 0.97, "filled volume {} of the start's", last.1);
+    let (.., pos) = volumes(&mut sim);
+    let top = |inner: bool| {
+        pos.iter()
+            .filter(|p| (p[0].abs() < 0.0005) == inner)
+            .map(|p| p[1])
+            .fold(f32::MIN, f32::max)
+    };
+    assert!(
+        top(true) < top(false) - 1e-4,
+        "middle {} against edges {}",
+        top(true),
+        top(false)
+    );
+}

@@ -4,7 +4,8 @@
 //! its growth with the particle count (`smelt bench scaling`).
 //!
 //! accuracy.rs: error against cost over the validation cases; stability.rs: stable/unstable
-//! maps; pairs.rs: the cost of one pass over the neighbours, read five ways; reference/: the
+//! maps; volume.rs: the seed's Figure 4, with mixed_radii.rs: the lists' cost with radii that
+//! differ by 2x; pairs.rs: the cost of one pass over the neighbours, read five ways; reference/: the
 //! validation cases' reference solutions and errors; fit.rs: fits and curve comparisons;
 //! chart.rs: the charts (PNG and SVG); bitmap.rs: the charts' PNG backend.
 
@@ -12,6 +13,7 @@ pub mod accuracy;
 mod bitmap;
 pub mod chart;
 pub mod fit;
+pub mod mixed_radii;
 pub mod pairs;
 pub mod reference;
 pub mod stability;

@@ -192,31 +192,29 @@ pub const SWEEPS: &[Sweep] = &[
         timeline: None,
     },
     // the seed's Figure 4 (section 3.3): support radii that follow the particle distribution
-    // against the geometric one, over how far the program lowers the rest density; capped at
-    // the largest geometric radius of the strongest program, sqrt(2) h = 0.0566 m
+    // against the geometric one, over how far the program lowers the rest density; "cap":
+    // support_cap at the largest geometric radius of the strongest program, sqrt(2) h =
+    // 0.0566 m
     Sweep {
         name: "volume_contraction",
         scene: "scenes/figures/fig4_column_2d.toml",
         radius_factor: 1.0,
         methods: &[
             ("geometric (the seed)", &[]),
+            ("li_density", &["volume_contraction.method=\"li_density\""]),
             (
-                "li_density uncapped",
-                &["volume_contraction.method=\"li_density\""],
-            ),
-            (
-                "li_density capped",
+                "li_density cap",
                 &[
                     "volume_contraction.method=\"li_density\"",
                     "volume_contraction.support_cap=0.0566",
                 ],
             ),
             (
-                "winchenbach2017 uncapped",
+                "winchenbach2017",
                 &["volume_contraction.method=\"winchenbach2017\""],
             ),
             (
-                "winchenbach2017 capped",
+                "winchenbach2017 cap",
                 &[
                     "volume_contraction.method=\"winchenbach2017\"",
                     "volume_contraction.support_cap=0.0566",
@@ -516,7 +514,7 @@ fn timeline(
             let points = super::csv_series(&path, column)?.unwrap_or_default();
             let end = match row.stable {
                 true => String::new(),
-                false => format!(", unstable at step {}", row.steps),
+                false => ", stopped".to_string(),
             };
             series.push(Series {
                 label: format!("{method}{end}"),

@@ -24,6 +24,9 @@ pub const SCENES: [&str; 2] = [
     "scenes/figures/fig4_column.toml",
 ];
 
+/// The scene of the lists' cost with mixed radii (mixed_radii.rs).
+pub const LISTS_SCENE: &str = "scenes/bench/dam_break_3d.toml";
+
 /// The pictures of a row: at these fractions of the run.
 const PICTURES: [f64; 6] = [0.0, 0.2, 0.4, 0.5, 0.7, 1.0];
 
@@ -120,26 +123,11 @@ pub fn run(ctx: &GpuContext, scenes: &[PathBuf], out: &Path) -> Result<VolumeRes
                 support_max: h,
             });
         }
-        let mut renderer = saved.renderer(ctx)?;
-        let boundary = saved.boundary(ctx, &renderer)?;
-        let last = saved.frames.last().map_or(0.0, |f| f.0);
-        let mut tiles = Vec::new();
-        for p in PICTURES {
-            let want = p * last;
-            let k = (0..saved.frames.len())
-                .min_by(|&a, &b| {
-                    (saved.frames[a].0 - want)
-                        .abs()
-                        .total_cmp(&(saved.frames[b].0 - want).abs())
-                })
-                .unwrap_or(0);
-            let t = saved.frames[k].0;
-            let img = saved.render(ctx, &mut renderer, boundary.as_ref(), k)?;
-            let rho0 = setup.rest_density * table_at(&rows_of, t);
-            tiles.push((img, format!("t = {t:.1} s, rho0 = {rho0:.0} kg/m^3")));
-        }
         let png = out.join(format!("fig4_{}.png", name.trim_start_matches("fig4_")));
-        write_png(&png, &montage(&tiles, tiles.len() as u32, [1.0; 3]))?;
+        picture_row(ctx, &saved, &PICTURES, &png, |t| {
+            let rho0 = setup.rest_density * table_at(&rows_of, t);
+            format!("t = {t:.1} s, rho0 = {rho0:.0} kg/m^3")
+        })?;
         written.push(png);
         runs.push(VolumeRun {
             scene: name,
@@ -158,11 +146,118 @@ pub fn run(ctx: &GpuContext, scenes: &[PathBuf], out: &Path) -> Result<VolumeRes
     })
 }
 
-/// volume.csv, the height chart and volume.md.
+/// A row of pictures of a saved run at `fractions` of its time, each labelled by `label(t)`,
+/// into `png`.
+fn picture_row(
+    ctx: &GpuContext,
+    saved: &SavedRun,
+    fractions: &[f64],
+    png: &Path,
+    label: impl Fn(f64) -> String,
+) -> Result<(), Error> {
+    let mut renderer = saved.renderer(ctx)?;
+    let boundary = saved.boundary(ctx, &renderer)?;
+    let last = saved.frames.last().map_or(0.0, |f| f.0);
+    let mut tiles = Vec::new();
+    for p in fractions {
+        let want = p * last;
+        let k = (0..saved.frames.len())
+            .min_by(|&a, &b| {
+                (saved.frames[a].0 - want)
+                    .abs()
+                    .total_cmp(&(saved.frames[b].0 - want).abs())
+            })
+            .unwrap_or(0);
+        let img = saved.render(ctx, &mut renderer, boundary.as_ref(), k)?;
+        tiles.push((img, label(saved.frames[k].0)));
+    }
+    write_png(png, &montage(&tiles, tiles.len() as u32, [1.0; 3]))?;
+    Ok(())
+}
+
+/// The melt that cools in a cup (scenes/shrinking_melt_2d.toml): its volume at one time
+/// against its start, three ways.
+#[derive(Clone, Debug)]
+pub struct Shrinkage {
+    pub time: f64,
+    /// sum m / rho_i, the SPH density's volume (what the particles fill).
+    pub sph: f64,
+    /// sum m / rho0_i, the particles' rest volumes (from their radii, on the GPU).
+    pub rest: f64,
+    /// sum m / rho0(T_i), the density table at the particles' temperatures (on the host).
+    pub table: f64,
+    /// The share of particles frozen (liquid fraction 0).
+    pub frozen: f64,
+}
+
+/// The cup scene of the melt that shrinks as it freezes.
+pub const SHRINKING_SCENE: &str = "scenes/shrinking_melt_2d.toml";
+
+/// Runs the shrinking melt (to `until`, else its end time) into out/runs/, measures each
+/// frame's volumes (Shrinkage, each over the first frame's) and draws a row of pictures
+/// coloured by rest density, shrinking_melt.png.
+pub fn shrinking(
+    ctx: &GpuContext,
+    until: Option<f64>,
+    out: &Path,
+) -> Result<(Vec<Shrinkage>, PathBuf), Error> {
+    let file = Path::new(SHRINKING_SCENE);
+    let dir = out.join("runs").join("shrinking_melt_2d");
+    let (setup, summary) = super::run_scene(ctx, file, Vec::new(), &dir, until)?;
+    summary?;
+    let density = setup
+        .scene
+        .fluids
+        .first()
+        .map(|f| setup.scene.materials[&f.material].density.clone());
+    let Some(crate::scene::Property::Table(table)) = density else {
+        return Err(super::accuracy::saved(
+            file,
+            "the melt has no density table".into(),
+        ));
+    };
+    let saved = SavedRun::open(&dir, &[])?;
+    let mut rows: Vec<Shrinkage> = Vec::new();
+    for (t, f) in &saved.frames {
+        let path = dir.join("frames").join(f);
+        let data = vtk::read_frame_data(
+            &path,
+            &["density", "rest_density", "temperature", "liquid_fraction"],
+        )
+        .map_err(|e| super::accuracy::saved(&path, e))?;
+        let sum = |v: &mut dyn Iterator<Item = f64>| v.map(|x| setup.mass / x).sum::<f64>();
+        let values = |name: &str| data.values(name).iter().map(|v| *v as f64);
+        let temperatures: Vec<f64> = values("temperature").collect();
+        let frozen = values("liquid_fraction").filter(|l| *l <= 0.0).count();
+        rows.push(Shrinkage {
+            time: *t,
+            sph: sum(&mut values("density")),
+            rest: sum(&mut values("rest_density")),
+            table: sum(&mut temperatures.iter().map(|t| table_at(&table, *t))),
+            frozen: frozen as f64 / temperatures.len().max(1) as f64,
+        });
+    }
+    if let Some(first) = rows.first().cloned() {
+        for r in &mut rows {
+            r.sph /= first.sph;
+            r.rest /= first.rest;
+            r.table /= first.table;
+        }
+    }
+    let png = out.join("shrinking_melt.png");
+    picture_row(ctx, &saved, &[0.0, 0.1, 0.3, 1.0], &png, |t| {
+        format!("t = {t:.2} s")
+    })?;
+    Ok((rows, png))
+}
+
+/// volume.csv, the height chart and volume.md (with the lists' cost of mixed_radii.rs).
 pub fn write(
     out: &Path,
     rows: &[VolumeRow],
     runs: &[VolumeRun],
+    lists: &[super::mixed_radii::ListCost],
+    shrinkage: &[Shrinkage],
     adapter: &str,
 ) -> Result<Vec<PathBuf>, Error> {
     let mut csv = String::from("scene,time_s,factor,top_m,top_at_rest_m,support_max_m\n");
@@ -235,6 +330,60 @@ pub fn write(
             run.status
         )
         .expect("write to a String");
+    }
+    if let Some(first) = lists.first() {
+        write!(
+            md,
+            "\nThe neighbour sort and lists of the bench dam break's block at rest ({} particles, \
+             the grid's cells 2h wide in every case), wall ms per build, interleaved rounds \
+             (src/bench/mixed_radii.rs):\n\n\
+             | radii | neighbours per particle | ms per build | against all h |\n\
+             |---|---|---|---|\n",
+            first.particles
+        )
+        .expect("write to a String");
+        for l in lists {
+            writeln!(
+                md,
+                "| {} | {:.1} | {:.2} | {:.2} |",
+                l.radii,
+                l.neighbours,
+                l.ms,
+                l.ms / first.ms
+            )
+            .expect("write to a String");
+        }
+    }
+    if !shrinkage.is_empty() {
+        md.push_str(
+            "\nMolten 316L at 1800 K cooling in a cold cup (scenes/shrinking_melt_2d.toml, its \
+             rest density from the density table), the volume over the start's three ways: \
+             what the particles fill (sum m / rho_i), their rest volumes from the radii (sum \
+             m / rho0_i, GPU) and the table at their temperatures (sum m / rho0(T_i), host). \
+             Frozen particles are held still, so the filled volume follows the rest volume \
+             only while the melt is liquid.\n\n\
+             | t (s) | frozen | filled | rest volumes | table |\n|---|---|---|---|---|\n",
+        );
+        // about ten rows, the last one included
+        let every = (shrinkage.len() / 10).max(1);
+        let last = shrinkage.len() - 1;
+        for r in shrinkage
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| k % every == 0 || *k == last)
+            .map(|(_, r)| r)
+        {
+            writeln!(
+                md,
+                "| {:.2} | {:.0} % | {:.4} | {:.4} | {:.4} |",
+                r.time,
+                100.0 * r.frozen,
+                r.sph,
+                r.rest,
+                r.table
+            )
+            .expect("write to a String");
+        }
     }
     let path = out.join("volume.md");
     crate::output::write_atomic(&path, md.as_bytes())?;

@@ -234,10 +234,28 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
             let scenes: Vec<PathBuf> = volume::SCENES[..count].iter().map(PathBuf::from).collect();
             let results = volume::run(&ctx, &scenes, &out)?;
             written.extend(results.pictures);
+            // the bench block at 29 791 particles, 3 rounds of 10 builds; --quick: 1000
+            let (radius, rounds, builds) = if common.quick {
+                (0.05, 1, 2)
+            } else {
+                (0.016, 3, 10)
+            };
+            let lists = smelt::bench::mixed_radii::run(
+                &ctx,
+                std::path::Path::new(volume::LISTS_SCENE),
+                Some(radius),
+                rounds,
+                builds,
+            )?;
+            // the melt in a cup to its end at 1 s; --quick: 0.1 s
+            let (shrinkage, picture) = volume::shrinking(&ctx, common.quick.then_some(0.1), &out)?;
+            written.push(picture);
             written.extend(volume::write(
                 &out,
                 &results.rows,
                 &results.runs,
+                &lists,
+                &shrinkage,
                 &ctx.describe(),
             )?);
         }

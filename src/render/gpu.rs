@@ -100,6 +100,12 @@ impl FieldParams {
                 component: *component,
                 ..base
             },
+            (ViewValue::RestDensity { scale, dim, .. }, Reduce::Value) => FieldParams {
+                op: 3,
+                words: *dim,
+                divisor: *scale,
+                ..base
+            },
             (ViewValue::Pressure { rest_density, .. }, Reduce::Value) => FieldParams {
                 op: 1,
                 divisor: *rest_density,

@@ -161,6 +161,7 @@ pub fn source(field: RenderField) -> (&'static str, Reduce) {
         RenderField::Density => ("density", Reduce::Value),
         RenderField::Temperature => ("temperature", Reduce::Value),
         RenderField::LiquidFraction => ("liquid_fraction", Reduce::Value),
+        RenderField::RestDensity => ("rest_density", Reduce::Value),
     }
 }
 

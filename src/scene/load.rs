@@ -205,7 +205,6 @@ pub fn override_render(
         };
         apply_overrides(table, overrides)?
     };
-    check_render(file, &scene.render, scene.heat.is_some())
-        .map_err(|e| named_origin(e, overrides, "on the command line"))?;
+    check_render(file, &scene).map_err(|e| named_origin(e, overrides, "on the command line"))?;
     Ok(scene)
 }

@@ -2,17 +2,26 @@
 
 use super::check::Check;
 use super::sampling;
-use super::schema::Render;
+use super::schema::{RenderField, Scene};
 use crate::error::SceneError;
 use std::path::Path;
 
-/// Checks the `[render]` table (`heat`: whether the scene has [heat]).
-pub fn check_render(file: &Path, r: &Render, heat: bool) -> Result<(), SceneError> {
+/// Checks the `[render]` table of `scene`.
+pub fn check_render(file: &Path, scene: &Scene) -> Result<(), SceneError> {
     let c = Check { file };
-    if r.field.needs_heat() && !heat {
+    let r = &scene.render;
+    if r.field.needs_heat() && scene.heat.is_none() {
         return c.fail(
             "render.field",
             format!("`{}` exists only in a scene with [heat]", r.field.label().0),
+        );
+    }
+    if r.field == RenderField::RestDensity
+        && super::methods::chosen(scene, "volume_contraction") != Ok("geometric")
+    {
+        return c.fail(
+            "render.field",
+            "`rest_density` exists only with [volume_contraction] method = \"geometric\"",
         );
     }
     for (k, v) in ["width", "height"].iter().zip(r.size) {

@@ -45,7 +45,7 @@ pub(super) fn resolve(file: &Path, mut scene: Scene) -> Result<Setup, SceneError
     } = resolve_boundaries(&c, &mut scene, h, (dmin, dmax), periodic)?;
     check_time(&c, &scene)?;
     check_neighbours(&c, &scene)?;
-    check_render(file, &scene.render, scene.heat.is_some())?;
+    check_render(file, &scene)?;
     check_output(&c, &scene)?;
     let force_bodies = resolve_probes(&c, &scene, &bodies, dmin, dmax)?;
     if scene.heat.is_none() {

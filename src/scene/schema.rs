@@ -726,6 +726,8 @@ pub enum RenderField {
     Temperature,
     /// Liquid fraction (0 solid .. 1 liquid), with [heat].
     LiquidFraction,
+    /// Rest density rho0_i (kg/m^3), with `[volume_contraction] method = "geometric"`.
+    RestDensity,
 }
 
 impl RenderField {
@@ -737,6 +739,7 @@ impl RenderField {
             RenderField::Density => ("density", "kg/m^3"),
             RenderField::Temperature => ("temperature", "K"),
             RenderField::LiquidFraction => ("liquid fraction", "1"),
+            RenderField::RestDensity => ("rest density", "kg/m^3"),
         }
     }
 

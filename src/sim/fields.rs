@@ -105,6 +105,13 @@ pub enum ViewValue {
         words: u32,
         component: u32,
     },
+    /// rho0_i = scale / h_i^dim from the support radius h_i in the w of a 16-byte field:
+    /// the geometric volume contraction's rest density, scale = rho0_ref h^dim.
+    RestDensity {
+        field: &'static str,
+        scale: f32,
+        dim: u32,
+    },
     /// p = (kappa + kappa_v) rho^2 / rho0 from the two DFSPH multipliers and the density.
     Pressure {
         kappa: &'static str,
@@ -133,7 +140,9 @@ impl View {
     /// The fields it reads.
     pub fn reads(&self) -> Vec<&'static str> {
         match &self.value {
-            ViewValue::Vector(f) | ViewValue::Scalar { field: f, .. } => vec![f],
+            ViewValue::Vector(f)
+            | ViewValue::Scalar { field: f, .. }
+            | ViewValue::RestDensity { field: f, .. } => vec![f],
             ViewValue::Pressure {
                 kappa,
                 kappa_v,
@@ -152,6 +161,9 @@ impl View {
                 component,
                 ..
             } => out.push(words[0][(*per * slot as u32 + *component) as usize]),
+            ViewValue::RestDensity { scale, dim, .. } => {
+                out.push(scale / words[0][4 * slot + 3].powi(*dim as i32))
+            }
             ViewValue::Pressure { rest_density, .. } => {
                 let (k, kv, rho) = (words[0][slot], words[1][slot], words[2][slot]);
                 out.push((k + kv) * rho * rho / rest_density);

@@ -21,7 +21,7 @@ use crate::gpu::buffers::{self, Part, Readout};
 use crate::gpu::GpuContext;
 use crate::scene::{methods, table_at, Check, HeatSolver, Property, Setup};
 use crate::sim::encoding::Encoding;
-use crate::sim::fields::{Field, Fields, Per, View};
+use crate::sim::fields::{Field, Fields, Per, View, ViewValue};
 use crate::sim::params::vec4;
 use crate::sim::schedule::{Build, Method, Registration, Slot, Stage};
 use crate::sim::state;
@@ -35,6 +35,8 @@ pub const REGISTRATION: Registration = Registration {
 };
 
 const NAME: &str = "volume_contraction.geometric";
+/// The output of each particle's rest density rho0_i (kg/m^3; frames, probes, pictures).
+pub const REST_DENSITY: &str = "rest_density";
 /// rho0 (kg/m^3) per row of the heat stage's enthalpy tables (0 on their header rows), for
 /// rho0(T).
 pub const DENSITY_ROWS: &str = "volume_contraction.density_rows";
@@ -209,8 +211,18 @@ impl Method for Geometric {
         &["volume_contraction_geometric"]
     }
 
-    fn views(&self, _setup: &Setup) -> Vec<View> {
-        vec![super::support_view()]
+    fn views(&self, setup: &Setup) -> Vec<View> {
+        vec![
+            super::support_view(),
+            View {
+                name: REST_DENSITY,
+                value: ViewValue::RestDensity {
+                    field: state::POS,
+                    scale: (setup.rest_density * setup.h.powi(setup.dim as i32)) as f32,
+                    dim: setup.dim,
+                },
+            },
+        ]
     }
 
     fn fields(&self, setup: &Setup) -> Vec<Field> {
@@ -293,8 +305,9 @@ impl Method for Geometric {
                     (6, f(enthalpy::TAG)),
                     (7, f(REST_RATE)),
                     (8, f(STATUS)),
+                    (9, f(enthalpy::THERMAL)),
                 ],
-                &[0, 2, 3, 4, 5, 6, 7, 8],
+                &[0, 2, 3, 4, 5, 6, 7, 8, 9],
             ),
         };
         Box::new(GeometricStage {

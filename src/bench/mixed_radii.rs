@@ -1,0 +1,105 @@
+//! Part of `smelt bench volume`: what the neighbour grid and lists cost when support radii
+//! differ by 2x (volume contraction). The bench dam break's block at rest
+//! (scenes/bench/dam_break_3d.toml) with the geometric method, its grid's cells as wide as 2h
+//! in every case, is sorted and its lists built with three sets of radii written into pos.w:
+//! every particle at h, every other particle (by id, so that every list mixes them) at 2h, and
+//! every particle at 2h. Time: the wall time of `Simulation::evaluate` (sort and lists, then a
+//! wait), per build; rounds interleave the three sets.
+
+use crate::error::Error;
+use crate::gpu::GpuContext;
+use crate::scene;
+use crate::sim::{grid, state, Simulation};
+use std::path::Path;
+use std::time::Instant;
+
+/// Whether the particle of this id takes 2h.
+type Doubled = fn(u32) -> bool;
+
+/// The radii sets: (label, which particles take 2h).
+const SETS: [(&str, Doubled); 3] = [
+    ("all h", |_| false),
+    ("h and 2h, every other particle", |id| id % 2 == 1),
+    ("all 2h", |_| true),
+];
+
+/// One set's measurement.
+#[derive(Clone, Debug)]
+pub struct ListCost {
+    pub radii: &'static str,
+    pub particles: u32,
+    /// Wall ms per sort and list build, the mean over the rounds.
+    pub ms: f64,
+    /// Fluid and boundary neighbours per particle.
+    pub neighbours: f64,
+}
+
+/// Measures the three sets, `rounds` interleaved rounds of `builds` builds each; `radius`
+/// overrides the scene's particle radius.
+pub fn run(
+    ctx: &GpuContext,
+    file: &Path,
+    radius: Option<f64>,
+    rounds: u32,
+    builds: u32,
+) -> Result<Vec<ListCost>, Error> {
+    let mut overrides = vec![
+        "volume_contraction.method=\"geometric\"".to_string(),
+        // radii up to 2h (rho0 / 8 in 3D), reached long after this bench
+        "volume_contraction.rest_density_scale=[[0.0, 1.0], [1e6, 1.0], [2e6, 0.125]]".into(),
+        "neighbours.capacity=384".into(),
+    ];
+    if let Some(r) = radius {
+        overrides.push(format!("particle_radius={r}"));
+    }
+    let setup = scene::load(file, &overrides)?;
+    let mut sim = Simulation::new(ctx, &setup)?;
+    sim.prepare()?;
+    let h = setup.h as f32;
+    let mut totals = [0.0f64; 3];
+    let mut neighbours = [0.0f64; 3];
+    for _ in 0..rounds {
+        for (k, (_, doubled)) in SETS.iter().enumerate() {
+            let ids: Vec<u32> = sim.read_field(state::IDS)?;
+            let mut pos: Vec<[f32; 4]> = sim.read_field(state::POS)?;
+            for (p, id) in pos.iter_mut().zip(&ids) {
+                p[3] = if doubled(*id) { 2.0 * h } else { h };
+            }
+            ctx.queue
+                .write_buffer(sim.fields.buffer(state::POS), 0, bytemuck::cast_slice(&pos));
+            // one untimed build for the new radii
+            sim.evaluate(&[])?;
+            let start = Instant::now();
+            for _ in 0..builds {
+                sim.evaluate(&[])?;
+            }
+            totals[k] += start.elapsed().as_secs_f64() * 1e3 / builds as f64;
+            let status: Vec<u32> = sim.read_field(grid::STATUS)?;
+            if status[0] > setup.scene.neighbours.capacity {
+                return Err(crate::bench::accuracy::saved(
+                    file,
+                    format!(
+                        "{}: a list needs {} slots, more than the bench's {}",
+                        SETS[k].0, status[0], setup.scene.neighbours.capacity
+                    ),
+                ));
+            }
+            let counts: Vec<u32> = sim.read_field(grid::NBR_COUNT)?;
+            let sum: u64 = counts
+                .iter()
+                .map(|c| ((c & 0xffff) + (c >> 16)) as u64)
+                .sum();
+            neighbours[k] = sum as f64 / counts.len().max(1) as f64;
+        }
+    }
+    Ok(SETS
+        .iter()
+        .enumerate()
+        .map(|(k, (radii, _))| ListCost {
+            radii,
+            particles: sim.n(),
+            ms: totals[k] / rounds as f64,
+            neighbours: neighbours[k],
+        })
+        .collect())
+}
