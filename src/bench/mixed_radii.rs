@@ -3,8 +3,9 @@
 //! (scenes/bench/dam_break_3d.toml) with the geometric method, its grid's cells as wide as 2h
 //! in every case, is sorted and its lists built with three sets of radii written into pos.w:
 //! every particle at h, every other particle (by id, so that every list mixes them) at 2h, and
-//! every particle at 2h. Time: the wall time of `Simulation::evaluate` (sort and lists, then a
-//! wait), per build; rounds interleave the three sets.
+//! every particle at 2h; and the same block without volume contraction (cells h wide, the
+//! constant path); every list with 384 slots. Time: the wall time of `Simulation::evaluate` (sort and lists, then a wait),
+//! per build; rounds interleave the four.
 
 use crate::error::Error;
 use crate::gpu::GpuContext;
@@ -43,6 +44,7 @@ pub fn run(
     rounds: u32,
     builds: u32,
 ) -> Result<Vec<ListCost>, Error> {
+    // the volume contraction's settings first, then the block's shared by both
     let mut overrides = vec![
         "volume_contraction.method=\"geometric\"".to_string(),
         // radii up to 2h (rho0 / 8 in 3D), reached long after this bench
@@ -52,13 +54,34 @@ pub fn run(
     if let Some(r) = radius {
         overrides.push(format!("particle_radius={r}"));
     }
-    let setup = scene::load(file, &overrides)?;
+    let constant_overrides: Vec<String> = overrides.split_off(2);
+    let constant = scene::load(file, &constant_overrides)?;
+    let mut base = Simulation::new(ctx, &constant)?;
+    base.prepare()?;
+    let setup = scene::load(
+        file,
+        &overrides
+            .into_iter()
+            .chain(constant_overrides)
+            .collect::<Vec<_>>(),
+    )?;
     let mut sim = Simulation::new(ctx, &setup)?;
     sim.prepare()?;
     let h = setup.h as f32;
-    let mut totals = [0.0f64; 3];
-    let mut neighbours = [0.0f64; 3];
+    let mut totals = [0.0f64; 4];
+    let mut neighbours = [0.0f64; 4];
+    let time = |sim: &mut Simulation| -> Result<f64, Error> {
+        // one untimed build for the new radii
+        sim.evaluate(&[])?;
+        let start = Instant::now();
+        for _ in 0..builds {
+            sim.evaluate(&[])?;
+        }
+        Ok(start.elapsed().as_secs_f64() * 1e3 / builds as f64)
+    };
     for _ in 0..rounds {
+        totals[3] += time(&mut base)?;
+        neighbours[3] = mean_neighbours(&mut base, &constant, file, CONSTANT)?;
         for (k, (_, doubled)) in SETS.iter().enumerate() {
             let ids: Vec<u32> = sim.read_field(state::IDS)?;
             let mut pos: Vec<[f32; 4]> = sim.read_field(state::POS)?;
@@ -67,39 +90,51 @@ pub fn run(
             }
             ctx.queue
                 .write_buffer(sim.fields.buffer(state::POS), 0, bytemuck::cast_slice(&pos));
-            // one untimed build for the new radii
-            sim.evaluate(&[])?;
-            let start = Instant::now();
-            for _ in 0..builds {
-                sim.evaluate(&[])?;
-            }
-            totals[k] += start.elapsed().as_secs_f64() * 1e3 / builds as f64;
-            let status: Vec<u32> = sim.read_field(grid::STATUS)?;
-            if status[0] > setup.scene.neighbours.capacity {
-                return Err(crate::bench::accuracy::saved(
-                    file,
-                    format!(
-                        "{}: a list needs {} slots, more than the bench's {}",
-                        SETS[k].0, status[0], setup.scene.neighbours.capacity
-                    ),
-                ));
-            }
-            let counts: Vec<u32> = sim.read_field(grid::NBR_COUNT)?;
-            let sum: u64 = counts
-                .iter()
-                .map(|c| ((c & 0xffff) + (c >> 16)) as u64)
-                .sum();
-            neighbours[k] = sum as f64 / counts.len().max(1) as f64;
+            totals[k] += time(&mut sim)?;
+            neighbours[k] = mean_neighbours(&mut sim, &setup, file, SETS[k].0)?;
         }
     }
-    Ok(SETS
-        .iter()
+    // the constant path first
+    let labels = SETS.iter().map(|s| s.0).chain([CONSTANT]);
+    let mut costs: Vec<ListCost> = labels
         .enumerate()
-        .map(|(k, (radii, _))| ListCost {
+        .map(|(k, radii)| ListCost {
             radii,
             particles: sim.n(),
             ms: totals[k] / rounds as f64,
             neighbours: neighbours[k],
         })
-        .collect())
+        .collect();
+    costs.rotate_right(1);
+    Ok(costs)
+}
+
+/// The label of the constant path.
+const CONSTANT: &str = "all h, no volume contraction (cells h wide)";
+
+/// Fluid and boundary neighbours per particle in the last lists; an error where a list
+/// overflowed.
+fn mean_neighbours(
+    sim: &mut Simulation,
+    setup: &scene::Setup,
+    file: &Path,
+    label: &str,
+) -> Result<f64, Error> {
+    let status: Vec<u32> = sim.read_field(grid::STATUS)?;
+    let capacity = setup.scene.neighbours.capacity;
+    if status[0] > capacity {
+        return Err(crate::bench::accuracy::saved(
+            file,
+            format!(
+                "{label}: a list needs {} slots, more than the bench's {capacity}",
+                status[0]
+            ),
+        ));
+    }
+    let counts: Vec<u32> = sim.read_field(grid::NBR_COUNT)?;
+    let sum: u64 = counts
+        .iter()
+        .map(|c| ((c & 0xffff) + (c >> 16)) as u64)
+        .sum();
+    Ok(sum as f64 / counts.len().max(1) as f64)
 }

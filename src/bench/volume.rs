@@ -335,9 +335,10 @@ pub fn write(
         write!(
             md,
             "\nThe neighbour sort and lists of the bench dam break's block at rest ({} particles, \
-             the grid's cells 2h wide in every case), wall ms per build, interleaved rounds \
-             (src/bench/mixed_radii.rs):\n\n\
-             | radii | neighbours per particle | ms per build | against all h |\n\
+             384 list slots each), wall ms per build, interleaved rounds \
+             (src/bench/mixed_radii.rs): without volume contraction, and with it, the grid's \
+             cells then 2h wide for every set of radii:\n\n\
+             | radii | neighbours per particle | ms per build | against the first |\n\
              |---|---|---|---|\n",
             first.particles
         )
