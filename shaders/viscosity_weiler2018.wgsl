@@ -61,6 +61,11 @@ struct WeilerParams {
     mirror: u32,
     // 1: the surface tension's b and diagonal join the system (joint_b, joint_diagonal)
     joint: u32,
+    // the fluid's one dynamic viscosity (Pa s); 0: each particle's, nu_i rho0_i
+    mu: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 }
 @group(0) @binding(17) var<uniform> weiler: WeilerParams;
 @group(0) @binding(18) var<storage, read> control: SolverControl;
@@ -75,8 +80,17 @@ struct WeilerParams {
 @group(0) @binding(22) var<storage, read> joint_b: array<vec4<f32>>;
 @group(0) @binding(23) var<storage, read> joint_diagonal: array<f32>;
 
+// mu_j: one for the fluid, or nu_j rho0_j from the tables (nu_j = mu(T_j) / rho0_j).
 fn mu(j: u32) -> f32 {
+    if (weiler.mu > 0.0) {
+        return weiler.mu;
+    }
     return nu[j] * fluid_rest_density(pos[j].w);
+}
+
+// 0.01 h^2 of a pair's kernel k, in the denominator |d|^2 + eta.
+fn eta_of(k: Kernel) -> f32 {
+    return 0.01 * k.h * k.h;
 }
 
 // One pair's term of L u without its weight: (u . d) grad W (Weiler 2018, a central force),
@@ -107,18 +121,19 @@ fn wall_weight(i: u32, volume: f32, r2: f32, eta: f32) -> f32 {
     return weiler.walls * mu(i) * fluid_rest_density(pos[i].w) * volume / (rho[i] * (r2 + eta));
 }
 
-// Particle i (kernel ki at xi, eta = 0.01 h^2) and wall particle b: the separation, the
-// kernel gradient and the pair's weight, as `apply`, `rhs` and `block` use them.
+// Particle i (kernel ki at xi) and wall particle b: the separation, the kernel gradient and
+// the pair's weight, as `apply`, `rhs` and `block` use them.
 struct WallPair {
     d: vec3<f32>,
     grad: vec3<f32>,
     w: f32,
 }
 
-fn wall_pair(i: u32, ki: Kernel, xi: vec3<f32>, eta: f32, b: u32) -> WallPair {
+fn wall_pair(i: u32, ki: Kernel, xi: vec3<f32>, b: u32) -> WallPair {
     let bp = bpos[b];
     let d = separation(xi, bp.xyz);
     let r2 = dot(d, d);
+    let eta = eta_of(wall_kernel(ki));
     return WallPair(d, wall_grad(ki, b, d, sqrt(r2)), wall_weight(i, bp.w, r2, eta));
 }
 
@@ -143,22 +158,22 @@ fn a_times_p(i: u32) -> vec3<f32> {
     let xi = pos[i].xyz;
     let pi = p[i].xyz;
     let mu_i = mu(i);
-    let eta = 0.01 * ki.h * ki.h;
     var sum = vec3<f32>(0.0);
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         let j = n.j;
         let d = separation(xi, pos[j].xyz);
         let r2 = dot(d, d);
+        let kij = pair_kernel(ki, pos[j].w);
         // 0 for the padding j = i (d = 0)
-        let grad = pair_grad(ki, pos[j].w, d, sqrt(r2));
-        sum += fluid_weight(mu_i, j, r2, eta) * pair_term(pi - p[j].xyz, d, grad);
+        let grad = kernel_grad(kij, d, sqrt(r2));
+        sum += fluid_weight(mu_i, j, r2, eta_of(kij)) * pair_term(pi - p[j].xyz, d, grad);
     }
     let rho_i = rho[i];
     if (weiler.walls != 0.0) {
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
-            let q = wall_pair(i, ki, xi, eta, m.b);
+            let q = wall_pair(i, ki, xi, m.b);
             sum += q.w * pair_term(pi, q.d, q.grad);
         }
     }
@@ -198,11 +213,10 @@ fn rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (weiler.walls != 0.0 && (weiler.mirror != 0u || params.moving_boundary != 0u)) {
         let ki = fluid_kernel(pos[i].w);
         let xi = pos[i].xyz;
-        let eta = 0.01 * ki.h * ki.h;
         var sum = vec3<f32>(0.0);
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
-            let q = wall_pair(i, ki, xi, eta, m.b);
+            let q = wall_pair(i, ki, xi, m.b);
             sum += q.w * pair_term(wall_velocity(m.b), q.d, q.grad);
         }
         change -= laplacian_factor() * params.dt / rho[i] * sum;
@@ -249,20 +263,20 @@ fn block(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ki = fluid_kernel(pos[i].w);
     let xi = pos[i].xyz;
     let mu_i = mu(i);
-    let eta = 0.01 * ki.h * ki.h;
     var sum = mat3x3<f32>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         let j = n.j;
         let d = separation(xi, pos[j].xyz);
         let r2 = dot(d, d);
-        sum += fluid_weight(mu_i, j, r2, eta) * pair_block(d, pair_grad(ki, pos[j].w, d, sqrt(r2)));
+        let kij = pair_kernel(ki, pos[j].w);
+        sum += fluid_weight(mu_i, j, r2, eta_of(kij)) * pair_block(d, kernel_grad(kij, d, sqrt(r2)));
     }
     let rho_i = rho[i];
     if (weiler.walls != 0.0) {
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
-            let q = wall_pair(i, ki, xi, eta, m.b);
+            let q = wall_pair(i, ki, xi, m.b);
             sum += q.w * pair_block(q.d, q.grad);
         }
     }

@@ -366,7 +366,8 @@ fn the_joint_solve_with_the_viscosity_matches_the_cpu_twin() {
             .zip(&volumes)
             .map(|(x, p)| (*x, p[3] as f64))
             .collect();
-        let means = smelt::cpu::weiler2018::wall_means(&bpos, &x, &v, &kernel, setup.period());
+        let means =
+            smelt::cpu::weiler2018::wall_means(&bpos, (&x, &v, &[]), &kernel, dim, setup.period());
         let viscosity = smelt::cpu::weiler2018::Weiler2018 {
             x: &x,
             rho: &rho,
@@ -377,6 +378,7 @@ fn the_joint_solve_with_the_viscosity_matches_the_cpu_twin() {
             mass: setup.mass,
             rest_density: setup.rest_density,
             kernel,
+            h: &[],
             dim,
             dt: st.dt,
             morris: false,

@@ -969,12 +969,42 @@ fn volume_contraction_settings_name_their_key() {
             "unknown field",
         ),
         (
-            "rest_density_scale = [[0.0, 1.0]]\n[viscosity]\nmethod = \"weiler2018\"",
+            "rest_density_scale = [[0.0, 1.0]]\n[surface_tension]\nmethod = \"akinci2013\"",
             "volume_contraction.method",
-            "weiler2018",
+            "akinci2013",
         ),
     ] {
         let msg = error_of("vc_settings", &format!("{BASE}{table}{extra}\n"), &[]);
+        assert!(
+            msg.contains(&format!("`{key}`")) && msg.contains(reason),
+            "{extra}: {msg}"
+        );
+    }
+    // the baselines whose radius follows the particle distribution
+    for (extra, key, reason) in [
+        (
+            "method = \"li_density\"\nrest_density_scale = [[0.0, 1.0]]\nsupport_cap = 0.001",
+            "volume_contraction.support_cap",
+            "at least the sampled support radius",
+        ),
+        (
+            "method = \"li_density\"\nrest_density_scale = [[0.0, 1.0]]\ntarget_neighbours = 9",
+            "volume_contraction.target_neighbours",
+            "only `winchenbach2017`",
+        ),
+        (
+            "method = \"winchenbach2017\"\nrest_density_scale = [[0.0, 1.0]]\ntarget_neighbours = 1",
+            "volume_contraction.target_neighbours",
+            "more than 1",
+        ),
+        (
+            "method = \"winchenbach2017\"",
+            "volume_contraction.rest_density_scale",
+            "missing",
+        ),
+    ] {
+        let text = format!("{BASE}[volume_contraction]\n{extra}\n");
+        let msg = error_of("vc_baselines", &text, &[]);
         assert!(
             msg.contains(&format!("`{key}`")) && msg.contains(reason),
             "{extra}: {msg}"

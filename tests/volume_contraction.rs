@@ -73,21 +73,29 @@ fn a_constant_rest_density_is_bitwise_the_constant_path() {
 
 /// The seed's Figure 4 at CI size: after 0.6 s at rest, the column's rest density halved over
 /// 0.6 s, held, doubled back over 0.6 s, then held for 2.2 s. Against the same column without
-/// the program at the same times: its top rises to twice the height (within 5 %; measured
-/// 2.08 times, 10 particles across) and comes back within 2 % (the last 0.2 s; measured 0.4 %:
-/// only gravity pulls a contracting column together; at the program's end it is 4 % above,
-/// and settles within 1 s); every solve ends within its tolerance; no particle is lost
+/// the program at the same times: its top rises to twice the height (within 5 %, 10 particles
+/// across) and comes back within 2 % (the last 0.2 s; only gravity pulls a contracting column
+/// together, so it settles after the program ends); every solve ends within its tolerance; no
+/// particle is lost
 /// (a lost one stops the run). The sampled column itself settles by 2 % in its first second,
-/// hence the reference run rather than the start.
+/// hence the reference run rather than the start. With the explicit Monaghan 2005 viscosity
+/// (measured 2.052 times, back within 0.01 %) and the implicit Weiler 2018 (2.036, 0.17 %).
 #[test]
 fn the_column_doubles_and_comes_back() {
     let Some(ctx) = common::gpu() else { return };
+    for viscosity in ["monaghan2005", "weiler2018"] {
+        column_doubles_and_comes_back(&ctx, viscosity);
+    }
+}
+
+fn column_doubles_and_comes_back(ctx: &smelt::gpu::GpuContext, viscosity: &str) {
     let program = |rows: &str| {
         column(10, 4.4).table(
             "volume_contraction",
             &format!("method = \"geometric\"\nrest_density_scale = {rows}"),
         )
     };
+    let overrides = [format!("viscosity.method=\"{viscosity}\"")];
     let mut heights = Vec::new();
     for (name, rows) in [
         ("ref", "[[0.0, 1.0], [1.0, 1.0]]"),
@@ -96,8 +104,9 @@ fn the_column_doubles_and_comes_back() {
             "[[0.0, 1.0], [0.6, 1.0], [1.2, 0.5], [1.6, 0.5], [2.2, 1.0]]",
         ),
     ] {
-        let setup = scene::load(&program(rows).file(&format!("vc_{name}")), &[]).unwrap();
-        let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        let file = program(rows).file(&format!("vc_{name}_{viscosity}"));
+        let setup = scene::load(&file, &overrides).unwrap();
+        let mut sim = Simulation::new(ctx, &setup).unwrap();
         sim.prepare().unwrap();
         // the top's mean over the hold at half the rest density and over the last 0.2 s
         let (mut peak, mut end, mut unconverged) = (Vec::new(), Vec::new(), 0);
@@ -111,19 +120,24 @@ fn the_column_doubles_and_comes_back() {
                 end.push(top(&mut sim));
             }
         }
-        assert_eq!(unconverged, 0, "{name}: steps above tolerance");
+        assert_eq!(unconverged, 0, "{viscosity} {name}: steps above tolerance");
         assert_eq!(sim.n(), 100);
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
         heights.push((mean(&peak), mean(&end)));
     }
     let ((ref_peak, ref_end), (peak, end)) = (heights[0], heights[1]);
+    eprintln!(
+        "{viscosity}: {:.4} at half the rest density, {:.4} back",
+        peak / ref_peak,
+        end / ref_end
+    );
     assert!(
         (peak / ref_peak - 2.0).abs() < 0.1,
-        "height at half the rest density: {peak:.4} m against {ref_peak:.4} m"
+        "{viscosity}: height at half the rest density: {peak:.4} m against {ref_peak:.4} m"
     );
     assert!(
         (end / ref_end - 1.0).abs() < 0.02,
-        "height back at the rest density: {end:.4} m against {ref_end:.4} m"
+        "{viscosity}: height back at the rest density: {end:.4} m against {ref_end:.4} m"
     );
 }
 

@@ -24,7 +24,9 @@ use smelt::sim::{boundary::akinci2012, state, Simulation};
 /// the largest, in 2D and 3D, with no-slip walls, walls at rest, slip walls, Morris 1997's
 /// Laplacian, with mu(T) (two blocks at 320 K and 380 K on a table from 800 to 200 Pa s), and
 /// in a domain periodic along x (the twin takes the nearest images), and with a lid on the
-/// blocks that slides and turns (no-slip and at rest: the walls' term takes its velocities).
+/// blocks that slides and turns (no-slip and at rest: the walls' term takes its velocities),
+/// and with random support radii in [h, 2^(1/d) h] (volume contraction: the pair kernel of the
+/// mean radius, each particle's rest density in the walls' term).
 #[test]
 fn weiler2018_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
@@ -38,6 +40,7 @@ fn weiler2018_matches_the_cpu_twin() {
             "periodic",
             "moving lid",
             "moving lid at rest",
+            "mixed radii",
         ] {
             let walls = match case {
                 "slip" => "slip",
@@ -112,14 +115,56 @@ fn weiler2018_matches_the_cpu_twin() {
             if heated {
                 c = c.table("heat", "");
             }
+            let mixed = case == "mixed radii";
+            if mixed {
+                // radii up to 2^(1/d) h (a rest density down to half), long after this test
+                c = c
+                    .table(
+                        "volume_contraction",
+                        "method = \"geometric\"\n\
+                         rest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
+                    )
+                    .table("neighbours", "capacity = 160");
+            }
             let file = c.file(&format!("weiler{dim}{walls}{}", case.len()));
             let mut setup = scene::load(&file, &[]).unwrap();
-            random_velocities(&mut setup.fluid_velocities, &mut Rng(11 + dim as u64), dim);
+            let mut rng = Rng(11 + dim as u64);
+            random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
             let mut sim = Simulation::new(&ctx, &setup).unwrap();
+            if mixed {
+                // random radii in [h, 2^(1/d) h]: each particle its own rest density
+                let pos: Vec<[f32; 4]> = setup
+                    .fluid_positions
+                    .iter()
+                    .map(|p| {
+                        let h = setup.h + rng.next() * (setup.support_max - setup.h);
+                        [p.x as f32, p.y as f32, p.z as f32, h as f32]
+                    })
+                    .collect();
+                ctx.queue.write_buffer(
+                    sim.fields.buffer(state::POS),
+                    0,
+                    bytemuck::cast_slice(&pos),
+                );
+            }
             sim.prepare().unwrap();
             sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
             // the state the passes used, in slot order
-            let x = vectors(&sim.read_field(state::POS).unwrap());
+            let pos: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+            let x = vectors(&pos);
+            let radii: Vec<f64> = match mixed {
+                true => pos.iter().map(|p| p[3] as f64).collect(),
+                false => Vec::new(),
+            };
+            if mixed {
+                let (lo, hi) = radii
+                    .iter()
+                    .fold((f64::MAX, 0.0f64), |(a, b), &h| (a.min(h), b.max(h)));
+                assert!(
+                    lo < 1.05 * setup.h && hi > 1.15 * setup.h,
+                    "{dim}D: radii {lo}..{hi}"
+                );
+            }
             let v = vectors(&sim.read_field(state::VEL).unwrap());
             let rho = scalars(&mut sim, state::RHO);
             let mu: Vec<f64> = scalars(&mut sim, smelt::sim::viscosity::NU)
@@ -151,7 +196,13 @@ fn weiler2018_matches_the_cpu_twin() {
                 Vec::new()
             } else {
                 let xb: Vec<DVec3> = walls.iter().map(|w| w.0).collect();
-                smelt::cpu::weiler2018::wall_means(&xb, &x, &v, &kernel, setup.period())
+                smelt::cpu::weiler2018::wall_means(
+                    &xb,
+                    (&x, &v, &radii),
+                    &kernel,
+                    dim,
+                    setup.period(),
+                )
             };
             if !means.is_empty() {
                 let gpu = vectors(&sim.read_field(WALL_MEAN).unwrap());
@@ -178,6 +229,7 @@ fn weiler2018_matches_the_cpu_twin() {
                 mass: setup.mass,
                 rest_density: setup.rest_density,
                 kernel,
+                h: &radii,
                 dim,
                 dt,
                 morris,
@@ -193,6 +245,12 @@ fn weiler2018_matches_the_cpu_twin() {
                 wall_velocities: &[],
                 ..op
             };
+            if mixed {
+                // the radii are seen: the twin at the sampled h gives another b
+                let uniform = Weiler2018 { h: &[], ..op };
+                let e = worst(&b_gpu, &uniform.rhs(&v)).0;
+                assert!(e > 1e-3, "{dim}D {case}: the radii are {e:e} of b");
+            }
             if moving {
                 // the lid's velocities are seen too: the same walls at rest give another b
                 let resting = Weiler2018 {

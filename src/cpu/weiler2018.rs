@@ -14,6 +14,7 @@
 
 use super::kernel::Kernel;
 use super::linear;
+use super::volume_contraction::pair_kernel;
 use crate::scene::nearest_image;
 use crate::sim::linear::cg::Measure;
 use crate::sim::linear::{Convergence, Solved, Stopping};
@@ -36,6 +37,11 @@ pub struct Weiler2018<'a> {
     pub mass: f64,
     pub rest_density: f64,
     pub kernel: Kernel,
+    /// Each particle's support radius h_i with volume contraction (its rest density is
+    /// rest_density (kernel.h / h_i)^dim, a pair takes the kernel of the mean radius, a wall
+    /// pair the mean of h_i and kernel.h: shared/particles.wgsl); empty where every particle
+    /// has the kernel's.
+    pub h: &'a [f64],
     pub dim: u32,
     pub dt: f64,
     /// Morris 1997's Laplacian instead of Weiler 2018's.
@@ -45,27 +51,55 @@ pub struct Weiler2018<'a> {
     pub period: DVec3,
 }
 
+/// One pair of L u: the neighbour (None for a wall particle), x_i - x_j, the pair's kernel and
+/// its weight w in the term w (u . x) grad W(x) of L u / (2(d+2)).
+type Pair = (Option<usize>, DVec3, Kernel, f64);
+
 impl Weiler2018<'_> {
-    /// The pairs' weights: for each particle, (neighbour or None for a wall particle, x_i - x_j,
-    /// w) with the term w (u . x) grad W(x) of L u / (2(d+2)), w scalar.
-    fn pairs(&self, i: usize) -> Vec<(Option<usize>, DVec3, f64)> {
-        let h2 = self.kernel.h * self.kernel.h;
-        let eta = 0.01 * h2;
+    /// Particle i's support radius.
+    fn radius(&self, i: usize) -> f64 {
+        self.h.get(i).copied().unwrap_or(self.kernel.h)
+    }
+
+    /// Particle i's rest density.
+    fn rest_density_of(&self, i: usize) -> f64 {
+        self.rest_density * (self.kernel.h / self.radius(i)).powi(self.dim as i32)
+    }
+
+    /// The kernel of fluid particle i and wall particle b: of the mean of h_i and the walls'.
+    fn wall_kernel(&self, i: usize) -> Kernel {
+        pair_kernel(self.radius(i), self.kernel.h, self.dim)
+    }
+
+    /// The wall pair (i, b) within reach: x_i - x_b, the kernel and the weight.
+    fn wall_pair(&self, i: usize, xb: DVec3, vb: f64) -> Option<(DVec3, Kernel, f64)> {
+        let k = self.wall_kernel(i);
+        let d = nearest_image(self.x[i] - xb, self.period);
+        let r2 = d.length_squared();
+        let h2 = k.h * k.h;
+        (r2 < h2).then(|| {
+            let w = self.mu[i] * self.rest_density_of(i) * vb / (self.rho[i] * (r2 + 0.01 * h2));
+            (d, k, w)
+        })
+    }
+
+    /// The pairs of particle i.
+    fn pairs(&self, i: usize) -> Vec<Pair> {
         let mut out = Vec::new();
         for j in 0..self.x.len() {
+            let k = pair_kernel(self.radius(i), self.radius(j), self.dim);
+            let h2 = k.h * k.h;
             let d = nearest_image(self.x[i] - self.x[j], self.period);
             let r2 = d.length_squared();
             if j != i && r2 < h2 {
                 let mu = 0.5 * (self.mu[i] + self.mu[j]);
-                out.push((Some(j), d, mu * self.mass / (self.rho[j] * (r2 + eta))));
+                let w = mu * self.mass / (self.rho[j] * (r2 + 0.01 * h2));
+                out.push((Some(j), d, k, w));
             }
         }
         for &(xb, vb) in self.walls {
-            let d = nearest_image(self.x[i] - xb, self.period);
-            let r2 = d.length_squared();
-            if r2 < h2 {
-                let w = self.mu[i] * self.rest_density * vb / (self.rho[i] * (r2 + eta));
-                out.push((None, d, w));
+            if let Some((d, k, w)) = self.wall_pair(i, xb, vb) {
+                out.push((None, d, k, w));
             }
         }
         out
@@ -81,8 +115,8 @@ impl Weiler2018<'_> {
     }
 
     /// A pair's term of L u without its weight, and its part on u_i as a matrix.
-    fn term(&self, u: DVec3, d: DVec3) -> DVec3 {
-        let g = self.kernel.grad(d);
+    fn term(&self, u: DVec3, d: DVec3, k: &Kernel) -> DVec3 {
+        let g = k.grad(d);
         if self.morris {
             d.dot(g) * u
         } else {
@@ -90,8 +124,8 @@ impl Weiler2018<'_> {
         }
     }
 
-    fn block(&self, d: DVec3) -> DMat3 {
-        let g = self.kernel.grad(d);
+    fn block(&self, d: DVec3, k: &Kernel) -> DMat3 {
+        let g = k.grad(d);
         if self.morris {
             d.dot(g) * DMat3::IDENTITY
         } else {
@@ -104,9 +138,9 @@ impl Weiler2018<'_> {
         (0..self.x.len())
             .map(|i| {
                 let mut sum = DVec3::ZERO;
-                for (j, d, w) in self.pairs(i) {
+                for (j, d, k, w) in self.pairs(i) {
                     let uij = u[i] - j.map_or(DVec3::ZERO, |j| u[j]);
-                    sum += w * self.term(uij, d);
+                    sum += w * self.term(uij, d, &k);
                 }
                 u[i] - self.factor(i) * sum
             })
@@ -123,8 +157,8 @@ impl Weiler2018<'_> {
         (0..self.x.len())
             .map(|i| {
                 let mut sum = DMat3::ZERO;
-                for (_, d, w) in self.pairs(i) {
-                    sum += w * self.block(d);
+                for (_, d, k, w) in self.pairs(i) {
+                    sum += w * self.block(d, &k);
                 }
                 DMat3::IDENTITY - self.factor(i) * sum
             })
@@ -145,14 +179,9 @@ impl Weiler2018<'_> {
             .map(|i| {
                 let mut wall = DVec3::ZERO;
                 if known {
-                    let h2 = self.kernel.h * self.kernel.h;
                     for (b, &(xb, vb)) in self.walls.iter().enumerate() {
-                        let d = nearest_image(self.x[i] - xb, self.period);
-                        let r2 = d.length_squared();
-                        if r2 < h2 {
-                            let w = self.mu[i] * self.rest_density * vb
-                                / (self.rho[i] * (r2 + 0.01 * h2));
-                            wall += w * self.term(ghost(b), d);
+                        if let Some((d, k, w)) = self.wall_pair(i, xb, vb) {
+                            wall += w * self.term(ghost(b), d, &k);
                         }
                     }
                 }
@@ -185,20 +214,22 @@ impl Weiler2018<'_> {
 }
 
 /// Per wall particle at `walls`: sum_j v_j W_bj / sum_j W_bj over the fluid particles (x, v)
-/// within h (zero where none is), at their nearest images along periodic axes (`period`).
+/// within reach (zero where none is), at their nearest images along periodic axes (`period`);
+/// W_bj of the mean of `kernel`'s radius and h_j (`h`, empty: the kernel's).
 pub fn wall_means(
     walls: &[DVec3],
-    x: &[DVec3],
-    v: &[DVec3],
+    (x, v, h): (&[DVec3], &[DVec3], &[f64]),
     kernel: &Kernel,
+    dim: u32,
     period: DVec3,
 ) -> Vec<DVec3> {
     walls
         .iter()
         .map(|xb| {
             let (mut sum, mut weight) = (DVec3::ZERO, 0.0);
-            for (xj, vj) in x.iter().zip(v) {
-                let w = kernel.w(nearest_image(*xb - *xj, period).length());
+            for (j, (xj, vj)) in x.iter().zip(v).enumerate() {
+                let k = pair_kernel(h.get(j).copied().unwrap_or(kernel.h), kernel.h, dim);
+                let w = k.w(nearest_image(*xb - *xj, period).length());
                 sum += w * *vj;
                 weight += w;
             }
@@ -255,6 +286,7 @@ mod tests {
                 mass: 1000.0 * s.powi(dim as i32),
                 rest_density: 1000.0,
                 kernel: Kernel::new(2.0 * s, dim),
+                h: &[],
                 dim,
                 dt: 1e-3,
                 morris: false,
@@ -309,6 +341,7 @@ mod lattice {
                     mass,
                     rest_density: 1.0,
                     kernel,
+                    h: &[],
                     dim,
                     dt: 1.0,
                     morris,

@@ -212,6 +212,10 @@ struct WeilerParams {
     morris: u32,
     mirror: u32,
     joint: u32,
+    /// The fluid's one dynamic viscosity (Pa s), nu rho0_ref as f32 (the product the GPU took
+    /// before); 0: each particle's nu_i rho0_i.
+    mu: f32,
+    _pad: [f32; 3],
 }
 
 impl Weiler2018 {
@@ -318,6 +322,10 @@ impl Method for Weiler2018 {
                 morris: (self.laplacian == Laplacian::Morris1997) as u32,
                 mirror: (self.walls == Walls::NoSlip) as u32,
                 joint: self.joint as u32,
+                mu: self
+                    .nu
+                    .map_or(0.0, |nu| nu as f32 * b.setup.rest_density as f32),
+                _pad: [0.0; 3],
             },
         );
         let implicit = self.implicit();

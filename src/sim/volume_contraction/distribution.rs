@@ -124,14 +124,13 @@ fn plan(setup: &Setup, rule: Rule) -> Result<Option<Box<dyn Method>>, SceneError
     for (category, unsupported) in [
         ("surface_tension", "jeske2023"),
         ("surface_tension", "akinci2013"),
-        ("viscosity", "weiler2018"),
     ] {
         if methods::chosen(&setup.scene, category) == Ok(unsupported) {
             return c.fail(
                 "volume_contraction.method",
                 format!(
                     "{category}.method = \"{unsupported}\" does not take per-particle support \
-                     radii yet; volume contraction runs with DFSPH and viscosity monaghan2005"
+                     radii yet; volume contraction runs with DFSPH and either viscosity"
                 ),
             );
         }

@@ -94,14 +94,13 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
     for (category, unsupported) in [
         ("surface_tension", "jeske2023"),
         ("surface_tension", "akinci2013"),
-        ("viscosity", "weiler2018"),
     ] {
         if methods::chosen(&setup.scene, category) == Ok(unsupported) {
             return c.fail(
                 "volume_contraction.method",
                 format!(
                     "{category}.method = \"{unsupported}\" does not take per-particle support \
-                     radii yet; volume contraction runs with DFSPH, viscosity monaghan2005 and heat"
+                     radii yet; volume contraction runs with DFSPH, either viscosity and heat"
                 ),
             );
         }
