@@ -108,16 +108,7 @@ fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
         }
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
         if mixed {
-            let pos: Vec<[f32; 4]> = setup
-                .fluid_positions
-                .iter()
-                .map(|p| {
-                    let h = setup.h + rng.next() * (setup.support_max - setup.h);
-                    [p.x as f32, p.y as f32, p.z as f32, h as f32]
-                })
-                .collect();
-            ctx.queue
-                .write_buffer(sim.fields.buffer(state::POS), 0, bytemuck::cast_slice(&pos));
+            common::random_radii(&ctx, &sim, &setup, &mut rng);
         }
         sim.prepare().unwrap();
         let bpos: Vec<[f32; 4]> = sim.read_field(akinci2012::POS).unwrap();

@@ -5,7 +5,7 @@
 mod common;
 
 use common::case::Case;
-use common::{d3, random_velocities, scalars, vectors, worst, Rng};
+use common::{d3, random_radii, random_velocities, scalars, vectors, worst, Rng};
 use glam::{DMat3, DVec3};
 use smelt::cpu::kernel::Kernel;
 use smelt::cpu::weiler2018::Weiler2018;
@@ -132,20 +132,7 @@ fn weiler2018_matches_the_cpu_twin() {
             random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
             let mut sim = Simulation::new(&ctx, &setup).unwrap();
             if mixed {
-                // random radii in [h, 2^(1/d) h]: each particle its own rest density
-                let pos: Vec<[f32; 4]> = setup
-                    .fluid_positions
-                    .iter()
-                    .map(|p| {
-                        let h = setup.h + rng.next() * (setup.support_max - setup.h);
-                        [p.x as f32, p.y as f32, p.z as f32, h as f32]
-                    })
-                    .collect();
-                ctx.queue.write_buffer(
-                    sim.fields.buffer(state::POS),
-                    0,
-                    bytemuck::cast_slice(&pos),
-                );
+                random_radii(&ctx, &sim, &setup, &mut rng);
             }
             sim.prepare().unwrap();
             sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();

@@ -124,6 +124,29 @@ pub fn random_velocities(v: &mut [glam::DVec3], rng: &mut Rng, dim: u32) {
     }
 }
 
+/// Writes random support radii in [h, setup.support_max] into pos.w with the setup's
+/// positions (volume contraction: each particle its own rest density), before `prepare`.
+pub fn random_radii(
+    ctx: &smelt::gpu::GpuContext,
+    sim: &smelt::sim::Simulation,
+    setup: &smelt::scene::Setup,
+    rng: &mut Rng,
+) {
+    let pos: Vec<[f32; 4]> = setup
+        .fluid_positions
+        .iter()
+        .map(|p| {
+            let h = setup.h + rng.next() * (setup.support_max - setup.h);
+            [p.x as f32, p.y as f32, p.z as f32, h as f32]
+        })
+        .collect();
+    ctx.queue.write_buffer(
+        sim.fields.buffer(smelt::sim::state::POS),
+        0,
+        bytemuck::cast_slice(&pos),
+    );
+}
+
 /// Moves every particle by up to `size` / 2 (m) along each axis of the scene's plane or space.
 pub fn jitter(x: &mut [glam::DVec3], rng: &mut Rng, dim: u32, size: f64) {
     for p in x {

@@ -20,8 +20,8 @@
 //! CPU twin: src/cpu/volume_contraction.rs (`li_density_support`, `winchenbach_support`).
 
 use super::{
-    check_program, report_support_max, status_field, support_view, REST_RATE, STATUS,
-    SUPPORT_MAX_COLUMN,
+    check_program, refuse_unsupported, report_support_max, status_field, support_view, REST_RATE,
+    STATUS, SUPPORT_MAX_COLUMN,
 };
 use crate::cpu::volume_contraction::geometric_support;
 use crate::error::{GpuError, SceneError};
@@ -121,20 +121,7 @@ fn plan(setup: &Setup, rule: Rule) -> Result<Option<Box<dyn Method>>, SceneError
             ),
         );
     }
-    for (category, unsupported) in [
-        ("surface_tension", "jeske2023"),
-        ("surface_tension", "akinci2013"),
-    ] {
-        if methods::chosen(&setup.scene, category) == Ok(unsupported) {
-            return c.fail(
-                "volume_contraction.method",
-                format!(
-                    "{category}.method = \"{unsupported}\" does not take per-particle support \
-                     radii yet; volume contraction runs with DFSPH and either viscosity"
-                ),
-            );
-        }
-    }
+    refuse_unsupported(&c, setup)?;
     if let Some(cap) = settings.support_cap {
         if !(cap.is_finite() && cap >= setup.h) {
             return c.fail(

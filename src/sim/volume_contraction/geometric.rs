@@ -13,7 +13,8 @@
 //! CPU twin: src/cpu/volume_contraction.rs.
 
 use super::{
-    check_program, report_support_max, status_field, REST_RATE, STATUS, SUPPORT_MAX_COLUMN,
+    check_program, refuse_unsupported, report_support_max, status_field, REST_RATE, STATUS,
+    SUPPORT_MAX_COLUMN,
 };
 use crate::cpu::volume_contraction::geometric_support;
 use crate::error::{GpuError, SceneError};
@@ -91,20 +92,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         }
         (None, Some(_)) => Source::Temperature,
     };
-    for (category, unsupported) in [
-        ("surface_tension", "jeske2023"),
-        ("surface_tension", "akinci2013"),
-    ] {
-        if methods::chosen(&setup.scene, category) == Ok(unsupported) {
-            return c.fail(
-                "volume_contraction.method",
-                format!(
-                    "{category}.method = \"{unsupported}\" does not take per-particle support \
-                     radii yet; volume contraction runs with DFSPH, either viscosity and heat"
-                ),
-            );
-        }
-    }
+    refuse_unsupported(&c, setup)?;
     // the smallest and largest rest densities the program or the tables give
     let values: Vec<f64> = match &source {
         Source::Program(rows) => rows.iter().map(|r| setup.rest_density * r[1]).collect(),

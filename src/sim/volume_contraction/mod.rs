@@ -6,7 +6,7 @@ pub mod distribution;
 pub mod geometric;
 
 use crate::error::SceneError;
-use crate::scene::{table_at, Check};
+use crate::scene::{methods, table_at, Check, Setup};
 use crate::sim::fields::{Field, Per, View, ViewValue};
 use crate::sim::state;
 use crate::sim::stats::{Cell, StepReport};
@@ -84,6 +84,23 @@ fn check_program(c: &Check, key: &str, rows: &[[f64; 2]]) -> Result<(), SceneErr
                  material's density, so the program starts there"
             ),
         );
+    }
+    Ok(())
+}
+
+/// Refuses the surface tension methods, which do not take per-particle radii yet.
+fn refuse_unsupported(c: &Check, setup: &Setup) -> Result<(), SceneError> {
+    for unsupported in ["jeske2023", "akinci2013"] {
+        if methods::chosen(&setup.scene, "surface_tension") == Ok(unsupported) {
+            return c.fail(
+                "volume_contraction.method",
+                format!(
+                    "surface_tension.method = \"{unsupported}\" does not take per-particle \
+                     support radii yet; volume contraction runs with DFSPH, either viscosity \
+                     and heat"
+                ),
+            );
+        }
     }
     Ok(())
 }
