@@ -10,7 +10,10 @@
 //   (L u)_i = 2(d+2) [ sum_j mu_ij (m_j/rho_j) (u_ij . x_ij) / (|x_ij|^2 + 0.01 h^2) grad W_ij
 //                    + w sum_b mu_i (rho0 V_b / rho_i) (u_i . x_ib) / (|x_ib|^2 + 0.01 h^2) grad W_ib ]
 //   A dv = b = v - A v = dt/rho_i (L v)_i,   then a_i += dv_i / dt,
-// with mu_ij = (mu_i + mu_j) / 2 (mu_i = nu_i rho0 per particle, viscosity.nu), w = 1 for
+// with volume contraction every pair takes its kernel of the mean radius h_ij (a wall pair of
+// (h_i + h) / 2) and 0.01 h_ij^2, and rho0 is the particle's own rho0_i;
+// with mu_ij = (mu_i + mu_j) / 2 (mu_i: the fluid's one weiler.mu, or nu_i rho0_i per particle
+// from the tables, viscosity.nu), w = 1 for
 // no-slip walls (the boundary term of SPlisHSPlasH's Viscosity_Weiler2018 with mu_b = mu_i), 0
 // for slip. A is symmetric positive definite for one particle mass (each pair block is a
 // multiple of x_ij x_ij^T, grad W_ij pointing along x_ij), solved by conjugate gradients
@@ -116,7 +119,7 @@ fn fluid_weight(mu_i: f32, j: u32, r2: f32, eta: f32) -> f32 {
     return 0.5 * (mu_i + mu(j)) * fluid_mass(j) / (rho[j] * (r2 + eta));
 }
 
-// A wall pair's: w mu_i (rho0 V_b / rho_i) / (|d|^2 + eta), w = weiler.walls.
+// A wall pair's: w mu_i (rho0_i V_b / rho_i) / (|d|^2 + eta), w = weiler.walls.
 fn wall_weight(i: u32, volume: f32, r2: f32, eta: f32) -> f32 {
     return weiler.walls * mu(i) * fluid_rest_density(pos[i].w) * volume / (rho[i] * (r2 + eta));
 }
@@ -270,7 +273,8 @@ fn block(@builtin(global_invocation_id) gid: vec3<u32>) {
         let d = separation(xi, pos[j].xyz);
         let r2 = dot(d, d);
         let kij = pair_kernel(ki, pos[j].w);
-        sum += fluid_weight(mu_i, j, r2, eta_of(kij)) * pair_block(d, kernel_grad(kij, d, sqrt(r2)));
+        let grad = kernel_grad(kij, d, sqrt(r2));
+        sum += fluid_weight(mu_i, j, r2, eta_of(kij)) * pair_block(d, grad);
     }
     let rho_i = rho[i];
     if (weiler.walls != 0.0) {

@@ -1002,6 +1002,12 @@ fn volume_contraction_settings_name_their_key() {
             "volume_contraction.rest_density_scale",
             "missing",
         ),
+        (
+            "method = \"li_density\"\nrest_density_scale = [[0.0, 1.0]]\n[viscosity]\n\
+             method = \"weiler2018\"",
+            "volume_contraction.method",
+            "viscosity monaghan2005",
+        ),
     ] {
         let text = format!("{BASE}[volume_contraction]\n{extra}\n");
         let msg = error_of("vc_baselines", &text, &[]);

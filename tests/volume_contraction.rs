@@ -313,8 +313,11 @@ fn distribution_radii_match_the_cpu_twin() {
         for _ in 0..3 {
             sim.step().unwrap();
         }
-        let before: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+        // by id: the evaluation sorts again
+        let by_id: Vec<[f32; 4]> = sim.read_by_id(state::POS).unwrap();
         sim.evaluate(&[Slot::Factor, Slot::Advanced]).unwrap();
+        let ids: Vec<u32> = sim.read_field(state::IDS).unwrap();
+        let before: Vec<[f32; 4]> = ids.iter().map(|&id| by_id[id as usize]).collect();
         let after: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
         let rho: Vec<f32> = sim.read_field(state::RHO).unwrap();
         let counts: Vec<u32> = sim.read_field(NBR_COUNT).unwrap();

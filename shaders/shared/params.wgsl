@@ -17,7 +17,8 @@ struct SimParams {
     dt_prev: f32,           // previous step (s), scales the divergence-free warm start
     boundary_volume_scale: f32, // gamma: weight of the Akinci volumes in density and pressure force
     moving_boundary: u32,   // 1: a boundary body moves, its velocities are in the boundary's `bvel`
-    rest_scale: f32,        // rho0(t) / rho0_ref where the support radius follows the distribution; 0: from h_i
+    // rho0(t) / rho0_ref where the support radius follows the distribution; 0: from h_i
+    rest_scale: f32,
     support_max: f32,       // the largest support radius present (m): the neighbour lists' reach
     gravity: vec4<f32>,     // m/s^2
     domain_min: vec4<f32>,  // m

@@ -381,8 +381,8 @@ fn frame<DB: DrawingBackend, CT: CoordTranslate>(
 /// A series with more points than this is drawn without markers.
 const DENSE: usize = 60;
 
-/// Lines with square markers (none on a dense series); points in `marked` get a ring (e.g. the Pareto front), joined by
-/// a dashed line.
+/// Lines with square markers (none on a dense series); points in `marked` get a ring (e.g. the
+/// Pareto front), joined by a dashed line.
 pub fn lines(
     title: &str,
     subtitle: &str,

@@ -1,11 +1,12 @@
 //! Part of `smelt bench volume`: what the neighbour grid and lists cost when support radii
 //! differ by 2x (volume contraction). The bench dam break's block at rest
-//! (scenes/bench/dam_break_3d.toml) with the geometric method, its grid's cells as wide as 2h
-//! in every case, is sorted and its lists built with three sets of radii written into pos.w:
+//! (scenes/bench/dam_break_3d.toml) with the geometric method (its grid's cells 2h wide, the
+//! largest radius its program gives) is sorted and its lists built with three sets of radii
+//! written into pos.w:
 //! every particle at h, every other particle (by id, so that every list mixes them) at 2h, and
 //! every particle at 2h; and the same block without volume contraction (cells h wide, the
-//! constant path); every list with 384 slots. Time: the wall time of `Simulation::evaluate` (sort and lists, then a wait),
-//! per build; rounds interleave the four.
+//! constant path); every list with 384 slots. Time: the wall time of `Simulation::evaluate`
+//! (sort and lists, then a wait), per build; rounds interleave the four.
 
 use crate::error::Error;
 use crate::gpu::GpuContext;

@@ -51,8 +51,8 @@ pub fn run_scene(
 }
 
 /// Column `name` of a run's stats.csv or probes.csv against its `time_s` column, row by row
-/// (a value that does not parse, a NaN, is kept as NaN); None where the file has no such
-/// column.
+/// (a value that does not parse, a NaN, is kept as NaN: the stability bench counts it as
+/// unstable); None where the file has no such column or no `time_s`.
 pub fn csv_series(path: &Path, name: &str) -> Result<Option<Vec<(f64, f64)>>, Error> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| accuracy::saved(path, format!("cannot read: {e}")))?;

@@ -23,8 +23,8 @@ pub const CRITERION: &str = "stable: the run reaches its end time without the so
 /// A sweep: every method over every parameter value and fixed time step.
 pub struct Sweep {
     pub name: &'static str,
-    /// A scene of the cases' directory (scenes/validation/), or a path from the repository's
-    /// root ending in `.toml`.
+    /// A scene of the cases' directory (scenes/validation/), or a path ending in `.toml`,
+    /// relative to where the bench runs (the repository's root, as the README's commands).
     pub scene: &'static str,
     /// Particle radius as a multiple of the scene's (sweeps run coarse).
     pub radius_factor: f64,
@@ -511,10 +511,12 @@ fn timeline(
                 continue;
             };
             let path = run_dir(out, sweep, m, t.value, t.dt).join(file);
-            let points = super::csv_series(&path, column)?.unwrap_or_default();
+            let points = super::csv_series(&path, column)?.ok_or_else(|| {
+                super::accuracy::saved(&path, format!("no `{column}` column against time_s"))
+            })?;
             let end = match row.stable {
-                true => String::new(),
-                false => ", stopped".to_string(),
+                true => "",
+                false => ", unstable",
             };
             series.push(Series {
                 label: format!("{method}{end}"),

@@ -53,7 +53,13 @@ pub struct ViscosityRow {
 fn column_mean(stats: &Path, name: &str) -> Result<f64, Error> {
     let values = super::csv_series(stats, name)?
         .ok_or_else(|| super::accuracy::saved(stats, format!("no column {name}")))?;
-    Ok(values.iter().map(|v| v.1).sum::<f64>() / values.len().max(1) as f64)
+    // the cells that do not parse are left out
+    let finite: Vec<f64> = values
+        .iter()
+        .map(|v| v.1)
+        .filter(|v| v.is_finite())
+        .collect();
+    Ok(finite.iter().sum::<f64>() / finite.len().max(1) as f64)
 }
 
 /// Runs the viscous dam break once per radius; the runs go to out/runs/.

@@ -182,7 +182,8 @@ pub struct Shrinkage {
     pub time: f64,
     /// sum m / rho_i, the SPH density's volume (what the particles fill).
     pub sph: f64,
-    /// sum m / rho0_i, the particles' rest volumes (from their radii, on the GPU).
+    /// sum m / rho0_i, the particles' rest volumes (the frames' rest_density, from the radii
+    /// the GPU gave).
     pub rest: f64,
     /// sum m / rho0(T_i), the density table at the particles' temperatures (on the host).
     pub table: f64,
@@ -359,8 +360,8 @@ pub fn write(
         md.push_str(
             "\nMolten 316L at 1800 K cooling in a cold cup (scenes/shrinking_melt_2d.toml, its \
              rest density from the density table), the volume over the start's three ways: \
-             what the particles fill (sum m / rho_i), their rest volumes from the radii (sum \
-             m / rho0_i, GPU) and the table at their temperatures (sum m / rho0(T_i), host). \
+             what the particles fill (sum m / rho_i), their rest volumes from the radii the \
+             GPU gave (sum m / rho0_i) and the table at their temperatures (sum m / rho0(T_i), host). \
              Frozen particles are held still, so the filled volume follows the rest volume \
              only while the melt is liquid.\n\n\
              | t (s) | frozen | filled | rest volumes | table |\n|---|---|---|---|---|\n",

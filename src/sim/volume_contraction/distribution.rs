@@ -121,7 +121,7 @@ fn plan(setup: &Setup, rule: Rule) -> Result<Option<Box<dyn Method>>, SceneError
             ),
         );
     }
-    refuse_unsupported(&c, setup)?;
+    refuse_unsupported(&c, setup, true)?;
     if let Some(cap) = settings.support_cap {
         if !(cap.is_finite() && cap >= setup.h) {
             return c.fail(
@@ -163,7 +163,10 @@ fn plan(setup: &Setup, rule: Rule) -> Result<Option<Box<dyn Method>>, SceneError
 }
 
 /// The sampled lattice's neighbour count within h = 2 spacings, the particle itself included
-/// and the points at exactly h counted half: 2D 9 + 4 / 2, 3D 27 + 6 / 2.
+/// and the points at exactly h counted half: 2D 9 + 4 / 2, 3D 27 + 6 / 2. The lists hold pairs
+/// strictly within reach, so the sampled interior counts 9 (27) and its radii grow by (11 /
+/// 9)^(1/2) (3D (30 / 27)^(1/3)) in the first step, then hunt between the lattice's shells:
+/// a count rule on a lattice has no radius at its target.
 fn lattice_count(dim: u32) -> f64 {
     if dim == 3 {
         30.0
@@ -192,7 +195,8 @@ pub struct Distribution {
 struct RuleParams {
     /// The largest radius (m); 0: none.
     cap: f32,
-    target: f32,
+    /// winchenbach2017's N_target.
+    neighbours: f32,
     /// The rest density's rate over the next step (1/s).
     rate: f32,
     _pad: f32,
@@ -274,7 +278,7 @@ impl Method for Distribution {
             "volume_contraction.distribution.rule",
             &RuleParams {
                 cap: 0.0,
-                target: 0.0,
+                neighbours: 0.0,
                 rate: 0.0,
                 _pad: 0.0,
             },
@@ -335,7 +339,7 @@ impl Stage for DistributionStage {
             0,
             bytemuck::bytes_of(&RuleParams {
                 cap: self.method.cap.unwrap_or(0.0) as f32,
-                target: self.method.target as f32,
+                neighbours: self.method.target as f32,
                 rate: ((f1 - f0) / (e.dt * f1)) as f32,
                 _pad: 0.0,
             }),

@@ -92,7 +92,7 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         }
         (None, Some(_)) => Source::Temperature,
     };
-    refuse_unsupported(&c, setup)?;
+    refuse_unsupported(&c, setup, false)?;
     // the smallest and largest rest densities the program or the tables give
     let values: Vec<f64> = match &source {
         Source::Program(rows) => rows.iter().map(|r| setup.rest_density * r[1]).collect(),

@@ -88,16 +88,28 @@ fn check_program(c: &Check, key: &str, rows: &[[f64; 2]]) -> Result<(), SceneErr
     Ok(())
 }
 
-/// Refuses the surface tension methods, which do not take per-particle radii yet.
-fn refuse_unsupported(c: &Check, setup: &Setup) -> Result<(), SceneError> {
-    for unsupported in ["jeske2023", "akinci2013"] {
-        if methods::chosen(&setup.scene, "surface_tension") == Ok(unsupported) {
+/// Refuses what a volume contraction method does not take: the surface tension methods (no
+/// per-particle radii yet) and, for the distribution baselines (`baseline`), Weiler 2018
+/// (its CPU twin takes the geometric rest density only).
+fn refuse_unsupported(c: &Check, setup: &Setup, baseline: bool) -> Result<(), SceneError> {
+    let mut unsupported = vec![
+        ("surface_tension", "jeske2023"),
+        ("surface_tension", "akinci2013"),
+    ];
+    if baseline {
+        unsupported.push(("viscosity", "weiler2018"));
+    }
+    let runs = match baseline {
+        true => "DFSPH and viscosity monaghan2005",
+        false => "DFSPH, viscosity monaghan2005 or weiler2018, and heat",
+    };
+    for (category, method) in unsupported {
+        if methods::chosen(&setup.scene, category) == Ok(method) {
             return c.fail(
                 "volume_contraction.method",
                 format!(
-                    "surface_tension.method = \"{unsupported}\" does not take per-particle \
-                     support radii yet; volume contraction runs with DFSPH, either viscosity \
-                     and heat"
+                    "{category}.method = \"{method}\" does not take per-particle support radii \
+                     with this method yet; it runs with {runs}"
                 ),
             );
         }
