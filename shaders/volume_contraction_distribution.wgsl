@@ -27,10 +27,6 @@ struct Rule {
 @group(0) @binding(6) var<storage, read_write> status: array<atomic<u32>>;
 @group(0) @binding(7) var<storage, read> ids: array<u32>;
 
-fn root_d(x: f32) -> f32 {
-    return select(sqrt(x), pow(x, 1.0 / 3.0), params.dim == 3u);
-}
-
 fn set_support(i: u32, h_next: f32) {
     var h = h_next;
     if (rule.cap > 0.0) {
@@ -50,7 +46,7 @@ fn li_density(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_fluid) {
         return;
     }
-    set_support(i, params.h * root_d(params.rest_density / rho[i]));
+    set_support(i, geometric_support(rho[i]));
 }
 
 @compute @workgroup_size(WG_SIZE)
@@ -61,5 +57,5 @@ fn winchenbach2017(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let c = nbr_count[i];
     let count = f32((c & 0xffffu) + (c >> 16u) + 1u);
-    set_support(i, pos[i].w * root_d(rule.neighbours / count));
+    set_support(i, pos[i].w * dim_root(rule.neighbours / count));
 }

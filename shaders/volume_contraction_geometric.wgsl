@@ -53,14 +53,13 @@ fn from_temperature(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let at = table_row(enthalpy[i], tags[i]);
     let rho0 = row_value(at, density_rows[at.lo], density_rows[at.lo + 1u]);
-    let ratio = params.rest_density / rho0;
     // the rate over this step, from the rest density the step ran with; none for a frozen
     // particle, which the freezing surrogate holds still: the divergence-free solve would
     // otherwise draw the melt into the frozen shell as the shell cools
     let before = fluid_rest_density(pos[i].w);
     let frozen = thermal[i].z <= 0.0;
     rest_rate[i] = select((rho0 - before) / (params.dt * rho0), 0.0, frozen);
-    let h = params.h * select(sqrt(ratio), pow(ratio, 1.0 / 3.0), params.dim == 3u);
+    let h = geometric_support(rho0);
     pos[i].w = h;
     atomicMax(&status[0], bitcast<u32>(h));
 }

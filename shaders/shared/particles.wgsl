@@ -136,6 +136,17 @@ fn rest_ratio(hi: f32) -> f32 {
     return select(s * s, s * s * s, params.dim == 3u);
 }
 
+// x^(1/d), d = params.dim.
+fn dim_root(x: f32) -> f32 {
+    return select(sqrt(x), pow(x, 1.0 / 3.0), params.dim == 3u);
+}
+
+// The seed's geometric support radius of a particle of density rho (kg/m^3), h (rho0_ref /
+// rho)^(1/d), the inverse of rest_ratio (src/cpu/volume_contraction.rs geometric_support).
+fn geometric_support(rho: f32) -> f32 {
+    return params.h * dim_root(params.rest_density / rho);
+}
+
 // m / rho0_ref (m^3): the volume the pressure force weighs kappa with.
 fn reference_volume() -> f32 {
     return params.volume;

@@ -20,14 +20,14 @@
 //! CPU twin: src/cpu/volume_contraction.rs (`li_density_support`, `winchenbach_support`).
 
 use super::{
-    check_program, refuse_unsupported, report_support_max, status_field, support_view, REST_RATE,
-    STATUS, SUPPORT_MAX_COLUMN,
+    check_program, next_rate, refuse_unsupported, report_support_max, status_field, support_view,
+    REST_RATE, STATUS, SUPPORT_MAX_COLUMN,
 };
 use crate::cpu::volume_contraction::geometric_support;
 use crate::error::{GpuError, SceneError};
 use crate::gpu::buffers::{self, Part, Readout};
 use crate::gpu::GpuContext;
-use crate::scene::{methods, table_at, Check, Setup};
+use crate::scene::{methods, Check, Setup};
 use crate::sim::encoding::Encoding;
 use crate::sim::fields::{Field, Fields, Per, View};
 use crate::sim::grid;
@@ -331,16 +331,13 @@ impl Stage for DistributionStage {
     /// The support radii of the next step from this step's density or neighbour counts, and
     /// the program's rate over the next step.
     fn encode(&mut self, _slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
-        let rows = &self.method.program;
-        let (now, next) = (e.time + e.dt, e.time + 2.0 * e.dt);
-        let (f0, f1) = (table_at(rows, now), table_at(rows, next));
         e.ctx.queue.write_buffer(
             &self.uniform,
             0,
             bytemuck::bytes_of(&RuleParams {
                 cap: self.method.cap.unwrap_or(0.0) as f32,
                 neighbours: self.method.target as f32,
-                rate: ((f1 - f0) / (e.dt * f1)) as f32,
+                rate: next_rate(&self.method.program, e.time, e.dt) as f32,
                 _pad: 0.0,
             }),
         );

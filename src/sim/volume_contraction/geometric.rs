@@ -13,8 +13,8 @@
 //! CPU twin: src/cpu/volume_contraction.rs.
 
 use super::{
-    check_program, refuse_unsupported, report_support_max, status_field, REST_RATE, STATUS,
-    SUPPORT_MAX_COLUMN,
+    check_program, next_rate, refuse_unsupported, report_support_max, status_field, REST_RATE,
+    STATUS, SUPPORT_MAX_COLUMN,
 };
 use crate::cpu::volume_contraction::geometric_support;
 use crate::error::{GpuError, SceneError};
@@ -324,15 +324,13 @@ impl Stage for GeometricStage {
     /// this length later), or from the temperatures at this step's end.
     fn encode(&mut self, _slot: Slot, e: &mut Encoding) -> Result<(), GpuError> {
         if let Source::Program(rows) = &self.method.source {
-            // the factor at this step's end and the next one's
-            let (now, next) = (e.time + e.dt, e.time + 2.0 * e.dt);
-            let (f0, f1) = (table_at(rows, now), table_at(rows, next));
+            // the radius at the next step's end
             e.ctx.queue.write_buffer(
                 &self.uniform,
                 0,
                 bytemuck::bytes_of(&ProgramParams {
-                    support: self.method.support_at(next) as f32,
-                    rate: ((f1 - f0) / (e.dt * f1)) as f32,
+                    support: self.method.support_at(e.time + 2.0 * e.dt) as f32,
+                    rate: next_rate(rows, e.time, e.dt) as f32,
                     _pad: [0.0; 2],
                 }),
             );

@@ -50,6 +50,14 @@ fn support_view() -> View {
     }
 }
 
+/// The program's rate (d rho0 / dt) / rho0 (1/s) over the step after the one that starts at
+/// `time` and lasts `dt` (s), taken as long as this one: what the divergence-free solve of
+/// that step lets the velocity field have.
+fn next_rate(rows: &[[f64; 2]], time: f64, dt: f64) -> f64 {
+    let (f0, f1) = (table_at(rows, time + dt), table_at(rows, time + 2.0 * dt));
+    (f1 - f0) / (dt * f1)
+}
+
 /// The program's rows: times finite, >= 0 and strictly increasing; factors finite and > 0;
 /// the factor at t = 0 is 1 (the particles are sampled at the material's density).
 fn check_program(c: &Check, key: &str, rows: &[[f64; 2]]) -> Result<(), SceneError> {
