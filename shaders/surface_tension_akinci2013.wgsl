@@ -8,6 +8,9 @@
 //                   - beta sum_b rho0 V_b A(r) x_ib / r   (akinci.adhesion = 1),
 //            K_ij = 2 rho0 / (rho_i + rho_j); the direction terms left out at r^2 <= 1e-9
 //            (the padding j = i adds nothing),
+// with volume contraction (per-particle support radii): C at the pair's h_ij (A at the wall
+// pair's), rho0 the pair's mean rest density, and gamma times (h_ij / h)^(d + 1) in the
+// cohesion and the adhesion, (h_ij / h)^(d - 2) in the curvature term (`similarity`),
 //   C(r) = 32 / (pi h^9) (h - r)^3 r^3 for h/2 < r <= h,
 //          32 / (pi h^9) [2 (h - r)^3 r^3 - h^6 / 64] for 0 < r <= h/2,
 //   A(r) = 0.007 / h^3.25 (-4 r^2 / h + 6 r - 2 h)^(1/4) for h/2 < r <= h.
@@ -60,6 +63,20 @@ fn adhesion_kernel(h: f32, r: f32) -> f32 {
     return 0.007 / (h * h * h) * pow(max(-4.0 * q * q + 6.0 * q - 2.0, 0.0), 0.25);
 }
 
+// The model's factors at a pair of kernel k, x: the cohesion's and the adhesion's
+// (h_ij / h)^(d + 1), y: the curvature term's (h_ij / h)^(d - 2): under the geometric rule's
+// similarity (mass fixed, rho0 as h^-d) a surface force per mass goes as h^(d - 2), C and A as
+// h^-3, the normals not at all, so the model at h_ij acts as at the h gamma was calibrated at.
+// Both 1 without volume contraction.
+fn similarity(k: Kernel) -> vec2<f32> {
+    if (!VARIABLE_SUPPORT) {
+        return vec2<f32>(1.0);
+    }
+    let s = k.h / params.h;
+    let curvature = select(1.0, s, params.dim == 3u);
+    return vec2<f32>(curvature * s * s * s, curvature);
+}
+
 @compute @workgroup_size(WG_SIZE)
 fn normals(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -84,23 +101,30 @@ fn forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     var n = fluid_neighbours(i);
     while (next_fluid(&n)) {
         let j = n.j;
-        let d = separation(xi, pos[j].xyz);
+        let pj = pos[j];
+        let d = separation(xi, pj.xyz);
         let r2 = dot(d, d);
-        var f = -akinci.gamma * (ni - normal[j].xyz);
+        let k = pair_kernel(ki, pj.w);
+        let s = similarity(k);
+        var f = -akinci.gamma * s.y * (ni - normal[j].xyz);
         if (r2 > 1.0e-9) {
             let r = sqrt(r2);
-            f -= akinci.gamma * fluid_mass(j) * cohesion_kernel(ki.h, r) * d / r;
+            f -= akinci.gamma * s.x * fluid_mass(j) * cohesion_kernel(k.h, r) * d / r;
         }
-        a += 2.0 * rho0 / (rho[i] + rho[j]) * f;
+        let rho0_ij = 0.5 * (rho0 + fluid_rest_density(pj.w));
+        a += 2.0 * rho0_ij / (rho[i] + rho[j]) * f;
     }
     if (akinci.adhesion != 0u) {
+        let k = wall_kernel(ki);
+        let s = similarity(k);
         var m = wall_neighbours(i);
         while (next_wall(&m)) {
             let d = separation(xi, bpos[m.b].xyz);
             let r2 = dot(d, d);
             if (r2 > 1.0e-9) {
                 let r = sqrt(r2);
-                a -= adhesion[m.b] * rho0 * bpos[m.b].w * adhesion_kernel(ki.h, r) * d / r;
+                let beta = adhesion[m.b] * s.x;
+                a -= beta * rho0 * bpos[m.b].w * adhesion_kernel(k.h, r) * d / r;
             }
         }
     }

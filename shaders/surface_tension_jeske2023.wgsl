@@ -89,15 +89,27 @@ struct JeskeParams {
 
 const CAP_SCALE: f32 = 10.0 / 7.0;
 
-// w_ij of particle i (kernel ki at xi, velocity vi) and neighbour j, x = x_i - x_j.
+// The coefficient's factor for a pair of kernel k: sigma is calibrated at params.h
+// (cpu::jeske2023::coefficient), and with the geometric support radius a pair at h_ij takes
+// the same surface tension with (h / h_ij)^(3 - d) times it (exactly 1 in 3D).
+fn calibration(k: Kernel) -> f32 {
+    if (!VARIABLE_SUPPORT || params.dim == 3u) {
+        return 1.0;
+    }
+    return params.h / k.h;
+}
+
+// w_ij of particle i (kernel ki at xi, velocity vi) and neighbour j, x = x_i - x_j, the cap at
+// the pair's diameter 2 R_ij, times the pair's calibration.
 fn weight(i: u32, ki: Kernel, vi: vec3<f32>, j: u32, d: vec3<f32>) -> f32 {
     let r = length(d);
-    let diameter = 2.0 * params.radius;
-    let w = CAP_SCALE * min(pair_w(ki, pos[j].w, r), pair_w(ki, pos[j].w, diameter));
+    let k = pair_kernel(ki, pos[j].w);
+    let diameter = 2.0 * kernel_radius(k);
+    let w = CAP_SCALE * min(kernel_w(k, r), kernel_w(k, diameter));
     let rho_ij = rho[i] + rho[j];
     var omega = 2.0 / rho_ij * w;
     if (jeske.linearised != 0u) {
-        let g = select(vec3<f32>(0.0), CAP_SCALE * pair_grad(ki, pos[j].w, d, r), r > diameter);
+        let g = select(vec3<f32>(0.0), CAP_SCALE * kernel_grad(k, d, r), r > diameter);
         let dt = params.dt;
         omega = 2.0 / rho_ij * (w + dt * dot(g, vi - vel[j].xyz) - dt * w * (rate[i] + rate[j]) / rho_ij);
     }
@@ -105,26 +117,27 @@ fn weight(i: u32, ki: Kernel, vi: vec3<f32>, j: u32, d: vec3<f32>) -> f32 {
     if (jeske.varies != 0u) {
         s = 0.5 * (scale[i] + scale[j]);
     }
-    return s * max(omega, 0.0);
+    return s * calibration(k) * max(omega, 0.0);
 }
 
 // sigma_b w_ib of particle i and wall particle b, x = x_i - x_b.
 fn wall_weight(i: u32, ki: Kernel, vi: vec3<f32>, b: u32, d: vec3<f32>) -> f32 {
     let r = length(d);
-    let diameter = 2.0 * params.radius;
-    let w = min(wall_w(ki, b, r), wall_w(ki, b, diameter));
+    let k = wall_kernel(ki);
+    let diameter = 2.0 * kernel_radius(k);
+    let w = min(kernel_w(k, r), kernel_w(k, diameter));
     let rho0 = fluid_rest_density(pos[i].w);
     let m = fluid_mass(i);
     let psi = rho0 * bpos[b].w;
     let rho_ib = rho[i] + rho0;
     var omega = (m + psi) / m / rho_ib * w;
     if (jeske.linearised != 0u) {
-        let g = select(vec3<f32>(0.0), wall_grad(ki, b, d, r), r > diameter);
+        let g = select(vec3<f32>(0.0), kernel_grad(k, d, r), r > diameter);
         let vb = boundary_velocity(b);
         let dt = params.dt;
         omega = (m + psi) / m / rho_ib * (w + dt * dot(g, vi - vb) - dt * w * rate[i] / rho_ib);
     }
-    return adhesion[b] * max(omega, 0.0);
+    return adhesion[b] * calibration(k) * max(omega, 0.0);
 }
 
 @compute @workgroup_size(WG_SIZE)

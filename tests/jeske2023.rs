@@ -18,7 +18,8 @@ use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// A jittered block of water in random motion (components in [-0.5, 0.5) m/s) at 10 N/m, in
 /// 2D and 3D without walls, in 2D in a domain periodic along x (pairs across the face), and
-/// on a floor with adhesion 20 N/m (2D, 3D; in 2D also a floor that slides and turns), with
+/// on a floor with adhesion 20 N/m (2D, 3D; in 2D also a floor that slides and turns; in 2D
+/// and 3D also with random support radii between h and 2^(1/d) h, volume contraction's), with
 /// frozen and with linearised weights: the GPU's density rate (linearised) within 1e-5 of the
 /// CPU twin's largest, b and the diagonal within 1e-5 (the other form's b differs), and after
 /// one solve to 1e-5 of the velocity change the acceleration within 1e-3. Without the
@@ -26,18 +27,21 @@ use smelt::sim::{boundary::akinci2012, state, Simulation};
 #[test]
 fn jeske2023_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
-    for (dim, periodic, floor, linearised) in [
-        (2u32, false, "", false),
-        (3, false, "", true),
-        (2, true, "", false),
-        (2, false, "adhesion = 20.0", true),
-        (3, false, "adhesion = 20.0", false),
+    for (dim, periodic, floor, linearised, mixed) in [
+        (2u32, false, "", false, false),
+        (3, false, "", true, false),
+        (2, true, "", false, false),
+        (2, false, "adhesion = 20.0", true, false),
+        (3, false, "adhesion = 20.0", false, false),
         (
             2,
             false,
             "adhesion = 20.0\nmotion = { velocity = [0.3, 0.1], angular_velocity = [2.0] }",
             true,
+            false,
         ),
+        (2, false, "adhesion = 20.0", true, true),
+        (3, false, "adhesion = 20.0", false, true),
     ] {
         let form = if linearised { "linearised" } else { "frozen" };
         // a short end: the sliding floor's path stays in the domain
@@ -58,6 +62,16 @@ fn jeske2023_matches_the_cpu_twin() {
                 .boundary_plane(&[w, 0.0, z], &[0.0, 1.0, 0.0], &[width, top])
                 .line(floor);
         }
+        if mixed {
+            // radii up to 2^(1/d) h (a rest density down to half), long after this test
+            c = c
+                .table(
+                    "volume_contraction",
+                    "method = \"geometric\"\n\
+                     rest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
+                )
+                .table("neighbours", "capacity = 160");
+        }
         let file = c
             .table("pressure", "initial_relaxation = 0")
             .table(
@@ -73,15 +87,23 @@ fn jeske2023_matches_the_cpu_twin() {
             )
             .fluid_box(&[0.0; 3], &[width, top, top])
             .line("material = \"water\"")
-            .file(&format!("jeske{dim}{periodic}{}", floor.len()));
+            .file(&format!("jeske{dim}{periodic}{}{mixed}", floor.len()));
         let mut setup = scene::load(&file, &[]).unwrap();
         let mut rng = Rng(5 + dim as u64);
         common::jitter(&mut setup.fluid_positions, &mut rng, dim, 4e-4);
         random_velocities(&mut setup.fluid_velocities, &mut rng, dim);
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        if mixed {
+            common::random_radii(&ctx, &sim, &setup, &mut rng);
+        }
         sim.prepare().unwrap();
         sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
-        let x = vectors(&sim.read_field(state::POS).unwrap());
+        let pos: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+        let x = vectors(&pos);
+        let radii: Vec<f64> = match mixed {
+            true => pos.iter().map(|p| p[3] as f64).collect(),
+            false => Vec::new(),
+        };
         let v = vectors(&sim.read_field(state::VEL).unwrap());
         let rho = scalars(&mut sim, state::RHO);
         assert!(
@@ -120,6 +142,8 @@ fn jeske2023_matches_the_cpu_twin() {
             mass: setup.mass,
             kernel,
             radius: setup.radius,
+            h: &radii,
+            dim,
             sigma: coefficient,
             scale: &[],
             linearised,
@@ -163,6 +187,12 @@ fn jeske2023_matches_the_cpu_twin() {
             !floor.is_empty(),
             "{dim}D {floor}: walls' part {e_alone:e}"
         );
+        // the radii are seen: the twin at one h gives another b
+        if mixed {
+            let one = Jeske2023 { h: &[], ..st };
+            let e_one = worst(&b_gpu, &one.rhs(&one.all_weights())).0;
+            assert!(e_one > 1e-3, "{dim}D: radii unseen ({e_one:e})");
+        }
         let diagonal_cpu = st.diagonal(&weights);
         let e_d = scalars(&mut sim, DIAGONAL)
             .iter()
@@ -182,7 +212,7 @@ fn jeske2023_matches_the_cpu_twin() {
         let (e_dv, _) = worst(&vectors(&sim.read_field(DV).unwrap()), &dv);
         let stiffness = diagonal_cpu.iter().fold(0.0f64, |m, d| m.max(*d)) - 1.0;
         eprintln!(
-            "{dim}D periodic {periodic} {floor}: {} particles, largest dt^2 sigma sum w = \
+            "{dim}D periodic {periodic} {floor} mixed radii {mixed}: {} particles, largest dt^2 sigma sum w = \
              {stiffness:.2}, {form}; rate {e_rate:.1e}, b {e_b:.1e} of {b_max:.3e} m/s, diagonal \
              {e_d:.1e}, acceleration {e_a:.1e} of {a_max:.3e} m/s^2 (dv {e_dv:.1e}), CPU {} \
              iterations",
@@ -248,6 +278,8 @@ fn gamma_of_temperature_matches_the_cpu_twin() {
             mass: setup.mass,
             kernel,
             radius: setup.radius,
+            h: &[],
+            dim,
             sigma: common::jeske_sigma(&setup, 12.0),
             scale: &scale,
             linearised: false,
@@ -352,6 +384,8 @@ fn the_joint_solve_with_the_viscosity_matches_the_cpu_twin() {
             mass: setup.mass,
             kernel,
             radius: setup.radius,
+            h: &[],
+            dim,
             sigma: coefficient,
             scale: &[],
             linearised: false,
@@ -504,4 +538,48 @@ fn young_laplace_gives_the_surface_tension_within_a_factor_of_three() {
             "effective surface tension {gamma} N/m for 0.0728"
         );
     }
+}
+
+/// With the geometric support radius the coefficient follows the pair's radius
+/// (cpu::jeske2023, (h / h_ij)^(3 - d)), so that the surface tension stays the material's at
+/// any radius. The cohesion's bulk compression of a flat periodic slab (2D, the Young-Laplace
+/// scene's fluid) goes as gamma / h: with the rest density halved over the first 0.05 s
+/// (h_i = sqrt(2) h) it is the sampled slab's over sqrt(2), within 5 %. The coefficient of
+/// the sampled h at every pair would keep it where it was.
+#[test]
+fn the_cohesion_keeps_its_surface_tension_at_a_larger_support_radius() {
+    let Some(ctx) = common::gpu() else { return };
+    let file = common::repo_file("scenes/validation/young_laplace_2d.toml");
+    // settled after 0.06 s (the rest density's ramp ends at 0.05 s)
+    let (from, depth) = (0.06, 1.5 * 4.0 * 1e-4);
+    let slab = [
+        "end_time=0.1",
+        "domain.min=[0.0, -0.006]",
+        "domain.max=[0.004, 0.006]",
+        "domain.periodic=[\"x\"]",
+        "fluid.0.shape={type=\"box\", min=[0.0, -0.002], max=[0.004, 0.002]}",
+    ]
+    .map(String::from);
+    let setup = scene::load(&file, &slab).unwrap();
+    let (out, _) = common::run_to_end(&ctx, &setup, "cohesion-slab");
+    let p0 = bulk_pressure(&out, from, None, depth);
+    let mut expanded = slab.to_vec();
+    expanded.push(
+        "volume_contraction={method=\"geometric\", \
+         rest_density_scale=[[0.0, 1.0], [0.05, 0.5], [1.0, 0.5]]}"
+            .into(),
+    );
+    let setup = scene::load(&file, &expanded).unwrap();
+    let (out, _) = common::run_to_end(&ctx, &setup, "cohesion-slab-expanded");
+    let scale = 2f64.sqrt();
+    let p = bulk_pressure(&out, from, None, depth * scale);
+    let want = p0 / scale;
+    eprintln!(
+        "cohesion's bulk pressure: sampled {p0:.1} Pa, at half the rest density {p:.1} Pa \
+         (p0 / sqrt(2) = {want:.1} Pa)"
+    );
+    assert!(
+        (p / want - 1.0).abs() < 0.05,
+        "bulk pressure {p} Pa at h_i = sqrt(2) h, want {want} Pa"
+    );
 }

@@ -15,16 +15,27 @@ use smelt::sim::schedule::Slot;
 use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// Two blocks at rest side by side at 320 K and 380 K on a floor, gamma = 12 N/m at 300 K
-/// falling to 6 at 400 K, 2D and 3D: the GPU's acceleration within 1e-4 of the CPU twins'
-/// cohesion plus Marangoni stress, and the stress is seen (the cohesion alone gives another).
+/// falling to 6 at 400 K, 2D and 3D, also with random support radii between h and 2^(1/d) h
+/// (volume contraction's): the GPU's acceleration within 1e-4 of the CPU twins' cohesion plus
+/// Marangoni stress, and the stress is seen (the cohesion alone gives another).
 #[test]
 fn marangoni_matches_the_cpu_twin() {
     let Some(ctx) = common::gpu() else { return };
-    for dim in [2u32, 3] {
+    for (dim, mixed) in [(2u32, false), (3, false), (2, true), (3, true)] {
         let mut c = Case::new(dim, 0.001, 0.01);
         let still = c.point(&[0.0; 3]);
         c = c.line(&format!("gravity = {still}"));
         let top = if dim == 3 { 0.008 } else { 0.012 };
+        if mixed {
+            // radii up to 2^(1/d) h (a rest density down to half), long after this test
+            c = c
+                .table(
+                    "volume_contraction",
+                    "method = \"geometric\"\n\
+                     rest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
+                )
+                .table("neighbours", "capacity = 160");
+        }
         let file = c
             .domain(&[-0.01; 3], &[0.03; 3])
             .boundary_plane(&[top / 2.0, 0.0, top / 2.0], &[0.0, 1.0, 0.0], &[top, top])
@@ -34,14 +45,22 @@ fn marangoni_matches_the_cpu_twin() {
                 "method = \"jeske2023\"\nmarangoni = true\ntolerance = 1e-6",
             )
             .gamma_blocks(top)
-            .file(&format!("marangoni{dim}"));
+            .file(&format!("marangoni{dim}{mixed}"));
         let mut setup = scene::load(&file, &[]).unwrap();
         let mut rng = Rng(41 + dim as u64);
         common::jitter(&mut setup.fluid_positions, &mut rng, dim, 4e-4);
         let mut sim = Simulation::new(&ctx, &setup).unwrap();
+        if mixed {
+            common::random_radii(&ctx, &sim, &setup, &mut rng);
+        }
         sim.prepare().unwrap();
         sim.evaluate(&[Slot::Factor, Slot::Forces]).unwrap();
-        let x = vectors(&sim.read_field(state::POS).unwrap());
+        let pos: Vec<[f32; 4]> = sim.read_field(state::POS).unwrap();
+        let x = vectors(&pos);
+        let radii: Vec<f64> = match mixed {
+            true => pos.iter().map(|p| p[3] as f64).collect(),
+            false => Vec::new(),
+        };
         let v = vectors(&sim.read_field(state::VEL).unwrap());
         let rho = scalars(&mut sim, state::RHO);
         // the cooler block's particles lie left of the middle
@@ -60,6 +79,8 @@ fn marangoni_matches_the_cpu_twin() {
             mass: setup.mass,
             kernel,
             walls: &walls,
+            h: &radii,
+            dim,
             period: setup.period(),
         }
         .acceleration();
@@ -70,6 +91,8 @@ fn marangoni_matches_the_cpu_twin() {
             mass: setup.mass,
             kernel,
             radius: setup.radius,
+            h: &radii,
+            dim,
             sigma: common::jeske_sigma(&setup, 12.0),
             scale: &scale,
             linearised: false,
@@ -97,7 +120,7 @@ fn marangoni_matches_the_cpu_twin() {
         let (e_alone, _) = worst(&a_gpu, &a_cohesion);
         let s_max = stress.iter().fold(0.0f64, |m, s| m.max(s.length()));
         eprintln!(
-            "{dim}D: {} particles; acceleration {e_a:.1e} of {a_max:.3e} m/s^2, Marangoni up to \
+            "{dim}D mixed radii {mixed}: {} particles; acceleration {e_a:.1e} of {a_max:.3e} m/s^2, Marangoni up to \
              {s_max:.3e} m/s^2 (without it {e_alone:.2e})",
             x.len()
         );

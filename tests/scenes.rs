@@ -941,8 +941,8 @@ fn jeske2023_settings_and_material_name_their_key() {
 }
 
 /// Volume contraction: bad settings name their key; a density table needs [heat] and the
-/// method; a program and a table do not go together; stages that do not take per-particle
-/// radii are refused; lists that may be too short are warned of.
+/// method; a program and a table do not go together; the stages the baselines do not take
+/// are refused; lists that may be too short are warned of.
 #[test]
 fn volume_contraction_settings_name_their_key() {
     let table = "[volume_contraction]\nmethod = \"geometric\"\n";
@@ -967,11 +967,6 @@ fn volume_contraction_settings_name_their_key() {
             "rest_density_scale = [[0.0, 1.0]]\nrest_density = 5.0",
             "volume_contraction.rest_density",
             "unknown field",
-        ),
-        (
-            "rest_density_scale = [[0.0, 1.0]]\n[surface_tension]\nmethod = \"akinci2013\"",
-            "volume_contraction.method",
-            "akinci2013",
         ),
     ] {
         let msg = error_of("vc_settings", &format!("{BASE}{table}{extra}\n"), &[]);
@@ -1007,6 +1002,12 @@ fn volume_contraction_settings_name_their_key() {
              method = \"weiler2018\"",
             "volume_contraction.method",
             "viscosity monaghan2005",
+        ),
+        (
+            "method = \"winchenbach2017\"\nrest_density_scale = [[0.0, 1.0]]\n\
+             [surface_tension]\nmethod = \"akinci2013\"",
+            "volume_contraction.method",
+            "akinci2013",
         ),
     ] {
         let text = format!("{BASE}[volume_contraction]\n{extra}\n");

@@ -94,6 +94,15 @@ fn boundary_pair_grad(kb: Kernel, c: u32, x: vec3<f32>, r: f32) -> vec3<f32> {
     return kernel_grad(kb, x, r);
 }
 
+// The particle radius (m) that goes with kernel k: params.radius at params.h, in proportion
+// to it otherwise (the geometric rule keeps h / R, so a pair's R_ij is (R_i + R_j) / 2).
+fn kernel_radius(k: Kernel) -> f32 {
+    if (!VARIABLE_SUPPORT) {
+        return params.radius;
+    }
+    return params.radius * k.h / params.h;
+}
+
 // Every pair within this distance is in the neighbour lists (m): the grid's cell size.
 fn support_radius_max() -> f32 {
     return params.support_max;

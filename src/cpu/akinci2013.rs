@@ -11,11 +11,18 @@
 //!   h^6 / 64] for 0 < r <= h/2 (repulsive below 0.273 h), the same form in 2D;
 //!   A(r) = 0.007 / h^3.25 (-4 r^2 / h + 6 r - 2 h)^(1/4) for h/2 < r <= h.
 //!
+//! - per-particle support radii h_i (volume contraction, `h`): C at the pair's mean radius
+//!   h_ij, A at the mean of h_i and the walls' h, rho0 in K_ij the pair's mean rest density
+//!   (rho0_i = rest_density (h / h_i)^d), and gamma times (h_ij / h)^(d + 1) in the cohesion
+//!   and the adhesion, (h_ij / h)^(d - 2) in the curvature term: the geometric rule's
+//!   similarity (mass fixed) keeps the model at h_ij as at h.
+//!
 //! `coefficient` maps a physical surface tension gamma (N/m) to the model's by the cohesion's
 //! surface energy, as cpu::jeske2023::coefficient does (the curvature term not counted).
 
 use super::kernel::Kernel;
 use super::quadrature::simpson;
+use super::volume_contraction::{geometric_rest_density, pair_kernel};
 use crate::scene::nearest_image;
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -63,55 +70,98 @@ pub struct Akinci2013<'a> {
     pub gamma: f64,
     /// The walls' particles: position, volume V_b, their body's beta; empty without adhesion.
     pub walls: &'a [(DVec3, f64, f64)],
+    /// rho0 at kernel.h (kg/m^3).
     pub rest_density: f64,
+    /// Each particle's support radius h_i with volume contraction; empty where every particle
+    /// has the kernel's.
+    pub h: &'a [f64],
+    pub dim: u32,
     /// The domain's length along each periodic axis (m), 0 along the others.
     pub period: DVec3,
 }
 
 impl Akinci2013<'_> {
-    /// The neighbours j != i within h, with x_i - x_j (nearest image).
-    fn pairs(&self, i: usize) -> impl Iterator<Item = (usize, DVec3)> + '_ {
-        let h2 = self.kernel.h * self.kernel.h;
+    /// Particle i's support radius.
+    fn support(&self, i: usize) -> f64 {
+        self.h.get(i).copied().unwrap_or(self.kernel.h)
+    }
+
+    /// Particle i's rest density (kg/m^3).
+    fn rest_density_of(&self, i: usize) -> f64 {
+        match self.h.is_empty() {
+            true => self.rest_density,
+            false => {
+                geometric_rest_density(self.kernel.h, self.rest_density, self.support(i), self.dim)
+            }
+        }
+    }
+
+    /// The kernel of particle i and support radius `other` (a neighbour's, or the walls').
+    fn kernel_with(&self, i: usize, other: f64) -> Kernel {
+        match self.h.is_empty() {
+            true => self.kernel,
+            false => pair_kernel(self.support(i), other, self.dim),
+        }
+    }
+
+    /// The model's factors at a pair of kernel k: (h_ij / h)^(d + 1) for the cohesion and
+    /// the adhesion, (h_ij / h)^(d - 2) for the curvature term.
+    fn similarity(&self, k: &Kernel) -> (f64, f64) {
+        let s = k.h / self.kernel.h;
+        let d = self.dim as i32;
+        (s.powi(d + 1), s.powi(d - 2))
+    }
+
+    /// The neighbours j != i within the pair's h, with x_i - x_j (nearest image) and the
+    /// pair's kernel.
+    fn pairs(&self, i: usize) -> impl Iterator<Item = (usize, DVec3, Kernel)> + '_ {
         (0..self.x.len()).filter_map(move |j| {
+            let k = self.kernel_with(i, self.support(j));
             let d = nearest_image(self.x[i] - self.x[j], self.period);
-            (j != i && d.length_squared() < h2).then_some((j, d))
+            (j != i && d.length_squared() < k.h * k.h).then_some((j, d, k))
         })
     }
 
-    /// n_i = h sum_j (m / rho_j) grad W_ij.
+    /// n_i = h_i sum_j (m / rho_j) grad W_ij.
     pub fn normals(&self) -> Vec<DVec3> {
         (0..self.x.len())
             .map(|i| {
                 self.pairs(i)
-                    .map(|(j, d)| self.mass / self.rho[j] * self.kernel.grad(d))
+                    .map(|(j, d, k)| self.mass / self.rho[j] * k.grad(d))
                     .sum::<DVec3>()
-                    * self.kernel.h
+                    * self.support(i)
             })
             .collect()
     }
 
     /// The acceleration of each particle (m/s^2).
     pub fn acceleration(&self, normals: &[DVec3]) -> Vec<DVec3> {
-        let h = self.kernel.h;
         (0..self.x.len())
             .map(|i| {
                 let mut a = DVec3::ZERO;
-                for (j, d) in self.pairs(i) {
-                    let k = 2.0 * self.rest_density / (self.rho[i] + self.rho[j]);
+                let rho0 = self.rest_density_of(i);
+                for (j, d, kernel) in self.pairs(i) {
+                    let (cohesion, curvature) = self.similarity(&kernel);
+                    let rho0_ij = 0.5 * (rho0 + self.rest_density_of(j));
+                    let k = 2.0 * rho0_ij / (self.rho[i] + self.rho[j]);
                     let r2 = d.length_squared();
-                    let mut f = -self.gamma * (normals[i] - normals[j]);
+                    let mut f = -self.gamma * curvature * (normals[i] - normals[j]);
                     if r2 > 1e-9 {
                         let r = r2.sqrt();
-                        f -= self.gamma * self.mass * cohesion_kernel(h, r) * d / r;
+                        f -= self.gamma * cohesion * self.mass * cohesion_kernel(kernel.h, r) * d
+                            / r;
                     }
                     a += k * f;
                 }
+                let wall = self.kernel_with(i, self.kernel.h);
+                let (adhesion, _) = self.similarity(&wall);
+                let h = wall.h;
                 for &(xb, volume, beta) in self.walls {
                     let d = nearest_image(self.x[i] - xb, self.period);
                     let r2 = d.length_squared();
                     if r2 < h * h && r2 > 1e-9 {
                         let r = r2.sqrt();
-                        a -= beta * self.rest_density * volume * adhesion_kernel(h, r) * d / r;
+                        a -= beta * adhesion * rho0 * volume * adhesion_kernel(h, r) * d / r;
                     }
                 }
                 a

@@ -22,6 +22,11 @@
 //!   the 10/7), clamped at 0; A gains dt^2 sum_b sigma_b w_ib u_i and b gains
 //!   -dt sum_b sigma_b w_ib (x_ib + dt (v_i - v_b)).
 //!
+//! - per-particle support radii h_i (volume contraction, `h`): a pair takes the kernel of the
+//!   mean radius h_ij (a wall pair the mean of h_i and the walls' h), its cap at the diameter
+//!   2 R_ij = 2 R h_ij / h, and sigma (h / h_ij)^(3 - d), the coefficient that gives the same
+//!   surface tension at h_ij (`coefficient` is invariant under the geometric rule's scaling in
+//!   3D and goes as 1 / h in 2D); the walls' psi_b takes particle i's rest density;
 //! - gamma(T): each particle's s_i = gamma(T_i) / gamma_ref scales its pairs by the mean
 //!   (s_i + s_j) / 2 (symmetric, so A stays symmetric); the walls' adhesion does not follow T;
 //! - with the implicit viscosity (super::weiler2018) one system, `solve_with`.
@@ -31,6 +36,7 @@
 use super::kernel::Kernel;
 use super::linear;
 use super::quadrature::simpson;
+use super::volume_contraction::{geometric_rest_density, pair_kernel};
 use super::weiler2018::Weiler2018;
 use crate::scene::nearest_image;
 use crate::sim::linear::cg::Measure;
@@ -48,8 +54,12 @@ pub struct Jeske2023<'a> {
     pub rho: &'a [f64],
     pub mass: f64,
     pub kernel: Kernel,
-    /// The particle radius R (m): the cap is at 2R.
+    /// The particle radius R (m) at kernel.h: the cap is at 2R.
     pub radius: f64,
+    /// Each particle's support radius h_i with volume contraction (its rest density
+    /// rest_density (kernel.h / h_i)^dim); empty where every particle has the kernel's.
+    pub h: &'a [f64],
+    pub dim: u32,
     /// sigma (N/m in 3D, N/m^2 in 2D: per metre of depth) at the reference gamma.
     pub sigma: f64,
     /// Per particle: gamma(T_i) / gamma_ref, the pair's sigma_ij = sigma (s_i + s_j) / 2;
@@ -59,7 +69,7 @@ pub struct Jeske2023<'a> {
     pub linearised: bool,
     /// The walls' particles as the adhesion sees them; empty without adhesion.
     pub walls: &'a [Wall],
-    /// rho0 (kg/m^3), the walls' density in psi_b = rho0 V_b.
+    /// rho0 (kg/m^3) at kernel.h, the walls' density in psi_b = rho0 V_b.
     pub rest_density: f64,
     pub dt: f64,
     /// The domain's length along each periodic axis (m), 0 along the others.
@@ -118,12 +128,34 @@ pub fn coefficient(gamma: f64, kernel: &Kernel, radius: f64, volume: f64, dim: u
 }
 
 impl Jeske2023<'_> {
-    /// The neighbours j != i within h, with x_i - x_j (nearest image).
-    fn pairs(&self, i: usize) -> impl Iterator<Item = (usize, DVec3)> + '_ {
-        let h2 = self.kernel.h * self.kernel.h;
+    /// Particle i's support radius.
+    fn support(&self, i: usize) -> f64 {
+        self.h.get(i).copied().unwrap_or(self.kernel.h)
+    }
+
+    /// The kernel of the pair (i, j), j = None for a wall particle.
+    fn kernel_of(&self, i: usize, j: Option<usize>) -> Kernel {
+        match (self.h.is_empty(), j) {
+            (true, _) => self.kernel,
+            (false, Some(j)) => pair_kernel(self.support(i), self.support(j), self.dim),
+            (false, None) => pair_kernel(self.support(i), self.kernel.h, self.dim),
+        }
+    }
+
+    /// The particle radius of a pair of kernel k (m), and the coefficient's factor
+    /// (h / h_ij)^(3 - d).
+    fn cap_and_calibration(&self, k: &Kernel) -> (f64, f64) {
+        let s = k.h / self.kernel.h;
+        (self.radius * s, s.powi(self.dim as i32 - 3))
+    }
+
+    /// The neighbours j != i within the pair's h, with x_i - x_j (nearest image) and the
+    /// pair's kernel.
+    fn pairs(&self, i: usize) -> impl Iterator<Item = (usize, DVec3, Kernel)> + '_ {
         (0..self.x.len()).filter_map(move |j| {
+            let k = self.kernel_of(i, Some(j));
             let d = nearest_image(self.x[i] - self.x[j], self.period);
-            (j != i && d.length_squared() < h2).then_some((j, d))
+            (j != i && d.length_squared() < k.h * k.h).then_some((j, d, k))
         })
     }
 
@@ -132,7 +164,7 @@ impl Jeske2023<'_> {
         (0..self.x.len())
             .map(|i| {
                 self.pairs(i)
-                    .map(|(j, d)| self.mass * (self.v[i] - self.v[j]).dot(self.kernel.grad(d)))
+                    .map(|(j, d, k)| self.mass * (self.v[i] - self.v[j]).dot(k.grad(d)))
                     .sum()
             })
             .collect()
@@ -159,14 +191,16 @@ impl Jeske2023<'_> {
         (0..self.x.len())
             .map(|i| {
                 self.pairs(i)
-                    .map(|(j, d)| {
+                    .map(|(j, d, k)| {
+                        let (radius, calibration) = self.cap_and_calibration(&k);
                         let rho_ij = self.rho[i] + self.rho[j];
-                        let w = capped_w(&self.kernel, self.radius, d.length());
-                        let g = capped_grad(&self.kernel, self.radius, d);
+                        let w = capped_w(&k, radius, d.length());
+                        let g = capped_grad(&k, radius, d);
                         let change = self.dt * g.dot(self.v[i] - self.v[j])
                             - self.dt * w * (rate[i] + rate[j]) / rho_ij;
                         let omega = 2.0 / rho_ij * (w + self.linear(change));
-                        (j, d, self.pair_scale(i, j) * omega.max(0.0))
+                        let scale = self.pair_scale(i, j) * calibration;
+                        (j, d, scale * omega.max(0.0))
                     })
                     .collect()
             })
@@ -175,31 +209,41 @@ impl Jeske2023<'_> {
 
     /// sigma_b w_ib of each wall neighbour of each particle, (b, x_ib, sigma_b w_ib).
     fn wall_weights(&self, rate: &[f64]) -> Vec<Vec<(usize, DVec3, f64)>> {
-        let h2 = self.kernel.h * self.kernel.h;
-        let cap = self.kernel.w(2.0 * self.radius);
         (0..self.x.len())
             .map(|i| {
+                let k = self.kernel_of(i, None);
+                let (radius, calibration) = self.cap_and_calibration(&k);
+                let cap = k.w(2.0 * radius);
+                let rho0 = match self.h.is_empty() {
+                    true => self.rest_density,
+                    false => geometric_rest_density(
+                        self.kernel.h,
+                        self.rest_density,
+                        self.support(i),
+                        self.dim,
+                    ),
+                };
                 self.walls
                     .iter()
                     .enumerate()
-                    .filter_map(|(b, wall)| {
+                    .filter_map(move |(b, wall)| {
                         let d = nearest_image(self.x[i] - wall.x, self.period);
-                        if d.length_squared() >= h2 || wall.sigma == 0.0 {
+                        if d.length_squared() >= k.h * k.h || wall.sigma == 0.0 {
                             return None;
                         }
-                        let w = self.kernel.w(d.length()).min(cap);
-                        let g = if d.length() > 2.0 * self.radius {
-                            self.kernel.grad(d)
+                        let w = k.w(d.length()).min(cap);
+                        let g = if d.length() > 2.0 * radius {
+                            k.grad(d)
                         } else {
                             DVec3::ZERO
                         };
-                        let psi = self.rest_density * wall.volume;
-                        let rho_ib = self.rho[i] + self.rest_density;
+                        let psi = rho0 * wall.volume;
+                        let rho_ib = self.rho[i] + rho0;
                         let change =
                             self.dt * g.dot(self.v[i] - wall.v) - self.dt * w * rate[i] / rho_ib;
                         let omega =
                             (self.mass + psi) / self.mass / rho_ib * (w + self.linear(change));
-                        Some((b, d, wall.sigma * omega.max(0.0)))
+                        Some((b, d, wall.sigma * calibration * omega.max(0.0)))
                     })
                     .collect()
             })
@@ -353,6 +397,8 @@ mod tests {
             mass: 8e-3,
             kernel,
             radius: r,
+            h: &[],
+            dim: 3,
             sigma: 0.07,
             scale: &[],
             linearised: true,

@@ -2,9 +2,12 @@
 //! (src/sim/surface_tension/marangoni.rs), by brute force in f64: with the colour gradient
 //! g_i = sum_j (m / rho_j) grad W_ij + sum_b V_b grad W_ib and
 //! grad gamma_i = sum_j (m / rho_j) (gamma_j - gamma_i) grad W_ij,
-//! a_i = |g_i| (I - n_i n_i) grad gamma_i / rho_i, n_i = g_i / |g_i|.
+//! a_i = |g_i| (I - n_i n_i) grad gamma_i / rho_i, n_i = g_i / |g_i|; with per-particle
+//! support radii a pair takes the kernel of the mean radius, a wall pair the mean of h_i and
+//! the walls' h (shared/particles.wgsl).
 
 use super::kernel::Kernel;
+use super::volume_contraction::pair_kernel;
 use crate::scene::nearest_image;
 use glam::DVec3;
 
@@ -17,28 +20,38 @@ pub struct Marangoni<'a> {
     pub mass: f64,
     pub kernel: Kernel,
     pub walls: &'a [(DVec3, f64)],
+    /// Each particle's support radius h_i with volume contraction; empty where every particle
+    /// has the kernel's.
+    pub h: &'a [f64],
+    pub dim: u32,
     pub period: DVec3,
 }
 
 impl Marangoni<'_> {
     /// The acceleration of each particle (m/s^2).
     pub fn acceleration(&self) -> Vec<DVec3> {
-        let h2 = self.kernel.h * self.kernel.h;
+        let support = |i: usize| self.h.get(i).copied().unwrap_or(self.kernel.h);
+        let kernel = |i: usize, other: f64| match self.h.is_empty() {
+            true => self.kernel,
+            false => pair_kernel(support(i), other, self.dim),
+        };
         (0..self.x.len())
             .map(|i| {
                 let (mut colour, mut slope) = (DVec3::ZERO, DVec3::ZERO);
                 for j in 0..self.x.len() {
+                    let k = kernel(i, support(j));
                     let d = nearest_image(self.x[i] - self.x[j], self.period);
-                    if j != i && d.length_squared() < h2 {
-                        let g = self.mass / self.rho[j] * self.kernel.grad(d);
+                    if j != i && d.length_squared() < k.h * k.h {
+                        let g = self.mass / self.rho[j] * k.grad(d);
                         colour += g;
                         slope += (self.gamma[j] - self.gamma[i]) * g;
                     }
                 }
+                let k = kernel(i, self.kernel.h);
                 for &(xb, volume) in self.walls {
                     let d = nearest_image(self.x[i] - xb, self.period);
-                    if d.length_squared() < h2 {
-                        colour += volume * self.kernel.grad(d);
+                    if d.length_squared() < k.h * k.h {
+                        colour += volume * k.grad(d);
                     }
                 }
                 let size = colour.length();

@@ -20,8 +20,8 @@
 //! CPU twin: src/cpu/volume_contraction.rs (`li_density_support`, `winchenbach_support`).
 
 use super::{
-    check_program, next_rate, refuse_unsupported, report_support_max, status_field, support_view,
-    REST_RATE, STATUS, SUPPORT_MAX_COLUMN,
+    check_program, next_rate, report_support_max, status_field, support_view, REST_RATE, STATUS,
+    SUPPORT_MAX_COLUMN,
 };
 use crate::cpu::volume_contraction::geometric_support;
 use crate::error::{GpuError, SceneError};
@@ -121,7 +121,7 @@ fn plan(setup: &Setup, rule: Rule) -> Result<Option<Box<dyn Method>>, SceneError
             ),
         );
     }
-    refuse_unsupported(&c, setup, true)?;
+    refuse_unsupported(&c, setup)?;
     if let Some(cap) = settings.support_cap {
         if !(cap.is_finite() && cap >= setup.h) {
             return c.fail(
@@ -371,4 +371,27 @@ impl Stage for DistributionStage {
         }
         Ok(())
     }
+}
+
+/// Refuses what the baselines do not take: the surface tension methods and Weiler 2018 (their
+/// CPU twins take the geometric rest density only; the geometric method takes every stage).
+fn refuse_unsupported(c: &Check, setup: &Setup) -> Result<(), SceneError> {
+    let unsupported = [
+        ("surface_tension", "jeske2023"),
+        ("surface_tension", "akinci2013"),
+        ("viscosity", "weiler2018"),
+    ];
+    let runs = "DFSPH and viscosity monaghan2005";
+    for (category, method) in unsupported {
+        if methods::chosen(&setup.scene, category) == Ok(method) {
+            return c.fail(
+                "volume_contraction.method",
+                format!(
+                    "{category}.method = \"{method}\" does not take per-particle support radii \
+                     with this method yet; it runs with {runs}"
+                ),
+            );
+        }
+    }
+    Ok(())
 }

@@ -13,8 +13,8 @@
 //! CPU twin: src/cpu/volume_contraction.rs.
 
 use super::{
-    check_program, next_rate, refuse_unsupported, report_support_max, status_field, REST_RATE,
-    STATUS, SUPPORT_MAX_COLUMN,
+    check_program, next_rate, report_support_max, status_field, REST_RATE, STATUS,
+    SUPPORT_MAX_COLUMN,
 };
 use crate::cpu::volume_contraction::geometric_support;
 use crate::error::{GpuError, SceneError};
@@ -92,7 +92,6 @@ fn plan(setup: &Setup) -> Result<Option<Box<dyn Method>>, SceneError> {
         }
         (None, Some(_)) => Source::Temperature,
     };
-    refuse_unsupported(&c, setup, false)?;
     // the smallest and largest rest densities the program or the tables give
     let values: Vec<f64> = match &source {
         Source::Program(rows) => rows.iter().map(|r| setup.rest_density * r[1]).collect(),

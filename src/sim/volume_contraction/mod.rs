@@ -6,7 +6,7 @@ pub mod distribution;
 pub mod geometric;
 
 use crate::error::SceneError;
-use crate::scene::{methods, table_at, Check, Setup};
+use crate::scene::{table_at, Check};
 use crate::sim::fields::{Field, Per, View, ViewValue};
 use crate::sim::state;
 use crate::sim::stats::{Cell, StepReport};
@@ -92,35 +92,6 @@ fn check_program(c: &Check, key: &str, rows: &[[f64; 2]]) -> Result<(), SceneErr
                  material's density, so the program starts there"
             ),
         );
-    }
-    Ok(())
-}
-
-/// Refuses what a volume contraction method does not take: the surface tension methods (no
-/// per-particle radii yet) and, for the distribution baselines (`baseline`), Weiler 2018
-/// (its CPU twin takes the geometric rest density only).
-fn refuse_unsupported(c: &Check, setup: &Setup, baseline: bool) -> Result<(), SceneError> {
-    let mut unsupported = vec![
-        ("surface_tension", "jeske2023"),
-        ("surface_tension", "akinci2013"),
-    ];
-    if baseline {
-        unsupported.push(("viscosity", "weiler2018"));
-    }
-    let runs = match baseline {
-        true => "DFSPH and viscosity monaghan2005",
-        false => "DFSPH, viscosity monaghan2005 or weiler2018, and heat",
-    };
-    for (category, method) in unsupported {
-        if methods::chosen(&setup.scene, category) == Ok(method) {
-            return c.fail(
-                "volume_contraction.method",
-                format!(
-                    "{category}.method = \"{method}\" does not take per-particle support radii \
-                     with this method yet; it runs with {runs}"
-                ),
-            );
-        }
     }
     Ok(())
 }
