@@ -416,6 +416,23 @@ fn live_picture_equals_the_saved_frame_picture() {
     let mut r2 = other.renderer(&ctx).unwrap();
     let img = other.render(&ctx, &mut r2, None, 2).unwrap();
     assert_eq!(img.dimensions(), (200, 100));
+    // a range is its field's: another field without a range of its own takes its frames'
+    let mut ranged = other.scene.clone();
+    ranged.render.range = Some([0.0, 3.0]);
+    let json = out.join("run.json");
+    let with = |o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|a| a.to_string()).collect();
+        smelt::scene::override_render(&json, &ranged, &o)
+            .unwrap()
+            .render
+            .range
+    };
+    assert_eq!(with(&["render.field=\"density\""]), None);
+    assert_eq!(
+        with(&["render.field=\"density\"", "render.range = [1.0, 2.0]"]),
+        Some([1.0, 2.0])
+    );
+    assert_eq!(with(&["render.size=[200, 100]"]), Some([0.0, 3.0]));
     let err = SavedRun::open(&out, &["render.size=[4, 100]".into()])
         .err()
         .unwrap()

@@ -23,7 +23,8 @@ pub struct RenderArgs {
     /// viridis | inferno | coolwarm.
     #[arg(long)]
     colormap: Option<String>,
-    /// Colour range MIN:MAX in the field's unit.
+    /// Colour range MIN:MAX in the field's unit (default: the scene's for its own field, else
+    /// the frames').
     #[arg(long, value_name = "MIN:MAX", allow_hyphen_values = true)]
     range: Option<String>,
     /// A camera value, e.g. --camera position=4,3,5 --camera target=1,0.5,0.5 (keys: position,

@@ -196,7 +196,7 @@ pub fn override_render(
             reason: "a saved run can only change `render.*` values".into(),
         });
     }
-    let scene = if overrides.is_empty() {
+    let mut changed = if overrides.is_empty() {
         scene.clone()
     } else {
         let table = match toml::Value::try_from(scene) {
@@ -205,6 +205,15 @@ pub fn override_render(
         };
         apply_overrides(table, overrides)?
     };
+    // the scene's range is in its own field's unit: another field takes its frames' range
+    // unless the overrides give one
+    let ranged = overrides
+        .iter()
+        .any(|a| a.split('=').next().map(str::trim) == Some("render.range"));
+    if changed.render.field != scene.render.field && !ranged {
+        changed.render.range = None;
+    }
+    let scene = changed;
     check_render(file, &scene).map_err(|e| named_origin(e, overrides, "on the command line"))?;
     Ok(scene)
 }
