@@ -281,5 +281,14 @@ fn quick_accuracy_scaling_stability_and_pairs_write_their_files() {
     let ratio = num(half, "top_m") / num(half, "top_at_rest_m");
     assert!((ratio - 2.0).abs() < 0.1, "{half:?}");
     chart(&vol.join("volume_height.png"));
-    assert!(vol.join("fig4_column_2d.png").exists() && vol.join("volume.md").exists());
+    assert!(vol.join("fig4_column_2d.png").exists());
+    // the two cooling melts' pictures and volume tables
+    let md = std::fs::read_to_string(vol.join("volume.md")).unwrap();
+    for (png, scene) in [
+        ("shrinking_melt.png", "shrinking_melt_2d.toml"),
+        ("solidifying_droplet.png", "solidifying_droplet_2d.toml"),
+    ] {
+        assert!(vol.join(png).exists(), "{png}");
+        assert!(md.contains(scene), "volume.md without {scene}");
+    }
 }

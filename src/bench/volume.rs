@@ -175,8 +175,36 @@ fn picture_row(
     Ok(())
 }
 
-/// The melt that cools in a cup (scenes/shrinking_melt_2d.toml): its volume at one time
-/// against its start, three ways.
+/// A melt that cools and freezes with its rest density from a density table, measured by
+/// `cooling`.
+pub struct Cooling {
+    pub file: &'static str,
+    /// The picture row's file, <name>.png.
+    pub name: &'static str,
+    /// The row's pictures at these fractions of the run.
+    pub pictures: &'static [f64],
+    /// What volume.md says of it.
+    pub what: &'static str,
+}
+
+/// The melt in a cup without surface tension, and the droplet on a plate with it.
+pub const COOLING: [Cooling; 2] = [
+    Cooling {
+        file: "scenes/shrinking_melt_2d.toml",
+        name: "shrinking_melt",
+        pictures: &[0.0, 0.1, 0.3, 1.0],
+        what: "Molten 316L at 1800 K cooling in a cold cup (scenes/shrinking_melt_2d.toml)",
+    },
+    Cooling {
+        file: "scenes/solidifying_droplet_2d.toml",
+        name: "solidifying_droplet",
+        pictures: &[0.0, 0.2, 0.5, 1.0],
+        what: "A molten 316L droplet at 1800 K on a cold plate, with surface tension and \
+               adhesion (scenes/solidifying_droplet_2d.toml)",
+    },
+];
+
+/// A cooling melt's volume at one time against its start, three ways.
 #[derive(Clone, Debug)]
 pub struct Shrinkage {
     pub time: f64,
@@ -191,19 +219,20 @@ pub struct Shrinkage {
     pub frozen: f64,
 }
 
-/// The cup scene of the melt that shrinks as it freezes.
-pub const SHRINKING_SCENE: &str = "scenes/shrinking_melt_2d.toml";
-
-/// Runs the shrinking melt (to `until`, else its end time) into out/runs/, measures each
-/// frame's volumes (Shrinkage, each over the first frame's) and draws a row of pictures
-/// coloured by rest density, shrinking_melt.png.
-pub fn shrinking(
+/// Runs a cooling melt (to `until`, else its end time) into out/runs/, measures each frame's
+/// volumes (Shrinkage, each over the first frame's) and draws a row of pictures coloured by
+/// rest density, <name>.png.
+pub fn cooling(
     ctx: &GpuContext,
+    scene: &Cooling,
     until: Option<f64>,
     out: &Path,
 ) -> Result<(Vec<Shrinkage>, PathBuf), Error> {
-    let file = Path::new(SHRINKING_SCENE);
-    let dir = out.join("runs").join("shrinking_melt_2d");
+    let file = Path::new(scene.file);
+    let stem = file
+        .file_stem()
+        .map_or("run".into(), |s| s.to_string_lossy());
+    let dir = out.join("runs").join(stem.as_ref());
     let (setup, summary) = super::run_scene(ctx, file, Vec::new(), &dir, until)?;
     summary?;
     let density = setup
@@ -245,8 +274,8 @@ pub fn shrinking(
             r.table /= first.table;
         }
     }
-    let png = out.join("shrinking_melt.png");
-    picture_row(ctx, &saved, &[0.0, 0.1, 0.3, 1.0], &png, |t| {
+    let png = out.join(format!("{}.png", scene.name));
+    picture_row(ctx, &saved, scene.pictures, &png, |t| {
         format!("t = {t:.2} s")
     })?;
     Ok((rows, png))
@@ -258,7 +287,7 @@ pub fn write(
     rows: &[VolumeRow],
     runs: &[VolumeRun],
     lists: &[super::mixed_radii::ListCost],
-    shrinkage: &[Shrinkage],
+    shrinkage: &[(&Cooling, Vec<Shrinkage>)],
     adapter: &str,
 ) -> Result<Vec<PathBuf>, Error> {
     let mut csv = String::from("scene,time_s,factor,top_m,top_at_rest_m,support_max_m\n");
@@ -356,16 +385,18 @@ pub fn write(
             .expect("write to a String");
         }
     }
-    if !shrinkage.is_empty() {
-        md.push_str(
-            "\nMolten 316L at 1800 K cooling in a cold cup (scenes/shrinking_melt_2d.toml, its \
-             rest density from the density table), the volume over the start's three ways: \
-             what the particles fill (sum m / rho_i), their rest volumes from the radii the \
-             GPU gave (sum m / rho0_i) and the table at their temperatures (sum m / rho0(T_i), host). \
-             Frozen particles are held still, so the filled volume follows the rest volume \
-             only while the melt is liquid.\n\n\
+    for (scene, shrinkage) in shrinkage.iter().filter(|(_, s)| !s.is_empty()) {
+        write!(
+            md,
+            "\n{}, its rest density from the density table: the volume over the start's \
+             three ways: what the particles fill (sum m / rho_i), their rest volumes from the \
+             radii the GPU gave (sum m / rho0_i) and the table at their temperatures \
+             (sum m / rho0(T_i), host). Frozen particles are held still, so the filled volume \
+             follows the rest volume only while the melt is liquid.\n\n\
              | t (s) | frozen | filled | rest volumes | table |\n|---|---|---|---|---|\n",
-        );
+            scene.what
+        )
+        .expect("write to a String");
         // about ten rows, the last one included
         let every = (shrinkage.len() / 10).max(1);
         let last = shrinkage.len() - 1;

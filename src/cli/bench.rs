@@ -247,9 +247,14 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
                 rounds,
                 builds,
             )?;
-            // the melt in a cup to its end at 1 s; --quick: 0.1 s
-            let (shrinkage, picture) = volume::shrinking(&ctx, common.quick.then_some(0.1), &out)?;
-            written.push(picture);
+            // the cooling melts to their ends; --quick: 0.1 s of the cup, 0.002 s of the drop
+            let mut shrinkage = Vec::new();
+            for (scene, quick) in volume::COOLING.iter().zip([0.1, 0.002]) {
+                let until = common.quick.then_some(quick);
+                let (rows, picture) = volume::cooling(&ctx, scene, until, &out)?;
+                written.push(picture);
+                shrinkage.push((scene, rows));
+            }
             written.extend(volume::write(
                 &out,
                 &results.rows,
