@@ -215,13 +215,18 @@ pub struct Shrinkage {
     pub rest: f64,
     /// sum m / rho0(T_i), the density table at the particles' temperatures (on the host).
     pub table: f64,
+    /// sum m / rho_i of the same melt at its start's constant rest density (a run without
+    /// volume contraction): what the free surface, the cohesion and the freezing surrogate do
+    /// to the filled volume by themselves.
+    pub constant: f64,
     /// The share of particles frozen (liquid fraction 0).
     pub frozen: f64,
 }
 
-/// Runs a cooling melt (to `until`, else its end time) into out/runs/, measures each frame's
-/// volumes (Shrinkage, each over the first frame's) and draws a row of pictures coloured by
-/// rest density, <name>.png.
+/// Runs a cooling melt (to `until`, else its end time) into out/runs/, and again at its
+/// start's constant rest density (<scene>_constant), measures each frame's volumes
+/// (Shrinkage, each over the first frame's) and draws a row of pictures coloured by rest
+/// density, <name>.png.
 pub fn cooling(
     ctx: &GpuContext,
     scene: &Cooling,
@@ -235,20 +240,29 @@ pub fn cooling(
     let dir = out.join("runs").join(stem.as_ref());
     let (setup, summary) = super::run_scene(ctx, file, Vec::new(), &dir, until)?;
     summary?;
-    let density = setup
-        .scene
-        .fluids
-        .first()
-        .map(|f| setup.scene.materials[&f.material].density.clone());
-    let Some(crate::scene::Property::Table(table)) = density else {
+    let material = setup.scene.fluids.first().map(|f| f.material.clone());
+    let density = material
+        .as_ref()
+        .map(|m| setup.scene.materials[m].density.clone());
+    let (Some(material), Some(crate::scene::Property::Table(table))) = (material, density) else {
         return Err(super::accuracy::saved(
             file,
             "the melt has no density table".into(),
         ));
     };
+    let constant = [
+        format!("materials.{material}.density={}", setup.rest_density),
+        "volume_contraction.method=\"none\"".into(),
+        "render.field=\"temperature\"".into(),
+    ];
+    let constant_dir = out.join("runs").join(format!("{stem}_constant"));
+    let (constant_setup, summary) =
+        super::run_scene(ctx, file, constant.to_vec(), &constant_dir, until)?;
+    summary?;
+    let constant_frames = SavedRun::open(&constant_dir, &[])?.frames;
     let saved = SavedRun::open(&dir, &[])?;
     let mut rows: Vec<Shrinkage> = Vec::new();
-    for (t, f) in &saved.frames {
+    for ((t, f), (_, c)) in saved.frames.iter().zip(&constant_frames) {
         let path = dir.join("frames").join(f);
         let data = vtk::read_frame_data(
             &path,
@@ -259,11 +273,20 @@ pub fn cooling(
         let values = |name: &str| data.values(name).iter().map(|v| *v as f64);
         let temperatures: Vec<f64> = values("temperature").collect();
         let frozen = values("liquid_fraction").filter(|l| *l <= 0.0).count();
+        let path = constant_dir.join("frames").join(c);
+        let density = vtk::read_frame_data(&path, &["density"])
+            .map_err(|e| super::accuracy::saved(&path, e))?;
+        let filled: f64 = density
+            .values("density")
+            .iter()
+            .map(|rho| constant_setup.mass / *rho as f64)
+            .sum();
         rows.push(Shrinkage {
             time: *t,
             sph: sum(&mut values("density")),
             rest: sum(&mut values("rest_density")),
             table: sum(&mut temperatures.iter().map(|t| table_at(&table, *t))),
+            constant: filled,
             frozen: frozen as f64 / temperatures.len().max(1) as f64,
         });
     }
@@ -272,6 +295,7 @@ pub fn cooling(
             r.sph /= first.sph;
             r.rest /= first.rest;
             r.table /= first.table;
+            r.constant /= first.constant;
         }
     }
     let png = out.join(format!("{}.png", scene.name));
@@ -391,9 +415,12 @@ pub fn write(
             "\n{}, its rest density from the density table: the volume over the start's \
              three ways: what the particles fill (sum m / rho_i), their rest volumes from the \
              radii the GPU gave (sum m / rho0_i) and the table at their temperatures \
-             (sum m / rho0(T_i), host). Frozen particles are held still, so the filled volume \
-             follows the rest volume only while the melt is liquid.\n\n\
-             | t (s) | frozen | filled | rest volumes | table |\n|---|---|---|---|---|\n",
+             (sum m / rho0(T_i), host); and the filled volume over that of the same run at \
+             the start's constant rest density (what the free surface, the cohesion and the \
+             freezing surrogate do by themselves). Frozen particles are held still, so the \
+             filled volume follows the rest volume only while the melt is liquid.\n\n\
+             | t (s) | frozen | filled | rest volumes | table | filled / at constant density |\n\
+             |---|---|---|---|---|---|\n",
             scene.what
         )
         .expect("write to a String");
@@ -408,12 +435,13 @@ pub fn write(
         {
             writeln!(
                 md,
-                "| {:.2} | {:.0} % | {:.4} | {:.4} | {:.4} |",
+                "| {:.2} | {:.0} % | {:.4} | {:.4} | {:.4} | {:.4} |",
                 r.time,
                 100.0 * r.frozen,
                 r.sph,
                 r.rest,
-                r.table
+                r.table,
+                r.sph / r.constant
             )
             .expect("write to a String");
         }
