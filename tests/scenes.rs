@@ -678,6 +678,42 @@ fn a_heat_source_below_the_particle_spacing_is_warned_of() {
     assert!(scene::warnings(&scene::load(&file, &[]).unwrap()).is_empty());
 }
 
+/// A step longer than the explicit viscosity's stable step 0.125 (2R)^2 / nu is warned of:
+/// water (nu = 1e-6 m^2/s) at R = 0.01 m is stable up to 50 s, a 100 Pa s melt up to 0.5 ms;
+/// weiler2018 has no such bound.
+#[test]
+fn a_step_past_the_explicit_viscosity_bound_is_warned_of() {
+    let scene = |mu: f64, method: &str| {
+        let text = format!(
+            "{}[materials.melt]\ndensity = 1000.0\nviscosity = {mu}\n\
+             [viscosity]\nmethod = \"{method}\"\n",
+            BASE.replace(
+                "max = [0.2, 0.2] }",
+                "max = [0.2, 0.2] }\nmaterial = \"melt\""
+            )
+        );
+        let file = common::scene_file(&format!("explicit_{method}_{mu}"), &text);
+        scene::warnings(&scene::load(&file, &[]).unwrap())
+    };
+    let w = scene::warnings(
+        &scene::load(
+            &common::scene_file(
+                "explicit_water",
+                &format!("{BASE}[viscosity]\nmethod = \"monaghan2005\"\n"),
+            ),
+            &[],
+        )
+        .unwrap(),
+    );
+    assert!(w.is_empty(), "{w:?}");
+    let w = scene(100.0, "monaghan2005");
+    assert!(
+        w.len() == 1 && w[0].contains("is explicit") && w[0].contains("5.000e-4 s"),
+        "{w:?}"
+    );
+    assert!(scene(100.0, "weiler2018").is_empty());
+}
+
 /// Thermal input errors name the file, the key and the reason.
 #[test]
 fn bad_thermal_input_names_file_and_key() {

@@ -1,6 +1,6 @@
 //! Warnings: what a valid scene may still do other than its user expects.
 
-use super::schema::{FluidShape, HeatSource};
+use super::schema::{FluidShape, HeatSource, Property};
 use super::setup::Setup;
 
 /// What a valid scene may still do other than its user expects, one line each (printed by
@@ -10,7 +10,8 @@ use super::setup::Setup;
 /// Goldak source of 1 mm semi-axes, sigma = 0.8 R, delivered 396 W; 1.25 mm, sigma = 1.02 R,
 /// 483 W; 2 mm, sigma = 1.6 R, 500 W); a fluid box that fills a periodic length the
 /// spacing 2R does not divide, whose lattice meets its images across the face off its spacing;
-/// and with volume contraction neighbour lists that may be too short.
+/// with volume contraction neighbour lists that may be too short; and steps longer than the
+/// explicit viscosity's stable step.
 pub fn warnings(setup: &Setup) -> Vec<String> {
     let limit = 1.25 * setup.radius;
     let mut out = Vec::new();
@@ -58,7 +59,44 @@ pub fn warnings(setup: &Setup) -> Vec<String> {
     if let Some(w) = neighbour_room(setup) {
         out.push(w);
     }
+    if let Some(w) = explicit_viscosity(setup) {
+        out.push(w);
+    }
     out
+}
+
+/// The explicit Monaghan 2005 viscosity is stable up to about dt = 0.125 (2R)^2 / nu (Morris,
+/// Fox & Zhu 1997; measured: a free 2D block at rest, R = 1 mm, nu = 1e-3 m^2/s, held still
+/// at a fixed step of 0.15 (2R)^2 / nu and blew up from 0.175): a `time.dt_max` above it at
+/// the largest nu = mu / rho0 the fluid's tables give may go unstable (the step is not capped,
+/// so that `smelt bench stability` shows where the method fails).
+fn explicit_viscosity(setup: &Setup) -> Option<String> {
+    if super::methods::chosen(&setup.scene, "viscosity") != Ok("monaghan2005") {
+        return None;
+    }
+    let largest = |p: &Property, pick: fn(f64, f64) -> f64, start: f64| match p {
+        Property::Constant(v) => *v,
+        Property::Table(rows) => rows.iter().map(|r| r[1]).fold(start, pick),
+    };
+    let nu = setup
+        .scene
+        .fluids
+        .iter()
+        .map(|b| {
+            let m = &setup.scene.materials[&b.material];
+            largest(&m.viscosity, f64::max, 0.0) / largest(&m.density, f64::min, f64::INFINITY)
+        })
+        .fold(0.0, f64::max);
+    let bound = 0.125 * (2.0 * setup.radius).powi(2) / nu;
+    let dt_max = setup.scene.time.dt_max;
+    (dt_max > bound).then(|| {
+        format!(
+            "viscosity.method = \"monaghan2005\" is explicit: at nu = {nu:.3e} m^2/s it is \
+             stable up to about 0.125 (2R)^2 / nu = {bound:.3e} s, and time.dt_max is \
+             {dt_max:.3e} s: a longer step may go unstable. Lower time.dt_max, or take \
+             \"weiler2018\" (implicit, no such bound)"
+        )
+    })
 }
 
 /// With volume contraction: where particles of the smallest radius h meet ones of the largest,
