@@ -347,9 +347,10 @@ pub fn resume_checkpoint(out: &Path) -> Result<PathBuf, Error> {
 
 /// A fresh run replaces the one before it in the same folder: stats.csv, probes.csv and the
 /// checkpoint are rewritten anyway (run.json is removed at the start), so the frames smelt
-/// wrote for the earlier run go too, or a shorter run would leave a folder that mixes two runs. Only smelt's own names are
+/// wrote for the earlier run go too, and the pictures `smelt render` made of them in render/,
+/// or a shorter run would leave a folder that mixes two runs. Only smelt's own names are
 /// touched (frame_NNNNN.vtp/.png, walls_NNNNN.vtp, boundary_NNNNN.vtp, the .pvd collections,
-/// last_good.vtp).
+/// last_good.vtp; in render/ frame_NNNNN.png, montage.png, run.gif).
 fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
     let ours = |name: &str| {
         let numbered = |prefix: &str, ext: &str| {
@@ -369,22 +370,40 @@ fn remove_previous_frames(dir: &Path, quiet: bool) -> Result<(), Error> {
             ]
             .contains(&name)
     };
+    let removed = remove_matching(dir, ours)?;
+    let render = dir.parent().map(|d| d.join("render"));
+    let pictures = match render {
+        Some(render) if render.is_dir() => remove_matching(&render, |name| {
+            ["montage.png", "run.gif"].contains(&name)
+                || name
+                    .strip_prefix("frame_")
+                    .and_then(|r| r.strip_suffix(".png"))
+                    .is_some_and(|n| n.len() >= 5 && n.bytes().all(|b| b.is_ascii_digit()))
+        })?,
+        _ => 0,
+    };
+    if removed + pictures > 0 && !quiet {
+        eprintln!(
+            "smelt: {} held an earlier run: its {removed} frame files and {pictures} pictures \
+             are removed",
+            dir.parent().unwrap_or(dir).display()
+        );
+    }
+    Ok(())
+}
+
+/// Removes the files in `dir` whose names `ours` picks; how many.
+fn remove_matching(dir: &Path, ours: impl Fn(&str) -> bool) -> Result<usize, Error> {
     let entries = std::fs::read_dir(dir).map_err(OutputError::io(dir))?;
     let mut removed = 0;
     for entry in entries {
         let path = entry.map_err(OutputError::io(dir))?.path();
-        if path.is_file() && path.file_name().and_then(|n| n.to_str()).is_some_and(ours) {
+        if path.is_file() && path.file_name().and_then(|n| n.to_str()).is_some_and(&ours) {
             std::fs::remove_file(&path).map_err(OutputError::io(&path))?;
             removed += 1;
         }
     }
-    if removed > 0 && !quiet {
-        eprintln!(
-            "smelt: {} held an earlier run: its {removed} frame files are removed",
-            dir.display()
-        );
-    }
-    Ok(())
+    Ok(removed)
 }
 
 /// The boundary particles as the GPU holds them (grid order), with their Akinci volume (m^3),

@@ -437,12 +437,23 @@ fn a_fresh_run_replaces_the_frames_of_an_earlier_one() {
     assert_eq!(frames(&out).len(), 5, "frames at 0, 0.05, .., 0.2 s");
     let mine = out.join("frames").join("notes.txt");
     std::fs::write(&mine, "the user's").unwrap();
+    // pictures `smelt render` made of the earlier run's frames, and one of the user's
+    let render = out.join("render");
+    std::fs::create_dir_all(&render).unwrap();
+    for name in ["montage.png", "run.gif", "frame_00004.png", "mine.png"] {
+        std::fs::write(render.join(name), "a picture").unwrap();
+    }
     go(0.05);
-    // the shorter run's frames only, as its frames.pvd lists them; the user's file stays
+    // the shorter run's frames only, as its frames.pvd lists them; the user's files stay
     assert_eq!(frames(&out), ["frame_00000.vtp", "frame_00001.vtp"]);
     let pvd = std::fs::read_to_string(out.join("frames/frames.pvd")).unwrap();
     assert_eq!(pvd.matches("frame_").count(), 2, "{pvd}");
     assert!(mine.exists());
+    let left: Vec<String> = std::fs::read_dir(&render)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["mine.png"], "the earlier run's pictures stay");
     // a run that cannot start (its stats.csv cannot be written) leaves the earlier run whole
     let stats = out.join("stats.csv");
     std::fs::remove_file(&stats).unwrap();

@@ -678,6 +678,27 @@ fn a_heat_source_below_the_particle_spacing_is_warned_of() {
     assert!(scene::warnings(&scene::load(&file, &[]).unwrap()).is_empty());
 }
 
+/// `--set render.field=...` drops the scene's `render.range` (its own field's unit) unless
+/// the overrides give one.
+#[test]
+fn another_render_field_drops_the_scenes_range() {
+    let file = common::scene_file(
+        "render_range",
+        &format!("{BASE}[render]\nfield = \"pressure\"\nrange = [0.0, 50.0]\n"),
+    );
+    let range = |o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|a| a.to_string()).collect();
+        scene::load(&file, &o).unwrap().scene.render.range
+    };
+    assert_eq!(range(&[]), Some([0.0, 50.0]));
+    assert_eq!(range(&["render.field=\"density\""]), None);
+    assert_eq!(range(&["render.field=\"pressure\""]), Some([0.0, 50.0]));
+    assert_eq!(
+        range(&["render.range=[1.0, 2.0]", "render.field=\"density\""]),
+        Some([1.0, 2.0])
+    );
+}
+
 /// A step longer than the explicit viscosity's stable step 0.125 (2R)^2 / nu is warned of:
 /// water (nu = 1e-6 m^2/s) at R = 0.01 m is stable up to 50 s, a 100 Pa s melt up to 0.5 ms;
 /// weiler2018 has no such bound.

@@ -64,11 +64,24 @@ fn named_origin(e: SceneError, overrides: &[String], origin: &str) -> SceneError
 }
 
 /// The scene with each assignment applied in turn; each is checked as it is applied, so an
-/// error names the assignment that caused it.
+/// error names the assignment that caused it. The scene's `render.range` is in its own
+/// field's unit: an assignment that changes `render.field` drops it unless another gives one
+/// (the picture then takes its frames' range).
 fn apply_overrides(mut table: toml::Table, overrides: &[String]) -> Result<Scene, SceneError> {
+    let key = |a: &String| a.split('=').next().map(str::trim).map(String::from);
+    let ranged = overrides
+        .iter()
+        .any(|a| key(a).as_deref() == Some("render.range"));
+    let field = |t: &toml::Table| t.get("render").and_then(|r| r.get("field")).cloned();
     let mut scene = None;
     for assignment in overrides {
+        let before = field(&table);
         apply_override(&mut table, assignment)?;
+        if !ranged && field(&table) != before {
+            if let Some(toml::Value::Table(render)) = table.get_mut("render") {
+                render.remove("range");
+            }
+        }
         scene = Some(toml::Value::Table(table.clone()).try_into().map_err(
             |e: toml::de::Error| SceneError::Override {
                 assignment: assignment.clone(),
@@ -196,7 +209,7 @@ pub fn override_render(
             reason: "a saved run can only change `render.*` values".into(),
         });
     }
-    let mut changed = if overrides.is_empty() {
+    let scene = if overrides.is_empty() {
         scene.clone()
     } else {
         let table = match toml::Value::try_from(scene) {
@@ -205,15 +218,6 @@ pub fn override_render(
         };
         apply_overrides(table, overrides)?
     };
-    // the scene's range is in its own field's unit: another field takes its frames' range
-    // unless the overrides give one
-    let ranged = overrides
-        .iter()
-        .any(|a| a.split('=').next().map(str::trim) == Some("render.range"));
-    if changed.render.field != scene.render.field && !ranged {
-        changed.render.range = None;
-    }
-    let scene = changed;
     check_render(file, &scene).map_err(|e| named_origin(e, overrides, "on the command line"))?;
     Ok(scene)
 }
