@@ -250,17 +250,45 @@ pub fn cooling(
             "the melt has no density table".into(),
         ));
     };
-    let constant = [
-        format!("materials.{material}.density={}", setup.rest_density),
-        "volume_contraction.method=\"none\"".into(),
+    // the fluid's material as a copy at the start's density, so that walls of the same
+    // material keep the table (and store their heat as in the run with it); the geometric
+    // method with a program that keeps the rest density (bitwise the constant path), which a
+    // wall's table needs
+    let mut fixed = setup.scene.materials[&material].clone();
+    fixed.density = crate::scene::Property::Constant(setup.rest_density);
+    let fixed = toml::Value::try_from(&fixed).map_err(|e| {
+        super::accuracy::saved(file, format!("the material does not serialise: {e}"))
+    })?;
+    let mut constant = vec![
+        format!("materials.{material}_constant={}", inline(&fixed)),
+        "volume_contraction.rest_density_scale=[[0.0, 1.0]]".into(),
         "render.field=\"temperature\"".into(),
     ];
+    for (k, body) in setup.scene.fluids.iter().enumerate() {
+        if body.material == material {
+            constant.push(format!("fluid.{k}.material=\"{material}_constant\""));
+        }
+    }
     let constant_dir = out.join("runs").join(format!("{stem}_constant"));
     let (constant_setup, summary) =
-        super::run_scene(ctx, file, constant.to_vec(), &constant_dir, until)?;
+        super::run_scene(ctx, file, constant, &constant_dir, until)?;
     summary?;
     let constant_frames = SavedRun::open(&constant_dir, &[])?.frames;
     let saved = SavedRun::open(&dir, &[])?;
+    // frames are written at the first step past each output time: within a step of it
+    let near = 0.05 * setup.scene.output.interval;
+    let paired = saved.frames.len() == constant_frames.len()
+        && saved
+            .frames
+            .iter()
+            .zip(&constant_frames)
+            .all(|(a, b)| (a.0 - b.0).abs() < near);
+    if !paired {
+        return Err(super::accuracy::saved(
+            &constant_dir,
+            format!("its frames are not within {near:.3e} s of the run with the table's"),
+        ));
+    }
     let mut rows: Vec<Shrinkage> = Vec::new();
     for ((t, f), (_, c)) in saved.frames.iter().zip(&constant_frames) {
         let path = dir.join("frames").join(f);
@@ -303,6 +331,21 @@ pub fn cooling(
         format!("t = {t:.2} s")
     })?;
     Ok((rows, png))
+}
+
+/// A TOML value written inline, as an override's value takes it (tables as { k = v, .. }).
+fn inline(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Table(t) => {
+            let entries: Vec<String> = t.iter().map(|(k, v)| format!("{k} = {}", inline(v))).collect();
+            format!("{{ {} }}", entries.join(", "))
+        }
+        toml::Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(inline).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => other.to_string(),
+    }
 }
 
 /// volume.csv, the height chart and volume.md (with the lists' cost of mixed_radii.rs).
