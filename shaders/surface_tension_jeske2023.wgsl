@@ -18,6 +18,10 @@
 //   w_ib = (m + psi_b)/m / rho_ib [W^ + dt G^ . (v_i - v_b) - dt W^ rho'_i / rho_ib],
 //   rho_ib = rho_i + rho0, W^ = min(W(r), W(2R)), G^ = grad W beyond 2R (no 10/7), clamped at 0;
 //   A gains dt^2 sum_b sigma_b w_ib u_i, b gains -dt sum_b sigma_b w_ib (x_ib + dt (v_i - v_b)).
+// With volume contraction (per-particle support radii): a pair takes the kernel of the mean
+// radius h_ij (a wall pair the mean of h_i and h), the cap at its diameter 2 R_ij = 2 R h_ij / h,
+// and the weight times (h / h_ij)^(3 - d) (`calibration`: the material's gamma at any radius);
+// for a wall pair the factor is approximate, V_b keeping the wall's spacing.
 // gamma(T) (jeske.varies = 1): each particle's s_i = gamma(T_i) / gamma_ref, the pair weight
 // w_ij times (s_i + s_j) / 2 (symmetric); without it the factor is exactly 1.
 // Passes:

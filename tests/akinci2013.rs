@@ -15,7 +15,7 @@ use smelt::sim::surface_tension::akinci2013::NORMAL;
 use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// A jittered block of water at 10 N/m without walls and on a floor with adhesion 20 N/m, 2D
-/// and 3D, on the floor also with random support radii between h and 2^(1/d) h (volume
+/// and 3D, on the floor also with random support radii between 0.8 h and 2^(1/d) h (volume
 /// contraction's): the GPU's normals within 1e-5 of the CPU twin's largest, its acceleration
 /// within 1e-4; the adhesion and the radii are seen (the twin without walls, or at one h,
 /// gives another acceleration).

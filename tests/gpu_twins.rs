@@ -68,7 +68,7 @@ impl State {
 /// Both DFSPH solves of one step, on a block compressed to 0.98 of its spacing with random
 /// velocities, against the CPU twins of their passes iterated by the CPU twin of the driver
 /// with the same stopping rule: the same iteration count, kappa and velocities within 1e-4;
-/// also with volume contraction, each particle's support radius random in [h, 2^(1/d) h].
+/// also with volume contraction, each particle's support radius random in [0.8 h, 2^(1/d) h].
 #[test]
 fn dfsph_solves_match_the_cpu_twins_of_their_passes() {
     let Some(ctx) = common::gpu() else { return };

@@ -19,7 +19,7 @@ use smelt::sim::{boundary::akinci2012, state, Simulation};
 /// A jittered block of water in random motion (components in [-0.5, 0.5) m/s) at 10 N/m, in
 /// 2D and 3D without walls, in 2D in a domain periodic along x (pairs across the face), and
 /// on a floor with adhesion 20 N/m (2D, 3D; in 2D also a floor that slides and turns; in 2D
-/// and 3D also with random support radii between h and 2^(1/d) h, volume contraction's), with
+/// and 3D also with random support radii between 0.8 h and 2^(1/d) h, volume contraction's), with
 /// frozen and with linearised weights: the GPU's density rate (linearised) within 1e-5 of the
 /// CPU twin's largest, b and the diagonal within 1e-5 (the other form's b differs), and after
 /// one solve to 1e-5 of the velocity change the acceleration within 1e-3. Without the

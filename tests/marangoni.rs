@@ -15,7 +15,7 @@ use smelt::sim::schedule::Slot;
 use smelt::sim::{boundary::akinci2012, state, Simulation};
 
 /// Two blocks at rest side by side at 320 K and 380 K on a floor, gamma = 12 N/m at 300 K
-/// falling to 6 at 400 K, 2D and 3D, also with random support radii between h and 2^(1/d) h
+/// falling to 6 at 400 K, 2D and 3D, also with random support radii between 0.8 h and 2^(1/d) h
 /// (volume contraction's): the GPU's acceleration within 1e-4 of the CPU twins' cohesion plus
 /// Marangoni stress, and the stress is seen (the cohesion alone gives another).
 #[test]

@@ -1066,6 +1066,12 @@ fn volume_contraction_settings_name_their_key() {
             "volume_contraction.method",
             "akinci2013",
         ),
+        (
+            "method = \"li_density\"\nrest_density_scale = [[0.0, 1.0]]\n\
+             [surface_tension]\nmethod = \"jeske2023\"",
+            "volume_contraction.method",
+            "jeske2023",
+        ),
     ] {
         let text = format!("{BASE}[volume_contraction]\n{extra}\n");
         let msg = error_of("vc_baselines", &text, &[]);

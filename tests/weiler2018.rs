@@ -25,7 +25,7 @@ use smelt::sim::{boundary::akinci2012, state, Simulation};
 /// Laplacian, with mu(T) (two blocks at 320 K and 380 K on a table from 800 to 200 Pa s), and
 /// in a domain periodic along x (the twin takes the nearest images), and with a lid on the
 /// blocks that slides and turns (no-slip and at rest: the walls' term takes its velocities),
-/// and with random support radii in [h, 2^(1/d) h] (volume contraction: the pair kernel of the
+/// and with random support radii in [0.8 h, 2^(1/d) h] (volume contraction: the pair kernel of the
 /// mean radius, each particle's rest density in the walls' term).
 #[test]
 fn weiler2018_matches_the_cpu_twin() {
@@ -148,7 +148,7 @@ fn weiler2018_matches_the_cpu_twin() {
                     .iter()
                     .fold((f64::MAX, 0.0f64), |(a, b), &h| (a.min(h), b.max(h)));
                 assert!(
-                    lo < 1.05 * setup.h && hi > 1.15 * setup.h,
+                    lo < 0.95 * setup.h && hi > 1.15 * setup.h,
                     "{dim}D: radii {lo}..{hi}"
                 );
             }

@@ -95,7 +95,8 @@ fn boundary_pair_grad(kb: Kernel, c: u32, x: vec3<f32>, r: f32) -> vec3<f32> {
 }
 
 // The particle radius (m) that goes with kernel k: params.radius at params.h, in proportion
-// to it otherwise (the geometric rule keeps h / R, so a pair's R_ij is (R_i + R_j) / 2).
+// to it otherwise (the geometric rule keeps h / R, so a pair's R_ij is (R_i + R_j) / 2; the
+// distribution baselines do not keep it, and refuse the surface tension that takes it).
 fn kernel_radius(k: Kernel) -> f32 {
     if (!VARIABLE_SUPPORT) {
         return params.radius;

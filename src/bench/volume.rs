@@ -270,8 +270,7 @@ pub fn cooling(
         }
     }
     let constant_dir = out.join("runs").join(format!("{stem}_constant"));
-    let (constant_setup, summary) =
-        super::run_scene(ctx, file, constant, &constant_dir, until)?;
+    let (constant_setup, summary) = super::run_scene(ctx, file, constant, &constant_dir, until)?;
     summary?;
     let constant_frames = SavedRun::open(&constant_dir, &[])?.frames;
     let saved = SavedRun::open(&dir, &[])?;
@@ -337,7 +336,10 @@ pub fn cooling(
 fn inline(value: &toml::Value) -> String {
     match value {
         toml::Value::Table(t) => {
-            let entries: Vec<String> = t.iter().map(|(k, v)| format!("{k} = {}", inline(v))).collect();
+            let entries: Vec<String> = t
+                .iter()
+                .map(|(k, v)| format!("{k} = {}", inline(v)))
+                .collect();
             format!("{{ {} }}", entries.join(", "))
         }
         toml::Value::Array(a) => {

@@ -22,7 +22,7 @@
 
 use super::kernel::Kernel;
 use super::quadrature::simpson;
-use super::volume_contraction::{geometric_rest_density, pair_kernel};
+use super::volume_contraction::Supports;
 use crate::scene::nearest_image;
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -81,27 +81,18 @@ pub struct Akinci2013<'a> {
 }
 
 impl Akinci2013<'_> {
-    /// Particle i's support radius.
-    fn support(&self, i: usize) -> f64 {
-        self.h.get(i).copied().unwrap_or(self.kernel.h)
+    /// The particles' support radii.
+    fn supports(&self) -> Supports<'_> {
+        Supports {
+            h: self.h,
+            kernel: self.kernel,
+            dim: self.dim,
+        }
     }
 
     /// Particle i's rest density (kg/m^3).
     fn rest_density_of(&self, i: usize) -> f64 {
-        match self.h.is_empty() {
-            true => self.rest_density,
-            false => {
-                geometric_rest_density(self.kernel.h, self.rest_density, self.support(i), self.dim)
-            }
-        }
-    }
-
-    /// The kernel of particle i and support radius `other` (a neighbour's, or the walls').
-    fn kernel_with(&self, i: usize, other: f64) -> Kernel {
-        match self.h.is_empty() {
-            true => self.kernel,
-            false => pair_kernel(self.support(i), other, self.dim),
-        }
+        self.rest_density * self.supports().rest_ratio(i)
     }
 
     /// The model's factors at a pair of kernel k: (h_ij / h)^(d + 1) for the cohesion and
@@ -116,7 +107,7 @@ impl Akinci2013<'_> {
     /// pair's kernel.
     fn pairs(&self, i: usize) -> impl Iterator<Item = (usize, DVec3, Kernel)> + '_ {
         (0..self.x.len()).filter_map(move |j| {
-            let k = self.kernel_with(i, self.support(j));
+            let k = self.supports().pair(i, j);
             let d = nearest_image(self.x[i] - self.x[j], self.period);
             (j != i && d.length_squared() < k.h * k.h).then_some((j, d, k))
         })
@@ -129,7 +120,7 @@ impl Akinci2013<'_> {
                 self.pairs(i)
                     .map(|(j, d, k)| self.mass / self.rho[j] * k.grad(d))
                     .sum::<DVec3>()
-                    * self.support(i)
+                    * self.supports().of(i)
             })
             .collect()
     }
@@ -153,7 +144,7 @@ impl Akinci2013<'_> {
                     }
                     a += k * f;
                 }
-                let wall = self.kernel_with(i, self.kernel.h);
+                let wall = self.supports().wall(i);
                 let (adhesion, _) = self.similarity(&wall);
                 let h = wall.h;
                 for &(xb, volume, beta) in self.walls {

@@ -17,7 +17,7 @@
 
 use super::kernel::Kernel;
 use super::neighbours::brute_force;
-use super::volume_contraction::{geometric_rest_density, pair_kernel};
+use super::volume_contraction::Supports;
 use crate::sim::pressure::dfsph::Solver;
 use glam::DVec3;
 
@@ -47,37 +47,34 @@ impl Particles<'_> {
         self.mass / self.rho0
     }
 
+    /// The particles' support radii about `kernel` (the sampled h).
+    fn supports(&self, kernel: &Kernel) -> Supports<'_> {
+        Supports {
+            h: self.h,
+            kernel: *kernel,
+            dim: self.dim,
+        }
+    }
+
     /// The kernel of fluid particle i (shared/particles.wgsl fluid_kernel).
     fn own(&self, kernel: &Kernel, i: usize) -> Kernel {
-        match self.h.is_empty() {
-            true => *kernel,
-            false => Kernel::new(self.h[i], self.dim),
-        }
+        self.supports(kernel).own(i)
     }
 
     /// The kernel of fluid particle i and a boundary particle (wall_kernel): the mean of h_i
     /// and the boundary's h.
     fn wall(&self, kernel: &Kernel, i: usize) -> Kernel {
-        match self.h.is_empty() {
-            true => *kernel,
-            false => pair_kernel(self.h[i], kernel.h, self.dim),
-        }
+        self.supports(kernel).wall(i)
     }
 
     /// The kernel of the pair (i, j) of fluid particles (pair_kernel).
     fn pair(&self, kernel: &Kernel, i: usize, j: usize) -> Kernel {
-        match self.h.is_empty() {
-            true => *kernel,
-            false => pair_kernel(self.h[i], self.h[j], self.dim),
-        }
+        self.supports(kernel).pair(i, j)
     }
 
     /// rho0_i / rho0 (rest_ratio).
     pub fn rest_ratio(&self, kernel: &Kernel, i: usize) -> f64 {
-        match self.h.is_empty() {
-            true => 1.0,
-            false => geometric_rest_density(kernel.h, 1.0, self.h[i], self.dim),
-        }
+        self.supports(kernel).rest_ratio(i)
     }
 
     /// V_i sum_j (f_i - f_j) . grad W_ij + f_i . gb_i of a per-particle vector field f, V_i =

@@ -26,7 +26,8 @@
 //!   mean radius h_ij (a wall pair the mean of h_i and the walls' h), its cap at the diameter
 //!   2 R_ij = 2 R h_ij / h, and sigma (h / h_ij)^(3 - d), the coefficient that gives the same
 //!   surface tension at h_ij (`coefficient` is invariant under the geometric rule's scaling in
-//!   3D and goes as 1 / h in 2D); the walls' psi_b takes particle i's rest density;
+//!   3D and goes as 1 / h in 2D); the walls' psi_b takes particle i's rest density (their
+//!   factor is approximate: V_b keeps the wall's spacing);
 //! - gamma(T): each particle's s_i = gamma(T_i) / gamma_ref scales its pairs by the mean
 //!   (s_i + s_j) / 2 (symmetric, so A stays symmetric); the walls' adhesion does not follow T;
 //! - with the implicit viscosity (super::weiler2018) one system, `solve_with`.
@@ -36,7 +37,7 @@
 use super::kernel::Kernel;
 use super::linear;
 use super::quadrature::simpson;
-use super::volume_contraction::{geometric_rest_density, pair_kernel};
+use super::volume_contraction::Supports;
 use super::weiler2018::Weiler2018;
 use crate::scene::nearest_image;
 use crate::sim::linear::cg::Measure;
@@ -128,17 +129,12 @@ pub fn coefficient(gamma: f64, kernel: &Kernel, radius: f64, volume: f64, dim: u
 }
 
 impl Jeske2023<'_> {
-    /// Particle i's support radius.
-    fn support(&self, i: usize) -> f64 {
-        self.h.get(i).copied().unwrap_or(self.kernel.h)
-    }
-
-    /// The kernel of the pair (i, j), j = None for a wall particle.
-    fn kernel_of(&self, i: usize, j: Option<usize>) -> Kernel {
-        match (self.h.is_empty(), j) {
-            (true, _) => self.kernel,
-            (false, Some(j)) => pair_kernel(self.support(i), self.support(j), self.dim),
-            (false, None) => pair_kernel(self.support(i), self.kernel.h, self.dim),
+    /// The particles' support radii.
+    fn supports(&self) -> Supports<'_> {
+        Supports {
+            h: self.h,
+            kernel: self.kernel,
+            dim: self.dim,
         }
     }
 
@@ -153,7 +149,7 @@ impl Jeske2023<'_> {
     /// pair's kernel.
     fn pairs(&self, i: usize) -> impl Iterator<Item = (usize, DVec3, Kernel)> + '_ {
         (0..self.x.len()).filter_map(move |j| {
-            let k = self.kernel_of(i, Some(j));
+            let k = self.supports().pair(i, j);
             let d = nearest_image(self.x[i] - self.x[j], self.period);
             (j != i && d.length_squared() < k.h * k.h).then_some((j, d, k))
         })
@@ -211,18 +207,10 @@ impl Jeske2023<'_> {
     fn wall_weights(&self, rate: &[f64]) -> Vec<Vec<(usize, DVec3, f64)>> {
         (0..self.x.len())
             .map(|i| {
-                let k = self.kernel_of(i, None);
+                let k = self.supports().wall(i);
                 let (radius, calibration) = self.cap_and_calibration(&k);
                 let cap = k.w(2.0 * radius);
-                let rho0 = match self.h.is_empty() {
-                    true => self.rest_density,
-                    false => geometric_rest_density(
-                        self.kernel.h,
-                        self.rest_density,
-                        self.support(i),
-                        self.dim,
-                    ),
-                };
+                let rho0 = self.rest_density * self.supports().rest_ratio(i);
                 self.walls
                     .iter()
                     .enumerate()

@@ -7,7 +7,7 @@
 //! the walls' h (shared/particles.wgsl).
 
 use super::kernel::Kernel;
-use super::volume_contraction::pair_kernel;
+use super::volume_contraction::Supports;
 use crate::scene::nearest_image;
 use glam::DVec3;
 
@@ -30,16 +30,16 @@ pub struct Marangoni<'a> {
 impl Marangoni<'_> {
     /// The acceleration of each particle (m/s^2).
     pub fn acceleration(&self) -> Vec<DVec3> {
-        let support = |i: usize| self.h.get(i).copied().unwrap_or(self.kernel.h);
-        let kernel = |i: usize, other: f64| match self.h.is_empty() {
-            true => self.kernel,
-            false => pair_kernel(support(i), other, self.dim),
+        let supports = Supports {
+            h: self.h,
+            kernel: self.kernel,
+            dim: self.dim,
         };
         (0..self.x.len())
             .map(|i| {
                 let (mut colour, mut slope) = (DVec3::ZERO, DVec3::ZERO);
                 for j in 0..self.x.len() {
-                    let k = kernel(i, support(j));
+                    let k = supports.pair(i, j);
                     let d = nearest_image(self.x[i] - self.x[j], self.period);
                     if j != i && d.length_squared() < k.h * k.h {
                         let g = self.mass / self.rho[j] * k.grad(d);
@@ -47,7 +47,7 @@ impl Marangoni<'_> {
                         slope += (self.gamma[j] - self.gamma[i]) * g;
                     }
                 }
-                let k = kernel(i, self.kernel.h);
+                let k = supports.wall(i);
                 for &(xb, volume) in self.walls {
                     let d = nearest_image(self.x[i] - xb, self.period);
                     if d.length_squared() < k.h * k.h {

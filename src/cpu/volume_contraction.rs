@@ -46,6 +46,60 @@ pub fn pair_kernel(hi: f64, hj: f64, dim: u32) -> Kernel {
     Kernel::new(0.5 * (hi + hj), dim)
 }
 
+/// Per-particle support radii as every pair pass takes them (shared/particles.wgsl), one
+/// helper for the CPU twins: each particle's h_i (`h`; empty where every particle has
+/// kernel.h), a fluid pair's kernel of the mean radius, a wall pair's of the mean of h_i and
+/// the walls' h (kernel.h), and the geometric rest density ratio.
+#[derive(Clone, Copy, Debug)]
+pub struct Supports<'a> {
+    pub h: &'a [f64],
+    /// The kernel at the sampled h (the walls').
+    pub kernel: Kernel,
+    pub dim: u32,
+}
+
+impl Supports<'_> {
+    /// h_i (m).
+    pub fn of(&self, i: usize) -> f64 {
+        match self.h.is_empty() {
+            true => self.kernel.h,
+            false => self.h[i],
+        }
+    }
+
+    /// The kernel of particle i alone (fluid_kernel).
+    pub fn own(&self, i: usize) -> Kernel {
+        match self.h.is_empty() {
+            true => self.kernel,
+            false => Kernel::new(self.h[i], self.dim),
+        }
+    }
+
+    /// The kernel of the fluid pair (i, j) (pair_kernel).
+    pub fn pair(&self, i: usize, j: usize) -> Kernel {
+        match self.h.is_empty() {
+            true => self.kernel,
+            false => pair_kernel(self.h[i], self.h[j], self.dim),
+        }
+    }
+
+    /// The kernel of fluid particle i and a wall particle (wall_kernel).
+    pub fn wall(&self, i: usize) -> Kernel {
+        match self.h.is_empty() {
+            true => self.kernel,
+            false => pair_kernel(self.h[i], self.kernel.h, self.dim),
+        }
+    }
+
+    /// rho0_i / rho0_ref under the geometric rule, (h / h_i)^d (rest_ratio).
+    pub fn rest_ratio(&self, i: usize) -> f64 {
+        match self.h.is_empty() {
+            true => 1.0,
+            false => geometric_rest_density(self.kernel.h, 1.0, self.h[i], self.dim),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,7 +14,7 @@
 
 use super::kernel::Kernel;
 use super::linear;
-use super::volume_contraction::pair_kernel;
+use super::volume_contraction::Supports;
 use crate::scene::nearest_image;
 use crate::sim::linear::cg::Measure;
 use crate::sim::linear::{Convergence, Solved, Stopping};
@@ -56,29 +56,25 @@ pub struct Weiler2018<'a> {
 type Pair = (Option<usize>, DVec3, Kernel, f64);
 
 impl Weiler2018<'_> {
-    /// Particle i's support radius.
-    fn radius(&self, i: usize) -> f64 {
-        self.h.get(i).copied().unwrap_or(self.kernel.h)
-    }
-
-    /// Particle i's rest density.
-    fn rest_density_of(&self, i: usize) -> f64 {
-        self.rest_density * (self.kernel.h / self.radius(i)).powi(self.dim as i32)
-    }
-
-    /// The kernel of fluid particle i and wall particle b: of the mean of h_i and the walls'.
-    fn wall_kernel(&self, i: usize) -> Kernel {
-        pair_kernel(self.radius(i), self.kernel.h, self.dim)
+    /// The particles' support radii.
+    fn supports(&self) -> Supports<'_> {
+        Supports {
+            h: self.h,
+            kernel: self.kernel,
+            dim: self.dim,
+        }
     }
 
     /// The wall pair (i, b) within reach: x_i - x_b, the kernel and the weight.
     fn wall_pair(&self, i: usize, xb: DVec3, vb: f64) -> Option<(DVec3, Kernel, f64)> {
-        let k = self.wall_kernel(i);
+        let supports = self.supports();
+        let k = supports.wall(i);
         let d = nearest_image(self.x[i] - xb, self.period);
         let r2 = d.length_squared();
         let h2 = k.h * k.h;
         (r2 < h2).then(|| {
-            let w = self.mu[i] * self.rest_density_of(i) * vb / (self.rho[i] * (r2 + 0.01 * h2));
+            let rho0 = self.rest_density * supports.rest_ratio(i);
+            let w = self.mu[i] * rho0 * vb / (self.rho[i] * (r2 + 0.01 * h2));
             (d, k, w)
         })
     }
@@ -87,7 +83,7 @@ impl Weiler2018<'_> {
     fn pairs(&self, i: usize) -> Vec<Pair> {
         let mut out = Vec::new();
         for j in 0..self.x.len() {
-            let k = pair_kernel(self.radius(i), self.radius(j), self.dim);
+            let k = self.supports().pair(i, j);
             let h2 = k.h * k.h;
             let d = nearest_image(self.x[i] - self.x[j], self.period);
             let r2 = d.length_squared();
@@ -223,12 +219,17 @@ pub fn wall_means(
     dim: u32,
     period: DVec3,
 ) -> Vec<DVec3> {
+    let supports = Supports {
+        h,
+        kernel: *kernel,
+        dim,
+    };
     walls
         .iter()
         .map(|xb| {
             let (mut sum, mut weight) = (DVec3::ZERO, 0.0);
             for (j, (xj, vj)) in x.iter().zip(v).enumerate() {
-                let k = pair_kernel(h.get(j).copied().unwrap_or(kernel.h), kernel.h, dim);
+                let k = supports.wall(j);
                 let w = k.w(nearest_image(*xb - *xj, period).length());
                 sum += w * *vj;
                 weight += w;

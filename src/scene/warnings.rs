@@ -69,7 +69,8 @@ pub fn warnings(setup: &Setup) -> Vec<String> {
 /// Fox & Zhu 1997; measured: a free 2D block at rest, R = 1 mm, nu = 1e-3 m^2/s, held still
 /// at a fixed step of 0.15 (2R)^2 / nu and blew up from 0.175): a `time.dt_max` above it at
 /// the largest nu = mu / rho0 the fluid's tables give may go unstable (the step is not capped,
-/// so that `smelt bench stability` shows where the method fails).
+/// so that `smelt bench stability` shows where the method fails). At the sampled R: with
+/// volume contraction (2R_i)^2 / nu_i is the same in 2D and goes as rho0_i^(1/3) in 3D.
 fn explicit_viscosity(setup: &Setup) -> Option<String> {
     if super::methods::chosen(&setup.scene, "viscosity") != Ok("monaghan2005") {
         return None;

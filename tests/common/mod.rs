@@ -124,8 +124,9 @@ pub fn random_velocities(v: &mut [glam::DVec3], rng: &mut Rng, dim: u32) {
     }
 }
 
-/// Writes random support radii in [h, setup.support_max] into pos.w with the setup's
-/// positions (volume contraction: each particle its own rest density), before `prepare`.
+/// Writes random support radii in [0.8 h, setup.support_max] into pos.w with the setup's
+/// positions (volume contraction: each particle its own rest density, contracted below the
+/// sampled one and expanded above it), before `prepare`.
 pub fn random_radii(
     ctx: &smelt::gpu::GpuContext,
     sim: &smelt::sim::Simulation,
@@ -136,7 +137,8 @@ pub fn random_radii(
         .fluid_positions
         .iter()
         .map(|p| {
-            let h = setup.h + rng.next() * (setup.support_max - setup.h);
+            let low = 0.8 * setup.h;
+            let h = low + rng.next() * (setup.support_max - low);
             [p.x as f32, p.y as f32, p.z as f32, h as f32]
         })
         .collect();
