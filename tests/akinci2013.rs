@@ -41,14 +41,7 @@ fn akinci2013_matches_the_cpu_twin() {
                 .line("adhesion = 20.0");
         }
         if mixed {
-            // radii up to 2^(1/d) h (a rest density down to half), long after this test
-            c = c
-                .table(
-                    "volume_contraction",
-                    "method = \"geometric\"\n\
-                     rest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
-                )
-                .table("neighbours", "capacity = 160");
+            c = c.mixed_radii();
         }
         let file = c
             .table("pressure", "initial_relaxation = 0")

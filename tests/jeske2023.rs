@@ -63,14 +63,7 @@ fn jeske2023_matches_the_cpu_twin() {
                 .line(floor);
         }
         if mixed {
-            // radii up to 2^(1/d) h (a rest density down to half), long after this test
-            c = c
-                .table(
-                    "volume_contraction",
-                    "method = \"geometric\"\n\
-                     rest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
-                )
-                .table("neighbours", "capacity = 160");
+            c = c.mixed_radii();
         }
         let file = c
             .table("pressure", "initial_relaxation = 0")
@@ -493,6 +486,18 @@ fn bulk_pressure(out: &std::path::Path, from: f64, radius: Option<f64>, depth: f
     sum / count as f64
 }
 
+/// The Young-Laplace scene's fluid as a flat slab, 4 mm deep, periodic along x.
+fn slab() -> Vec<String> {
+    [
+        "domain.min=[0.0, -0.006]",
+        "domain.max=[0.004, 0.006]",
+        "domain.periodic=[\"x\"]",
+        "fluid.0.shape={type=\"box\", min=[0.0, -0.002], max=[0.004, 0.002]}",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
 /// Young-Laplace in 2D (scenes/validation/young_laplace_2d.toml): a water-like disc
 /// (gamma = 0.0728 N/m, mu = 0.2 Pa s, R = 0.1 mm) at rest without gravity has a bulk pressure
 /// above a flat periodic slab's by gamma / r_d. The slab gives the cohesion's own bulk
@@ -507,14 +512,7 @@ fn young_laplace_gives_the_surface_tension_within_a_factor_of_three() {
     let Some(ctx) = common::gpu() else { return };
     let file = common::repo_file("scenes/validation/young_laplace_2d.toml");
     let (from, depth) = (0.1, 1.5 * 4.0 * 1e-4);
-    let slab = [
-        "domain.min=[0.0, -0.006]",
-        "domain.max=[0.004, 0.006]",
-        "domain.periodic=[\"x\"]",
-        "fluid.0.shape={type=\"box\", min=[0.0, -0.002], max=[0.004, 0.002]}",
-    ]
-    .map(String::from);
-    let setup = scene::load(&file, &slab).unwrap();
+    let setup = scene::load(&file, &slab()).unwrap();
     let (out, _) = common::run_to_end(&ctx, &setup, "young-laplace-slab");
     // beyond the cohesion's reach (h = 0.4 mm) from the surface
     let p0 = bulk_pressure(&out, from, None, depth);
@@ -552,18 +550,12 @@ fn the_cohesion_keeps_its_surface_tension_at_a_larger_support_radius() {
     let file = common::repo_file("scenes/validation/young_laplace_2d.toml");
     // settled after 0.06 s (the rest density's ramp ends at 0.05 s)
     let (from, depth) = (0.06, 1.5 * 4.0 * 1e-4);
-    let slab = [
-        "end_time=0.1",
-        "domain.min=[0.0, -0.006]",
-        "domain.max=[0.004, 0.006]",
-        "domain.periodic=[\"x\"]",
-        "fluid.0.shape={type=\"box\", min=[0.0, -0.002], max=[0.004, 0.002]}",
-    ]
-    .map(String::from);
+    let mut slab = slab();
+    slab.push("end_time=0.1".into());
     let setup = scene::load(&file, &slab).unwrap();
     let (out, _) = common::run_to_end(&ctx, &setup, "cohesion-slab");
     let p0 = bulk_pressure(&out, from, None, depth);
-    let mut expanded = slab.to_vec();
+    let mut expanded = slab;
     expanded.push(
         "volume_contraction={method=\"geometric\", \
          rest_density_scale=[[0.0, 1.0], [0.05, 0.5], [1.0, 0.5]]}"

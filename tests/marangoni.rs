@@ -27,14 +27,7 @@ fn marangoni_matches_the_cpu_twin() {
         c = c.line(&format!("gravity = {still}"));
         let top = if dim == 3 { 0.008 } else { 0.012 };
         if mixed {
-            // radii up to 2^(1/d) h (a rest density down to half), long after this test
-            c = c
-                .table(
-                    "volume_contraction",
-                    "method = \"geometric\"\n\
-                     rest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
-                )
-                .table("neighbours", "capacity = 160");
+            c = c.mixed_radii();
         }
         let file = c
             .domain(&[-0.01; 3], &[0.03; 3])

@@ -117,14 +117,7 @@ fn weiler2018_matches_the_cpu_twin() {
             }
             let mixed = case == "mixed radii";
             if mixed {
-                // radii up to 2^(1/d) h (a rest density down to half), long after this test
-                c = c
-                    .table(
-                        "volume_contraction",
-                        "method = \"geometric\"\n\
-                         rest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
-                    )
-                    .table("neighbours", "capacity = 160");
+                c = c.mixed_radii();
             }
             let file = c.file(&format!("weiler{dim}{walls}{}", case.len()));
             let mut setup = scene::load(&file, &[]).unwrap();

@@ -66,6 +66,16 @@ impl Case {
             .line("material = \"melt\"\ntemperature = 380.0")
     }
 
+    /// Volume contraction with support radii up to 2^(1/d) h (a rest density down to half,
+    /// long after a test of one step) and the lists' room for them, for `random_radii`.
+    pub fn mixed_radii(self) -> Case {
+        self.table(
+            "volume_contraction",
+            "method = \"geometric\"\nrest_density_scale = [[0.0, 1.0], [1e6, 1.0], [2e6, 0.5]]",
+        )
+        .table("neighbours", "capacity = 160")
+    }
+
     pub fn table(self, name: &str, lines: &str) -> Case {
         self.line(&format!("[{name}]")).line(lines)
     }
