@@ -361,8 +361,7 @@ fn distribution_radii_match_the_cpu_twin() {
 fn a_cooling_melt_shrinks_by_its_density_table() {
     use smelt::sim::thermal::enthalpy::THERMAL;
     let Some(ctx) = common::gpu() else { return };
-    let file =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/shrinking_melt_2d.toml");
+    let file = common::repo_file("scenes/shrinking_melt_2d.toml");
     // the cup as thick as the scene's, 1.2 mm
     let overrides = [
         "particle_radius=1e-4",

@@ -185,6 +185,8 @@ pub struct Cooling {
     pub pictures: &'static [f64],
     /// What volume.md says of it.
     pub what: &'static str,
+    /// How far `--quick` runs it (s).
+    pub quick: f64,
 }
 
 /// The melt in a cup without surface tension, and the droplet on a plate with it.
@@ -194,6 +196,7 @@ pub const COOLING: [Cooling; 2] = [
         name: "shrinking_melt",
         pictures: &[0.0, 0.1, 0.3, 1.0],
         what: "Molten 316L at 1800 K cooling in a cold cup (scenes/shrinking_melt_2d.toml)",
+        quick: 0.1,
     },
     Cooling {
         file: "scenes/solidifying_droplet_2d.toml",
@@ -201,6 +204,7 @@ pub const COOLING: [Cooling; 2] = [
         pictures: &[0.0, 0.2, 0.5, 1.0],
         what: "A molten 316L droplet at 1800 K on a cold plate, with surface tension and \
                adhesion (scenes/solidifying_droplet_2d.toml)",
+        quick: 0.002,
     },
 ];
 
@@ -260,7 +264,8 @@ pub fn cooling(
         super::accuracy::saved(file, format!("the material does not serialise: {e}"))
     })?;
     let mut constant = vec![
-        format!("materials.{material}_constant={}", inline(&fixed)),
+        // toml writes a table value inline, as an override takes it
+        format!("materials.{material}_constant={fixed}"),
         "volume_contraction.rest_density_scale=[[0.0, 1.0]]".into(),
         "render.field=\"temperature\"".into(),
     ];
@@ -270,7 +275,7 @@ pub fn cooling(
         }
     }
     let constant_dir = out.join("runs").join(format!("{stem}_constant"));
-    let (constant_setup, summary) = super::run_scene(ctx, file, constant, &constant_dir, until)?;
+    let (_, summary) = super::run_scene(ctx, file, constant, &constant_dir, until)?;
     summary?;
     let constant_frames = SavedRun::open(&constant_dir, &[])?.frames;
     let saved = SavedRun::open(&dir, &[])?;
@@ -301,19 +306,15 @@ pub fn cooling(
         let temperatures: Vec<f64> = values("temperature").collect();
         let frozen = values("liquid_fraction").filter(|l| *l <= 0.0).count();
         let path = constant_dir.join("frames").join(c);
-        let density = vtk::read_frame_data(&path, &["density"])
+        let twin = vtk::read_frame_data(&path, &["density"])
             .map_err(|e| super::accuracy::saved(&path, e))?;
-        let filled: f64 = density
-            .values("density")
-            .iter()
-            .map(|rho| constant_setup.mass / *rho as f64)
-            .sum();
         rows.push(Shrinkage {
             time: *t,
             sph: sum(&mut values("density")),
             rest: sum(&mut values("rest_density")),
             table: sum(&mut temperatures.iter().map(|t| table_at(&table, *t))),
-            constant: filled,
+            // the twin's particles have the same mass (the same rest density at the start)
+            constant: sum(&mut twin.values("density").iter().map(|v| *v as f64)),
             frozen: frozen as f64 / temperatures.len().max(1) as f64,
         });
     }
@@ -330,24 +331,6 @@ pub fn cooling(
         format!("t = {t:.2} s")
     })?;
     Ok((rows, png))
-}
-
-/// A TOML value written inline, as an override's value takes it (tables as { k = v, .. }).
-fn inline(value: &toml::Value) -> String {
-    match value {
-        toml::Value::Table(t) => {
-            let entries: Vec<String> = t
-                .iter()
-                .map(|(k, v)| format!("{k} = {}", inline(v)))
-                .collect();
-            format!("{{ {} }}", entries.join(", "))
-        }
-        toml::Value::Array(a) => {
-            let items: Vec<String> = a.iter().map(inline).collect();
-            format!("[{}]", items.join(", "))
-        }
-        other => other.to_string(),
-    }
 }
 
 /// volume.csv, the height chart and volume.md (with the lists' cost of mixed_radii.rs).

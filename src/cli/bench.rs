@@ -247,10 +247,10 @@ fn bench_suite(suite: BenchSuite) -> Result<()> {
                 rounds,
                 builds,
             )?;
-            // the cooling melts to their ends; --quick: 0.1 s of the cup, 0.002 s of the drop
+            // the cooling melts to their ends, or with --quick to their `quick`
             let mut shrinkage = Vec::new();
-            for (scene, quick) in volume::COOLING.iter().zip([0.1, 0.002]) {
-                let until = common.quick.then_some(quick);
+            for scene in &volume::COOLING {
+                let until = common.quick.then_some(scene.quick);
                 let (rows, picture) = volume::cooling(&ctx, scene, until, &out)?;
                 written.push(picture);
                 shrinkage.push((scene, rows));
